@@ -1,0 +1,1 @@
+# One folder per app; each app has a ctest smoke run (tests/CMakeLists.txt).

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages halleyvs needs. Idempotent: when everything is
+# present it only checks (dpkg-query) and returns; otherwise it runs
+# `apt-get update` once and installs what is missing.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config
+  libvisp-dev          # ViSP 3.5.0: features, servo, simulator, pose
+  libeigen3-dev        # fixed-size linear algebra in the hot path
+  libopencv-dev        # cv::solveP3P for the first pose
+  libgtest-dev         # unit tests (GoogleTest + ctest)
+  libbenchmark-dev     # hvs-bench (Google Benchmark)
+  nlohmann-json3-dev   # scenario files
+  libcli11-dev         # app options
+  python3-matplotlib   # figures, run with Debian's /usr/bin/python3
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  status=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)
+  [[ "$status" == "install ok installed" ]] || missing+=("$p")
+done
+
+if [[ ${#missing[@]} -eq 0 ]]; then
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}" >&2
+SUDO=""
+if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"

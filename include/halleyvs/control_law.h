@@ -1,0 +1,62 @@
+/**
+ * @file control_law.h
+ * @brief The common interface of the control laws of Marey & Chaumette, "A tentative to reach a
+ *        visual singular configuration using Halley's method".
+ *
+ * A law is a small immutable object: gains go into its constructor, compute() maps one iteration's
+ * state to a camera twist and keeps nothing between iterations. Everywhere e = s - s*.
+ */
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <visp3/core/vpColVector.h>
+#include <visp3/core/vpMatrix.h>
+
+namespace hvs {
+
+/// One iteration's inputs, for k features.
+struct ServoState {
+  vpColVector s;                ///< current features (k)
+  vpColVector s_star;           ///< desired features s* (k)
+  vpMatrix L;                   ///< k x 6 interaction matrix at s (current depths)
+  vpMatrix L_star;              ///< k x 6 interaction matrix at s* (desired depths)
+  std::vector<vpMatrix> H;      ///< k Hessians (6 x 6) at s, in the order of s
+  std::vector<vpMatrix> H_star; ///< k Hessians (6 x 6) at s*, in the order of s
+};
+
+/// Gains of the laws (the paper's values are the defaults).
+struct LawParams {
+  double lambda = 0.5;         ///< gain of every law (1/s)
+  double lambda1 = 1.0;        ///< gain of the inner Newton step of K, K*, Ki (dimensionless)
+  double svd_threshold = 1e-4; ///< relative: singular values <= threshold * largest count as zero (as ViSP's pseudoInverse)
+};
+
+/// One iteration's output.
+struct LawResult {
+  vpColVector v;               ///< camera twist (vx, vy, vz, wx, wy, wz) in the camera frame, m/s and rad/s
+  vpMatrix control_matrix;     ///< the matrix that is pseudo-inverted (L*, L, (L+L*)/2, K1, K_s, K_s*, K_i; L for G)
+  unsigned int rank = 0;       ///< rank of control_matrix under svd_threshold
+  vpColVector singular_values; ///< singular values of control_matrix, largest first
+};
+
+/// A control law: v = f(state). Implementations are immutable and thread-safe to call.
+class ControlLaw
+{
+public:
+  virtual ~ControlLaw() = default;
+  /// Computes the twist for one iteration. Throws hvs::Exception on mismatched sizes or non-finite input.
+  virtual LawResult compute(const ServoState &state) const = 0;
+  /// The name accepted by makeLaw() ("D", "C", "M", "G", "N", "K", "Ks", "Ki").
+  virtual std::string name() const = 0;
+};
+
+/// Builds the law called `name` (one of lawNames()). Throws hvs::Exception listing the valid names otherwise.
+std::unique_ptr<ControlLaw> makeLaw(const std::string &name, const LawParams &params = {});
+
+/// The names makeLaw() accepts, in the paper's order: D, C, M, G, N, K, Ks, Ki.
+std::vector<std::string> lawNames();
+
+} // namespace hvs

@@ -1,0 +1,20 @@
+configure_file(${PROJECT_SOURCE_DIR}/cmake/version.h.in ${PROJECT_BINARY_DIR}/include/halleyvs/version.h @ONLY)
+
+add_library(halleyvs
+  point_features.cpp
+)
+add_library(halleyvs::halleyvs ALIAS halleyvs)
+
+target_include_directories(halleyvs PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(halleyvs SYSTEM PUBLIC ${VISP_INCLUDE_DIRS})
+target_link_libraries(halleyvs
+  PUBLIC ${VISP_LIBRARIES}
+  PRIVATE Eigen3::Eigen $<BUILD_INTERFACE:halleyvs_warnings>)
+target_compile_features(halleyvs PUBLIC cxx_std_17)
+set_target_properties(halleyvs PROPERTIES
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}
+  EXPORT_NAME halleyvs)
