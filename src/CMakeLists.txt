@@ -1,5 +1,6 @@
 configure_file(${PROJECT_SOURCE_DIR}/cmake/version.h.in ${PROJECT_BINARY_DIR}/include/halleyvs/version.h @ONLY)
 
+# Keep one source per line; each part of the library adds its own lines.
 add_library(halleyvs
   point_features.cpp
 )
@@ -12,7 +13,7 @@ target_include_directories(halleyvs PUBLIC
 target_include_directories(halleyvs SYSTEM PUBLIC ${VISP_INCLUDE_DIRS})
 target_link_libraries(halleyvs
   PUBLIC ${VISP_LIBRARIES}
-  PRIVATE Eigen3::Eigen $<BUILD_INTERFACE:halleyvs_warnings>)
+  PRIVATE Eigen3::Eigen ${OpenCV_LIBS} nlohmann_json::nlohmann_json $<BUILD_INTERFACE:halleyvs_warnings>)
 target_compile_features(halleyvs PUBLIC cxx_std_17)
 set_target_properties(halleyvs PROPERTIES
   VERSION ${PROJECT_VERSION}
