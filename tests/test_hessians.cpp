@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <random>
+#include <sstream>
 #include <vector>
 
 #include <Eigen/Eigenvalues>
@@ -112,7 +113,9 @@ TEST(Hessians, MatchSecondDerivativesOfTheTrueMotionAtRandomPoints)
       ASSERT_LT(e, kTol) << (which ? "H_y" : "H_x") << " at x = " << x << ", y = " << y << ", Z = " << Z;
     }
   }
-  RecordProperty("worst_relative_error", std::to_string(worst));
+  std::ostringstream os;
+  os << std::scientific << worst;
+  RecordProperty("worst_relative_error", os.str());
 }
 
 // Exactly at and around the degenerate point x = y = 0 (the principal point, where the paper's
