@@ -3,6 +3,18 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/version.h.in ${PROJECT_BINARY_DIR}/in
 # Keep one source per line; each part of the library adds its own lines.
 add_library(halleyvs
   point_features.cpp
+  linalg.cpp
+  control_law.cpp
+  laws/law_common.cpp
+  laws/law_d.cpp
+  laws/law_c.cpp
+  laws/law_m.cpp
+  laws/law_gradient.cpp
+  laws/law_newton.cpp
+  laws/halley_k.cpp
+  laws/halley_kstar.cpp
+  laws/halley_ki.cpp
+  pose_estimator.cpp
 )
 add_library(halleyvs::halleyvs ALIAS halleyvs)
 

@@ -31,7 +31,7 @@ struct ServoState {
 struct LawParams {
   double lambda = 0.5;         ///< gain of every law (1/s)
   double lambda1 = 1.0;        ///< gain of the inner Newton step of K, K*, Ki (dimensionless)
-  double svd_threshold = 1e-4; ///< relative: singular values <= threshold * largest count as zero (as ViSP's pseudoInverse)
+  double svd_threshold = 1e-4; ///< relative: sv <= threshold * largest count as zero (as vpMatrix::pseudoInverse)
 };
 
 /// One iteration's output.
@@ -58,5 +58,21 @@ std::unique_ptr<ControlLaw> makeLaw(const std::string &name, const LawParams &pa
 
 /// The names makeLaw() accepts, in the paper's order: D, C, M, G, N, K, Ks, Ki.
 std::vector<std::string> lawNames();
+
+/**
+ * @brief Checks the contract of ControlLaw::compute(): k = size of s >= 1; s* has k rows; L and L* are
+ *        k x 6; H and H* hold k matrices, each 6 x 6; every entry is finite.
+ *
+ * Throws hvs::Exception whose message starts with `who` and names what is wrong and the value, e.g.
+ * "hvs::LawK: H has 5 Hessians, expected 6 (one per feature of s)" or "hvs::LawC: L(2,3) = nan".
+ */
+void validateServoState(const ServoState &state, const std::string &who = "hvs::validateServoState");
+
+/**
+ * @brief Checks gains: lambda and lambda1 finite and > 0, svd_threshold finite and in (0, 1).
+ *
+ * Throws hvs::Exception whose message starts with `who` and names the field and its value.
+ */
+void validateLawParams(const LawParams &params, const std::string &who = "hvs::validateLawParams");
 
 } // namespace hvs

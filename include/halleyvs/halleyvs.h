@@ -4,6 +4,9 @@
  */
 #pragma once
 
+#include <halleyvs/control_law.h>
 #include <halleyvs/exception.h>
+#include <halleyvs/laws.h>
 #include <halleyvs/point_features.h>
+#include <halleyvs/pose_estimator.h>
 #include <halleyvs/version.h>

@@ -1,10 +1,65 @@
 // Calls the library from outside the repository; exits non-zero if a result is wrong.
 #include <cmath>
 #include <iostream>
+#include <string>
 #include <vector>
 
 #include <halleyvs/halleyvs.h>
+#include <visp3/core/vpHomogeneousMatrix.h>
+#include <visp3/core/vpMath.h>
+#include <visp3/core/vpPoint.h>
+#include <visp3/core/vpThetaUVector.h>
+#include <visp3/visual_features/vpFeatureBuilder.h>
 #include <visp3/visual_features/vpFeaturePoint.h>
+
+namespace {
+
+std::vector<vpFeaturePoint> project(const vpHomogeneousMatrix &cMo)
+{
+  std::vector<vpPoint> points = {vpPoint(0, 0, 0), vpPoint(0.06, 0, 0), vpPoint(0, 0.06, 0)};
+  std::vector<vpFeaturePoint> features(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    points[i].track(cMo);
+    vpFeatureBuilder::create(features[i], points[i]);
+  }
+  return features;
+}
+
+// The eight laws on the paper's initial state, from the consumer's own feature points.
+bool lawsWork()
+{
+  const hvs::PointFeatures cur = hvs::stackPointFeatures(
+      project(vpHomogeneousMatrix(vpTranslationVector(0.0022, 0.001, 0.501),
+                                  vpThetaUVector(vpMath::rad(0.8), vpMath::rad(0.4), vpMath::rad(0.6)))));
+  const hvs::PointFeatures des = hvs::stackPointFeatures(project(vpHomogeneousMatrix(0, 0, 0.5, 0, 0, 0)));
+  hvs::ServoState state;
+  state.s = cur.s;
+  state.L = cur.L;
+  state.H = cur.H;
+  state.s_star = des.s;
+  state.L_star = des.L;
+  state.H_star = des.H;
+  const hvs::LawParams params;
+  bool ok = true;
+  for (const std::string &name : hvs::lawNames()) {
+    const hvs::LawResult r = hvs::makeLaw(name, params)->compute(state);
+    bool finite = r.v.size() == 6;
+    for (unsigned int i = 0; i < r.v.size(); ++i)
+      finite = finite && std::isfinite(r.v[i]);
+    std::cout << "law " << name << ": rank " << r.rank << ", v = " << r.v.t() << (finite ? "" : " NOT FINITE")
+              << std::endl;
+    ok = ok && finite && r.rank <= 6;
+  }
+  // D is v = -lambda L*^+ e, with ViSP's own pseudo-inverse.
+  const vpColVector ref =
+      -params.lambda * (state.L_star.pseudoInverse(params.svd_threshold) * (state.s - state.s_star));
+  const double dD = (hvs::makeLaw("D", params)->compute(state).v - ref).frobeniusNorm();
+  const bool dOk = dD <= 1e-10 * ref.frobeniusNorm();
+  std::cout << "|v_D - (-lambda L*^+ e)| = " << dD << (dOk ? " ok" : " WRONG") << std::endl;
+  return ok && dOk;
+}
+
+} // namespace
 
 int main()
 {
@@ -24,5 +79,6 @@ int main()
   } catch (const vpException &e) {
     std::cout << "refused: " << e.getStringMessage() << std::endl;
   }
-  return ok ? 0 : 1;
+  const bool lawsOk = lawsWork();
+  return ok && lawsOk ? 0 : 1;
 }

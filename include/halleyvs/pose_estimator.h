@@ -1,0 +1,180 @@
+/**
+ * @file pose_estimator.h
+ * @brief Pose (and point depth) estimation from three image points for an eye-in-hand camera, near
+ *        and at the P3P danger cylinder: an iterated error-state Kalman filter on SE(3).
+ *
+ * Why a filter. With three points, the pose is ill-conditioned when the optical centre is on the
+ * cylinder through the points (the configuration where the 6 x 6 interaction matrix L of the three
+ * points has rank 5; the paper's desired pose is on it). Along the null direction of L the image
+ * does not move at first order, so a pose re-solved from each frame alone (P3P, or a Gauss-Newton
+ * that restarts from the last estimate) random-walks along that direction under image noise, and the
+ * depths drift with it. An eye-in-hand system knows more than one image: the rigid target, the
+ * twist it applied, and its previous estimate. The filter predicts the pose with the applied twist
+ * and corrects it with the image, weighting each by its uncertainty; along the unobservable direction
+ * it keeps its prediction instead of following the noise.
+ *
+ * Conventions (ViSP's): cMo maps object-frame points to the camera frame; a twist v = (v, w) is
+ * expressed in the camera frame (m/s, rad/s); the camera moved by v during dt gives
+ * wMc' = wMc * exp(v dt), hence cMo' = exp(v dt)^-1 * cMo (vpExponentialMap::direct). The error
+ * twist e (6-vector, m and rad) of an estimate is defined by
+ *
+ *     cMo_true = exp(e)^-1 * cMo_est,   i.e.  e = vpExponentialMap::inverse(cMo_est * cMo_true^-1),
+ *
+ * the camera displacement that brings the estimated camera onto the true one; the image then moves
+ * by L e at first order, L being the stacked point interaction matrix (point_features.h) at the
+ * estimate. covariance() is the covariance of e.
+ *
+ * The filter, per update (dt, v applied, measurement z of the N normalized points):
+ *
+ *     predict:  cMo- = exp(v dt)^-1 cMo,     P- = Ad P Ad^T + Q,   Ad = Ad(exp(v dt)^-1)
+ *     correct (iterated, Gauss-Newton on the MAP cost |z - h(x)|^2_R + |x - x-|^2_P-):
+ *               d_0 = 0;  d_{i+1} = K_i (z - h(exp(d_i)^-1 cMo-) + L_i d_i),  K_i = P- L_i^T (L_i P- L_i^T + R)^-1
+ *               cMo = exp(d)^-1 cMo-,     P = (I - K L) P- (I - K L)^T + K R K^T   (Joseph form)
+ *
+ * with R = sigma_image^2 I and Q = diag(qt^2 I3, qr^2 I3), qt^2 = process_noise_t^2 +
+ * (process_noise_rel |v_t| dt)^2 and the same for the rotation.
+ *
+ * Measured (tests/pose_study.cpp, paper's scenario, 1000 steps of 0.04 s ending at the singular pose,
+ * 20 seeds, 25 frames at rest for the initialization): depth error |Z_est - Z_true| median / p95 / max
+ * 0.05 / 0.58 / 1.8 mm at 0.1 px and 0.16 / 1.4 / 5.0 mm at 0.5 px, mean NEES 5.7 and 6.6. The
+ * unobservable direction is a tilt of the target about its point on the optical axis, observable at
+ * second order only: a single 0.5 px frame leaves several degrees of tilt and can pick the wrong
+ * branch of the near-double P3P root, hence the advice to average frames at rest before the servo.
+ */
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include <visp3/core/vpColVector.h>
+#include <visp3/core/vpHomogeneousMatrix.h>
+#include <visp3/core/vpMatrix.h>
+#include <visp3/core/vpPoint.h>
+
+namespace hvs {
+
+/// Parameters of ThreePointPoseEstimator. The defaults are the ones measured in tests/pose_study.cpp.
+struct PoseEstimatorParams {
+  double sigma_image = 0.1 / 800;    ///< std of each measured normalized coordinate (dimensionless; px / focal in px)
+  double process_noise_t = 1e-5;     ///< std of the translation execution error per step, each axis (m)
+  double process_noise_r = 5e-5;     ///< std of the rotation execution error per step, each axis (rad)
+  double process_noise_rel = 0.01;   ///< execution error proportional to the commanded displacement (fraction)
+  unsigned int iterations = 1;       ///< Gauss-Newton iterations per update (1 = plain EKF), >= 1
+  unsigned int init_iterations = 20; ///< Gauss-Newton iterations of the first-frame refinement, >= 1
+  /// Initial covariance: number of Monte-Carlo re-solutions of the first frame under sigma_image
+  /// (0: use the regularised Gauss-Newton information instead).
+  unsigned int init_samples = 200;
+  double prior_sigma_t = 0.005; ///< std of the prior pose given to initialize(), each axis (m); regularises P0
+  double prior_sigma_r = 0.02;  ///< std of the prior pose given to initialize(), each axis (rad); regularises P0
+  /// A first-frame candidate is consistent with the image when its RMS reprojection error is at most
+  /// consistency_gate * sigma_image (dimensionless).
+  double consistency_gate = 4.0;
+  unsigned int seed = 1; ///< seed of the Monte-Carlo initial covariance (deterministic)
+};
+
+/// What the last update did (an expected outcome, not an error).
+struct PoseUpdateInfo {
+  double nis = 0.0;            ///< normalized innovation squared z~^T S^-1 z~ at the prediction (chi-square, 2N dof)
+  double residual_rms = 0.0;   ///< RMS of z - h(cMo) after the correction (dimensionless, normalized coordinates)
+  unsigned int iterations = 0; ///< Gauss-Newton iterations done (stops early when the step is below 1e-12)
+};
+
+/// How initialize() chose the first pose.
+struct PoseInitInfo {
+  unsigned int p3p_solutions = 0; ///< number of poses returned by cv::solveP3P (SOLVEPNP_AP3P), 0..4
+  unsigned int candidates = 0;    ///< candidates refined: the P3P solutions plus the refinement of the prior
+  unsigned int consistent = 0;    ///< candidates with RMS reprojection error <= consistency_gate * sigma
+  bool from_prior = false;        ///< the chosen pose came from refining the prior (no P3P solution close to it)
+  double residual_rms = 0.0;      ///< RMS reprojection error of the chosen pose (dimensionless)
+  double prior_distance = 0.0;    ///< distance |dt| + Zmean * angle from the chosen pose to the prior (m)
+};
+
+/**
+ * @brief All the poses cMo that project the first three target points onto xy exactly, by OpenCV's
+ *        cv::solveP3P with SOLVEPNP_AP3P (Ke & Roumeliotis), on normalized coordinates.
+ *
+ * Up to four poses, sorted by OpenCV by their reprojection error. Near the danger cylinder two of
+ * them nearly coincide, and image noise can make that pair complex, in which case it is missing from
+ * the list. (SOLVEPNP_P3P returns no pose at all exactly on the cylinder, hence AP3P.)
+ * Precondition: target.size() == xy.size() >= 3 (only the first three are used), all finite.
+ */
+std::vector<vpHomogeneousMatrix> p3pSolutions(const std::vector<vpPoint> &target,
+                                              const std::vector<std::array<double, 2>> &xy);
+
+/**
+ * @brief Iterated error-state extended Kalman filter of the pose of a rigid target of N >= 3 points
+ *        seen by an eye-in-hand camera; one object per servo run. See the file comment for the model.
+ */
+class ThreePointPoseEstimator
+{
+public:
+  /**
+   * @param target the target points, object-frame coordinates oX, oY, oZ (m), in measurement order.
+   * Precondition: at least 3 finite points, not all collinear; parameters finite, sigma_image > 0,
+   * process noises >= 0, iterations >= 1. Throws hvs::Exception naming the bad value otherwise.
+   */
+  ThreePointPoseEstimator(std::vector<vpPoint> target, const PoseEstimatorParams &p = {});
+
+  /**
+   * @brief First frame. Candidates are the AP3P solutions of the first three points and the
+   *        Gauss-Newton refinement of cMo_prior, each refined on all points. Rule: among the
+   *        candidates consistent with the image (RMS reprojection <= consistency_gate * sigma) the one
+   *        closest to cMo_prior (|dt| + Zmean * rotation angle) wins; if none is consistent, the one
+   *        with the lowest reprojection error. So a failed P3P (no solution, or the near pair gone
+   *        complex under noise) falls back to refining the prior; it never throws for that.
+   *
+   * The initial covariance is the sample covariance of the same rule re-run on init_samples
+   * synthetic images (the chosen pose's projections plus noise of std sigma_image), plus the prior
+   * (prior_sigma_t, prior_sigma_r) as a regulariser; or, with init_samples = 0, the Gauss-Newton
+   * information L^T L / sigma^2 regularised by the same prior. Near the cylinder the information is
+   * nearly singular along one direction and overstates the uncertainty there; the Monte-Carlo
+   * covariance measures the actual spread.
+   *
+   * @param xy measured normalized points (x, y), in target order.
+   * @param cMo_prior a pose the system roughly knows (e.g. the taught, desired pose).
+   * Precondition: xy.size() == number of target points, finite; cMo_prior finite.
+   */
+  vpHomogeneousMatrix initialize(const std::vector<std::array<double, 2>> &xy, const vpHomogeneousMatrix &cMo_prior);
+
+  /**
+   * @brief First frames, camera at rest: the frames are averaged (under Gaussian noise the mean
+   *        image is a sufficient statistic for a fixed pose) and processed as one frame of noise
+   *        sigma_image / sqrt(frames.size()).
+   * Recommended: 25 frames (1 s at 25 Hz). Measured at the desired pose, 0.1 px: median tilt error of
+   * the first pose 1.4 deg from one frame, 0.37 deg from 25, 0.19 deg from 100 (between N^-1/4 and N^-1/2).
+   * Precondition: at least one frame, each as in initialize().
+   */
+  vpHomogeneousMatrix initialize(const std::vector<std::vector<std::array<double, 2>>> &frames,
+                                 const vpHomogeneousMatrix &cMo_prior);
+
+  /**
+   * @brief One servo step.
+   * @param v_applied the twist actually applied during dt (after any saturation), camera frame, m/s and rad/s.
+   * @param dt the duration it was applied (s), > 0.
+   * @param xy the new measurement, normalized (x, y), in target order.
+   * Precondition: initialized; v_applied of size 6 and finite; dt finite > 0; xy as in initialize().
+   */
+  vpHomogeneousMatrix update(const vpColVector &v_applied, double dt, const std::vector<std::array<double, 2>> &xy);
+
+  const vpHomogeneousMatrix &cMo() const { return cMo_; }           ///< current estimate (object to camera)
+  vpMatrix covariance() const;                                      ///< 6 x 6 covariance of the error twist (m, rad)
+  std::vector<double> depths() const;                               ///< estimated Z of each target point (m)
+  bool initialized() const { return initialized_; }                 ///< true once initialize() succeeded
+  const PoseUpdateInfo &lastUpdate() const { return last_update_; } ///< diagnostics of the last update()
+  const PoseInitInfo &initInfo() const { return init_info_; }       ///< how initialize() chose its pose
+  const PoseEstimatorParams &params() const { return params_; }     ///< the parameters in use
+
+private:
+  vpHomogeneousMatrix initializeWithSigma(const std::vector<std::array<double, 2>> &xy,
+                                          const vpHomogeneousMatrix &cMo_prior, double sigma);
+
+  std::vector<vpPoint> target_;
+  PoseEstimatorParams params_;
+  vpHomogeneousMatrix cMo_;
+  std::array<double, 36> P_{}; // row-major covariance of the error twist
+  bool initialized_ = false;
+  PoseUpdateInfo last_update_;
+  PoseInitInfo init_info_;
+};
+
+} // namespace hvs

@@ -1,0 +1,524 @@
+#include <halleyvs/pose_estimator.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include <Eigen/Dense>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+
+#include <visp3/core/vpExponentialMap.h>
+#include <visp3/core/vpThetaUVector.h>
+#include <visp3/core/vpTranslationVector.h>
+
+#include <halleyvs/exception.h>
+
+namespace hvs {
+namespace {
+
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+using VecX = Eigen::VectorXd;
+using MatX = Eigen::MatrixXd;
+using Points2 = std::vector<std::array<double, 2>>;
+
+template <typename T> std::string str(const T &value)
+{
+  std::ostringstream os;
+  os.precision(17);
+  os << value;
+  return os.str();
+}
+
+[[noreturn]] void fail(const std::string &where, const std::string &what, int code = vpException::badValue)
+{
+  throw Exception(code, "hvs::ThreePointPoseEstimator::" + where + ": " + what);
+}
+
+void checkFinitePose(const vpHomogeneousMatrix &M, const std::string &where, const char *name)
+{
+  for (unsigned int i = 0; i < 4; ++i)
+    for (unsigned int j = 0; j < 4; ++j)
+      if (!std::isfinite(M[i][j]))
+        fail(where, std::string(name) + " is not finite: entry (" + str(i) + "," + str(j) + ") = " + str(M[i][j]));
+}
+
+void checkPoints2(const Points2 &xy, std::size_t n, const std::string &where)
+{
+  if (xy.size() != n)
+    fail(where, "expected " + str(n) + " image points (one per target point), got " + str(xy.size()),
+         vpException::dimensionError);
+  for (std::size_t i = 0; i < xy.size(); ++i)
+    for (int c = 0; c < 2; ++c)
+      if (!std::isfinite(xy[i][c]))
+        fail(where, "image point " + str(i) + ": " + (c == 0 ? "x" : "y") + " is not finite: " + str(xy[i][c]));
+}
+
+Vec6 toVec6(const vpColVector &v)
+{
+  Vec6 e;
+  for (unsigned int k = 0; k < 6; ++k)
+    e[k] = v[k];
+  return e;
+}
+
+vpColVector toVp(const Vec6 &e)
+{
+  vpColVector v(6);
+  for (unsigned int k = 0; k < 6; ++k)
+    v[k] = e[k];
+  return v;
+}
+
+/// exp(d)^-1 * M: the pose seen from the camera displaced by the twist d.
+vpHomogeneousMatrix displace(const vpHomogeneousMatrix &M, const Vec6 &d)
+{
+  return vpExponentialMap::direct(toVp(d)).inverse() * M;
+}
+
+/// Error twist e of `est` relative to `ref`: ref = exp(e)^-1 est.
+Vec6 errorTwist(const vpHomogeneousMatrix &est, const vpHomogeneousMatrix &ref)
+{
+  return toVec6(vpExponentialMap::inverse(est * ref.inverse()));
+}
+
+/// Adjoint of M = [R t] acting on twists (v, w): [R [t]x R; 0 R] (ViSP's vpVelocityTwistMatrix(M)).
+Mat6 adjoint(const vpHomogeneousMatrix &M)
+{
+  Eigen::Matrix3d R, tx;
+  for (unsigned int i = 0; i < 3; ++i)
+    for (unsigned int j = 0; j < 3; ++j)
+      R(i, j) = M[i][j];
+  const double tx_ = M[0][3], ty = M[1][3], tz = M[2][3];
+  tx << 0, -tz, ty, tz, 0, -tx_, -ty, tx_, 0;
+  Mat6 A = Mat6::Zero();
+  A.topLeftCorner<3, 3>() = R;
+  A.topRightCorner<3, 3>() = tx * R;
+  A.bottomRightCorner<3, 3>() = R;
+  return A;
+}
+
+/// Projection h(M) of the target (2N) and its interaction matrix L (2N x 6) at M; returns the smallest depth.
+double project(const vpHomogeneousMatrix &M, const std::vector<Eigen::Vector3d> &oP, VecX &h, MatX &L)
+{
+  const auto n = static_cast<Eigen::Index>(oP.size());
+  h.resize(2 * n);
+  L.resize(2 * n, 6);
+  double zmin = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Vector3d &o = oP[static_cast<std::size_t>(i)];
+    const double X = M[0][0] * o[0] + M[0][1] * o[1] + M[0][2] * o[2] + M[0][3];
+    const double Y = M[1][0] * o[0] + M[1][1] * o[1] + M[1][2] * o[2] + M[1][3];
+    const double Z = M[2][0] * o[0] + M[2][1] * o[1] + M[2][2] * o[2] + M[2][3];
+    zmin = std::min(zmin, Z);
+    const double iZ = 1.0 / Z, x = X * iZ, y = Y * iZ;
+    h[2 * i] = x;
+    h[2 * i + 1] = y;
+    L.row(2 * i) << -iZ, 0.0, x * iZ, x * y, -(1.0 + x * x), y;
+    L.row(2 * i + 1) << 0.0, -iZ, y * iZ, 1.0 + y * y, -x * y, -x;
+  }
+  return zmin;
+}
+
+VecX stack(const Points2 &xy)
+{
+  VecX z(2 * static_cast<Eigen::Index>(xy.size()));
+  for (std::size_t i = 0; i < xy.size(); ++i) {
+    z[static_cast<Eigen::Index>(2 * i)] = xy[i][0];
+    z[static_cast<Eigen::Index>(2 * i + 1)] = xy[i][1];
+  }
+  return z;
+}
+
+/// Levenberg-Marquardt on |z - h(M)|^2 (no prior). Returns the refined pose; `rms` its RMS residual.
+vpHomogeneousMatrix refine(vpHomogeneousMatrix M, const std::vector<Eigen::Vector3d> &oP, const VecX &z,
+                           unsigned int iterations, double &rms)
+{
+  VecX h;
+  MatX L;
+  if (project(M, oP, h, L) <= 0.0) {
+    rms = std::numeric_limits<double>::infinity();
+    return M;
+  }
+  double cost = (z - h).squaredNorm();
+  double mu = 1e-6 * (L.transpose() * L).diagonal().maxCoeff();
+  bool done = false;
+  for (unsigned int it = 0; it < iterations && cost > 0.0 && !done; ++it) {
+    const Mat6 A = L.transpose() * L;
+    const Vec6 g = L.transpose() * (z - h);
+    bool accepted = false;
+    for (int tries = 0; tries < 20 && !accepted; ++tries) {
+      Mat6 Ad = A;
+      Ad.diagonal().array() += mu;
+      const Vec6 d = Ad.ldlt().solve(g);
+      const vpHomogeneousMatrix Mn = displace(M, d);
+      VecX hn;
+      MatX Ln;
+      if (project(Mn, oP, hn, Ln) > 0.0) {
+        const double cn = (z - hn).squaredNorm();
+        if (cn <= cost) {
+          M = Mn;
+          h = hn;
+          L = Ln;
+          const bool small = cost - cn <= 1e-16 * cost || d.norm() < 1e-14;
+          cost = cn;
+          mu = std::max(mu * 0.1, 1e-15);
+          accepted = true;
+          done = small;
+          continue;
+        }
+      }
+      mu *= 10.0;
+    }
+    done = done || !accepted;
+  }
+  rms = std::sqrt(cost / static_cast<double>(z.size()));
+  return M;
+}
+
+/// Distance between two poses of the camera: |translation| + zmean * angle of M1 * M2^-1 (m).
+double poseDistance(const vpHomogeneousMatrix &M1, const vpHomogeneousMatrix &M2, double zmean)
+{
+  const vpHomogeneousMatrix D = M1 * M2.inverse();
+  const vpThetaUVector tu(D.getRotationMatrix());
+  return D.getTranslationVector().frobeniusNorm() + zmean * tu.getTheta();
+}
+
+double meanDepth(const vpHomogeneousMatrix &M, const std::vector<Eigen::Vector3d> &oP)
+{
+  double s = 0.0;
+  for (const Eigen::Vector3d &o : oP)
+    s += M[2][0] * o[0] + M[2][1] * o[1] + M[2][2] * o[2] + M[2][3];
+  return s / static_cast<double>(oP.size());
+}
+
+std::vector<vpHomogeneousMatrix> ap3p(const std::vector<Eigen::Vector3d> &oP, const Points2 &xy)
+{
+  std::vector<cv::Point3d> obj;
+  std::vector<cv::Point2d> img;
+  for (std::size_t i = 0; i < 3; ++i) {
+    obj.emplace_back(oP[i][0], oP[i][1], oP[i][2]);
+    img.emplace_back(xy[i][0], xy[i][1]);
+  }
+  const cv::Mat K = cv::Mat::eye(3, 3, CV_64F);
+  std::vector<cv::Mat> rvecs, tvecs;
+  const int n = cv::solveP3P(obj, img, K, cv::noArray(), rvecs, tvecs, cv::SOLVEPNP_AP3P);
+  std::vector<vpHomogeneousMatrix> out;
+  for (int k = 0; k < n; ++k) {
+    cv::Mat R;
+    cv::Rodrigues(rvecs[static_cast<std::size_t>(k)], R);
+    const cv::Mat &t = tvecs[static_cast<std::size_t>(k)];
+    vpHomogeneousMatrix M;
+    bool finite = true;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j)
+        M[static_cast<unsigned int>(i)][static_cast<unsigned int>(j)] = R.at<double>(i, j);
+      M[static_cast<unsigned int>(i)][3] = t.at<double>(i);
+      for (int j = 0; j < 4; ++j)
+        finite = finite && std::isfinite(M[static_cast<unsigned int>(i)][static_cast<unsigned int>(j)]);
+    }
+    if (finite)
+      out.push_back(M);
+  }
+  return out;
+}
+
+struct Choice {
+  vpHomogeneousMatrix M;
+  PoseInitInfo info;
+};
+
+/// The documented first-frame rule (see ThreePointPoseEstimator::initialize()).
+Choice choosePose(const std::vector<Eigen::Vector3d> &oP, const VecX &z, const Points2 &xy,
+                  const vpHomogeneousMatrix &prior, double sigma, const PoseEstimatorParams &p)
+{
+  std::vector<vpHomogeneousMatrix> cands = ap3p(oP, xy);
+  Choice c;
+  c.info.p3p_solutions = static_cast<unsigned int>(cands.size());
+  cands.push_back(prior);
+  const double zmean = std::max(meanDepth(prior, oP), 1e-6);
+  double best_d = std::numeric_limits<double>::infinity(), best_rms = best_d;
+  int best = -1, best_any = -1;
+  std::vector<vpHomogeneousMatrix> refined(cands.size());
+  std::vector<double> rms(cands.size());
+  for (std::size_t k = 0; k < cands.size(); ++k) {
+    refined[k] = refine(cands[k], oP, z, p.init_iterations, rms[k]);
+    if (!std::isfinite(rms[k]))
+      continue;
+    ++c.info.candidates;
+    if (rms[k] < best_rms) {
+      best_rms = rms[k];
+      best_any = static_cast<int>(k);
+    }
+    if (rms[k] <= p.consistency_gate * sigma) {
+      ++c.info.consistent;
+      const double d = poseDistance(refined[k], prior, zmean);
+      if (d < best_d) {
+        best_d = d;
+        best = static_cast<int>(k);
+      }
+    }
+  }
+  if (best < 0)
+    best = best_any;
+  if (best < 0)
+    fail("initialize", "no pose puts the target in front of the camera (AP3P gave " + str(c.info.p3p_solutions) +
+                           " solutions; the prior puts a point behind the camera)");
+  const auto b = static_cast<std::size_t>(best);
+  c.M = refined[b];
+  c.info.from_prior = b + 1 == cands.size();
+  c.info.residual_rms = rms[b];
+  c.info.prior_distance = poseDistance(c.M, prior, zmean);
+  return c;
+}
+
+std::vector<Eigen::Vector3d> objectPoints(const std::vector<vpPoint> &target)
+{
+  std::vector<Eigen::Vector3d> oP;
+  for (const vpPoint &pt : target)
+    oP.emplace_back(pt.get_oX(), pt.get_oY(), pt.get_oZ());
+  return oP;
+}
+
+Mat6 loadP(const std::array<double, 36> &a)
+{
+  return Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(a.data());
+}
+
+void storeP(const Mat6 &P, std::array<double, 36> &a)
+{
+  Eigen::Map<Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(a.data()) = 0.5 * (P + P.transpose());
+}
+
+Mat6 priorCovariance(const PoseEstimatorParams &p)
+{
+  Vec6 d;
+  d << p.prior_sigma_t, p.prior_sigma_t, p.prior_sigma_t, p.prior_sigma_r, p.prior_sigma_r, p.prior_sigma_r;
+  return d.array().square().matrix().asDiagonal();
+}
+
+void checkParam(double value, const char *name, bool strictly_positive)
+{
+  if (!std::isfinite(value) || value < 0.0 || (strictly_positive && value == 0.0))
+    fail("ThreePointPoseEstimator",
+         std::string(name) + " must be finite and " + (strictly_positive ? "> 0" : ">= 0") + ", got " + str(value));
+}
+
+} // namespace
+
+std::vector<vpHomogeneousMatrix> p3pSolutions(const std::vector<vpPoint> &target, const Points2 &xy)
+{
+  if (target.size() < 3)
+    throw Exception(vpException::dimensionError,
+                    "hvs::p3pSolutions: needs at least 3 target points, got " + str(target.size()));
+  if (xy.size() != target.size())
+    throw Exception(vpException::dimensionError, "hvs::p3pSolutions: expected " + str(target.size()) +
+                                                     " image points (one per target point), got " + str(xy.size()));
+  for (std::size_t i = 0; i < xy.size(); ++i)
+    if (!std::isfinite(xy[i][0]) || !std::isfinite(xy[i][1]) || !std::isfinite(target[i].get_oX()) ||
+        !std::isfinite(target[i].get_oY()) || !std::isfinite(target[i].get_oZ()))
+      throw Exception(vpException::badValue, "hvs::p3pSolutions: point " + str(i) + " is not finite");
+  return ap3p(objectPoints(target), xy);
+}
+
+ThreePointPoseEstimator::ThreePointPoseEstimator(std::vector<vpPoint> target, const PoseEstimatorParams &p)
+    : target_(std::move(target)), params_(p)
+{
+  if (target_.size() < 3)
+    fail("ThreePointPoseEstimator", "needs at least 3 target points, got " + str(target_.size()),
+         vpException::dimensionError);
+  for (std::size_t i = 0; i < target_.size(); ++i) {
+    const double c[3] = {target_[i].get_oX(), target_[i].get_oY(), target_[i].get_oZ()};
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite(c[k]))
+        fail("ThreePointPoseEstimator",
+             "target point " + str(i) + ": coordinate " + "XYZ"[k] + " is not finite: " + str(c[k]));
+  }
+  const std::vector<Eigen::Vector3d> oP = objectPoints(target_);
+  double scale = 0.0, area = 0.0;
+  for (std::size_t i = 1; i < oP.size(); ++i)
+    scale = std::max(scale, (oP[i] - oP[0]).norm());
+  for (std::size_t i = 1; i < oP.size(); ++i)
+    for (std::size_t j = i + 1; j < oP.size(); ++j)
+      area = std::max(area, (oP[i] - oP[0]).cross(oP[j] - oP[0]).norm());
+  if (!(area > 1e-9 * scale * scale))
+    fail("ThreePointPoseEstimator", "target points are collinear or coincident (largest triangle: twice area " +
+                                        str(area) + " m^2, extent " + str(scale) + " m)");
+  checkParam(p.sigma_image, "sigma_image", true);
+  checkParam(p.process_noise_t, "process_noise_t", false);
+  checkParam(p.process_noise_r, "process_noise_r", false);
+  checkParam(p.process_noise_rel, "process_noise_rel", false);
+  checkParam(p.prior_sigma_t, "prior_sigma_t", true);
+  checkParam(p.prior_sigma_r, "prior_sigma_r", true);
+  checkParam(p.consistency_gate, "consistency_gate", true);
+  if (p.iterations == 0)
+    fail("ThreePointPoseEstimator", "iterations must be >= 1, got 0");
+  if (p.init_iterations == 0)
+    fail("ThreePointPoseEstimator", "init_iterations must be >= 1, got 0");
+}
+
+vpHomogeneousMatrix ThreePointPoseEstimator::initialize(const Points2 &xy, const vpHomogeneousMatrix &cMo_prior)
+{
+  checkPoints2(xy, target_.size(), "initialize");
+  checkFinitePose(cMo_prior, "initialize", "cMo_prior");
+  return initializeWithSigma(xy, cMo_prior, params_.sigma_image);
+}
+
+vpHomogeneousMatrix ThreePointPoseEstimator::initialize(const std::vector<Points2> &frames,
+                                                        const vpHomogeneousMatrix &cMo_prior)
+{
+  if (frames.empty())
+    fail("initialize", "needs at least one frame, got 0", vpException::dimensionError);
+  Points2 mean(target_.size(), {0.0, 0.0});
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    checkPoints2(frames[f], target_.size(), "initialize (frame " + str(f) + ")");
+    for (std::size_t i = 0; i < mean.size(); ++i)
+      for (int c = 0; c < 2; ++c)
+        mean[i][c] += frames[f][i][c] / static_cast<double>(frames.size());
+  }
+  checkFinitePose(cMo_prior, "initialize", "cMo_prior");
+  return initializeWithSigma(mean, cMo_prior, params_.sigma_image / std::sqrt(static_cast<double>(frames.size())));
+}
+
+vpHomogeneousMatrix ThreePointPoseEstimator::initializeWithSigma(const Points2 &xy, const vpHomogeneousMatrix &prior,
+                                                                 double sigma)
+{
+  const std::vector<Eigen::Vector3d> oP = objectPoints(target_);
+  const VecX z = stack(xy);
+  const Choice chosen = choosePose(oP, z, xy, prior, sigma, params_);
+  const Mat6 P_prior = priorCovariance(params_);
+  Mat6 P;
+  if (params_.init_samples > 0) {
+    // Parametric bootstrap: the same rule on synthetic images of the chosen pose.
+    VecX h0;
+    MatX L0;
+    project(chosen.M, oP, h0, L0);
+    std::mt19937 rng(params_.seed);
+    std::normal_distribution<double> noise(0.0, sigma);
+    Mat6 S = Mat6::Zero();
+    unsigned int used = 0;
+    for (unsigned int m = 0; m < params_.init_samples; ++m) {
+      Points2 xs(xy.size());
+      for (std::size_t i = 0; i < xs.size(); ++i)
+        for (int c = 0; c < 2; ++c)
+          xs[i][c] = h0[static_cast<Eigen::Index>(2 * i + static_cast<std::size_t>(c))] + noise(rng);
+      try {
+        const Choice cm = choosePose(oP, stack(xs), xs, prior, sigma, params_);
+        const Vec6 e = errorTwist(cm.M, chosen.M);
+        S += e * e.transpose();
+        ++used;
+      } catch (const Exception &) {
+        // a sample without any valid pose adds nothing
+      }
+    }
+    if (used == 0)
+      fail("initialize", "no Monte-Carlo sample gave a valid pose (init_samples = " + str(params_.init_samples) + ")");
+    // Second moment about the chosen pose (includes the bias), regularised by the prior.
+    const Mat6 Pmc = S / static_cast<double>(used);
+    P = Pmc + 1e-6 * P_prior;
+  } else {
+    VecX h;
+    MatX L;
+    project(chosen.M, oP, h, L);
+    const Mat6 info = L.transpose() * L / (sigma * sigma) + P_prior.inverse();
+    P = info.inverse();
+  }
+  cMo_ = chosen.M;
+  storeP(P, P_);
+  init_info_ = chosen.info;
+  last_update_ = PoseUpdateInfo{};
+  last_update_.residual_rms = chosen.info.residual_rms;
+  initialized_ = true;
+  return cMo_;
+}
+
+vpHomogeneousMatrix ThreePointPoseEstimator::update(const vpColVector &v_applied, double dt, const Points2 &xy)
+{
+  if (!initialized_)
+    fail("update", "called before initialize()", vpException::notInitialized);
+  if (v_applied.size() != 6)
+    fail("update", "v_applied must have 6 components (vx, vy, vz, wx, wy, wz), got " + str(v_applied.size()),
+         vpException::dimensionError);
+  for (unsigned int k = 0; k < 6; ++k)
+    if (!std::isfinite(v_applied[k]))
+      fail("update", "v_applied[" + str(k) + "] is not finite: " + str(v_applied[k]));
+  if (!std::isfinite(dt) || dt <= 0.0)
+    fail("update", "dt must be finite and > 0 (s), got " + str(dt));
+  checkPoints2(xy, target_.size(), "update");
+
+  // Prediction with the applied twist; the error twist is transported to the new camera frame.
+  const vpHomogeneousMatrix E = vpExponentialMap::direct(v_applied, dt);
+  const vpHomogeneousMatrix Einv = E.inverse();
+  const vpHomogeneousMatrix cMo_pred = Einv * cMo_;
+  const Mat6 Ad = adjoint(Einv);
+  const double dtr = std::hypot(std::hypot(v_applied[0], v_applied[1]), v_applied[2]) * dt;
+  const double drr = std::hypot(std::hypot(v_applied[3], v_applied[4]), v_applied[5]) * dt;
+  const double qt = params_.process_noise_t * params_.process_noise_t + std::pow(params_.process_noise_rel * dtr, 2);
+  const double qr = params_.process_noise_r * params_.process_noise_r + std::pow(params_.process_noise_rel * drr, 2);
+  Vec6 qd;
+  qd << qt, qt, qt, qr, qr, qr;
+  const Mat6 Pp = Ad * loadP(P_) * Ad.transpose() + Mat6(qd.asDiagonal());
+
+  // Iterated correction: Gauss-Newton on the MAP cost, linearised at each iterate.
+  const std::vector<Eigen::Vector3d> oP = objectPoints(target_);
+  const VecX z = stack(xy);
+  const double r2 = params_.sigma_image * params_.sigma_image;
+  const auto m = static_cast<Eigen::Index>(z.size());
+  Vec6 d = Vec6::Zero();
+  MatX K, L;
+  VecX h;
+  PoseUpdateInfo info;
+  for (unsigned int it = 0; it < params_.iterations; ++it) {
+    const vpHomogeneousMatrix Mi = displace(cMo_pred, d);
+    if (project(Mi, oP, h, L) <= 0.0)
+      fail("update", "the estimate puts a target point behind the camera (the filter diverged; re-initialize)",
+           vpException::fatalError);
+    MatX S = L * Pp * L.transpose();
+    S.diagonal().array() += r2;
+    const Eigen::LDLT<MatX> Sf(S);
+    K = Pp * L.transpose() * Sf.solve(MatX::Identity(m, m));
+    if (it == 0) {
+      const VecX innov = z - h;
+      info.nis = innov.dot(Sf.solve(innov));
+    }
+    const Vec6 dn = K * (z - h + L * d);
+    const double step = (dn - d).norm();
+    d = dn;
+    info.iterations = it + 1;
+    if (step < 1e-12)
+      break;
+  }
+  cMo_ = displace(cMo_pred, d);
+  const Mat6 IKL = Mat6::Identity() - K * L;
+  const Mat6 P = IKL * Pp * IKL.transpose() + r2 * K * K.transpose();
+  storeP(P, P_);
+  VecX hf;
+  MatX Lf;
+  project(cMo_, oP, hf, Lf);
+  info.residual_rms = std::sqrt((z - hf).squaredNorm() / static_cast<double>(m));
+  last_update_ = info;
+  return cMo_;
+}
+
+vpMatrix ThreePointPoseEstimator::covariance() const
+{
+  vpMatrix C(6, 6);
+  for (unsigned int i = 0; i < 6; ++i)
+    for (unsigned int j = 0; j < 6; ++j)
+      C[i][j] = P_[6 * i + j];
+  return C;
+}
+
+std::vector<double> ThreePointPoseEstimator::depths() const
+{
+  std::vector<double> Z;
+  for (const vpPoint &pt : target_)
+    Z.push_back(cMo_[2][0] * pt.get_oX() + cMo_[2][1] * pt.get_oY() + cMo_[2][2] * pt.get_oZ() + cMo_[2][3]);
+  return Z;
+}
+
+} // namespace hvs
