@@ -1,2 +1,4 @@
 # One folder per app; each app has a ctest smoke run (tests/CMakeLists.txt).
+add_subdirectory(hvs-servo)
 add_subdirectory(servo-loop-example)
+add_subdirectory(hvs-fig2)

@@ -11,6 +11,8 @@ install(TARGETS halleyvs EXPORT halleyvsTargets
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/halleyvs DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${PROJECT_BINARY_DIR}/include/halleyvs/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/halleyvs)
+# Scenarios and baselines (data/paper-fig2.json is the paper's experiment).
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/halleyvs)
 
 install(EXPORT halleyvsTargets NAMESPACE halleyvs:: FILE halleyvsTargets.cmake DESTINATION ${HALLEYVS_CMAKE_DIR})
 

@@ -15,6 +15,8 @@ add_library(halleyvs
   laws/halley_kstar.cpp
   laws/halley_ki.cpp
   pose_estimator.cpp
+  scenario.cpp
+  simulation.cpp
 )
 add_library(halleyvs::halleyvs ALIAS halleyvs)
 

@@ -9,4 +9,6 @@
 #include <halleyvs/laws.h>
 #include <halleyvs/point_features.h>
 #include <halleyvs/pose_estimator.h>
+#include <halleyvs/scenario.h>
+#include <halleyvs/simulation.h>
 #include <halleyvs/version.h>

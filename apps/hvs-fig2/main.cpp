@@ -1,0 +1,241 @@
+// hvs-fig2: the paper's Fig. 2. Runs D, C, M, K, Ki (fig2.png) and G, N, Ks (fig2-extra.png) on a scenario,
+// writes one CSV per law, summary.csv, the initial and desired camera images, and plots with matplotlib.
+// With --seeds N, also N seeds x 8 laws x 3 depth modes: seeds.csv and seeds-summary.csv.
+// Exit status: 0 done, 1 output or plotting error, 2 bad option or scenario value.
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <atomic>
+#include <chrono>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <visp3/io/vpImageIo.h>
+
+#include <halleyvs/exception.h>
+#include <halleyvs/simulation.h>
+
+#include "../hvs-servo/scenario_options.h"
+#include "seed_stats.h"
+
+namespace {
+
+const std::vector<std::string> kFigureLaws{"D", "C", "M", "K", "Ki", "G", "N", "Ks"};
+
+// Runs job(i) for i in [0, count) on `threads` threads; prints progress on stderr after the first second.
+void parallelFor(std::size_t count, unsigned int threads, const std::string &what,
+                 const std::function<void(std::size_t)> &job)
+{
+  std::atomic<std::size_t> next{0}, done{0};
+  std::vector<std::string> errors(count);
+  auto worker = [&]() {
+    for (std::size_t i = next++; i < count; i = next++) {
+      try {
+        job(i);
+      } catch (const std::exception &e) {
+        errors[i] = e.what();
+      }
+      ++done;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned int t = 0; t < std::max(1u, threads); ++t)
+    pool.emplace_back(worker);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last = t0;
+  while (done < count) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last >= std::chrono::seconds(2)) {
+      const double s = std::chrono::duration<double>(now - t0).count();
+      std::cerr << "hvs-fig2: " << what << ": " << done << " / " << count << " runs, " << static_cast<int>(s)
+                << " s" << std::endl;
+      last = now;
+    }
+  }
+  for (auto &t : pool)
+    t.join();
+  for (const auto &e : errors)
+    if (!e.empty())
+      throw hvs::Exception(vpException::fatalError, e);
+}
+
+std::string findPlotScript(const std::string &given)
+{
+  if (!given.empty())
+    return given;
+  char exe[4096];
+  const ssize_t n = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
+  if (n > 0) {
+    std::string dir(exe, static_cast<std::size_t>(n));
+    dir = dir.substr(0, dir.find_last_of('/'));
+    const std::string installed = dir + "/../" HVS_INSTALL_DATADIR "/halleyvs/plot_fig2.py";
+    if (access(installed.c_str(), R_OK) == 0)
+      return installed;
+  }
+  return HVS_SOURCE_PLOT_SCRIPT;
+}
+
+int runPlot(const std::string &python, const std::string &script, const std::string &dir)
+{
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl(python.c_str(), python.c_str(), script.c_str(), dir.c_str(), static_cast<char *>(nullptr));
+    std::perror(("hvs-fig2: cannot run " + python).c_str());
+    _exit(127);
+  }
+  int status = 0;
+  if (pid < 0 || waitpid(pid, &status, 0) < 0)
+    return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string quote(const std::string &s)
+{
+  std::string q = "\"";
+  for (char c : s)
+    q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+} // namespace
+
+int main(int argc, char **argv)
+{
+  CLI::App app{"hvs-fig2: the paper's Fig. 2 (D, C, M, K, Ki; and G, N, Ks in fig2-extra.png) on a simulated "
+               "eye-in-hand camera, with CSVs, a summary and, with --seeds, a many-seed comparison."};
+  hvs_apps::ScenarioOptions so;
+  so.add(app);
+  std::string out_dir, python = "/usr/bin/python3", script;
+  int seeds = 0;
+  unsigned int threads = std::max(1u, std::thread::hardware_concurrency());
+  bool no_plot = false;
+  app.add_option("--output-dir", out_dir, "Folder of the results (created if missing)")->required();
+  app.add_option("--seeds", seeds, "Also run this many seeds (seed, seed+1, ...) per law and depth mode (>= 0)");
+  app.add_option("--threads", threads, "Runs in parallel (>= 1)")->capture_default_str();
+  app.add_option("--python", python, "Interpreter with matplotlib (Debian's own)")->capture_default_str();
+  app.add_option("--plot-script", script, "plot_fig2.py (default: installed share/halleyvs, else the source tree)");
+  app.add_flag("--no-plot", no_plot, "Write the CSVs and images only");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp &e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError &e) {
+    std::cerr << "hvs-fig2: " << e.what() << std::endl;
+    return 2;
+  }
+
+  hvs::Scenario sc;
+  try {
+    sc = so.load();
+    if (seeds < 0)
+      throw hvs::Exception("--seeds: must be an integer >= 0, got " + std::to_string(seeds));
+    if (threads < 1)
+      throw hvs::Exception("--threads: must be an integer >= 1, got " + std::to_string(threads));
+    if (!no_plot && access(python.c_str(), X_OK) != 0)
+      throw hvs::Exception("--python: not an executable file, got " + python);
+  } catch (const vpException &e) {
+    std::cerr << "hvs-fig2: " << e.getStringMessage() << std::endl;
+    return 2;
+  }
+
+  try {
+    if (mkdir(out_dir.c_str(), 0777) != 0 && errno != EEXIST)
+      throw hvs::Exception(vpException::ioError, out_dir + ": cannot create the output folder (" +
+                                                     std::strerror(errno) + ")");
+    const std::string dir = out_dir + "/";
+    std::cout << "scenario: depth " << hvs::toString(sc.depth) << ", noise " << sc.noise.sigma_px << " px (seed "
+              << sc.noise.seed << "), " << sc.servo.iterations << " iterations of " << sc.servo.sampling_time
+              << " s; saturation (vpSimulatorCamera, whole twist scaled): " << sc.saturation.max_translation
+              << " m/s, " << sc.saturation.max_rotation_deg << " deg/s per axis" << std::endl;
+
+    // The scenario as run, and the camera images at the initial and desired poses.
+    hvs::writeFileAtomically(dir + "scenario.json", hvs::scenarioToJson(sc));
+    for (const auto &[name, pose] : {std::pair{std::string("initial"), sc.initial_pose},
+                                     std::pair{std::string("desired"), sc.desired_pose}}) {
+      hvs::AtomicFile png(dir + name + ".png");
+      vpImageIo::write(hvs::renderDots(sc, pose.matrix()), png.tempPath());
+      png.commit();
+    }
+
+    // Figure runs: the full length (no early stop), one CSV per law.
+    std::vector<hvs::RunSummary> sums(kFigureLaws.size());
+    parallelFor(kFigureLaws.size(), threads, "figure", [&](std::size_t i) {
+      const auto law = hvs::makeLaw(kFigureLaws[i], hvs::lawParams(sc));
+      hvs::AtomicFile file(dir + kFigureLaws[i] + ".csv");
+      std::ofstream csv(file.tempPath(), std::ios::binary | std::ios::trunc);
+      csv << hvs::csvHeader(sc.target_points.size()) << '\n';
+      sums[i] = hvs::runServo(sc, *law, {}, [&](const hvs::IterationRow &row) { csv << hvs::csvRow(row) << '\n'; });
+      csv.close();
+      if (!csv)
+        throw hvs::Exception(vpException::ioError, dir + kFigureLaws[i] + ".csv: write failed");
+      file.commit();
+    });
+    std::ostringstream summary;
+    summary << "law,depth,sigma_px,seed," << hvs::summaryCsvHeader() << ",reason\n";
+    for (std::size_t i = 0; i < kFigureLaws.size(); ++i)
+      summary << kFigureLaws[i] << ',' << hvs::toString(sc.depth) << ',' << hvs::formatNumber(sc.noise.sigma_px) << ','
+              << sc.noise.seed << ',' << hvs::summaryCsvFields(sums[i]) << ',' << quote(sums[i].reason) << '\n';
+    hvs::writeFileAtomically(dir + "summary.csv", summary.str());
+    std::cout << summary.str() << std::flush;
+
+    // Many seeds: every law, every depth mode, seeds seed .. seed + N - 1 (the same noise for every law).
+    if (seeds > 0) {
+      const std::vector<hvs::DepthMode> modes{hvs::DepthMode::True, hvs::DepthMode::Desired, hvs::DepthMode::Pose};
+      struct Job {
+        std::string law;
+        hvs::DepthMode depth;
+        std::uint64_t seed;
+        hvs::RunSummary sum;
+      };
+      std::vector<Job> jobs;
+      for (const auto &law : kFigureLaws)
+        for (auto mode : modes)
+          for (int k = 0; k < seeds; ++k)
+            jobs.push_back({law, mode, sc.noise.seed + static_cast<std::uint64_t>(k), {}});
+      parallelFor(jobs.size(), threads, "seeds", [&](std::size_t i) {
+        hvs::Scenario s = sc;
+        s.depth = jobs[i].depth;
+        s.noise.seed = jobs[i].seed;
+        const auto law = hvs::makeLaw(jobs[i].law, hvs::lawParams(s));
+        jobs[i].sum = hvs::runServo(s, *law);
+      });
+      std::ostringstream rows;
+      rows << "law,depth,sigma_px,seed," << hvs::summaryCsvHeader() << ",reason\n";
+      std::vector<hvs_apps::SeedGroup> groups;
+      for (const auto &j : jobs) {
+        rows << j.law << ',' << hvs::toString(j.depth) << ',' << hvs::formatNumber(sc.noise.sigma_px) << ','
+             << j.seed << ',' << hvs::summaryCsvFields(j.sum) << ',' << quote(j.sum.reason) << '\n';
+        if (groups.empty() || groups.back().law != j.law || groups.back().depth != hvs::toString(j.depth))
+          groups.push_back({j.law, hvs::toString(j.depth), {}});
+        groups.back().runs.push_back(j.sum);
+      }
+      hvs::writeFileAtomically(dir + "seeds.csv", rows.str());
+      const std::string table = hvs_apps::seedSummaryCsv(groups, sc.noise.sigma_px);
+      hvs::writeFileAtomically(dir + "seeds-summary.csv", table);
+      std::cout << "\n" << table << std::flush;
+    }
+
+    if (!no_plot) {
+      const std::string path = findPlotScript(script);
+      const int rc = runPlot(python, path, out_dir);
+      if (rc != 0)
+        throw hvs::Exception(vpException::ioError, "plotting failed: " + python + " " + path + " " + out_dir +
+                                                       " exited with status " + std::to_string(rc));
+      std::cout << "wrote " << dir << "fig2.png and " << dir << "fig2-extra.png" << std::endl;
+    }
+  } catch (const vpException &e) {
+    std::cerr << "hvs-fig2: " << e.getStringMessage() << std::endl;
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,140 @@
+#!/usr/bin/python3
+"""Plots the paper's Fig. 2 layout from the CSVs of hvs-fig2.
+
+    /usr/bin/python3 plot_fig2.py DIR
+
+reads DIR/scenario.json and DIR/<law>.csv, writes DIR/fig2.png (D, C, M, K, Ki) and DIR/fig2-extra.png
+(G, N, Ks): one column per law; rows: initial and desired image points (with the image trajectory),
+translational velocity (cm/s), rotational velocity (deg/s), feature errors (px), rank of the control
+matrix, translation error (mm), rotation error (deg). Files are written under a temporary name and
+renamed when complete.
+"""
+import csv
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+ROWS = ["image", "v (cm/s)", "w (deg/s)", "e (px)", "rank", "t err (mm)", "r err (deg)"]
+COLORS = ["tab:red", "tab:green", "tab:blue", "tab:orange", "tab:purple", "tab:brown"]
+
+
+def rotation(thetau_deg):
+    """Rotation matrix of a theta-u vector given in degrees (Rodrigues)."""
+    w = [math.radians(a) for a in thetau_deg]
+    th = math.sqrt(sum(a * a for a in w))
+    if th < 1e-15:
+        return [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+    k = [a / th for a in w]
+    c, s, v = math.cos(th), math.sin(th), 1.0 - math.cos(th)
+    return [[c + k[0] * k[0] * v, k[0] * k[1] * v - k[2] * s, k[0] * k[2] * v + k[1] * s],
+            [k[1] * k[0] * v + k[2] * s, c + k[1] * k[1] * v, k[1] * k[2] * v - k[0] * s],
+            [k[2] * k[0] * v - k[1] * s, k[2] * k[1] * v + k[0] * s, c + k[2] * k[2] * v]]
+
+
+def project(sc, pose):
+    """Pixel coordinates of the target points seen from pose (cMo)."""
+    R, t, cam = rotation(pose["thetau_deg"]), pose["t"], sc["camera"]
+    out = []
+    for p in sc["target"]["points"]:
+        X = [sum(R[i][j] * p[j] for j in range(3)) + t[i] for i in range(3)]
+        out.append((cam["u0"] + cam["px"] * X[0] / X[2], cam["v0"] + cam["py"] * X[1] / X[2]))
+    return out
+
+
+def read(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    cols = {k: [float(r[k]) for r in rows] for k in rows[0]} if rows else {}
+    return cols
+
+
+def plot(out_dir, sc, laws, name):
+    desired = project(sc, sc["desired_pose"])
+    initial = project(sc, sc["initial_pose"])
+    cam = sc["camera"]
+    npts = len(desired)
+    fig, axes = plt.subplots(len(ROWS), len(laws), figsize=(3.4 * len(laws), 15), squeeze=False)
+    for j, law in enumerate(laws):
+        d = read(os.path.join(out_dir, law + ".csv"))
+        it = d.get("iter", [])
+        ax = axes[0][j]
+        ax.set_title(law, fontsize=14, fontweight="bold")
+        for i in range(npts):
+            if it:
+                u = [desired[i][0] + cam["px"] * e for e in d["e%d" % (2 * i + 1)]]
+                v = [desired[i][1] + cam["py"] * e for e in d["e%d" % (2 * i + 2)]]
+                ax.plot(u, v, color="0.6", lw=0.6)
+            ax.plot(*initial[i], "o", mfc="none", mec="tab:blue", mew=1.5, ms=9, label="initial" if i == 0 else None)
+            ax.plot(*desired[i], "+", color="tab:red", ms=12, mew=2, label="desired" if i == 0 else None)
+        us = [p[0] for p in desired + initial]
+        vs = [p[1] for p in desired + initial]
+        m = 0.25 * max(max(us) - min(us), max(vs) - min(vs))
+        ax.set_xlim(min(us) - m, max(us) + m)
+        ax.set_ylim(max(vs) + m, min(vs) - m)  # image rows grow downwards
+        ax.set_aspect("equal")
+        ax.set_xlabel("u (px)", fontsize=8)
+        if j == 0:
+            ax.legend(fontsize=7, loc="lower right")
+        if not it:
+            continue
+        series = [
+            [("vx", 100.0), ("vy", 100.0), ("vz", 100.0)],
+            [("wx", 180.0 / math.pi), ("wy", 180.0 / math.pi), ("wz", 180.0 / math.pi)],
+            [("e%d" % (k + 1), cam["px"] if k % 2 == 0 else cam["py"]) for k in range(2 * npts)],
+            [("rank", 1.0)],
+            [("t_err_mm", 1.0)],
+            [("r_err_deg", 1.0)],
+        ]
+        for r, cols in enumerate(series, start=1):
+            ax = axes[r][j]
+            for k, (c, scale) in enumerate(cols):
+                y = [scale * x for x in d[c]]
+                if c == "rank":
+                    ax.step(it, y, where="post", color="k", lw=1)
+                    ax.set_ylim(-0.3, 6.5)
+                    ax.set_yticks(range(0, 7))
+                else:
+                    ax.plot(it, y, color=COLORS[k % len(COLORS)], lw=0.8, label=c)
+            ax.grid(True, lw=0.3)
+            ax.tick_params(labelsize=8)
+            if r == len(ROWS) - 1:
+                ax.set_xlabel("iteration", fontsize=9)
+            if j == 0 and r in (1, 2):
+                ax.legend(fontsize=7, loc="upper right", ncol=3)
+        axes[5][j].set_ylim(bottom=0)
+        axes[6][j].set_ylim(bottom=0)
+    for r, label in enumerate(ROWS):
+        axes[r][0].set_ylabel(label, fontsize=11)
+    fig.suptitle("depth: %s, noise %g px (seed %d), lambda %g, lambda1 %g, SVD threshold %g" % (
+        sc["depth"], sc["noise"]["sigma_px"], sc["noise"]["seed"], sc["servo"]["lambda"], sc["servo"]["lambda1"],
+        sc["servo"]["svd_threshold"]), fontsize=12)
+    fig.tight_layout(rect=(0, 0, 1, 0.98))
+    final = os.path.join(out_dir, name)
+    tmp = os.path.join(out_dir, ".%s.tmp-%d.png" % (name, os.getpid()))
+    try:
+        fig.savefig(tmp, dpi=100)
+        os.replace(tmp, final)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+    plt.close(fig)
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit("usage: plot_fig2.py DIR")
+    out_dir = sys.argv[1]
+    with open(os.path.join(out_dir, "scenario.json")) as f:
+        sc = json.load(f)
+    plot(out_dir, sc, ["D", "C", "M", "K", "Ki"], "fig2.png")
+    plot(out_dir, sc, ["G", "N", "Ks"], "fig2-extra.png")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,63 @@
+// Medians and spreads of many runs, per law and depth mode: the table of seeds-summary.csv.
+#pragma once
+
+#include <algorithm>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <halleyvs/simulation.h>
+
+namespace hvs_apps {
+
+struct SeedGroup {
+  std::string law, depth;
+  std::vector<hvs::RunSummary> runs;
+};
+
+// Percentile p in [0, 1] by linear interpolation between order statistics (R's type 7).
+inline double percentile(std::vector<double> v, double p)
+{
+  std::sort(v.begin(), v.end());
+  const double h = (static_cast<double>(v.size()) - 1.0) * p;
+  const std::size_t lo = static_cast<std::size_t>(h);
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (h - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+// One row per group: median, 10th and 90th percentiles of the final errors and of the peaks, the fraction
+// of iterations at rank 6, and the count of each status.
+inline std::string seedSummaryCsv(const std::vector<SeedGroup> &groups, double sigma_px)
+{
+  std::ostringstream os;
+  os << "law,depth,sigma_px,runs";
+  for (const char *m : {"t_err_mm", "r_err_deg", "e_px", "rank6_fraction", "peak_v_mps", "peak_w_dps"})
+    os << ',' << m << "_median," << m << "_p10," << m << "_p90";
+  os << ",converged,local-minimum,wrong-pose,diverged,max-iterations\n";
+  for (const auto &g : groups) {
+    os << g.law << ',' << g.depth << ',' << hvs::formatNumber(sigma_px) << ',' << g.runs.size();
+    auto stat = [&](auto get) {
+      std::vector<double> v;
+      for (const auto &r : g.runs)
+        v.push_back(get(r));
+      os << ',' << hvs::formatNumber(percentile(v, 0.5)) << ',' << hvs::formatNumber(percentile(v, 0.1)) << ','
+         << hvs::formatNumber(percentile(v, 0.9));
+    };
+    stat([](const hvs::RunSummary &r) { return r.t_err_mm; });
+    stat([](const hvs::RunSummary &r) { return r.r_err_deg; });
+    stat([](const hvs::RunSummary &r) { return r.e_px; });
+    stat([](const hvs::RunSummary &r) {
+      return r.iterations ? static_cast<double>(r.rank6_iterations) / r.iterations : 0.0;
+    });
+    stat([](const hvs::RunSummary &r) { return r.peak_v_mps; });
+    stat([](const hvs::RunSummary &r) { return r.peak_w_dps; });
+    for (auto s : {hvs::RunStatus::Converged, hvs::RunStatus::LocalMinimum, hvs::RunStatus::WrongPose,
+                   hvs::RunStatus::Diverged, hvs::RunStatus::MaxIterations})
+      os << ',' << std::count_if(g.runs.begin(), g.runs.end(), [&](const hvs::RunSummary &r) { return r.status == s; });
+    os << '\n';
+  }
+  return os.str();
+}
+
+} // namespace hvs_apps

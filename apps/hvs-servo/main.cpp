@@ -1,0 +1,95 @@
+// hvs-servo: one closed-loop run of one control law on a scenario; writes one CSV row per iteration.
+//   hvs-servo --law Ki --depth true --output ki.csv
+// Exit status: 0 done (whatever the servo's outcome), 1 output error, 2 bad option or scenario value.
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include <CLI/CLI.hpp>
+
+#include <halleyvs/exception.h>
+#include <halleyvs/simulation.h>
+
+#include "scenario_options.h"
+
+int main(int argc, char **argv)
+{
+  CLI::App app{"hvs-servo: one visual-servoing run of a control law of Marey & Chaumette on a simulated "
+               "eye-in-hand camera (vpSimulatorCamera) looking at a three-point target."};
+  hvs_apps::ScenarioOptions so;
+  so.add(app);
+  std::string law_name = "Ki", output;
+  bool stop_early = false;
+  app.add_option("--law", law_name, "Control law: D, C, M, G, N, K, Ks, Ki")->capture_default_str();
+  app.add_option("--output", output, "Per-iteration CSV (written to a temporary file, renamed when complete)");
+  app.add_flag("--stop-early", stop_early, "Stop as soon as the status is decided (divergence always stops)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp &e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError &e) {
+    std::cerr << "hvs-servo: " << e.what() << std::endl;
+    return 2;
+  }
+
+  hvs::Scenario sc;
+  std::unique_ptr<hvs::ControlLaw> law;
+  try {
+    sc = so.load();
+    if (const std::string bad = hvs_apps::checkLawName(law_name, "--law"); !bad.empty())
+      throw hvs::Exception(bad);
+    law = hvs::makeLaw(law_name, hvs::lawParams(sc));
+  } catch (const vpException &e) {
+    std::cerr << "hvs-servo: " << e.getStringMessage() << std::endl;
+    return 2;
+  }
+
+  try {
+    std::unique_ptr<hvs::AtomicFile> file;
+    std::ofstream csv;
+    if (!output.empty()) {
+      file = std::make_unique<hvs::AtomicFile>(output);
+      csv.open(file->tempPath(), std::ios::binary | std::ios::trunc);
+      csv << hvs::csvHeader(sc.target_points.size()) << '\n';
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    auto last = t0;
+    hvs::RunOptions opt;
+    opt.stop_early = stop_early;
+    const hvs::RunSummary m = hvs::runServo(sc, *law, opt, [&](const hvs::IterationRow &row) {
+      if (csv.is_open())
+        csv << hvs::csvRow(row) << '\n';
+      if (row.iter % 50 == 0) {
+        const auto now = std::chrono::steady_clock::now();
+        if (now - last > std::chrono::seconds(1)) {
+          std::cerr << "hvs-servo: iteration " << row.iter << " / " << sc.servo.iterations << std::endl;
+          last = now;
+        }
+      }
+    });
+    if (file) {
+      csv.close();
+      if (!csv)
+        throw hvs::Exception(vpException::ioError, output + ": write failed");
+      file->commit();
+    }
+    std::cout << "law " << law_name << ", depth " << hvs::toString(sc.depth) << ", noise " << sc.noise.sigma_px
+              << " px (seed " << sc.noise.seed << "), lambda " << sc.servo.lambda << ", lambda1 " << sc.servo.lambda1
+              << ", threshold " << sc.servo.svd_threshold << "\n"
+              << "saturation (vpSimulatorCamera, whole twist scaled): " << sc.saturation.max_translation << " m/s, "
+              << sc.saturation.max_rotation_deg << " deg/s per axis; saturated iterations: " << m.saturated_iterations
+              << "\n"
+              << "status " << hvs::toString(m.status) << (m.reason.empty() ? "" : " (" + m.reason + ")") << " after "
+              << m.iterations << " iterations\n"
+              << "final: t_err " << m.t_err_mm << " mm, r_err " << m.r_err_deg << " deg, |e| " << m.e_norm << " ("
+              << m.e_px << " px RMS); rank 6 at " << m.rank6_iterations << " iterations; peak |v| " << m.peak_v_mps
+              << " m/s, |w| " << m.peak_w_dps << " deg/s; max depth error " << m.max_depth_err_mm << " mm\n";
+    if (!output.empty())
+      std::cout << "wrote " << output << "\n";
+  } catch (const vpException &e) {
+    std::cerr << "hvs-servo: " << e.getStringMessage() << std::endl;
+    return 1;
+  }
+  return 0;
+}

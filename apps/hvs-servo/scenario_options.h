@@ -1,0 +1,74 @@
+// The scenario options shared by the apps (hvs-servo, hvs-fig2): --scenario and the overrides of its
+// keys. Header-only, for the apps; the checks themselves live in the library (hvs::applyOverrides).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include <halleyvs/control_law.h>
+#include <halleyvs/scenario.h>
+
+namespace hvs_apps {
+
+struct ScenarioOptions {
+  std::string scenario_file; // empty: the built-in defaults, which equal data/paper-fig2.json
+  long long iterations = 0;
+  double noise_px = 0.0, lambda = 0.0, lambda1 = 0.0, threshold = 0.0;
+  std::uint64_t seed = 0;
+  std::string depth;
+  CLI::Option *o_iterations = nullptr, *o_noise = nullptr, *o_seed = nullptr, *o_depth = nullptr,
+              *o_lambda = nullptr, *o_lambda1 = nullptr, *o_threshold = nullptr;
+
+  void add(CLI::App &app)
+  {
+    app.add_option("--scenario", scenario_file,
+                   "Scenario JSON file (default: the paper's Section V, built in; identical to data/paper-fig2.json)");
+    o_iterations = app.add_option("--iterations", iterations, "servo.iterations: number of iterations (>= 1)");
+    o_noise = app.add_option("--noise-px", noise_px, "noise.sigma_px: image noise std on u and v (px, >= 0)");
+    o_seed = app.add_option("--seed", seed, "noise.seed: seed of the image noise");
+    o_depth = app.add_option("--depth", depth, "depth: depth used in L and H: true | desired | pose");
+    o_lambda = app.add_option("--lambda", lambda, "servo.lambda: gain of every law (> 0)");
+    o_lambda1 = app.add_option("--lambda1", lambda1, "servo.lambda1: inner gain of K, Ks, Ki (> 0)");
+    o_threshold = app.add_option("--threshold", threshold, "servo.svd_threshold: relative SVD threshold, in (0, 1)");
+  }
+
+  // Loads the file (or the defaults) and applies the options given. Throws hvs::Exception naming the
+  // key or option and the bad value.
+  hvs::Scenario load() const
+  {
+    hvs::Scenario sc = scenario_file.empty() ? hvs::Scenario{} : hvs::loadScenario(scenario_file);
+    hvs::ScenarioOverrides o;
+    if (o_iterations->count())
+      o.iterations = iterations;
+    if (o_noise->count())
+      o.noise_px = noise_px;
+    if (o_seed->count())
+      o.seed = seed;
+    if (o_depth->count())
+      o.depth = depth;
+    if (o_lambda->count())
+      o.lambda = lambda;
+    if (o_lambda1->count())
+      o.lambda1 = lambda1;
+    if (o_threshold->count())
+      o.threshold = threshold;
+    hvs::applyOverrides(sc, o);
+    return sc;
+  }
+};
+
+// "--law: unknown law 'X' (expected D, C, M, G, N, K, Ks, Ki)" unless name is one of hvs::lawNames().
+inline std::string checkLawName(const std::string &name, const std::string &option)
+{
+  std::string list;
+  for (const auto &n : hvs::lawNames()) {
+    if (n == name)
+      return "";
+    list += (list.empty() ? "" : ", ") + n;
+  }
+  return option + ": unknown law '" + name + "' (expected " + list + ")";
+}
+
+} // namespace hvs_apps

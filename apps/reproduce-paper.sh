@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Reproduces the paper's Fig. 2 in simulation: installs the Debian dependencies, builds (Release, in build/),
+# runs hvs-fig2 on data/paper-fig2.json with 20 seeds per law and depth mode into results/fig2/, and prints
+# the summary tables. Takes a few minutes on 2 cores.
+#   ./apps/reproduce-paper.sh [extra hvs-fig2 options, e.g. --noise-px 0.5]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+./cmake/install-deps.sh
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j "$(nproc)" --target hvs-fig2 hvs-servo
+mkdir -p results
+./build/apps/hvs-fig2/hvs-fig2 --scenario data/paper-fig2.json --output-dir results/fig2 --seeds 20 "$@" >/dev/null
+
+echo "== results/fig2/summary.csv (one run per law, the scenario's depth mode and seed)"
+column -s, -t < results/fig2/summary.csv | cut -c1-200
+echo
+echo "== results/fig2/seeds-summary.csv (20 seeds per law and depth mode: median [p10, p90])"
+awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) c[$i] = i;
+                   printf "%-4s %-8s %-24s %-24s %-22s %-10s %s\n", "law", "depth", "t_err mm", "r_err deg",
+                          "e px", "rank6", "conv/locmin/wrong/div/max"; next }
+  { printf "%-4s %-8s %-24s %-24s %-22s %-10s %s/%s/%s/%s/%s\n", $c["law"], $c["depth"],
+      sprintf("%.3g [%.3g, %.3g]", $c["t_err_mm_median"], $c["t_err_mm_p10"], $c["t_err_mm_p90"]),
+      sprintf("%.3g [%.3g, %.3g]", $c["r_err_deg_median"], $c["r_err_deg_p10"], $c["r_err_deg_p90"]),
+      sprintf("%.3g [%.3g, %.3g]", $c["e_px_median"], $c["e_px_p10"], $c["e_px_p90"]),
+      sprintf("%.2f", $c["rank6_fraction_median"]),
+      $c["converged"], $c["local-minimum"], $c["wrong-pose"], $c["diverged"], $c["max-iterations"] }' \
+  results/fig2/seeds-summary.csv
+# The README shows the figures from docs/: keep them in step with the last reproduction.
+mkdir -p docs
+cp results/fig2/fig2.png results/fig2/fig2-extra.png results/fig2/initial.png results/fig2/desired.png docs/
+echo
+echo "figures: results/fig2/fig2.png (copied to docs/), results/fig2/fig2-extra.png; per-law CSVs and seeds.csv in results/fig2/"

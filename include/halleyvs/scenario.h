@@ -1,0 +1,143 @@
+/**
+ * @file scenario.h
+ * @brief The experiment as data: target, poses, camera, gains, saturation, noise and depth source of
+ *        one servo run, loaded from a JSON file (data/paper-fig2.json is the paper's Section V).
+ *
+ * Every field has the paper's value as its default, so `Scenario{}` is the paper's experiment and a
+ * file only needs the keys it changes. Keys (all optional; an unknown key is an error):
+ *
+ *     description                                  free text (string), ignored
+ *     target.points                                [[X, Y, Z], ...] in the target frame (m), >= 3
+ *     desired_pose.t, desired_pose.thetau_deg      cdMo: translation (m), theta-u rotation (deg)
+ *     initial_pose.t, initial_pose.thetau_deg      cMo at the start
+ *     camera.{width, height, px, py, u0, v0}       pixels; no distortion
+ *     servo.{lambda, lambda1, svd_threshold, sampling_time, iterations}
+ *     saturation.{max_translation, max_rotation_deg}   m/s, deg/s (vpSimulatorCamera's defaults)
+ *     noise.{sigma_px, seed}                       Gaussian image noise (px), seed of its generator
+ *     depth                                        "true" | "desired" | "pose"
+ *
+ * Validation happens before any work (validateScenario()); each error throws hvs::Exception whose
+ * message starts with the key and ends with the bad value, e.g.
+ * `servo.lambda: must be a finite number > 0, got -1`.
+ */
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <visp3/core/vpHomogeneousMatrix.h>
+
+namespace hvs {
+
+/// Where the depths Z used in L and in the Hessians come from.
+enum class DepthMode {
+  True,    ///< "true": the simulator's exact depth of each point
+  Desired, ///< "desired": Z* of each point, constant
+  Pose     ///< "pose": estimated at each iteration from the noisy image (ThreePointPoseEstimator), as the paper
+};
+
+/// "true", "desired" or "pose".
+std::string toString(DepthMode mode);
+
+/// Parses "true", "desired" or "pose". Throws hvs::Exception "<who>: unknown depth mode '<text>' (...)".
+DepthMode depthModeFromString(const std::string &text, const std::string &who = "depth");
+
+/// A pose cMo given as translation and theta-u rotation.
+struct PoseSpec {
+  std::array<double, 3> t{0.0, 0.0, 0.0};          ///< translation (m)
+  std::array<double, 3> thetau_deg{0.0, 0.0, 0.0}; ///< theta-u rotation vector (deg)
+  vpHomogeneousMatrix matrix() const;             ///< the homogeneous matrix (object frame to camera frame)
+};
+
+/// Pinhole camera without distortion: u = u0 + px x, v = v0 + py y.
+struct CameraSpec {
+  unsigned int width = 640;  ///< image width (px), >= 1
+  unsigned int height = 480; ///< image height (px), >= 1
+  double px = 800.0;         ///< focal length over pixel width (px), > 0
+  double py = 800.0;         ///< focal length over pixel height (px), > 0
+  double u0 = 320.0;         ///< principal point, column (px)
+  double v0 = 240.0;         ///< principal point, row (px)
+};
+
+/// Gains and timing of the servo (paper Section V).
+struct ServoSpec {
+  double lambda = 0.5;         ///< gain of every law (1/s), > 0
+  double lambda1 = 1.0;        ///< gain of the inner Newton step of K, Ks, Ki (dimensionless), > 0
+  double svd_threshold = 1e-4; ///< relative SVD threshold of the pseudo-inverses, in (0, 1)
+  double sampling_time = 0.04; ///< simulator sampling time (s), > 0
+  /// Number of iterations (>= 1). 1500 x 0.04 s = 60 s = 30 time constants 1/lambda: the exponential
+  /// part of every law is over (e^-30), so what remains at the end is the behaviour at the singularity.
+  unsigned int iterations = 1500;
+};
+
+/// Velocity saturation of vpSimulatorCamera (vpRobot::saturateVelocities scales the whole twist).
+struct SaturationSpec {
+  double max_translation = 1.0;   ///< max |v_i|, each translation axis (m/s), > 0; the simulator's default
+  double max_rotation_deg = 90.0; ///< max |w_i|, each rotation axis (deg/s), > 0; the simulator's default
+};
+
+/// Gaussian image noise added to each pixel coordinate of each point.
+struct NoiseSpec {
+  /// Standard deviation (px), >= 0. The paper gives none; 0.1 px is the typical accuracy of the centroid of
+  /// a white dot of some ten pixels in diameter on a black background, the paper's target.
+  double sigma_px = 0.1;
+  std::uint64_t seed = 1; ///< seed of the noise generator (see simulation.h for the stream scheme)
+};
+
+/// One experiment. The defaults are the paper's (Section V; noise level and iterations chosen, see above).
+struct Scenario {
+  /// Target points in the target frame (m): the right isosceles triangle of legs 0.06 m.
+  std::vector<std::array<double, 3>> target_points{{0.0, 0.0, 0.0}, {0.06, 0.0, 0.0}, {0.0, 0.06, 0.0}};
+  PoseSpec desired_pose{{0.0, 0.0, 0.5}, {0.0, 0.0, 0.0}};      ///< cdMo: parallel at 0.5 m, point 1 on the axis
+  PoseSpec initial_pose{{0.0022, 0.001, 0.501}, {0.8, 0.4, 0.6}}; ///< cMo at the start: the paper's p_i
+  CameraSpec camera;
+  ServoSpec servo;
+  SaturationSpec saturation;
+  NoiseSpec noise;
+  DepthMode depth = DepthMode::Pose; ///< the paper estimates the depths with a pose estimation
+};
+
+/**
+ * @brief Checks every field (ranges, finiteness, >= 3 non-collinear target points, every point in front
+ *        of the camera at the initial and at the desired pose).
+ *
+ * Throws hvs::Exception whose message names the key and the bad value.
+ */
+void validateScenario(const Scenario &scenario);
+
+/**
+ * @brief Parses a scenario from JSON text; missing keys keep their defaults, then validateScenario().
+ *
+ * Throws hvs::Exception on invalid JSON ("<source>: invalid JSON: ..."), an unknown key
+ * ("<source>: unknown key 'servo.lamda'"), a wrong type ("<source>: servo.lambda: expected a number,
+ * got \"0.5\"") or an invalid value.
+ */
+Scenario parseScenario(const std::string &json_text, const std::string &source = "scenario");
+
+/// Reads and parses a scenario file. Throws hvs::Exception if the file cannot be read, or as parseScenario().
+Scenario loadScenario(const std::string &path);
+
+/// The scenario as JSON text with every key (what loadScenario() reads back to the same values).
+std::string scenarioToJson(const Scenario &scenario);
+
+/// Command-line overrides of a scenario; each set field replaces the scenario's value.
+struct ScenarioOverrides {
+  std::optional<long long> iterations;   ///< --iterations: servo.iterations
+  std::optional<double> noise_px;        ///< --noise-px: noise.sigma_px
+  std::optional<std::uint64_t> seed;     ///< --seed: noise.seed
+  std::optional<std::string> depth;      ///< --depth: depth
+  std::optional<double> lambda;          ///< --lambda: servo.lambda
+  std::optional<double> lambda1;         ///< --lambda1: servo.lambda1
+  std::optional<double> threshold;       ///< --threshold: servo.svd_threshold
+};
+
+/**
+ * @brief Applies the overrides, then validates the result. A bad override throws hvs::Exception naming
+ *        the option, e.g. `--lambda: must be a finite number > 0, got nan`.
+ */
+void applyOverrides(Scenario &scenario, const ScenarioOverrides &overrides);
+
+} // namespace hvs

@@ -1,0 +1,210 @@
+/**
+ * @file simulation.h
+ * @brief One closed-loop run of a control law on the simulated eye-in-hand camera of a Scenario, its
+ *        per-iteration rows, the classification of how it ended, and the files the apps write.
+ *
+ * The loop (runServo()), at iteration n = 0, 1, ...:
+ *   1. cMo = wMc^-1 from vpSimulatorCamera (wMo = identity; the run starts at wMc = initial cMo^-1);
+ *   2. each target vpPoint is projected (vpPoint::track(cMo)); a point behind the camera or outside the
+ *      image [0, width) x [0, height) ends the run as `diverged`;
+ *   3. Gaussian noise of sigma_px is added to u and v of each point, then x = (u - u0)/px, y = (v - v0)/py;
+ *   4. depths by Scenario::depth: the simulator's Z, the constant Z*, or ThreePointPoseEstimator (initialised
+ *      at n = 0 with the desired pose as prior, then updated with the twist applied at n - 1);
+ *   5. s, L, H from the measured x, y and those depths; s*, L*, H* exact at the desired pose;
+ *   6. v = law.compute(state); the row of iteration n is delivered; v is saturated exactly as
+ *      vpSimulatorCamera does (vpRobot::saturateVelocities, one scale for the whole twist) and applied.
+ *
+ * Noise stream: the generator of a run is std::mt19937_64 seeded with
+ * splitmix64(splitmix64(noise.seed) ^ RunOptions::noise_stream). Each iteration draws, for each point
+ * in order, two 53-bit uniforms (u1 in (0, 1], u2 in [0, 1)) and turns them by Box-Muller into
+ * (n_u, n_v) = sqrt(-2 ln u1) (cos 2 pi u2, sin 2 pi u2). std::normal_distribution is not used: its
+ * algorithm is implementation-defined, this is not, so a seed gives the same CSV with any standard library.
+ * The draws do not depend on the law, so all laws of one seed see the same noise.
+ */
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <visp3/core/vpHomogeneousMatrix.h>
+#include <visp3/core/vpImage.h>
+
+#include <halleyvs/control_law.h>
+#include <halleyvs/scenario.h>
+
+namespace hvs {
+
+/// How a run ended (an expected outcome, never an exception).
+enum class RunStatus {
+  Converged,     ///< "converged": pose errors under the tolerances for the last hold iterations
+  LocalMinimum,  ///< "local-minimum": image error above its tolerance and no longer decreasing
+  WrongPose,     ///< "wrong-pose": image error at the noise level, pose error above tolerance and no longer decreasing
+  Diverged,      ///< "diverged": non-finite twist, a point behind the camera / out of the image, error blow-up
+  MaxIterations  ///< "max-iterations": none of the above when the iterations ran out (still moving)
+};
+
+/// "converged", "local-minimum", "wrong-pose", "diverged" or "max-iterations".
+std::string toString(RunStatus status);
+
+/**
+ * @brief Thresholds of the classification. With e_px the RMS over the 2N coordinates of e in pixels,
+ *        q = t_err/t_tol_mm + r_err/r_tol_deg, and "stagnant" meaning the mean of a series over the last
+ *        window/2 iterations is >= stagnation_ratio times its mean over the window/2 before:
+ *
+ *   converged      t_err <= t_tol_mm and r_err <= r_tol_deg at each of the last hold iterations;
+ *   wrong-pose     not converged, e_px <= image_tol at each of the last hold iterations, q stagnant;
+ *   local-minimum  mean e_px over the last hold iterations > image_tol, e_px stagnant;
+ *   diverged       at any iteration (the run stops there): non-finite twist or depth, a point behind the
+ *                  camera or out of the image, or e_px > max(diverge_factor * e_px(0), diverge_floor_px);
+ *   max-iterations otherwise at the last iteration;
+ *
+ * where image_tol = image_tol_sigmas * sigma_px + image_tol_floor_px. The first three need at least
+ * `window` iterations (converged only `hold`).
+ */
+struct StatusCriteria {
+  double t_tol_mm = 1.0;            ///< translation tolerance (mm): 1/8 of the paper's initial 8.1 mm
+  double r_tol_deg = 0.1;           ///< rotation tolerance (deg): 1/11 of the paper's initial 1.08 deg
+  unsigned int hold = 50;           ///< iterations the tolerances must hold (2 s at 0.04 s)
+  unsigned int window = 250;        ///< stagnation window (10 s at 0.04 s, 5 time constants at lambda = 0.5)
+  double stagnation_ratio = 0.95;   ///< "no longer decreasing": less than 5 % decrease over window/2
+  double image_tol_sigmas = 3.0;    ///< image tolerance, in noise standard deviations
+  double image_tol_floor_px = 0.1;  ///< image tolerance floor (px), for noise-free runs
+  double diverge_factor = 10.0;     ///< blow-up: image error this many times the initial one...
+  double diverge_floor_px = 50.0;   ///< ...and above this (px)
+};
+
+/**
+ * @brief Incremental classifier: push one iteration's errors, ask whether the status is decided.
+ *        Keeps only the last max(hold, window) samples.
+ */
+class StatusTracker
+{
+public:
+  StatusTracker(const StatusCriteria &criteria, double sigma_px);
+  /// One iteration's errors: translation (mm), rotation (deg), RMS image error (px).
+  void push(double t_err_mm, double r_err_deg, double e_px);
+  /// Converged, LocalMinimum or WrongPose once decided by the rules above; MaxIterations while undecided.
+  RunStatus decided() const;
+  /// The status when the iterations ran out: decided(), which is MaxIterations if undecided.
+  RunStatus final() const { return decided(); }
+  double imageTolerancePx() const { return image_tol_px_; } ///< image_tol of the rules (px)
+
+private:
+  double meanOf(const std::vector<double> &ring, unsigned int from_back, unsigned int count) const;
+  StatusCriteria c_;
+  double image_tol_px_;
+  unsigned int cap_;
+  unsigned long long n_ = 0;
+  std::vector<double> t_, r_, e_, q_; // rings of size cap_, sample k at index k % cap_
+};
+
+/// Options of one run that are not part of the scenario.
+struct RunOptions {
+  StatusCriteria criteria;         ///< thresholds of the classification
+  bool stop_early = false;         ///< stop as soon as the status is decided (divergence always stops)
+  std::uint64_t noise_stream = 0;  ///< stream index of the noise generator (see the file comment)
+};
+
+/// One iteration, as the CSV row of hvs-servo.
+struct IterationRow {
+  unsigned int iter = 0;                  ///< iteration index, from 0 (time = iter * sampling_time)
+  std::array<double, 6> v{};              ///< twist computed by the law, before saturation (m/s, rad/s)
+  std::vector<double> e;                  ///< e = s - s*, 2N normalized coordinates (measured s, exact s*)
+  unsigned int rank = 0;                  ///< rank of the law's control matrix
+  std::array<double, 6> sv{};             ///< its singular values, largest first (0 where fewer)
+  double t_err_mm = 0.0;                  ///< |translation of cdMc| (mm), cdMc = cdMo * cMo^-1
+  double r_err_deg = 0.0;                 ///< |theta-u of cdMc| (deg)
+  std::vector<double> Z;                  ///< depth used for each point (m)
+  std::vector<double> Z_err;              ///< depth used minus true depth, each point (m)
+  bool saturated = false;                 ///< the simulator scaled this twist down
+  double e_norm = 0.0;                    ///< |e| (normalized units)
+  double e_px = 0.0;                      ///< RMS of e over the 2N coordinates, in pixels (x * px, y * py)
+};
+
+/// How a run went.
+struct RunSummary {
+  RunStatus status = RunStatus::MaxIterations; ///< see StatusCriteria
+  std::string reason;                     ///< one line: why diverged / stopped (empty if max-iterations)
+  unsigned int iterations = 0;            ///< rows delivered
+  double t_err_mm = 0.0;                  ///< final translation error (mm), last row
+  double r_err_deg = 0.0;                 ///< final rotation error (deg), last row
+  double e_norm = 0.0;                    ///< final |e| (normalized units), last row
+  double e_px = 0.0;                      ///< final RMS image error (px), last row
+  unsigned int rank6_iterations = 0;      ///< rows whose control matrix had rank 6
+  unsigned int saturated_iterations = 0;  ///< rows whose twist was saturated
+  double peak_v_mps = 0.0;                ///< max over rows of |(vx, vy, vz)| before saturation (m/s)
+  double peak_w_dps = 0.0;                ///< max over rows of |(wx, wy, wz)| before saturation (deg/s)
+  double max_depth_err_mm = 0.0;          ///< max over rows and points of |Z used - Z true| (mm)
+};
+
+/// Called with each row, in order; the run keeps no rows itself.
+using RowCallback = std::function<void(const IterationRow &)>;
+
+/**
+ * @brief Runs `law` on `scenario` (see the file comment).
+ *
+ * Precondition: scenario valid (validateScenario() is called and throws hvs::Exception otherwise).
+ * The law's gains are its own (build it from the scenario's servo gains with lawParams()).
+ */
+RunSummary runServo(const Scenario &scenario, const ControlLaw &law, const RunOptions &options = {},
+                    const RowCallback &on_row = {});
+
+/// The scenario's gains as LawParams.
+LawParams lawParams(const Scenario &scenario);
+
+/// Pixel coordinates (u, v) of the target points seen from cMo (no noise).
+std::vector<std::array<double, 2>> projectPixels(const Scenario &scenario, const vpHomogeneousMatrix &cMo);
+
+/**
+ * @brief The camera image of the target seen from cMo: black background, each point a white disc of
+ *        radius dot_radius_m (metres, on the target), anti-aliased by 4 x 4 supersampling.
+ */
+vpImage<unsigned char> renderDots(const Scenario &scenario, const vpHomogeneousMatrix &cMo, double dot_radius_m = 0.004);
+
+// ---- Writing results (locale-independent, byte-identical for identical values) ----
+
+/// A double as text: 10 significant digits, shortest form, "0" for -0. Never called with non-finite values.
+std::string formatNumber(double value);
+
+/// Header of the per-iteration CSV: iter,vx..wz,e1..e(2N),rank,t_err_mm,r_err_deg,sv1..sv6,Z1..ZN,
+/// Zerr1..ZerrN (m),saturated,e_norm,e_px.
+std::string csvHeader(std::size_t n_points);
+/// One row of that CSV (no trailing newline).
+std::string csvRow(const IterationRow &row);
+
+/// Columns of a summary: status,iterations,t_err_mm,r_err_deg,e_norm,e_px,rank6_iterations,
+/// saturated_iterations,peak_v_mps,peak_w_dps,max_depth_err_mm.
+std::string summaryCsvHeader();
+/// A summary's values in the order of summaryCsvHeader().
+std::string summaryCsvFields(const RunSummary &summary);
+
+/**
+ * @brief A file written under a temporary name in the same folder and renamed onto `path` by commit():
+ *        the final name never holds a partial file, and an earlier file stays untouched until commit().
+ *        Destroyed without commit(), the temporary file is removed.
+ */
+class AtomicFile
+{
+public:
+  /// Creates the temporary file "<dir>/.<name>.tmp-XXXXXX<ext>". Throws hvs::Exception (ioError) if it cannot.
+  explicit AtomicFile(const std::string &path);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile &) = delete;
+  AtomicFile &operator=(const AtomicFile &) = delete;
+  const std::string &tempPath() const { return temp_; } ///< where to write (it keeps the extension of path)
+  /// Renames the temporary file onto path. Throws hvs::Exception (ioError) if it cannot.
+  void commit();
+
+private:
+  std::string path_, temp_;
+  bool done_ = false;
+};
+
+/// Writes `text` to `path` through an AtomicFile. Throws hvs::Exception (ioError) on failure.
+void writeFileAtomically(const std::string &path, const std::string &text);
+
+} // namespace hvs

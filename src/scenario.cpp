@@ -1,0 +1,434 @@
+#include <halleyvs/scenario.h>
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include <visp3/core/vpMath.h>
+#include <visp3/core/vpThetaUVector.h>
+#include <visp3/core/vpTranslationVector.h>
+
+#include <halleyvs/exception.h>
+
+namespace hvs {
+namespace {
+
+using json = nlohmann::json;
+
+// Shortest text that reads back to the same double ("-1", "0.0022", "nan", "inf").
+std::string num(double value)
+{
+  if (std::isnan(value))
+    return "nan";
+  if (std::isinf(value))
+    return value > 0 ? "inf" : "-inf";
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof(buf), value);
+  return std::string(buf, res.ptr);
+}
+
+[[noreturn]] void fail(const std::string &key, const std::string &what)
+{
+  throw Exception(vpException::badValue, key + ": " + what);
+}
+
+void checkPositive(const std::string &key, double value)
+{
+  // Precondition: finite and > 0.
+  if (!std::isfinite(value) || value <= 0.0)
+    fail(key, "must be a finite number > 0, got " + num(value));
+}
+
+void checkNonNegative(const std::string &key, double value)
+{
+  if (!std::isfinite(value) || value < 0.0)
+    fail(key, "must be a finite number >= 0, got " + num(value));
+}
+
+void checkThreshold(const std::string &key, double value)
+{
+  if (!std::isfinite(value) || value <= 0.0 || value >= 1.0)
+    fail(key, "must be a finite number in (0, 1), got " + num(value));
+}
+
+void checkFinite(const std::string &key, double value)
+{
+  if (!std::isfinite(value))
+    fail(key, "must be a finite number, got " + num(value));
+}
+
+void checkIterations(const std::string &key, long long value)
+{
+  if (value < 1 || value > static_cast<long long>(std::numeric_limits<unsigned int>::max()))
+    fail(key, "must be an integer >= 1, got " + std::to_string(value));
+}
+
+void checkVector(const std::string &key, const std::array<double, 3> &v)
+{
+  for (std::size_t i = 0; i < 3; ++i)
+    checkFinite(key + "[" + std::to_string(i) + "]", v[i]);
+}
+
+void checkInFront(const Scenario &sc, const PoseSpec &pose, const char *which)
+{
+  const vpHomogeneousMatrix cMo = pose.matrix();
+  for (std::size_t i = 0; i < sc.target_points.size(); ++i) {
+    const auto &p = sc.target_points[i];
+    const double Z = cMo[2][0] * p[0] + cMo[2][1] * p[1] + cMo[2][2] * p[2] + cMo[2][3];
+    if (!(Z > 0.0))
+      fail("target.points[" + std::to_string(i) + "]", std::string("behind the camera at ") + which + " (Z = " +
+                                                            num(Z) + " m), got [" + num(p[0]) + ", " + num(p[1]) +
+                                                            ", " + num(p[2]) + "]");
+  }
+}
+
+// ---- JSON reading: every key known, every type checked, the message names the key and the value ----
+
+class Reader
+{
+public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void error(const std::string &key, const std::string &what) const
+  {
+    throw Exception(vpException::badValue, source_ + ": " + key + ": " + what);
+  }
+
+  const json *object(const json &parent, const char *name, const std::string &key) const
+  {
+    if (!parent.contains(name))
+      return nullptr;
+    const json &o = parent.at(name);
+    if (!o.is_object())
+      error(key, "expected an object, got " + o.dump());
+    return &o;
+  }
+
+  void onlyKeys(const json &o, const std::string &prefix, std::initializer_list<const char *> keys) const
+  {
+    for (auto it = o.begin(); it != o.end(); ++it) {
+      bool known = false;
+      for (const char *k : keys)
+        known = known || it.key() == k;
+      if (!known) {
+        std::string list;
+        for (const char *k : keys)
+          list += (list.empty() ? "" : ", ") + std::string(k);
+        throw Exception(vpException::badValue, source_ + ": unknown key '" + prefix + it.key() + "' (known keys" +
+                                                   (prefix.empty() ? "" : " of " + prefix.substr(0, prefix.size() - 1)) +
+                                                   ": " + list + ")");
+      }
+    }
+  }
+
+  double number(const json &v, const std::string &key) const
+  {
+    if (!v.is_number())
+      error(key, "expected a number, got " + v.dump());
+    return v.get<double>();
+  }
+
+  void read(const json &o, const char *name, const std::string &key, double &out) const
+  {
+    if (o.contains(name))
+      out = number(o.at(name), key);
+  }
+
+  // A non-negative integer that fits `max`; integral floats (640.0) are accepted.
+  void readUnsigned(const json &o, const char *name, const std::string &key, unsigned int &out, long long min) const
+  {
+    if (!o.contains(name))
+      return;
+    const json &v = o.at(name);
+    long long value = 0;
+    if (v.is_number_integer()) {
+      if (v.is_number_unsigned() && v.get<unsigned long long>() > std::numeric_limits<unsigned int>::max())
+        error(key, "must be an integer >= " + std::to_string(min) + " that fits 32 bits, got " + v.dump());
+      value = v.get<long long>();
+    } else if (v.is_number_float() && std::isfinite(v.get<double>()) && std::floor(v.get<double>()) == v.get<double>() &&
+               std::fabs(v.get<double>()) < 4.3e9) {
+      value = static_cast<long long>(v.get<double>());
+    } else {
+      error(key, "expected an integer, got " + v.dump());
+    }
+    if (value < min || value > static_cast<long long>(std::numeric_limits<unsigned int>::max()))
+      error(key, "must be an integer >= " + std::to_string(min) + ", got " + v.dump());
+    out = static_cast<unsigned int>(value);
+  }
+
+  void readSeed(const json &o, const char *name, const std::string &key, std::uint64_t &out) const
+  {
+    if (!o.contains(name))
+      return;
+    const json &v = o.at(name);
+    if (v.is_number_unsigned())
+      out = v.get<std::uint64_t>();
+    else if (v.is_number_integer())
+      error(key, "must be an integer >= 0, got " + v.dump());
+    else
+      error(key, "expected an integer, got " + v.dump());
+  }
+
+  std::array<double, 3> triple(const json &v, const std::string &key) const
+  {
+    if (!v.is_array() || v.size() != 3)
+      error(key, "expected an array of 3 numbers, got " + v.dump());
+    std::array<double, 3> out{};
+    for (std::size_t i = 0; i < 3; ++i)
+      out[i] = number(v[i], key + "[" + std::to_string(i) + "]");
+    return out;
+  }
+
+  void readPose(const json &root, const char *name, PoseSpec &pose) const
+  {
+    const std::string key = name;
+    if (const json *o = object(root, name, key)) {
+      onlyKeys(*o, key + ".", {"t", "thetau_deg"});
+      if (o->contains("t"))
+        pose.t = triple(o->at("t"), key + ".t");
+      if (o->contains("thetau_deg"))
+        pose.thetau_deg = triple(o->at("thetau_deg"), key + ".thetau_deg");
+    }
+  }
+
+private:
+  std::string source_;
+};
+
+} // namespace
+
+std::string toString(DepthMode mode)
+{
+  switch (mode) {
+  case DepthMode::True:
+    return "true";
+  case DepthMode::Desired:
+    return "desired";
+  case DepthMode::Pose:
+    return "pose";
+  }
+  return "?";
+}
+
+DepthMode depthModeFromString(const std::string &text, const std::string &who)
+{
+  if (text == "true")
+    return DepthMode::True;
+  if (text == "desired")
+    return DepthMode::Desired;
+  if (text == "pose")
+    return DepthMode::Pose;
+  throw Exception(vpException::badValue, who + ": unknown depth mode '" + text + "' (expected true, desired or pose)");
+}
+
+vpHomogeneousMatrix PoseSpec::matrix() const
+{
+  const vpTranslationVector tv(t[0], t[1], t[2]);
+  const vpThetaUVector tu(vpMath::rad(thetau_deg[0]), vpMath::rad(thetau_deg[1]), vpMath::rad(thetau_deg[2]));
+  return vpHomogeneousMatrix(tv, tu);
+}
+
+void validateScenario(const Scenario &sc)
+{
+  if (sc.target_points.size() < 3)
+    fail("target.points", "needs at least 3 points, got " + std::to_string(sc.target_points.size()));
+  for (std::size_t i = 0; i < sc.target_points.size(); ++i)
+    checkVector("target.points[" + std::to_string(i) + "]", sc.target_points[i]);
+  // Not all collinear: some pair of edges from point 0 spans a triangle of non-negligible area.
+  double best = 0.0, scale = 0.0;
+  const auto &p0 = sc.target_points[0];
+  for (std::size_t i = 1; i < sc.target_points.size(); ++i)
+    for (std::size_t j = i + 1; j < sc.target_points.size(); ++j) {
+      const auto &a = sc.target_points[i], &b = sc.target_points[j];
+      const double u[3] = {a[0] - p0[0], a[1] - p0[1], a[2] - p0[2]};
+      const double w[3] = {b[0] - p0[0], b[1] - p0[1], b[2] - p0[2]};
+      const double c[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+      best = std::max(best, std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]));
+      scale = std::max({scale, u[0] * u[0] + u[1] * u[1] + u[2] * u[2], w[0] * w[0] + w[1] * w[1] + w[2] * w[2]});
+    }
+  if (!(best > 1e-9 * scale) || scale == 0.0)
+    fail("target.points", "the points are collinear or coincide, got " + std::to_string(sc.target_points.size()) +
+                              " points with cross-product norm " + num(best) + " m^2");
+
+  checkVector("desired_pose.t", sc.desired_pose.t);
+  checkVector("desired_pose.thetau_deg", sc.desired_pose.thetau_deg);
+  checkVector("initial_pose.t", sc.initial_pose.t);
+  checkVector("initial_pose.thetau_deg", sc.initial_pose.thetau_deg);
+
+  if (sc.camera.width < 1)
+    fail("camera.width", "must be an integer >= 1, got " + std::to_string(sc.camera.width));
+  if (sc.camera.height < 1)
+    fail("camera.height", "must be an integer >= 1, got " + std::to_string(sc.camera.height));
+  checkPositive("camera.px", sc.camera.px);
+  checkPositive("camera.py", sc.camera.py);
+  checkFinite("camera.u0", sc.camera.u0);
+  checkFinite("camera.v0", sc.camera.v0);
+
+  checkPositive("servo.lambda", sc.servo.lambda);
+  checkPositive("servo.lambda1", sc.servo.lambda1);
+  checkThreshold("servo.svd_threshold", sc.servo.svd_threshold);
+  checkPositive("servo.sampling_time", sc.servo.sampling_time);
+  checkIterations("servo.iterations", sc.servo.iterations);
+
+  checkPositive("saturation.max_translation", sc.saturation.max_translation);
+  checkPositive("saturation.max_rotation_deg", sc.saturation.max_rotation_deg);
+
+  checkNonNegative("noise.sigma_px", sc.noise.sigma_px);
+
+  if (sc.depth != DepthMode::True && sc.depth != DepthMode::Desired && sc.depth != DepthMode::Pose)
+    fail("depth", "unknown depth mode " + std::to_string(static_cast<int>(sc.depth)));
+
+  checkInFront(sc, sc.initial_pose, "initial_pose");
+  checkInFront(sc, sc.desired_pose, "desired_pose");
+}
+
+Scenario parseScenario(const std::string &json_text, const std::string &source)
+{
+  json root;
+  try {
+    root = json::parse(json_text);
+  } catch (const json::exception &e) {
+    throw Exception(vpException::badValue, source + ": invalid JSON: " + e.what());
+  }
+  const Reader r(source);
+  if (!root.is_object())
+    throw Exception(vpException::badValue, source + ": expected a JSON object at the top, got " + root.dump());
+  r.onlyKeys(root, "",
+             {"description", "target", "desired_pose", "initial_pose", "camera", "servo", "saturation", "noise", "depth"});
+
+  Scenario sc;
+  if (root.contains("description") && !root.at("description").is_string())
+    r.error("description", "expected a string, got " + root.at("description").dump());
+
+  if (const json *o = r.object(root, "target", "target")) {
+    r.onlyKeys(*o, "target.", {"points"});
+    if (o->contains("points")) {
+      const json &pts = o->at("points");
+      if (!pts.is_array())
+        r.error("target.points", "expected an array of [X, Y, Z], got " + pts.dump());
+      sc.target_points.clear();
+      for (std::size_t i = 0; i < pts.size(); ++i)
+        sc.target_points.push_back(r.triple(pts[i], "target.points[" + std::to_string(i) + "]"));
+    }
+  }
+  r.readPose(root, "desired_pose", sc.desired_pose);
+  r.readPose(root, "initial_pose", sc.initial_pose);
+
+  if (const json *o = r.object(root, "camera", "camera")) {
+    r.onlyKeys(*o, "camera.", {"width", "height", "px", "py", "u0", "v0"});
+    r.readUnsigned(*o, "width", "camera.width", sc.camera.width, 1);
+    r.readUnsigned(*o, "height", "camera.height", sc.camera.height, 1);
+    r.read(*o, "px", "camera.px", sc.camera.px);
+    r.read(*o, "py", "camera.py", sc.camera.py);
+    r.read(*o, "u0", "camera.u0", sc.camera.u0);
+    r.read(*o, "v0", "camera.v0", sc.camera.v0);
+  }
+  if (const json *o = r.object(root, "servo", "servo")) {
+    r.onlyKeys(*o, "servo.", {"lambda", "lambda1", "svd_threshold", "sampling_time", "iterations"});
+    r.read(*o, "lambda", "servo.lambda", sc.servo.lambda);
+    r.read(*o, "lambda1", "servo.lambda1", sc.servo.lambda1);
+    r.read(*o, "svd_threshold", "servo.svd_threshold", sc.servo.svd_threshold);
+    r.read(*o, "sampling_time", "servo.sampling_time", sc.servo.sampling_time);
+    r.readUnsigned(*o, "iterations", "servo.iterations", sc.servo.iterations, 1);
+  }
+  if (const json *o = r.object(root, "saturation", "saturation")) {
+    r.onlyKeys(*o, "saturation.", {"max_translation", "max_rotation_deg"});
+    r.read(*o, "max_translation", "saturation.max_translation", sc.saturation.max_translation);
+    r.read(*o, "max_rotation_deg", "saturation.max_rotation_deg", sc.saturation.max_rotation_deg);
+  }
+  if (const json *o = r.object(root, "noise", "noise")) {
+    r.onlyKeys(*o, "noise.", {"sigma_px", "seed"});
+    r.read(*o, "sigma_px", "noise.sigma_px", sc.noise.sigma_px);
+    r.readSeed(*o, "seed", "noise.seed", sc.noise.seed);
+  }
+  if (root.contains("depth")) {
+    const json &d = root.at("depth");
+    if (!d.is_string())
+      r.error("depth", "expected a string (true, desired or pose), got " + d.dump());
+    try {
+      sc.depth = depthModeFromString(d.get<std::string>(), "depth");
+    } catch (const Exception &e) {
+      throw Exception(vpException::badValue, source + ": " + e.getStringMessage());
+    }
+  }
+  try {
+    validateScenario(sc);
+  } catch (const Exception &e) {
+    throw Exception(vpException::badValue, source + ": " + e.getStringMessage());
+  }
+  return sc;
+}
+
+Scenario loadScenario(const std::string &path)
+{
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw Exception(vpException::ioError, path + ": cannot read the scenario file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad())
+    throw Exception(vpException::ioError, path + ": error while reading the scenario file");
+  return parseScenario(text.str(), path);
+}
+
+std::string scenarioToJson(const Scenario &sc)
+{
+  using ojson = nlohmann::ordered_json;
+  auto arr = [](const std::array<double, 3> &a) { return ojson::array({a[0], a[1], a[2]}); };
+  ojson root;
+  ojson pts = ojson::array();
+  for (const auto &p : sc.target_points)
+    pts.push_back(arr(p));
+  root["target"]["points"] = pts;
+  root["desired_pose"]["t"] = arr(sc.desired_pose.t);
+  root["desired_pose"]["thetau_deg"] = arr(sc.desired_pose.thetau_deg);
+  root["initial_pose"]["t"] = arr(sc.initial_pose.t);
+  root["initial_pose"]["thetau_deg"] = arr(sc.initial_pose.thetau_deg);
+  root["camera"] = {{"width", sc.camera.width}, {"height", sc.camera.height}, {"px", sc.camera.px},
+                    {"py", sc.camera.py},       {"u0", sc.camera.u0},         {"v0", sc.camera.v0}};
+  root["servo"] = {{"lambda", sc.servo.lambda},
+                   {"lambda1", sc.servo.lambda1},
+                   {"svd_threshold", sc.servo.svd_threshold},
+                   {"sampling_time", sc.servo.sampling_time},
+                   {"iterations", sc.servo.iterations}};
+  root["saturation"] = {{"max_translation", sc.saturation.max_translation},
+                        {"max_rotation_deg", sc.saturation.max_rotation_deg}};
+  root["noise"] = {{"sigma_px", sc.noise.sigma_px}, {"seed", sc.noise.seed}};
+  root["depth"] = toString(sc.depth);
+  return root.dump(2) + "\n";
+}
+
+void applyOverrides(Scenario &sc, const ScenarioOverrides &o)
+{
+  if (o.iterations) {
+    checkIterations("--iterations", *o.iterations);
+    sc.servo.iterations = static_cast<unsigned int>(*o.iterations);
+  }
+  if (o.noise_px) {
+    checkNonNegative("--noise-px", *o.noise_px);
+    sc.noise.sigma_px = *o.noise_px;
+  }
+  if (o.seed)
+    sc.noise.seed = *o.seed;
+  if (o.depth)
+    sc.depth = depthModeFromString(*o.depth, "--depth");
+  if (o.lambda) {
+    checkPositive("--lambda", *o.lambda);
+    sc.servo.lambda = *o.lambda;
+  }
+  if (o.lambda1) {
+    checkPositive("--lambda1", *o.lambda1);
+    sc.servo.lambda1 = *o.lambda1;
+  }
+  if (o.threshold) {
+    checkThreshold("--threshold", *o.threshold);
+    sc.servo.svd_threshold = *o.threshold;
+  }
+  validateScenario(sc);
+}
+
+} // namespace hvs

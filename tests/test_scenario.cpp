@@ -1,0 +1,248 @@
+// Scenario files: every key, every default (the paper's), and each error message naming key and value.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <visp3/core/vpMath.h>
+#include <visp3/core/vpThetaUVector.h>
+
+#include <halleyvs/exception.h>
+#include <halleyvs/scenario.h>
+
+namespace {
+
+// The message of the hvs::Exception thrown by f, or "" if none.
+template <class F> std::string errorOf(F f)
+{
+  try {
+    f();
+  } catch (const hvs::Exception &e) {
+    return e.getStringMessage();
+  }
+  return "";
+}
+
+std::string parseError(const std::string &json) { return errorOf([&] { hvs::parseScenario(json, "s.json"); }); }
+
+void expectSame(const hvs::Scenario &a, const hvs::Scenario &b)
+{
+  EXPECT_EQ(a.target_points, b.target_points);
+  EXPECT_EQ(a.desired_pose.t, b.desired_pose.t);
+  EXPECT_EQ(a.desired_pose.thetau_deg, b.desired_pose.thetau_deg);
+  EXPECT_EQ(a.initial_pose.t, b.initial_pose.t);
+  EXPECT_EQ(a.initial_pose.thetau_deg, b.initial_pose.thetau_deg);
+  EXPECT_EQ(a.camera.width, b.camera.width);
+  EXPECT_EQ(a.camera.height, b.camera.height);
+  EXPECT_EQ(a.camera.px, b.camera.px);
+  EXPECT_EQ(a.camera.py, b.camera.py);
+  EXPECT_EQ(a.camera.u0, b.camera.u0);
+  EXPECT_EQ(a.camera.v0, b.camera.v0);
+  EXPECT_EQ(a.servo.lambda, b.servo.lambda);
+  EXPECT_EQ(a.servo.lambda1, b.servo.lambda1);
+  EXPECT_EQ(a.servo.svd_threshold, b.servo.svd_threshold);
+  EXPECT_EQ(a.servo.sampling_time, b.servo.sampling_time);
+  EXPECT_EQ(a.servo.iterations, b.servo.iterations);
+  EXPECT_EQ(a.saturation.max_translation, b.saturation.max_translation);
+  EXPECT_EQ(a.saturation.max_rotation_deg, b.saturation.max_rotation_deg);
+  EXPECT_EQ(a.noise.sigma_px, b.noise.sigma_px);
+  EXPECT_EQ(a.noise.seed, b.noise.seed);
+  EXPECT_EQ(a.depth, b.depth);
+}
+
+TEST(Scenario, DefaultsAreThePapers)
+{
+  const hvs::Scenario s;
+  using P = std::array<double, 3>;
+  EXPECT_EQ(s.target_points, (std::vector<P>{{0, 0, 0}, {0.06, 0, 0}, {0, 0.06, 0}}));
+  EXPECT_EQ(s.desired_pose.t, (P{0, 0, 0.5}));
+  EXPECT_EQ(s.desired_pose.thetau_deg, (P{0, 0, 0}));
+  EXPECT_EQ(s.initial_pose.t, (P{0.0022, 0.001, 0.501}));
+  EXPECT_EQ(s.initial_pose.thetau_deg, (P{0.8, 0.4, 0.6}));
+  EXPECT_EQ(s.camera.width, 640u);
+  EXPECT_EQ(s.camera.height, 480u);
+  EXPECT_EQ(s.camera.px, 800.0);
+  EXPECT_EQ(s.camera.py, 800.0);
+  EXPECT_EQ(s.camera.u0, 320.0);
+  EXPECT_EQ(s.camera.v0, 240.0);
+  EXPECT_EQ(s.servo.lambda, 0.5);
+  EXPECT_EQ(s.servo.lambda1, 1.0);
+  EXPECT_EQ(s.servo.svd_threshold, 1e-4);
+  EXPECT_EQ(s.servo.sampling_time, 0.04);
+  EXPECT_EQ(s.servo.iterations, 1500u);
+  EXPECT_EQ(s.saturation.max_translation, 1.0);
+  EXPECT_EQ(s.saturation.max_rotation_deg, 90.0);
+  EXPECT_EQ(s.noise.sigma_px, 0.1);
+  EXPECT_EQ(s.noise.seed, 1u);
+  EXPECT_EQ(s.depth, hvs::DepthMode::Pose);
+  EXPECT_NO_THROW(hvs::validateScenario(s));
+}
+
+TEST(Scenario, EmptyFileGivesTheDefaults) { expectSame(hvs::parseScenario("{}"), hvs::Scenario{}); }
+
+TEST(Scenario, PaperFileHasEveryKeyAndEqualsTheDefaults)
+{
+  const hvs::Scenario s = hvs::loadScenario(HVS_DATA_DIR "/paper-fig2.json");
+  expectSame(s, hvs::Scenario{});
+}
+
+TEST(Scenario, EveryKeyIsRead)
+{
+  const std::string text = R"({
+    "description": "all keys changed",
+    "target": {"points": [[0, 0, 0], [0.1, 0, 0], [0, 0.1, 0], [0.1, 0.1, 0.01]]},
+    "desired_pose": {"t": [0.01, 0.02, 0.6], "thetau_deg": [1, 2, 3]},
+    "initial_pose": {"t": [0.03, 0.04, 0.7], "thetau_deg": [4, 5, 6]},
+    "camera": {"width": 800, "height": 600, "px": 900, "py": 901, "u0": 400, "v0": 300},
+    "servo": {"lambda": 0.7, "lambda1": 0.8, "svd_threshold": 0.001, "sampling_time": 0.02, "iterations": 42},
+    "saturation": {"max_translation": 0.3, "max_rotation_deg": 45},
+    "noise": {"sigma_px": 0.25, "seed": 18446744073709551615},
+    "depth": "desired"
+  })";
+  const hvs::Scenario s = hvs::parseScenario(text);
+  using P = std::array<double, 3>;
+  EXPECT_EQ(s.target_points, (std::vector<P>{{0, 0, 0}, {0.1, 0, 0}, {0, 0.1, 0}, {0.1, 0.1, 0.01}}));
+  EXPECT_EQ(s.desired_pose.t, (P{0.01, 0.02, 0.6}));
+  EXPECT_EQ(s.desired_pose.thetau_deg, (P{1, 2, 3}));
+  EXPECT_EQ(s.initial_pose.t, (P{0.03, 0.04, 0.7}));
+  EXPECT_EQ(s.initial_pose.thetau_deg, (P{4, 5, 6}));
+  EXPECT_EQ(s.camera.width, 800u);
+  EXPECT_EQ(s.camera.height, 600u);
+  EXPECT_EQ(s.camera.px, 900.0);
+  EXPECT_EQ(s.camera.py, 901.0);
+  EXPECT_EQ(s.camera.u0, 400.0);
+  EXPECT_EQ(s.camera.v0, 300.0);
+  EXPECT_EQ(s.servo.lambda, 0.7);
+  EXPECT_EQ(s.servo.lambda1, 0.8);
+  EXPECT_EQ(s.servo.svd_threshold, 0.001);
+  EXPECT_EQ(s.servo.sampling_time, 0.02);
+  EXPECT_EQ(s.servo.iterations, 42u);
+  EXPECT_EQ(s.saturation.max_translation, 0.3);
+  EXPECT_EQ(s.saturation.max_rotation_deg, 45.0);
+  EXPECT_EQ(s.noise.sigma_px, 0.25);
+  EXPECT_EQ(s.noise.seed, std::numeric_limits<std::uint64_t>::max());
+  EXPECT_EQ(s.depth, hvs::DepthMode::Desired);
+  // And back: the JSON of a scenario reads to the same scenario.
+  expectSame(hvs::parseScenario(hvs::scenarioToJson(s)), s);
+}
+
+TEST(Scenario, PoseMatrix)
+{
+  const vpHomogeneousMatrix M = hvs::Scenario{}.initial_pose.matrix();
+  EXPECT_DOUBLE_EQ(M[0][3], 0.0022);
+  EXPECT_DOUBLE_EQ(M[2][3], 0.501);
+  const vpThetaUVector tu = M.getThetaUVector();
+  EXPECT_NEAR(vpMath::deg(tu[0]), 0.8, 1e-12);
+  EXPECT_NEAR(vpMath::deg(tu[1]), 0.4, 1e-12);
+  EXPECT_NEAR(vpMath::deg(tu[2]), 0.6, 1e-12);
+}
+
+struct BadCase {
+  const char *json;
+  const char *message; // expected exactly, after "s.json: "
+};
+
+TEST(Scenario, EachErrorNamesKeyAndValue)
+{
+  const BadCase cases[] = {
+      {R"({"servo": {"lambda": -1}})", "servo.lambda: must be a finite number > 0, got -1"},
+      {R"({"servo": {"lambda": 0}})", "servo.lambda: must be a finite number > 0, got 0"},
+      {R"({"servo": {"lambda1": -0.5}})", "servo.lambda1: must be a finite number > 0, got -0.5"},
+      {R"({"servo": {"svd_threshold": 1}})", "servo.svd_threshold: must be a finite number in (0, 1), got 1"},
+      {R"({"servo": {"svd_threshold": 0}})", "servo.svd_threshold: must be a finite number in (0, 1), got 0"},
+      {R"({"servo": {"sampling_time": -0.04}})", "servo.sampling_time: must be a finite number > 0, got -0.04"},
+      {R"({"servo": {"iterations": 0}})", "servo.iterations: must be an integer >= 1, got 0"},
+      {R"({"servo": {"iterations": -5}})", "servo.iterations: must be an integer >= 1, got -5"},
+      {R"({"servo": {"iterations": 1.5}})", "servo.iterations: expected an integer, got 1.5"},
+      {R"({"servo": {"lambda": "0.5"}})", "servo.lambda: expected a number, got \"0.5\""},
+      {R"({"servo": {"lambda": true}})", "servo.lambda: expected a number, got true"},
+      {R"({"servo": {"lambda": 1e999}})", ""}, // overflow: invalid JSON or inf, checked below
+      {R"({"servo": 3})", "servo: expected an object, got 3"},
+      {R"({"noise": {"sigma_px": -0.1}})", "noise.sigma_px: must be a finite number >= 0, got -0.1"},
+      {R"({"noise": {"seed": -1}})", "noise.seed: must be an integer >= 0, got -1"},
+      {R"({"noise": {"seed": "a"}})", "noise.seed: expected an integer, got \"a\""},
+      {R"({"camera": {"width": 0}})", "camera.width: must be an integer >= 1, got 0"},
+      {R"({"camera": {"px": -800}})", "camera.px: must be a finite number > 0, got -800"},
+      {R"({"saturation": {"max_translation": 0}})", "saturation.max_translation: must be a finite number > 0, got 0"},
+      {R"({"saturation": {"max_rotation_deg": -90}})",
+       "saturation.max_rotation_deg: must be a finite number > 0, got -90"},
+      {R"({"target": {"points": [[0, 0, 0], [0.06, 0, 0]]}})", "target.points: needs at least 3 points, got 2"},
+      {R"({"target": {"points": [[0, 0, 0], [0.06, 0, 0], [0.12, 0, 0]]}})",
+       "target.points: the points are collinear or coincide, got 3 points with cross-product norm 0 m^2"},
+      {R"({"target": {"points": [[0, 0, 0], [0.06, 0], [0, 0.06, 0]]}})",
+       "target.points[1]: expected an array of 3 numbers, got [0.06,0]"},
+      {R"({"target": {"points": [[0, 0, 0], [0.06, 0, 0], [0, 0.06, -0.6]]}})",
+       "target.points[2]: behind the camera at initial_pose (Z = -0.09808699208715976 m), got [0, 0.06, -0.6]"},
+      {R"({"desired_pose": {"t": [0, 0, -0.5]}})",
+       "target.points[0]: behind the camera at desired_pose (Z = -0.5 m), got [0, 0, 0]"},
+      {R"({"initial_pose": {"thetau_deg": [0, 0]}})", "initial_pose.thetau_deg: expected an array of 3 numbers, got [0,0]"},
+      {R"({"depth": "estimated"})", "depth: unknown depth mode 'estimated' (expected true, desired or pose)"},
+      {R"({"depth": 1})", "depth: expected a string (true, desired or pose), got 1"},
+      {R"({"servo": {"lamda": 0.5}})",
+       "unknown key 'servo.lamda' (known keys of servo: lambda, lambda1, svd_threshold, sampling_time, iterations)"},
+      {R"({"nosie": {}})", "unknown key 'nosie' (known keys: description, target, desired_pose, initial_pose, camera, "
+                           "servo, saturation, noise, depth)"},
+      {R"([1, 2])", "expected a JSON object at the top, got [1,2]"},
+  };
+  for (const auto &c : cases) {
+    const std::string msg = parseError(c.json);
+    ASSERT_FALSE(msg.empty()) << c.json;
+    if (*c.message) {
+      EXPECT_EQ(msg, std::string("s.json: ") + c.message) << c.json;
+    }
+  }
+  EXPECT_EQ(parseError("{\"servo\": {").rfind("s.json: invalid JSON: ", 0), 0u) << parseError("{\"servo\": {");
+}
+
+TEST(Scenario, NonFiniteValuesAreRefused)
+{
+  hvs::Scenario s;
+  s.servo.lambda = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(errorOf([&] { hvs::validateScenario(s); }), "servo.lambda: must be a finite number > 0, got nan");
+  s = hvs::Scenario{};
+  s.initial_pose.t[1] = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(errorOf([&] { hvs::validateScenario(s); }), "initial_pose.t[1]: must be a finite number, got inf");
+}
+
+TEST(Scenario, MissingFile)
+{
+  EXPECT_EQ(errorOf([] { hvs::loadScenario("/nonexistent/x.json"); }),
+            "/nonexistent/x.json: cannot read the scenario file");
+}
+
+TEST(Scenario, OverridesNameTheOption)
+{
+  auto bad = [](auto set) {
+    hvs::Scenario s;
+    hvs::ScenarioOverrides o;
+    set(o);
+    return errorOf([&] { hvs::applyOverrides(s, o); });
+  };
+  EXPECT_EQ(bad([](auto &o) { o.lambda = -1; }), "--lambda: must be a finite number > 0, got -1");
+  EXPECT_EQ(bad([](auto &o) { o.lambda1 = std::nan(""); }), "--lambda1: must be a finite number > 0, got nan");
+  EXPECT_EQ(bad([](auto &o) { o.threshold = 2; }), "--threshold: must be a finite number in (0, 1), got 2");
+  EXPECT_EQ(bad([](auto &o) { o.iterations = 0; }), "--iterations: must be an integer >= 1, got 0");
+  EXPECT_EQ(bad([](auto &o) { o.noise_px = -1; }), "--noise-px: must be a finite number >= 0, got -1");
+  EXPECT_EQ(bad([](auto &o) { o.depth = "x"; }), "--depth: unknown depth mode 'x' (expected true, desired or pose)");
+
+  hvs::Scenario s;
+  hvs::ScenarioOverrides o;
+  o.iterations = 7;
+  o.noise_px = 0.5;
+  o.seed = 9;
+  o.depth = "true";
+  o.lambda = 0.25;
+  o.lambda1 = 2;
+  o.threshold = 1e-3;
+  hvs::applyOverrides(s, o);
+  EXPECT_EQ(s.servo.iterations, 7u);
+  EXPECT_EQ(s.noise.sigma_px, 0.5);
+  EXPECT_EQ(s.noise.seed, 9u);
+  EXPECT_EQ(s.depth, hvs::DepthMode::True);
+  EXPECT_EQ(s.servo.lambda, 0.25);
+  EXPECT_EQ(s.servo.lambda1, 2.0);
+  EXPECT_EQ(s.servo.svd_threshold, 1e-3);
+}
+
+} // namespace
