@@ -26,8 +26,22 @@ awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) c[$i] = i;
       sprintf("%.2f", $c["rank6_fraction_median"]),
       $c["converged"], $c["local-minimum"], $c["wrong-pose"], $c["diverged"], $c["max-iterations"] }' \
   results/fig2/seeds-summary.csv
+# The paper gives no noise level: the same 20 seeds at other levels (0.1 px is the default above).
+echo "== noise study: 20 seeds per law and depth mode at sigma = 0, 0.05, 0.25, 0.5 px (results/noise/)" >&2
+noise_dirs=(results/fig2)
+mkdir -p results/noise
+for sigma in 0 0.05 0.25 0.5; do
+  ./build/apps/hvs-fig2/hvs-fig2 --scenario data/paper-fig2.json --output-dir "results/noise/sigma-$sigma" \
+    --noise-px "$sigma" --seeds 20 --no-plot >/dev/null
+  noise_dirs+=("results/noise/sigma-$sigma")
+done
+/usr/bin/python3 apps/hvs-fig2/plot_noise.py results/noise "${noise_dirs[@]}"
+echo "== final translation error (mm), median [p10, p90] (converged runs of 20), against the noise"
+/usr/bin/python3 apps/hvs-fig2/tables.py noise results/noise/noise-summary.csv
+
 # The README shows the figures from docs/: keep them in step with the last reproduction.
 mkdir -p docs
-cp results/fig2/fig2.png results/fig2/fig2-extra.png results/fig2/initial.png results/fig2/desired.png docs/
+cp results/fig2/fig2.png results/fig2/fig2-extra.png results/fig2/initial.png results/fig2/desired.png \
+   results/noise/noise.png docs/
 echo
 echo "figures: results/fig2/fig2.png (copied to docs/), results/fig2/fig2-extra.png; per-law CSVs and seeds.csv in results/fig2/"

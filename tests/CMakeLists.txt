@@ -10,6 +10,7 @@ endfunction()
 
 halleyvs_add_test(test_point_features test_point_features.cpp)
 halleyvs_add_test(test_hessians test_hessians.cpp)
+halleyvs_add_test(test_halley_scalar test_halley_scalar.cpp)
 halleyvs_add_test(test_pose_estimator test_pose_estimator.cpp)
 halleyvs_add_test(test_laws test_laws.cpp)
 halleyvs_add_test(test_scenario test_scenario.cpp)
