@@ -3,6 +3,7 @@ project(halleyvs VERSION 0.1.0 DESCRIPTION "Second-order (Halley) image-based vi
 
 option(HALLEYVS_BUILD_TESTS "Build the ctest suite" ON)
 option(HALLEYVS_BUILD_APPS "Build the experiment apps" ON)
+option(HALLEYVS_BUILD_BENCHMARKS "Build hvs-bench (Google Benchmark; needs HALLEYVS_BUILD_APPS, not installed)" ON)
 option(HALLEYVS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(BUILD_SHARED_LIBS "Build halleyvs as a shared library" ON)
 

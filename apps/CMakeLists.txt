@@ -2,3 +2,6 @@
 add_subdirectory(hvs-servo)
 add_subdirectory(servo-loop-example)
 add_subdirectory(hvs-fig2)
+if(HALLEYVS_BUILD_BENCHMARKS)
+  add_subdirectory(hvs-bench)
+endif()

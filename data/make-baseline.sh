@@ -14,7 +14,7 @@ trap 'rm -rf "$tmp"' EXIT
   echo "# sampled at iterations 0, 25, 50, 100, 200, 299 (away from the rank changes of C and Ki, iterations 10 and 4).
 #   Compared with tolerances, not as text."
   echo "law,iter,t_err_mm,r_err_deg,e_norm,rank"
-  for law in D C M G N K Ks Ki; do
+  for law in D C M G N K Ks Ki DLS LM KDLS KiDLS; do  # hvs::lawNames()
     "$servo" --law "$law" --depth true --noise-px 0 --iterations 300 --output "$tmp/$law.csv" >/dev/null
     awk -F, -v law="$law" 'NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i; next }
       $1 == 0 || $1 == 25 || $1 == 50 || $1 == 100 || $1 == 200 || $1 == 299 {

@@ -14,6 +14,11 @@ add_library(halleyvs
   laws/halley_k.cpp
   laws/halley_kstar.cpp
   laws/halley_ki.cpp
+  laws/damped_dls.cpp
+  laws/damped_lm.cpp
+  laws/damped_kdls.cpp
+  laws/damped_kidls.cpp
+  numerical_features.cpp
   pose_estimator.cpp
   scenario.cpp
   simulation.cpp

@@ -7,7 +7,7 @@ namespace hvs {
 
 std::vector<std::string> lawNames()
 {
-  return {"D", "C", "M", "G", "N", "K", "Ks", "Ki"};
+  return {"D", "C", "M", "G", "N", "K", "Ks", "Ki", "DLS", "LM", "KDLS", "KiDLS"};
 }
 
 std::unique_ptr<ControlLaw> makeLaw(const std::string &name, const LawParams &params)
@@ -28,6 +28,14 @@ std::unique_ptr<ControlLaw> makeLaw(const std::string &name, const LawParams &pa
     return std::make_unique<LawKStar>(params);
   if (name == "Ki")
     return std::make_unique<LawKi>(params);
+  if (name == "DLS")
+    return std::make_unique<LawDLS>(params);
+  if (name == "LM")
+    return std::make_unique<LawLM>(params);
+  if (name == "KDLS")
+    return std::make_unique<LawKDLS>(params);
+  if (name == "KiDLS")
+    return std::make_unique<LawKiDLS>(params);
   std::string valid;
   for (const std::string &n : lawNames())
     valid += (valid.empty() ? "" : ", ") + n;

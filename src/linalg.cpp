@@ -75,5 +75,49 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> pseudoInverse(const Eigen::Ref<const Ro
   });
 }
 
+PinvSolve dampedSolve(const Eigen::Ref<const RowMatrixX6> &A, const Eigen::Ref<const Eigen::VectorXd> &b, double mu,
+                      double threshold)
+{
+  if (mu == 0.0)
+    return pinvSolve(A, b, threshold);
+  return withSvd(A, kThin, [&](const auto &svd) {
+    PinvSolve out;
+    out.sv = svd.singularValues();
+    out.rank = relativeRank(out.sv, threshold);
+    const Eigen::Index n = out.sv.size();
+    // x = V diag(sigma / (sigma^2 + mu^2)) U^T b over all min(k, 6) singular values; each gain <= 1 / (2 mu).
+    Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, 6, 1> c = svd.matrixU().leftCols(n).transpose() * b;
+    const double mu2 = mu * mu;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double s = out.sv[i], den = s * s + mu2;
+      c[i] = den > 0.0 ? c[i] * (s / den) : 0.0;
+    }
+    out.x = svd.matrixV().leftCols(n) * c;
+    return out;
+  });
+}
+
+PinvSolve normalPinvSolve(const Eigen::Ref<const RowMatrixX6> &A, const Eigen::Ref<const Eigen::VectorXd> &b,
+                          double threshold)
+{
+  return withSvd(A, kThin, [&](const auto &svd) {
+    const SingularValues sa = svd.singularValues();
+    PinvSolve out;
+    out.sv = sa.array().square(); // singular values of A^T A (the first min(m, 6); the others are 0)
+    if (out.sv.size() < 6) {
+      const Eigen::Index m = out.sv.size();
+      out.sv.conservativeResize(6);
+      out.sv.tail(6 - m).setZero();
+    }
+    out.rank = relativeRank(out.sv, threshold);
+    const Eigen::Index r = out.rank;
+    // (A^T A)^+ A^T b = V_r diag(1 / sigma_r) U_r^T b.
+    Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, 6, 1> c = svd.matrixU().leftCols(r).transpose() * b;
+    c.array() /= sa.head(r).array();
+    out.x = svd.matrixV().leftCols(r) * c;
+    return out;
+  });
+}
+
 } // namespace detail
 } // namespace hvs

@@ -37,5 +37,22 @@ SingularValues singularValues(const Eigen::Ref<const RowMatrixX6> &A);
 Eigen::Matrix<double, 6, Eigen::Dynamic> pseudoInverse(const Eigen::Ref<const RowMatrixX6> &A, double threshold,
                                                        unsigned int *rank = nullptr, SingularValues *sv = nullptr);
 
+/// Damped least squares for a k x 6 matrix A (Wampler; Nakamura & Hanafusa), from one SVD A = U S V^T:
+///
+///     x = A^T (A A^T + mu^2 I)^-1 b = (A^T A + mu^2 I)^-1 A^T b = sum_i sigma_i / (sigma_i^2 + mu^2) v_i u_i^T b,
+///
+/// so that |x| <= |b| / (2 mu). mu > 0 damps every singular value (the threshold is not used to solve); mu = 0
+/// is exactly pinvSolve() (the thresholded pseudo-inverse, the limit of the damped inverse for sigma_i > 0).
+/// rank and sv are those of A under `threshold`, as in pinvSolve(). Precondition: b has k rows, mu >= 0.
+PinvSolve dampedSolve(const Eigen::Ref<const RowMatrixX6> &A, const Eigen::Ref<const Eigen::VectorXd> &b, double mu,
+                      double threshold);
+
+/// x = (A^T A)^+ A^T b for an m x 6 matrix A, the pseudo-inverse of the 6 x 6 matrix A^T A taken under the
+/// relative threshold (its singular values sigma_i(A)^2 <= threshold * sigma_1(A)^2 count as zero), computed
+/// from the SVD of A, not of A^T A (whose condition number is the square). rank and sv are those of A^T A.
+/// Precondition: b has m rows.
+PinvSolve normalPinvSolve(const Eigen::Ref<const RowMatrixX6> &A, const Eigen::Ref<const Eigen::VectorXd> &b,
+                          double threshold);
+
 } // namespace detail
 } // namespace hvs

@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <sys/stat.h>
+
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpThetaUVector.h>
 #include <visp3/core/vpTranslationVector.h>
@@ -365,6 +367,10 @@ Scenario parseScenario(const std::string &json_text, const std::string &source)
 
 Scenario loadScenario(const std::string &path)
 {
+  // A folder opens as a stream on Linux and reads as empty text; say what it is instead of "invalid JSON".
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+    throw Exception(vpException::ioError, path + ": cannot read the scenario file (it is a folder)");
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw Exception(vpException::ioError, path + ": cannot read the scenario file");

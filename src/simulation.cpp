@@ -255,6 +255,11 @@ RunSummary runServo(const Scenario &sc, const ControlLaw &law, const RunOptions 
   std::vector<double> z_true(n);
   vpColVector v_applied(6, 0.0);
   double e_px_initial = -1.0;
+  // The law's input; its desired part is the same at every iteration.
+  ServoState state;
+  state.s_star = fd.s;
+  state.L_star = fd.L;
+  state.H_star = fd.H;
 
   auto stop = [&](RunStatus status, const std::string &reason) {
     sum.status = status;
@@ -321,13 +326,9 @@ RunSummary runServo(const Scenario &sc, const ControlLaw &law, const RunOptions 
     for (std::size_t i = 0; i < n; ++i)
       current[i] = {xy[i][0], xy[i][1], z[i]};
     const PointFeatures fc = stackPointFeatures(current);
-    ServoState state;
-    state.s = fc.s;
+    state.s = fc.s; // assigned in place: same sizes at every iteration, no allocation
     state.L = fc.L;
     state.H = fc.H;
-    state.s_star = fd.s;
-    state.L_star = fd.L;
-    state.H_star = fd.H;
 
     const LawResult res = law.compute(state);
     bool finite = res.v.size() == 6;

@@ -13,10 +13,13 @@ halleyvs_add_test(test_hessians test_hessians.cpp)
 halleyvs_add_test(test_halley_scalar test_halley_scalar.cpp)
 halleyvs_add_test(test_pose_estimator test_pose_estimator.cpp)
 halleyvs_add_test(test_laws test_laws.cpp)
+halleyvs_add_test(test_damped_laws test_damped_laws.cpp)
+halleyvs_add_test(test_numerical_features test_numerical_features.cpp)
 halleyvs_add_test(test_scenario test_scenario.cpp)
 target_compile_definitions(test_scenario PRIVATE HVS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 halleyvs_add_test(test_simulation test_simulation.cpp)
 target_compile_definitions(test_simulation PRIVATE HVS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+halleyvs_add_test(test_adversarial test_adversarial.cpp)
 
 # Closed-loop study of the pose estimators (a program, not a ctest); options in the header of pose_study.cpp.
 add_executable(pose_study pose_study.cpp)
@@ -43,12 +46,32 @@ if(HALLEYVS_BUILD_APPS)
   set(hvs_bad_servo
     "lambda|--lambda,-1|^hvs-servo: --lambda: must be a finite number > 0, got -1$"
     "lambda_nan|--lambda,nan|--lambda: must be a finite number > 0, got nan"
-    "lambda_text|--lambda,abc|--lambda"
+    "lambda_text|--lambda,abc|Could not convert: --lambda = abc"
+    "lambda_inf|--lambda,inf|--lambda: must be a finite number > 0, got inf"
+    "lambda_zero|--lambda,0|--lambda: must be a finite number > 0, got 0"
+    "lambda_missing_value|--lambda|--lambda"
+    "lambda1|--lambda1,0|--lambda1: must be a finite number > 0, got 0"
+    "lambda1_inf|--lambda1,-inf|--lambda1: must be a finite number > 0, got -inf"
+    "lambda1_text|--lambda1,x1|Could not convert: --lambda1 = x1"
+    "threshold_zero|--threshold,0|--threshold: must be a finite number in \\(0, 1\\), got 0"
+    "threshold_nan|--threshold,nan|--threshold: must be a finite number in \\(0, 1\\), got nan"
+    "threshold_text|--threshold,1e-4x|Could not convert: --threshold = 1e-4x"
+    "iterations_negative|--iterations,-5|--iterations: must be an integer >= 1, got -5"
+    "iterations_fraction|--iterations,1.5|--iterations: must be an integer >= 1, got 1.5"
+    "iterations_text|--iterations,ten|--iterations: must be an integer >= 1, got ten"
+    "iterations_huge|--iterations,4294967296|--iterations: must be an integer >= 1, got 4294967296"
+    "noise_inf|--noise-px,inf|--noise-px: must be a finite number >= 0, got inf"
+    "noise_nan|--noise-px,nan|--noise-px: must be a finite number >= 0, got nan"
+    "noise_text|--noise-px,0.1px|Could not convert: --noise-px = 0.1px"
+    "seed_negative|--seed,-1|--seed: must be an integer in .0, 2\\^64\\), got -1"
+    "seed_text|--seed,0x10|--seed: must be an integer in .0, 2\\^64\\), got 0x10"
+    "scenario_folder|--scenario,@WORK@|: cannot read the scenario file \\(it is a folder\\)"
+    "scenario_empty|--scenario,/dev/null|/dev/null: invalid JSON"
     "threshold|--threshold,1|--threshold: must be a finite number in \\(0, 1\\), got 1"
     "iterations|--iterations,0|--iterations: must be an integer >= 1, got 0"
     "noise|--noise-px,-0.1|--noise-px: must be a finite number >= 0, got -0.1"
     "depth|--depth,guess|--depth: unknown depth mode 'guess'"
-    "law|--law,X|--law: unknown law 'X' \\(expected D, C, M, G, N, K, Ks, Ki\\)"
+    "law|--law,X|^hvs-servo: --law: unknown law 'X' \\(expected D, C, M, G, N, K, Ks, Ki"
     "unknown_option|--lamda,1|lamda"
     "missing_file|--scenario,@WORK@/none.json|none.json: cannot read the scenario file"
     "bad_json|--scenario,@WORK@/out.csv|out.csv: invalid JSON")
@@ -88,4 +111,95 @@ if(HALLEYVS_BUILD_APPS)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/test_apps_bad_input.cmake)
   set_tests_properties(apps.bad_input.servo.unknown_key apps.bad_input.servo.wrong_type apps.bad_input.fig2.seeds
                        apps.bad_input.fig2.lambda PROPERTIES LABELS apps)
+
+  # hvs_bad_input(<name> <app target> <stderr regex> <comma-separated args> [-DSTATUS=1 ...]): one case of
+  # test_apps_bad_input.cmake; hvs-fig2 also gets --output-dir @WORK@ when its args give none.
+  function(hvs_bad_input name app expect args)
+    if(app STREQUAL "hvs-fig2" AND NOT args MATCHES "--output-dir")
+      set(args "${args},--output-dir,@WORK@")
+    elseif(app STREQUAL "hvs-servo" AND NOT args MATCHES "--output")
+      set(args "${args},--output,@OUT@")
+    endif()
+    add_test(NAME apps.bad_input.${name}
+      COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:${app}> "-DARGS=${args}" "-DEXPECT=${expect}"
+              -DWORK=${CMAKE_CURRENT_BINARY_DIR}/apps_bad/${name} ${ARGN}
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/test_apps_bad_input.cmake)
+    set_tests_properties(apps.bad_input.${name} PROPERTIES LABELS apps)
+  endfunction()
+  # Scenario files, each given to both apps: <name>|<JSON>|<stderr regex>.
+  set(hvs_bad_json_dir ${CMAKE_CURRENT_BINARY_DIR}/apps_bad_json)
+  set(hvs_bad_scenarios
+    "two_points|{\"target\": {\"points\": [[0, 0, 0], [0.06, 0, 0]]}}|target.points: needs at least 3 points, got 2"
+    "collinear|{\"target\": {\"points\": [[0, 0, 0], [0.06, 0, 0], [0.1, 0, 0]]}}|target.points: the points are"
+    "behind_initial|{\"initial_pose\": {\"t\": [0, 0, -0.5]}}|target.points\\[0\\]: behind the camera at initial_pose"
+    "behind_desired|{\"desired_pose\": {\"t\": [0, 0, -0.5]}}|target.points\\[0\\]: behind the camera at desired_pose"
+    "iterations_type|{\"servo\": {\"iterations\": \"1500\"}}|servo.iterations: expected an integer, got \"1500\""
+    "points_type|{\"target\": {\"points\": {\"a\": 1}}}|target.points: expected an array of \\[X, Y, Z\\]"
+    "object_type|{\"servo\": 3}|servo: expected an object, got 3"
+    "overflow|{\"servo\": {\"lambda\": 1e999}}|invalid JSON: .*number overflow parsing '1e999'"
+    "lambda_negative|{\"servo\": {\"lambda\": -1}}|servo.lambda: must be a finite number > 0, got -1"
+    "threshold_one|{\"servo\": {\"svd_threshold\": 1}}|servo.svd_threshold: must be a finite number in \\(0, 1\\)"
+    "iterations_zero|{\"servo\": {\"iterations\": 0}}|servo.iterations: must be an integer >= 1, got 0"
+    "noise_negative|{\"noise\": {\"sigma_px\": -1}}|noise.sigma_px: must be a finite number >= 0, got -1"
+    "seed_negative|{\"noise\": {\"seed\": -1}}|noise.seed: must be an integer >= 0, got -1"
+    "depth_unknown|{\"depth\": \"guess\"}|depth: unknown depth mode 'guess'"
+    "depth_type|{\"depth\": 1}|depth: expected a string"
+    "not_object|[1, 2]|expected a JSON object at the top, got \\[1,2\\]"
+    "truncated|{\"servo\": {|invalid JSON")
+  foreach(case IN LISTS hvs_bad_scenarios)
+    string(REPLACE "|" ";" parts "${case}")
+    list(GET parts 0 name)
+    list(GET parts 1 json)
+    list(GET parts 2 expect)
+    file(WRITE ${hvs_bad_json_dir}/${name}.json "${json}")
+    hvs_bad_input(servo.scenario.${name} hvs-servo "^hvs-servo: .*${name}.json: ${expect}"
+                  "--scenario,${hvs_bad_json_dir}/${name}.json")
+    hvs_bad_input(fig2.scenario.${name} hvs-fig2 "^hvs-fig2: .*${name}.json: ${expect}"
+                  "--scenario,${hvs_bad_json_dir}/${name}.json")
+  endforeach()
+  hvs_bad_input(servo.scenario_unreadable hvs-servo "locked.json: cannot read the scenario file$"
+                "--scenario,@WORK@/locked.json" -DUNREADABLE=@WORK@/locked.json)
+  set_tests_properties(apps.bad_input.servo.scenario_unreadable PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+  hvs_bad_input(fig2.threads hvs-fig2 "--threads: must be an integer >= 1, got 0$" "--threads,0")
+  hvs_bad_input(fig2.damping hvs-fig2 "--damping: must be a finite number >= 0, got -0.01$" "--damping,-0.01")
+  hvs_bad_input(fig2.python hvs-fig2 "--python: not an executable file, got /nonexistent/python3$"
+                "--python,/nonexistent/python3")
+  hvs_bad_input(fig2.seeds_text hvs-fig2 "Could not convert: --seeds = abc" "--seeds,abc")
+  hvs_bad_input(fig2.iterations_text hvs-fig2 "--iterations: must be an integer >= 1, got 1e3$" "--iterations,1e3")
+  hvs_bad_input(fig2.depth hvs-fig2 "--depth: unknown depth mode 'Pose'" "--depth,Pose")
+  # An output folder that cannot be created or written: exit 1, one line, nothing else touched.
+  hvs_bad_input(servo.output_under_a_file hvs-servo
+                "^hvs-servo: .*/out.csv/run.csv: cannot create a temporary file in its folder \\(Not a directory"
+                "--output,@WORK@/out.csv/run.csv" -DSTATUS=1)
+  hvs_bad_input(servo.output_folder_missing hvs-servo
+                "/missing/run.csv: cannot create a temporary file in its folder \\(No such file or directory"
+                "--output,@WORK@/missing/run.csv" -DSTATUS=1)
+  hvs_bad_input(servo.output_is_a_folder hvs-servo "^hvs-servo: .*/servo.output_is_a_folder: is a folder, not a file$"
+                "--output,@WORK@" -DSTATUS=1)
+  hvs_bad_input(fig2.output_dir_under_a_file hvs-fig2
+                "^hvs-fig2: .*/out.csv/fig: cannot create the output folder \\(Not a directory\\)$"
+                "--output-dir,@WORK@/out.csv/fig" -DSTATUS=1)
+  hvs_bad_input(fig2.output_dir_is_a_file hvs-fig2 "^hvs-fig2: .*/out.csv: not a folder$"
+                "--output-dir,@WORK@/out.csv" -DSTATUS=1)
+
+  # Ctrl-C: SIGINT / SIGTERM in the middle of long runs keep the earlier files and leave no temporary file.
+  add_test(NAME apps.interrupt
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_apps_interrupt.sh $<TARGET_FILE:hvs-servo>
+            $<TARGET_FILE:hvs-fig2> ${CMAKE_CURRENT_BINARY_DIR}/apps_interrupt)
+  set_tests_properties(apps.interrupt PROPERTIES LABELS apps TIMEOUT 600)
+  # A run made to diverge: status and reason on stdout, no NaN or inf in the CSV.
+  add_test(NAME apps.diverge
+    COMMAND ${CMAKE_COMMAND} -DSERVO=$<TARGET_FILE:hvs-servo> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/apps_diverge
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/test_apps_diverge.cmake)
+  set_tests_properties(apps.diverge PROPERTIES LABELS apps TIMEOUT 300)
 endif()
+
+# hvs-bench: a short smoke run in JSON and ratios.py on it (exit status only; timings are never asserted).
+if(TARGET hvs-bench)
+  add_test(NAME app.hvs-bench
+    COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:hvs-bench> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/bench_smoke
+            -DPYTHON=/usr/bin/python3 -DRATIOS=${PROJECT_SOURCE_DIR}/apps/hvs-bench/ratios.py
+            -P ${PROJECT_SOURCE_DIR}/apps/hvs-bench/smoke.cmake)
+  set_tests_properties(app.hvs-bench PROPERTIES LABELS app TIMEOUT 120)
+endif()
+

@@ -498,6 +498,12 @@ TEST(AllLaws, AtZeroErrorReturnZeroAndTheInteractionMatrix)
         EXPECT_EQ(r.v[i], 0.0) << name;
       if (name == "N")
         EXPECT_EQ(diff(r.control_matrix, sc.state.L.t() * sc.state.L), 0.0) << name; // K1 = L^T L
+      else if (name == "LM") {
+        vpMatrix A = sc.state.L.t() * sc.state.L; // L^T L + mu diag(L^T L)
+        for (unsigned int j = 0; j < 6; ++j)
+          A[j][j] *= 1.0 + hvs::LawParams().damping;
+        EXPECT_LE(diff(r.control_matrix, A), 1e-14 * A.frobeniusNorm()) << name;
+      }
       else if (name == "D" || name == "Ks")
         EXPECT_EQ(diff(r.control_matrix, sc.state.L_star), 0.0) << name; // K_s* = L*
       else
@@ -649,11 +655,14 @@ TEST(AllLaws, PropertyFiniteVelocityAndConsistentRank)
   std::mt19937 rng(51);
   std::uniform_int_distribution<unsigned int> points(1, 5);
   std::uniform_real_distribution<double> logGain(std::log(1e-3), std::log(10.0)), logThr(std::log(1e-8), std::log(0.5));
+  std::mt19937 rngDamping(52); // a stream of its own, so that the states of the paper's eight laws do not change
+  std::uniform_real_distribution<double> logDamping(std::log(1e-6), std::log(10.0));
   for (int n = 0; n < count; ++n) {
     hvs::LawParams p;
     p.lambda = std::exp(logGain(rng));
     p.lambda1 = std::exp(logGain(rng));
     p.svd_threshold = n % 2 ? kThreshold : std::exp(logThr(rng));
+    p.damping = n % 5 == 0 ? 0.0 : std::exp(logDamping(rngDamping));
     const unsigned int nPoints = n % 3 ? 3 : points(rng);
     const vpHomogeneousMatrix cdMo = randomDesired(rng);
     const Scenario sc = scenario(randomCurrent(rng, cdMo), cdMo, nPoints);
@@ -665,7 +674,7 @@ TEST(AllLaws, PropertyFiniteVelocityAndConsistentRank)
       ASSERT_EQ(r.v.size(), 6u) << name;
       for (unsigned int i = 0; i < 6; ++i)
         ASSERT_TRUE(std::isfinite(r.v[i])) << name << " state " << n;
-      const unsigned int rows = name == "N" ? 6 : k;
+      const unsigned int rows = name == "N" || name == "LM" ? 6 : k;
       ASSERT_EQ(r.control_matrix.getRows(), rows) << name;
       ASSERT_EQ(r.control_matrix.getCols(), 6u) << name;
       const unsigned int nsv = std::min(rows, 6u);
@@ -734,7 +743,8 @@ TEST(Errors, InconsistentOrNonFiniteStatesAreNamed)
   };
   const std::vector<std::pair<std::string, std::string>> classes = {
       {"D", "hvs::LawD"},      {"C", "hvs::LawC"}, {"M", "hvs::LawM"},      {"G", "hvs::LawGradient"},
-      {"N", "hvs::LawNewton"}, {"K", "hvs::LawK"}, {"Ks", "hvs::LawKStar"}, {"Ki", "hvs::LawKi"}};
+      {"N", "hvs::LawNewton"}, {"K", "hvs::LawK"}, {"Ks", "hvs::LawKStar"}, {"Ki", "hvs::LawKi"},
+      {"DLS", "hvs::LawDLS"},  {"LM", "hvs::LawLM"}, {"KDLS", "hvs::LawKDLS"}, {"KiDLS", "hvs::LawKiDLS"}};
   for (const BadState &c : cases) {
     hvs::ServoState st = goodState();
     c.spoil(st);
@@ -765,6 +775,9 @@ TEST(Errors, BadGainsAreNamed)
        "svd_threshold must be finite and in (0, 1), got svd_threshold = 0"},
       {[](hvs::LawParams &p) { p.svd_threshold = 1; }, "got svd_threshold = 1"},
       {[](hvs::LawParams &p) { p.svd_threshold = kNaN; }, "got svd_threshold = nan"},
+      {[](hvs::LawParams &p) { p.damping = -0.01; }, "damping must be finite and >= 0, got damping = -0.01"},
+      {[](hvs::LawParams &p) { p.damping = kNaN; }, "got damping = nan"},
+      {[](hvs::LawParams &p) { p.damping = kInf; }, "got damping = inf"},
   };
   for (const BadParams &c : cases) {
     hvs::LawParams p;
@@ -780,17 +793,19 @@ TEST(Errors, UnknownNameListsTheValidOnes)
 {
   for (const std::string &bad : {std::string("k"), std::string("Kstar"), std::string(""), std::string("KI ")})
     expectThrowsWith([&] { hvs::makeLaw(bad); },
-                     {"unknown law name '" + bad + "'", "valid names are D, C, M, G, N, K, Ks, Ki"});
+                     {"unknown law name '" + bad + "'",
+                      "valid names are D, C, M, G, N, K, Ks, Ki, DLS, LM, KDLS, KiDLS"});
 }
 
 TEST(MakeLaw, BuildsEveryNamedLawWithItsGains)
 {
-  const std::vector<std::string> expected = {"D", "C", "M", "G", "N", "K", "Ks", "Ki"};
+  const std::vector<std::string> expected = {"D", "C", "M", "G", "N", "K", "Ks", "Ki", "DLS", "LM", "KDLS", "KiDLS"};
   ASSERT_EQ(hvs::lawNames(), expected);
   hvs::LawParams p;
   p.lambda = 0.7;
   p.lambda1 = 2.0;
   p.svd_threshold = 1e-3;
+  p.damping = 0.05;
   for (const std::string &name : expected) {
     const auto law = hvs::makeLaw(name, p);
     ASSERT_NE(law, nullptr);
@@ -800,6 +815,7 @@ TEST(MakeLaw, BuildsEveryNamedLawWithItsGains)
     EXPECT_EQ(pl->params().lambda, 0.7);
     EXPECT_EQ(pl->params().lambda1, 2.0);
     EXPECT_EQ(pl->params().svd_threshold, 1e-3);
+    EXPECT_EQ(pl->params().damping, 0.05);
   }
   // The gain scales v linearly for every law but K, K* and Ki, whose lambda1 is separate.
   const hvs::ServoState st = goodState();

@@ -56,7 +56,8 @@ std::map<std::pair<std::string, unsigned int>, BaselineRow> readBaseline()
 TEST(Simulation, EveryLawMatchesTheTrueDepthBaseline)
 {
   const auto baseline = readBaseline();
-  ASSERT_EQ(baseline.size(), 8u * 6u) << "data/baseline-true-depth.csv: expected 8 laws x 6 iterations";
+  ASSERT_EQ(baseline.size(), hvs::lawNames().size() * 6u)
+      << "data/baseline-true-depth.csv: expected every law of hvs::lawNames() x 6 iterations (./data/make-baseline.sh)";
   const hvs::Scenario s = noiseFreeTrue(300);
   for (const auto &name : hvs::lawNames()) {
     const auto law = hvs::makeLaw(name, hvs::lawParams(s));

@@ -1,12 +1,15 @@
 // hvs-fig2: the paper's Fig. 2. Runs D, C, M, K, Ki (fig2.png) and G, N, Ks (fig2-extra.png) on a scenario,
 // writes one CSV per law, summary.csv, the initial and desired camera images, and plots with matplotlib.
-// With --seeds N, also N seeds x 8 laws x 3 depth modes: seeds.csv and seeds-summary.csv.
-// Exit status: 0 done, 1 output or plotting error, 2 bad option or scenario value.
+// With --seeds N, also N seeds x 12 laws x 3 depth modes: seeds.csv and seeds-summary.csv. --damping sets mu of
+// the damped laws DLS, LM, KDLS, KiDLS (their CSVs are written; plot_fig2.py plots the paper's eight).
+// Exit status: 0 done, 1 output or plotting error, 2 bad option or scenario value, 130 / 143 interrupted by
+// SIGINT / SIGTERM (files not yet complete are not written; earlier ones under the same names are kept).
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <functional>
 #include <iostream>
@@ -24,12 +27,14 @@
 #include <halleyvs/exception.h>
 #include <halleyvs/simulation.h>
 
+#include "../hvs-servo/interrupt.h"
 #include "../hvs-servo/scenario_options.h"
 #include "seed_stats.h"
 
 namespace {
 
-const std::vector<std::string> kFigureLaws{"D", "C", "M", "K", "Ki", "G", "N", "Ks"};
+// The paper's laws, then the damped ones (DLS, LM, KDLS, KiDLS: the paper's future work), which take --damping.
+const std::vector<std::string> kFigureLaws{"D", "C", "M", "K", "Ki", "G", "N", "Ks", "DLS", "LM", "KDLS", "KiDLS"};
 
 // Runs job(i) for i in [0, count) on `threads` threads; prints progress on stderr after the first second.
 void parallelFor(std::size_t count, unsigned int threads, const std::string &what,
@@ -99,6 +104,12 @@ int runPlot(const std::string &python, const std::string &script, const std::str
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+hvs::LawParams withDamping(hvs::LawParams p, double damping)
+{
+  p.damping = damping;
+  return p;
+}
+
 std::string quote(const std::string &s)
 {
   std::string q = "\"";
@@ -119,12 +130,15 @@ int main(int argc, char **argv)
   int seeds = 0;
   unsigned int threads = std::max(1u, std::thread::hardware_concurrency());
   bool no_plot = false;
+  double damping = hvs::LawParams().damping;
   app.add_option("--output-dir", out_dir, "Folder of the results (created if missing)")->required();
   app.add_option("--seeds", seeds, "Also run this many seeds (seed, seed+1, ...) per law and depth mode (>= 0)");
   app.add_option("--threads", threads, "Runs in parallel (>= 1)")->capture_default_str();
   app.add_option("--python", python, "Interpreter with matplotlib (Debian's own)")->capture_default_str();
   app.add_option("--plot-script", script, "plot_fig2.py (default: installed share/halleyvs, else the source tree)");
   app.add_flag("--no-plot", no_plot, "Write the CSVs and images only");
+  app.add_option("--damping", damping, "Damping mu of DLS, KDLS, KiDLS (absolute, units of L) and LM (relative), >= 0")
+      ->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp &e) {
@@ -139,6 +153,8 @@ int main(int argc, char **argv)
     sc = so.load();
     if (seeds < 0)
       throw hvs::Exception("--seeds: must be an integer >= 0, got " + std::to_string(seeds));
+    if (!std::isfinite(damping) || damping < 0.0)
+      throw hvs::Exception("--damping: must be a finite number >= 0, got " + hvs::formatNumber(damping));
     if (threads < 1)
       throw hvs::Exception("--threads: must be an integer >= 1, got " + std::to_string(threads));
     if (!no_plot && access(python.c_str(), X_OK) != 0)
@@ -148,10 +164,14 @@ int main(int argc, char **argv)
     return 2;
   }
 
+  hvs_apps::installInterruptHandler();
   try {
     if (mkdir(out_dir.c_str(), 0777) != 0 && errno != EEXIST)
       throw hvs::Exception(vpException::ioError, out_dir + ": cannot create the output folder (" +
                                                      std::strerror(errno) + ")");
+    struct stat st {};
+    if (stat(out_dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+      throw hvs::Exception(vpException::ioError, out_dir + ": not a folder");
     const std::string dir = out_dir + "/";
     std::cout << "scenario: depth " << hvs::toString(sc.depth) << ", noise " << sc.noise.sigma_px << " px (seed "
               << sc.noise.seed << "), " << sc.servo.iterations << " iterations of " << sc.servo.sampling_time
@@ -170,11 +190,14 @@ int main(int argc, char **argv)
     // Figure runs: the full length (no early stop), one CSV per law.
     std::vector<hvs::RunSummary> sums(kFigureLaws.size());
     parallelFor(kFigureLaws.size(), threads, "figure", [&](std::size_t i) {
-      const auto law = hvs::makeLaw(kFigureLaws[i], hvs::lawParams(sc));
+      const auto law = hvs::makeLaw(kFigureLaws[i], withDamping(hvs::lawParams(sc), damping));
       hvs::AtomicFile file(dir + kFigureLaws[i] + ".csv");
       std::ofstream csv(file.tempPath(), std::ios::binary | std::ios::trunc);
       csv << hvs::csvHeader(sc.target_points.size()) << '\n';
-      sums[i] = hvs::runServo(sc, *law, {}, [&](const hvs::IterationRow &row) { csv << hvs::csvRow(row) << '\n'; });
+      sums[i] = hvs::runServo(sc, *law, {}, [&](const hvs::IterationRow &row) {
+        hvs_apps::throwIfInterrupted();
+        csv << hvs::csvRow(row) << '\n';
+      });
       csv.close();
       if (!csv)
         throw hvs::Exception(vpException::ioError, dir + kFigureLaws[i] + ".csv: write failed");
@@ -206,8 +229,8 @@ int main(int argc, char **argv)
         hvs::Scenario s = sc;
         s.depth = jobs[i].depth;
         s.noise.seed = jobs[i].seed;
-        const auto law = hvs::makeLaw(jobs[i].law, hvs::lawParams(s));
-        jobs[i].sum = hvs::runServo(s, *law);
+        const auto law = hvs::makeLaw(jobs[i].law, withDamping(hvs::lawParams(s), damping));
+        jobs[i].sum = hvs::runServo(s, *law, {}, [](const hvs::IterationRow &) { hvs_apps::throwIfInterrupted(); });
       });
       std::ostringstream rows;
       rows << "law,depth,sigma_px,seed," << hvs::summaryCsvHeader() << ",reason\n";
@@ -225,15 +248,21 @@ int main(int argc, char **argv)
       std::cout << "\n" << table << std::flush;
     }
 
+    hvs_apps::throwIfInterrupted();
     if (!no_plot) {
       const std::string path = findPlotScript(script);
       const int rc = runPlot(python, path, out_dir);
       if (rc != 0)
         throw hvs::Exception(vpException::ioError, "plotting failed: " + python + " " + path + " " + out_dir +
                                                        " exited with status " + std::to_string(rc));
-      std::cout << "wrote " << dir << "fig2.png and " << dir << "fig2-extra.png" << std::endl;
+      std::cout << "wrote " << dir << "fig2.png, " << dir << "fig2-extra.png and " << dir << "fig2-damped.png"
+                << std::endl;
     }
   } catch (const vpException &e) {
+    if (hvs_apps::g_signal != 0) { // the workers' Interrupted arrive here rewrapped
+      std::cerr << "hvs-fig2: " << hvs_apps::Interrupted(hvs_apps::g_signal).getStringMessage() << std::endl;
+      return 128 + hvs_apps::g_signal;
+    }
     std::cerr << "hvs-fig2: " << e.getStringMessage() << std::endl;
     return 1;
   }

@@ -3,7 +3,7 @@
 
     /usr/bin/python3 plot_fig2.py DIR
 
-reads DIR/scenario.json and DIR/<law>.csv, writes DIR/fig2.png (D, C, M, K, Ki) and DIR/fig2-extra.png
+reads DIR/scenario.json and DIR/<law>.csv, writes DIR/fig2.png (D, C, M, K, Ki), DIR/fig2-damped.png (C, Ki, DLS, LM, KDLS, KiDLS) and DIR/fig2-extra.png
 (G, N, Ks): one column per law; rows: initial and desired image points (with the image trajectory),
 translational velocity (cm/s), rotational velocity (deg/s), feature errors (px), rank of the control
 matrix, translation error (mm), rotation error (deg). Files are written under a temporary name and
@@ -134,6 +134,8 @@ def main():
         sc = json.load(f)
     plot(out_dir, sc, ["D", "C", "M", "K", "Ki"], "fig2.png")
     plot(out_dir, sc, ["G", "N", "Ks"], "fig2-extra.png")
+    # Beyond the paper: the damped laws next to C and Ki.
+    plot(out_dir, sc, ["C", "Ki", "DLS", "LM", "KDLS", "KiDLS"], "fig2-damped.png")
 
 
 if __name__ == "__main__":

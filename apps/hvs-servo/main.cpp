@@ -1,16 +1,20 @@
 // hvs-servo: one closed-loop run of one control law on a scenario; writes one CSV row per iteration.
 //   hvs-servo --law Ki --depth true --output ki.csv
-// Exit status: 0 done (whatever the servo's outcome), 1 output error, 2 bad option or scenario value.
+// Exit status: 0 done (whatever the servo's outcome, printed as "status ..."), 1 output error, 2 bad option or
+// scenario value, 130 / 143 interrupted by SIGINT / SIGTERM (the output file is then left as it was).
 #include <chrono>
 #include <fstream>
 #include <iostream>
 #include <memory>
+
+#include <sys/stat.h>
 
 #include <CLI/CLI.hpp>
 
 #include <halleyvs/exception.h>
 #include <halleyvs/simulation.h>
 
+#include "interrupt.h"
 #include "scenario_options.h"
 
 int main(int argc, char **argv)
@@ -45,10 +49,14 @@ int main(int argc, char **argv)
     return 2;
   }
 
+  hvs_apps::installInterruptHandler();
   try {
     std::unique_ptr<hvs::AtomicFile> file;
     std::ofstream csv;
     if (!output.empty()) {
+      struct stat st {}; // a folder under the final name would only fail at the rename, after the whole run
+      if (::stat(output.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+        throw hvs::Exception(vpException::ioError, output + ": is a folder, not a file");
       file = std::make_unique<hvs::AtomicFile>(output);
       csv.open(file->tempPath(), std::ios::binary | std::ios::trunc);
       csv << hvs::csvHeader(sc.target_points.size()) << '\n';
@@ -58,6 +66,7 @@ int main(int argc, char **argv)
     hvs::RunOptions opt;
     opt.stop_early = stop_early;
     const hvs::RunSummary m = hvs::runServo(sc, *law, opt, [&](const hvs::IterationRow &row) {
+      hvs_apps::throwIfInterrupted();
       if (csv.is_open())
         csv << hvs::csvRow(row) << '\n';
       if (row.iter % 50 == 0) {
@@ -68,6 +77,7 @@ int main(int argc, char **argv)
         }
       }
     });
+    hvs_apps::throwIfInterrupted();
     if (file) {
       csv.close();
       if (!csv)
@@ -87,6 +97,9 @@ int main(int argc, char **argv)
               << " m/s, |w| " << m.peak_w_dps << " deg/s; max depth error " << m.max_depth_err_mm << " mm\n";
     if (!output.empty())
       std::cout << "wrote " << output << "\n";
+  } catch (const hvs_apps::Interrupted &e) {
+    std::cerr << "hvs-servo: " << e.getStringMessage() << std::endl;
+    return 128 + e.signal();
   } catch (const vpException &e) {
     std::cerr << "hvs-servo: " << e.getStringMessage() << std::endl;
     return 1;

@@ -2,21 +2,34 @@
 // keys. Header-only, for the apps; the checks themselves live in the library (hvs::applyOverrides).
 #pragma once
 
+#include <charconv>
 #include <cstdint>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
 #include <halleyvs/control_law.h>
+#include <halleyvs/exception.h>
 #include <halleyvs/scenario.h>
 
 namespace hvs_apps {
 
+// A decimal integer (optional leading '-', nothing else: CLI11 alone would read "010" as octal 8, "0x10" as 16
+// and "-1" as 2^64 - 1 for an unsigned option). Throws hvs::Exception "<option>: must be <what>, got <text>".
+template <typename T> T parseDecimal(const std::string &text, const std::string &option, const std::string &what)
+{
+  T value{};
+  const char *end = text.data() + text.size();
+  const auto res = std::from_chars(text.data(), end, value);
+  if (text.empty() || res.ec != std::errc() || res.ptr != end)
+    throw hvs::Exception(option + ": must be " + what + ", got " + text);
+  return value;
+}
+
 struct ScenarioOptions {
   std::string scenario_file; // empty: the built-in defaults, which equal data/paper-fig2.json
-  long long iterations = 0;
+  std::string iterations, seed; // integers, parsed by parseDecimal()
   double noise_px = 0.0, lambda = 0.0, lambda1 = 0.0, threshold = 0.0;
-  std::uint64_t seed = 0;
   std::string depth;
   CLI::Option *o_iterations = nullptr, *o_noise = nullptr, *o_seed = nullptr, *o_depth = nullptr,
               *o_lambda = nullptr, *o_lambda1 = nullptr, *o_threshold = nullptr;
@@ -25,9 +38,10 @@ struct ScenarioOptions {
   {
     app.add_option("--scenario", scenario_file,
                    "Scenario JSON file (default: the paper's Section V, built in; identical to data/paper-fig2.json)");
-    o_iterations = app.add_option("--iterations", iterations, "servo.iterations: number of iterations (>= 1)");
+    o_iterations = app.add_option("--iterations", iterations, "servo.iterations: number of iterations (>= 1)")
+                       ->type_name("INT");
     o_noise = app.add_option("--noise-px", noise_px, "noise.sigma_px: image noise std on u and v (px, >= 0)");
-    o_seed = app.add_option("--seed", seed, "noise.seed: seed of the image noise");
+    o_seed = app.add_option("--seed", seed, "noise.seed: seed of the image noise (0 .. 2^64 - 1)")->type_name("UINT");
     o_depth = app.add_option("--depth", depth, "depth: depth used in L and H: true | desired | pose");
     o_lambda = app.add_option("--lambda", lambda, "servo.lambda: gain of every law (> 0)");
     o_lambda1 = app.add_option("--lambda1", lambda1, "servo.lambda1: inner gain of K, Ks, Ki (> 0)");
@@ -40,12 +54,12 @@ struct ScenarioOptions {
   {
     hvs::Scenario sc = scenario_file.empty() ? hvs::Scenario{} : hvs::loadScenario(scenario_file);
     hvs::ScenarioOverrides o;
-    if (o_iterations->count())
-      o.iterations = iterations;
+    if (o_iterations->count()) // any integer: applyOverrides() checks the range
+      o.iterations = parseDecimal<long long>(iterations, "--iterations", "an integer >= 1");
     if (o_noise->count())
       o.noise_px = noise_px;
     if (o_seed->count())
-      o.seed = seed;
+      o.seed = parseDecimal<std::uint64_t>(seed, "--seed", "an integer in [0, 2^64)");
     if (o_depth->count())
       o.depth = depth;
     if (o_lambda->count())

@@ -32,12 +32,20 @@ struct LawParams {
   double lambda = 0.5;         ///< gain of every law (1/s)
   double lambda1 = 1.0;        ///< gain of the inner Newton step of K, K*, Ki (dimensionless)
   double svd_threshold = 1e-4; ///< relative: sv <= threshold * largest count as zero (as vpMatrix::pseudoInverse)
+  /// Damping mu >= 0 of DLS, KDLS, KiDLS (absolute, in the units of the singular values of L, i.e. of L's
+  /// entries: 1/m for the translation columns of image points, 1 for their rotation columns) and of LM
+  /// (dimensionless factor of diag(L^T L)). The other laws ignore it. mu = 0 undamps: the thresholded
+  /// pseudo-inverse again (DLS = C, KDLS = K, KiDLS = Ki). The default sits between sigma_6 <= 6e-4 and
+  /// sigma_5 = 9e-3 of L near the paper's singular goal (test DampedLaws.DefaultDampingSits...).
+  double damping = 3e-3;
 };
 
 /// One iteration's output.
 struct LawResult {
   vpColVector v;               ///< camera twist (vx, vy, vz, wx, wy, wz) in the camera frame, m/s and rad/s
-  vpMatrix control_matrix;     ///< the matrix that is pseudo-inverted (L*, L, (L+L*)/2, K1, K_s, K_s*, K_i; L for G)
+  vpMatrix control_matrix;     ///< the matrix that is (pseudo- or damped-) inverted (L*, L, (L+L*)/2, K1, K_s,
+                               ///< K_s*, K_i; L for G; L for DLS; L^T L + mu diag(L^T L) for LM; the damped
+                               ///< K_s, K_i for KDLS, KiDLS; see laws.h)
   unsigned int rank = 0;       ///< rank of control_matrix under svd_threshold
   vpColVector singular_values; ///< singular values of control_matrix, largest first
 };
@@ -49,14 +57,15 @@ public:
   virtual ~ControlLaw() = default;
   /// Computes the twist for one iteration. Throws hvs::Exception on mismatched sizes or non-finite input.
   virtual LawResult compute(const ServoState &state) const = 0;
-  /// The name accepted by makeLaw() ("D", "C", "M", "G", "N", "K", "Ks", "Ki").
+  /// The name accepted by makeLaw() ("D", "C", "M", "G", "N", "K", "Ks", "Ki", "DLS", "LM", "KDLS", "KiDLS").
   virtual std::string name() const = 0;
 };
 
 /// Builds the law called `name` (one of lawNames()). Throws hvs::Exception listing the valid names otherwise.
 std::unique_ptr<ControlLaw> makeLaw(const std::string &name, const LawParams &params = {});
 
-/// The names makeLaw() accepts, in the paper's order: D, C, M, G, N, K, Ks, Ki.
+/// The names makeLaw() accepts: the paper's D, C, M, G, N, K, Ks, Ki in its order, then the damped laws
+/// DLS, LM, KDLS, KiDLS (the paper's future work).
 std::vector<std::string> lawNames();
 
 /**
@@ -69,7 +78,8 @@ std::vector<std::string> lawNames();
 void validateServoState(const ServoState &state, const std::string &who = "hvs::validateServoState");
 
 /**
- * @brief Checks gains: lambda and lambda1 finite and > 0, svd_threshold finite and in (0, 1).
+ * @brief Checks gains: lambda and lambda1 finite and > 0, svd_threshold finite and in (0, 1), damping finite
+ *        and >= 0.
  *
  * Throws hvs::Exception whose message starts with `who` and names the field and its value.
  */

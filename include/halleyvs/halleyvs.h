@@ -7,6 +7,7 @@
 #include <halleyvs/control_law.h>
 #include <halleyvs/exception.h>
 #include <halleyvs/laws.h>
+#include <halleyvs/numerical_features.h>
 #include <halleyvs/point_features.h>
 #include <halleyvs/pose_estimator.h>
 #include <halleyvs/scenario.h>

@@ -7,11 +7,13 @@
  * are the 6 x 6 Hessians of feature i at s and at s*. A^+ is the Moore-Penrose pseudo-inverse in which
  * the singular values <= svd_threshold * (largest) count as zero, as in ViSP's vpMatrix::pseudoInverse().
  * Every law returns v = -lambda A^+ b for its control matrix A (LawResult::control_matrix), except the
- * gradient, which does not invert anything.
+ * gradient, which does not invert anything, and the damped laws at the end (DLS, KDLS, KiDLS: damped inverse
+ * A^#_mu in place of A^+; LM).
  *
  * Gains come from LawParams in the constructor, which throws hvs::Exception if lambda or lambda1 is not
- * finite and > 0 or svd_threshold is not finite and in (0, 1). compute() throws hvs::Exception on an
- * inconsistent or non-finite ServoState (see validateServoState()); a singular matrix is not an error.
+ * finite and > 0, svd_threshold is not finite and in (0, 1), or damping is not finite and >= 0. compute() throws
+ * hvs::Exception on an inconsistent or non-finite ServoState (see validateServoState()); a singular matrix is not
+ * an error.
  */
 #pragma once
 
@@ -137,6 +139,80 @@ public:
   explicit LawKi(const LawParams &params = {});
   LawResult compute(const ServoState &state) const override;
   std::string name() const override { return "Ki"; }
+};
+
+// ---------------------------------------------------------------------------------------------
+// Damped laws (the paper's conclusion: "combining Halley's method with the damped-least-squares method").
+// A^#_mu = A^T (A A^T + mu^2 I)^-1 = (A^T A + mu^2 I)^-1 A^T = sum_i sigma_i / (sigma_i^2 + mu^2) v_i u_i^T is the
+// damped inverse of A = sum_i sigma_i u_i v_i^T, computed from the SVD; |A^#_mu b| <= |b| / (2 mu) for any A,
+// singular or not. mu = LawParams::damping; with mu = 0, A^#_0 is the thresholded A^+ of the laws above.
+// The threshold only counts the rank reported (LawResult::rank) when mu > 0; it solves nothing.
+
+/**
+ * @brief DLS, damped least squares (Wampler 1986; Nakamura & Hanafusa 1986; paper refs. [16], [12]):
+ *
+ *     v = -lambda L^#_mu e = -lambda L^T (L L^T + mu^2 I)^-1 e.
+ *
+ * Control matrix L (its rank and singular values). |v| <= lambda |e| / (2 mu). mu = 0: C.
+ */
+class LawDLS final : public ParametrizedLaw
+{
+public:
+  explicit LawDLS(const LawParams &params = {});
+  LawResult compute(const ServoState &state) const override;
+  std::string name() const override { return "DLS"; }
+};
+
+/**
+ * @brief LM, Levenberg-Marquardt (Marquardt's scaling of the damping by the diagonal):
+ *
+ *     v = -lambda (L^T L + mu diag(L^T L))^+ L^T e,
+ *
+ * mu dimensionless. Control matrix A = L^T L + mu diag(L^T L) (6 x 6, as K1 of N), pseudo-inverted under the
+ * threshold like K1, but computed from the SVD of the stacked [L ; sqrt(mu) diag(|L column j|)], whose
+ * condition number is the square root of A's. A is regular for mu > 0 unless a column of L is zero.
+ * mu = 0: (L^T L)^+ L^T e, i.e. C with the threshold applied to the squared singular values.
+ */
+class LawLM final : public ParametrizedLaw
+{
+public:
+  explicit LawLM(const LawParams &params = {});
+  LawResult compute(const ServoState &state) const override;
+  std::string name() const override { return "LM"; }
+};
+
+/**
+ * @brief KDLS, Halley with damped least squares: K (eq. 10) with both pseudo-inverses damped,
+ *
+ *     w = L^#_mu e                                     (inner Newton step, damped: v1 = -lambda1 w)
+ *     K_mu = L - (lambda1/2) [ w^T H_1 ; ... ; w^T H_k ]
+ *     v = -lambda K_mu^#_mu e                          (outer inverse, damped).
+ *
+ * Control matrix K_mu. |v| <= lambda |e| / (2 mu). mu = 0: K.
+ */
+class LawKDLS final : public ParametrizedLaw
+{
+public:
+  explicit LawKDLS(const LawParams &params = {});
+  LawResult compute(const ServoState &state) const override;
+  std::string name() const override { return "KDLS"; }
+};
+
+/**
+ * @brief KiDLS, Ki (eq. 13) with both kinds of inverse damped,
+ *
+ *     L_i^# = L_i^T / (|L_i|^2 + mu^2)                  (damped inverse of the 1 x 6 row L_i, inner)
+ *     K_i,mu = L - (lambda1/2) [ e_1 L_1^{#T} H_1 ; ... ; e_k L_k^{#T} H_k ]
+ *     v = -lambda K_i,mu^#_mu e                         (outer inverse, damped).
+ *
+ * Control matrix K_i,mu. |v| <= lambda |e| / (2 mu). mu = 0: Ki.
+ */
+class LawKiDLS final : public ParametrizedLaw
+{
+public:
+  explicit LawKiDLS(const LawParams &params = {});
+  LawResult compute(const ServoState &state) const override;
+  std::string name() const override { return "KiDLS"; }
 };
 
 } // namespace hvs

@@ -31,6 +31,13 @@ void checkVector(const vpColVector &c, const char *name, const char *who)
       fail(who, vpException::badValue, std::string(name) + "[" + std::to_string(i) + "] = " + number(c[i]));
 }
 
+// The fast path of the checks below: no message is built unless something is wrong (building the names of
+// the twelve Hessians cost a quarter of law C).
+bool allFinite(const vpMatrix &A)
+{
+  return Eigen::Map<const Eigen::ArrayXd>(A.data, A.size()).allFinite(); // vectorised
+}
+
 void checkMatrix(const vpMatrix &A, const std::string &name, const char *who)
 {
   const unsigned int n = A.size();
@@ -52,7 +59,8 @@ void checkInteraction(const vpMatrix &A, const char *name, unsigned int k, const
     fail(who, vpException::dimensionError,
          std::string(name) + " is " + dims(A) + ", expected " + std::to_string(k) +
              " x 6 (k x 6, k = " + std::to_string(k) + " features in s)");
-  checkMatrix(A, name, who);
+  if (!allFinite(A))
+    checkMatrix(A, name, who);
 }
 
 void checkHessians(const std::vector<vpMatrix> &H, const char *name, unsigned int k, const char *who)
@@ -62,6 +70,8 @@ void checkHessians(const std::vector<vpMatrix> &H, const char *name, unsigned in
          std::string(name) + " has " + std::to_string(H.size()) + " Hessians, expected " + std::to_string(k) +
              " (one per feature of s)");
   for (unsigned int i = 0; i < k; ++i) {
+    if (H[i].getRows() == 6 && H[i].getCols() == 6 && allFinite(H[i]))
+      continue;
     const std::string hi = std::string(name) + "[" + std::to_string(i) + "]";
     if (H[i].getRows() != 6 || H[i].getCols() != 6)
       fail(who, vpException::dimensionError, hi + " is " + dims(H[i]) + ", expected 6 x 6");
@@ -102,6 +112,9 @@ void checkParams(const LawParams &params, const char *who)
   const double t = params.svd_threshold;
   if (!std::isfinite(t) || t <= 0.0 || t >= 1.0)
     fail(who, vpException::badValue, "svd_threshold must be finite and in (0, 1), got svd_threshold = " + number(t));
+  const double mu = params.damping;
+  if (!std::isfinite(mu) || mu < 0.0)
+    fail(who, vpException::badValue, "damping must be finite and >= 0, got damping = " + number(mu));
 }
 
 LawResult makeResult(const Vector6 &x, double lambda, const Eigen::Ref<const RowMatrixX6> &A, unsigned int rank,
