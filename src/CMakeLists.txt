@@ -22,6 +22,7 @@ add_library(halleyvs
   pose_estimator.cpp
   scenario.cpp
   simulation.cpp
+  sweep.cpp
 )
 add_library(halleyvs::halleyvs ALIAS halleyvs)
 

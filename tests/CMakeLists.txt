@@ -19,6 +19,7 @@ halleyvs_add_test(test_scenario test_scenario.cpp)
 target_compile_definitions(test_scenario PRIVATE HVS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 halleyvs_add_test(test_simulation test_simulation.cpp)
 target_compile_definitions(test_simulation PRIVATE HVS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+halleyvs_add_test(test_sweep test_sweep.cpp)
 halleyvs_add_test(test_adversarial test_adversarial.cpp)
 
 # Closed-loop study of the pose estimators (a program, not a ctest); options in the header of pose_study.cpp.
@@ -203,3 +204,33 @@ if(TARGET hvs-bench)
   set_tests_properties(app.hvs-bench PROPERTIES LABELS app TIMEOUT 120)
 endif()
 
+# hvs-sweep: threads, shards and merge give the same CSV byte for byte; bad options and merge inputs exit 2.
+if(TARGET hvs-sweep)
+  add_test(NAME apps.sweep
+    COMMAND ${CMAKE_COMMAND} -DSWEEP=$<TARGET_FILE:hvs-sweep> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/apps_sweep -DPLOT=ON
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_app.cmake)
+  set_tests_properties(apps.sweep PROPERTIES LABELS apps TIMEOUT 300)
+  set(hvs_bad_sweep
+    "radii|--radii-mm,1,--radii-mm,-1|^hvs-sweep: --radii-mm: each radius must be a finite number >= 0, got -1$"
+    "radii_text|--radii-mm,abc|--radii-mm"
+    "angles|--angles-deg,180|--angles-deg: each angle must be a finite number in .0, 180., got 180"
+    "laws|--laws,D,--laws,X|--laws: unknown law 'X'"
+    "poses|--poses,0|--poses: must be an integer in .1, 1000000., got 0"
+    "seeds|--seeds,0|--seeds: must be an integer in .1, 1000000., got 0"
+    "threads|--threads,0|--threads: must be an integer >= 1, got 0"
+    "iterations|--max-iterations,0|--max-iterations: must be an integer >= 1, got 0"
+    "shard|--shard,4/3|--shard: expected i/n with 1 <= i <= n, got '4/3'"
+    "noise|--noise-px,-1|--noise-px: must be a finite number >= 0, got -1"
+    "tolerance|--t-tol-mm,0|--t-tol-mm: must be a finite number > 0, got 0")
+  foreach(case IN LISTS hvs_bad_sweep)
+    string(REPLACE "|" ";" parts "${case}")
+    list(GET parts 0 name)
+    list(GET parts 1 args)
+    list(GET parts 2 expect)
+    add_test(NAME apps.bad_input.sweep.${name}
+      COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hvs-sweep> "-DARGS=${args},--output,@OUT@" "-DEXPECT=${expect}"
+              -DWORK=${CMAKE_CURRENT_BINARY_DIR}/apps_bad/sweep_${name}
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/test_apps_bad_input.cmake)
+    set_tests_properties(apps.bad_input.sweep.${name} PROPERTIES LABELS apps)
+  endforeach()
+endif()

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <halleyvs/simulation.h>
+#include <halleyvs/sweep.h>
 
 namespace hvs_apps {
 
@@ -16,15 +17,7 @@ struct SeedGroup {
   std::vector<hvs::RunSummary> runs;
 };
 
-// Percentile p in [0, 1] by linear interpolation between order statistics (R's type 7).
-inline double percentile(std::vector<double> v, double p)
-{
-  std::sort(v.begin(), v.end());
-  const double h = (static_cast<double>(v.size()) - 1.0) * p;
-  const std::size_t lo = static_cast<std::size_t>(h);
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (h - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
+using hvs::percentile; // R's type 7, in the library (halleyvs/sweep.h) with the sweep's other statistics
 
 // One row per group: median, 10th and 90th percentiles of the final errors and of the peaks, the fraction
 // of iterations at rank 6, and the count of each status.

@@ -12,4 +12,5 @@
 #include <halleyvs/pose_estimator.h>
 #include <halleyvs/scenario.h>
 #include <halleyvs/simulation.h>
+#include <halleyvs/sweep.h>
 #include <halleyvs/version.h>

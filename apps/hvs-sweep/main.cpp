@@ -1,0 +1,307 @@
+// hvs-sweep: the convergence domain of the laws, by Monte Carlo (see include/halleyvs/sweep.h).
+//   hvs-sweep --radii-mm 1,2,5 --angles-deg 0.5,1 --poses 4 --output sweep.csv
+//   hvs-sweep --shard 2/3 ... --output part2.csv;  hvs-sweep merge part1.csv part2.csv part3.csv --output sweep.csv
+// Writes FILE.csv (one row per run), and for a whole sweep FILE-summary.csv, FILE-rate.png, FILE-errors.png.
+// Exit status: 0 done, 1 output or plotting error, 2 bad option, scenario value or merge input (before any work).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+
+#include <halleyvs/control_law.h>
+#include <halleyvs/exception.h>
+#include <halleyvs/sweep.h>
+
+#include "../hvs-servo/scenario_options.h"
+
+namespace {
+
+struct PlotOptions {
+  std::string python = "/usr/bin/python3", script;
+  bool no_plot = false;
+  void add(CLI::App &app)
+  {
+    app.add_option("--python", python, "Interpreter with matplotlib (Debian's own)")->capture_default_str();
+    app.add_option("--plot-script", script, "plot_sweep.py (default: installed share/halleyvs, else the source tree)");
+    app.add_flag("--no-plot", no_plot, "Write the CSVs only");
+  }
+  void check() const
+  {
+    if (!no_plot && access(python.c_str(), X_OK) != 0)
+      throw hvs::Exception("--python: not an executable file, got " + python);
+  }
+};
+
+std::string findPlotScript(const std::string &given)
+{
+  if (!given.empty())
+    return given;
+  char exe[4096];
+  const ssize_t n = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
+  if (n > 0) {
+    std::string dir(exe, static_cast<std::size_t>(n));
+    dir = dir.substr(0, dir.find_last_of('/'));
+    const std::string installed = dir + "/../" HVS_INSTALL_DATADIR "/halleyvs/plot_sweep.py";
+    if (access(installed.c_str(), R_OK) == 0)
+      return installed;
+  }
+  return HVS_SOURCE_PLOT_SCRIPT;
+}
+
+std::string readFile(const std::string &path)
+{
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw hvs::Exception(vpException::ioError, path + ": cannot read the file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string stemOf(const std::string &csv)
+{
+  return csv.size() > 4 && csv.compare(csv.size() - 4, 4, ".csv") == 0 ? csv.substr(0, csv.size() - 4) : csv;
+}
+
+// Writes STEM-summary.csv from the CSV text as written (so a merged sweep gives the same summary), then the plots.
+void writeSummaryAndPlots(const std::string &csv_path, const std::string &csv_text, const PlotOptions &po)
+{
+  const std::string stem = stemOf(csv_path);
+  const hvs::SweepFile f = hvs::parseSweepCsv(csv_text, csv_path);
+  hvs::writeFileAtomically(stem + "-summary.csv", f.metadata + "\n" + hvs::sweepSummaryCsv(f.rows));
+  std::cout << "wrote " << csv_path << " and " << stem << "-summary.csv" << std::endl;
+  if (po.no_plot)
+    return;
+  const std::string script = findPlotScript(po.script);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl(po.python.c_str(), po.python.c_str(), script.c_str(), csv_path.c_str(), (stem + "-summary.csv").c_str(),
+          stem.c_str(), static_cast<char *>(nullptr));
+    std::perror(("hvs-sweep: cannot run " + po.python).c_str());
+    _exit(127);
+  }
+  int status = 0;
+  const bool ok = pid > 0 && waitpid(pid, &status, 0) >= 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  if (!ok)
+    throw hvs::Exception(vpException::ioError, "plotting failed: " + po.python + " " + script + " " + csv_path);
+  std::cout << "wrote " << stem << "-rate.png and " << stem << "-errors.png" << std::endl;
+}
+
+// Progress on stderr: a bar on a terminal, a plain line every 10 s otherwise.
+class Progress
+{
+public:
+  Progress() : tty_(isatty(STDERR_FILENO) != 0), t0_(std::chrono::steady_clock::now()), last_(t0_) {}
+  void operator()(std::size_t done, std::size_t total)
+  {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - t0_).count();
+    const double rate = s > 0.0 ? static_cast<double>(done) / s : 0.0;
+    const double left = rate > 0.0 ? static_cast<double>(total - done) / rate : 0.0;
+    char line[160];
+    if (tty_) {
+      const int width = 30, full = total ? static_cast<int>(width * done / total) : width;
+      std::snprintf(line, sizeof(line), "\r[%s%s] %zu/%zu runs, %.1f runs/s, %s left ", std::string(full, '#').c_str(),
+                    std::string(width - full, '.').c_str(), done, total, rate, clock(left).c_str());
+      std::cerr << line << (done == total ? "\n" : "") << std::flush;
+    } else if (now - last_ >= std::chrono::seconds(10) || done == total) {
+      std::snprintf(line, sizeof(line), "hvs-sweep: %zu / %zu runs, %.1f runs/s, %s left", done, total, rate,
+                    clock(left).c_str());
+      std::cerr << line << std::endl;
+      last_ = now;
+    }
+  }
+
+private:
+  static std::string clock(double s)
+  {
+    const long t = std::lround(s);
+    char b[32];
+    std::snprintf(b, sizeof(b), "%ld:%02ld", t / 60, t % 60);
+    return b;
+  }
+  bool tty_;
+  std::chrono::steady_clock::time_point t0_, last_;
+};
+
+} // namespace
+
+int main(int argc, char **argv)
+{
+  CLI::App app{"hvs-sweep: Monte Carlo sweep of the convergence domain of the control laws: initial poses in shells "
+               "(translation radius x rotation angle) around the desired pose, every law from each, one CSV row per "
+               "run, a summary (convergence rate with 95 % Wilson intervals, final errors) and plots. --seed S seeds "
+               "both the initial poses and the image noise."};
+  hvs_apps::ScenarioOptions so;
+  so.add(app);
+  hvs::SweepConfig cfg;
+  cfg.laws = hvs::lawNames();
+  long long poses = cfg.poses, seeds = cfg.seeds, max_iterations = 0;
+  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::string output, shard_text;
+  PlotOptions po;
+  app.add_option("--laws", cfg.laws, "Laws, comma-separated (default: all of hvs::lawNames())")->delimiter(',');
+  app.add_option("--radii-mm", cfg.radii_mm, "Translation radii of the shells (mm), comma-separated")
+      ->delimiter(',')
+      ->capture_default_str();
+  app.add_option("--angles-deg", cfg.angles_deg, "Rotation angles of the shells (deg), comma-separated")
+      ->delimiter(',')
+      ->capture_default_str();
+  app.add_option("--poses", poses, "Initial poses per shell (>= 1)")->capture_default_str();
+  app.add_option("--seeds", seeds, "Noise seeds per pose (>= 1)")->capture_default_str();
+  auto *o_max = app.add_option("--max-iterations", max_iterations, "Same as --iterations: iterations per run (>= 1)");
+  app.add_option("--t-tol-mm", cfg.criteria.t_tol_mm, "Translation tolerance of 'converged' (mm)")
+      ->capture_default_str();
+  app.add_option("--r-tol-deg", cfg.criteria.r_tol_deg, "Rotation tolerance of 'converged' (deg)")
+      ->capture_default_str();
+  bool full_length = false;
+  app.add_flag("--full-length", full_length, "Run every run to the last iteration (default: stop once decided)");
+  app.add_option("--threads", threads, "Worker threads (>= 1; default: all cores)")->capture_default_str();
+  app.add_option("--output", output, "Runs CSV (written to a temporary file, renamed when complete)");
+  app.add_option("--shard", shard_text, "Run only part i of n (i/n, 1 <= i <= n); join the parts with 'merge'");
+  po.add(app);
+
+  std::vector<std::string> inputs;
+  std::string merge_output;
+  PlotOptions merge_po;
+  CLI::App *merge = app.add_subcommand("merge", "Join the shard files of one sweep into the file of the whole sweep "
+                                                "(byte for byte), with its summary and plots");
+  merge->add_option("files", inputs, "Shard files (each part 1..n exactly once)")->required();
+  merge->add_option("--output", merge_output, "Merged CSV")->required();
+  merge_po.add(*merge);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp &e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError &e) {
+    std::cerr << "hvs-sweep: " << e.what() << std::endl;
+    return 2;
+  }
+
+  if (*merge) {
+    try {
+      merge_po.check();
+    } catch (const vpException &e) {
+      std::cerr << "hvs-sweep: " << e.getStringMessage() << std::endl;
+      return 2;
+    }
+    std::string text;
+    try { // reading and checking the inputs: nothing is written if they are wrong (exit 2)
+      std::vector<std::pair<std::string, std::string>> files;
+      for (const auto &p : inputs)
+        files.emplace_back(p, readFile(p));
+      text = hvs::mergeSweepCsvs(files);
+    } catch (const vpException &e) {
+      std::cerr << "hvs-sweep: merge: " << e.getStringMessage() << std::endl;
+      return 2;
+    }
+    try {
+      hvs::writeFileAtomically(merge_output, text);
+      writeSummaryAndPlots(merge_output, text, merge_po);
+    } catch (const vpException &e) {
+      std::cerr << "hvs-sweep: merge: " << e.getStringMessage() << std::endl;
+      return 1;
+    }
+    return 0;
+  }
+
+  hvs::Scenario sc;
+  hvs::Shard shard;
+  try {
+    sc = so.load();
+    if (o_max->count()) {
+      hvs::ScenarioOverrides o;
+      o.iterations = max_iterations;
+      try {
+        hvs::applyOverrides(sc, o);
+      } catch (const vpException &e) {
+        std::string m = e.getStringMessage();
+        const std::string from = "--iterations";
+        if (m.compare(0, from.size(), from) == 0)
+          m = "--max-iterations" + m.substr(from.size());
+        throw hvs::Exception(m);
+      }
+    }
+    if (poses < 1 || poses > 1000000)
+      throw hvs::Exception("--poses: must be an integer in [1, 1000000], got " + std::to_string(poses));
+    if (seeds < 1 || seeds > 1000000)
+      throw hvs::Exception("--seeds: must be an integer in [1, 1000000], got " + std::to_string(seeds));
+    cfg.poses = static_cast<unsigned int>(poses);
+    cfg.seeds = static_cast<unsigned int>(seeds);
+    cfg.seed = sc.noise.seed;
+    cfg.stop_early = !full_length;
+    hvs::validateSweepConfig(cfg);
+    if (threads < 1)
+      throw hvs::Exception("--threads: must be an integer >= 1, got " + std::to_string(threads));
+    if (output.empty())
+      throw hvs::Exception("--output: required (the runs CSV)");
+    if (!shard_text.empty())
+      shard = hvs::parseShard(shard_text);
+    if (shard.count == 1)
+      po.check();
+  } catch (const vpException &e) {
+    std::cerr << "hvs-sweep: " << e.getStringMessage() << std::endl;
+    return 2;
+  }
+
+  try {
+    hvs::AtomicFile file(output); // fails now, before the work, if the folder is not writable
+    const std::size_t total = hvs::sweepRunCount(cfg);
+    std::cout << "sweep: " << total << " runs (" << hvs::sweepShells(cfg).size() << " shells x " << cfg.poses
+              << " poses x " << cfg.seeds << " seeds x " << cfg.laws.size() << " laws), depth "
+              << hvs::toString(sc.depth) << ", noise " << sc.noise.sigma_px << " px, at most " << sc.servo.iterations
+              << " iterations" << (cfg.stop_early ? " (each stops once decided)" : " (full length)")
+              << "; converged: within " << cfg.criteria.t_tol_mm << " mm and " << cfg.criteria.r_tol_deg
+              << " deg for " << cfg.criteria.hold << " iterations";
+    if (shard.count > 1)
+      std::cout << "; shard " << shard.index << "/" << shard.count;
+    std::cout << "; " << threads << " threads" << std::endl;
+    Progress progress;
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t c0 = std::clock();
+    const std::vector<hvs::SweepRow> rows =
+        hvs::runSweep(sc, cfg, shard, static_cast<unsigned int>(threads),
+                      [&](std::size_t done, std::size_t n) { progress(done, n); });
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC; // all threads
+    std::size_t iterations = 0;
+    for (const auto &r : rows)
+      iterations += r.iterations;
+    const std::string text = hvs::sweepCsv(hvs::sweepMetadata(sc, cfg), shard, rows);
+    {
+      std::ofstream out(file.tempPath(), std::ios::binary | std::ios::trunc);
+      out << text;
+      out.close();
+      if (!out)
+        throw hvs::Exception(vpException::ioError, output + ": write failed");
+    }
+    file.commit();
+    char timing[256];
+    std::snprintf(timing, sizeof(timing),
+                  "%zu runs, %zu iterations in %.1f s on %d threads: %.2f runs/s (%.2f per thread); CPU %.1f s: "
+                  "%.2f runs per CPU second, %.0f us per iteration",
+                  rows.size(), iterations, seconds, threads, rows.size() / seconds, rows.size() / seconds / threads,
+                  cpu, rows.size() / cpu, iterations ? 1e6 * cpu / static_cast<double>(iterations) : 0.0);
+    std::cout << timing << std::endl;
+    if (shard.count > 1)
+      std::cout << "wrote " << output << " (shard " << shard.index << "/" << shard.count
+                << "; join the parts with hvs-sweep merge)" << std::endl;
+    else
+      writeSummaryAndPlots(output, text, po);
+  } catch (const vpException &e) {
+    std::cerr << "hvs-sweep: " << e.getStringMessage() << std::endl;
+    return 1;
+  }
+  return 0;
+}
