@@ -26,16 +26,12 @@
 #include <halleyvs/point_features.h>
 #include <halleyvs/pose_estimator.h>
 
+#include "splitmix.h"
+
 namespace hvs {
 namespace {
 
-std::uint64_t splitmix64(std::uint64_t x)
-{
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
+using detail::splitmix64;
 
 // Pairs of standard normals by Box-Muller from the 53 high bits of mt19937_64 (fully specified).
 class GaussianPairs

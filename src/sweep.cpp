@@ -19,16 +19,12 @@
 #include <halleyvs/control_law.h>
 #include <halleyvs/exception.h>
 
+#include "splitmix.h"
+
 namespace hvs {
 namespace {
 
-std::uint64_t mix(std::uint64_t x)
-{
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
+using detail::splitmix64;
 
 // The splitmix64 sequence: state += golden ratio, output mix of the state.
 class SplitMix
@@ -37,7 +33,7 @@ public:
   explicit SplitMix(std::uint64_t state) : state_(state) {}
   double uniform() // [0, 1), 53 bits
   {
-    const std::uint64_t x = mix(state_);
+    const std::uint64_t x = splitmix64(state_);
     state_ += 0x9E3779B97F4A7C15ull;
     return static_cast<double>(x >> 11) * (1.0 / 9007199254740992.0);
   }
@@ -191,7 +187,8 @@ std::vector<Shell> sweepShells(const SweepConfig &c)
 vpHomogeneousMatrix sampleInitialPose(const vpHomogeneousMatrix &cdMo, const Shell &s, std::uint64_t seed,
                                       std::size_t shell, std::size_t pose)
 {
-  SplitMix rng(mix(mix(mix(seed) ^ static_cast<std::uint64_t>(shell)) ^ static_cast<std::uint64_t>(pose)));
+  const std::uint64_t shell_stream = splitmix64(splitmix64(seed) ^ static_cast<std::uint64_t>(shell));
+  SplitMix rng(splitmix64(shell_stream ^ static_cast<std::uint64_t>(pose)));
   const std::array<double, 3> u = rng.direction(), w = rng.direction();
   const double r = s.radius_mm / 1000.0, a = vpMath::rad(s.angle_deg);
   const vpHomogeneousMatrix cdMc(vpTranslationVector(r * u[0], r * u[1], r * u[2]),
