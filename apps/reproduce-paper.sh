@@ -41,7 +41,7 @@ echo "== final translation error (mm), median [p10, p90] (converged runs of 20),
 
 # The README shows the figures from docs/: keep them in step with the last reproduction.
 mkdir -p docs
-cp results/fig2/fig2.png results/fig2/fig2-extra.png results/fig2/initial.png results/fig2/desired.png \
+cp results/fig2/fig2.png results/fig2/fig2-extra.png results/fig2/fig2-damped.png results/fig2/initial.png results/fig2/desired.png \
    results/noise/noise.png docs/
 echo
-echo "figures: results/fig2/fig2.png (copied to docs/), results/fig2/fig2-extra.png; per-law CSVs and seeds.csv in results/fig2/"
+echo "figures: results/fig2/fig2.png, fig2-extra.png, fig2-damped.png (copied to docs/); per-law CSVs and seeds.csv in results/fig2/"

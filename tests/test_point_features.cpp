@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include <visp3/core/vpExponentialMap.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpPoint.h>
@@ -194,6 +195,50 @@ TEST(SingularConfiguration, AnyOpticalCentreOnTheCylinderHasRank5)
     const vpRotationMatrix oRc(vpThetaUVector(urot(rng), urot(rng), urot(rng)));
     EXPECT_LT(conditionRatio(cameraAt(C, oRc)), 1e-10) << "phi = " << phi << ", h = " << h;
   }
+}
+
+// At the singular goal the image is insensitive to the null twist n of L* at first order: moving the
+// camera by exp(d n) changes the image as d^2 (not d). This is why no law can get the camera within about a
+// millimetre of this goal from the image (README, "Why no law gets within a millimetre").
+TEST(SingularConfiguration, NullTwistMovesTheImageOnlyAtSecondOrder)
+{
+  const vpHomogeneousMatrix cdMo(0, 0, 0.5, 0, 0, 0);
+  std::vector<hvs::ImagePoint> pts;
+  for (vpPoint p : paperTarget()) {
+    p.track(cdMo);
+    pts.push_back({p.get_x(), p.get_y(), p.get_Z()});
+  }
+  vpMatrix L = hvs::stackPointFeatures(pts).L, V;
+  vpColVector sv;
+  L.svd(sv, V); // ViSP: sv unsorted in general; take the column of the smallest one
+  unsigned int k = 0;
+  for (unsigned int i = 1; i < 6; ++i)
+    if (sv[i] < sv[k])
+      k = i;
+  const vpColVector n = V.getCol(k);
+  auto rmsPx = [&](double d) {
+    const vpHomogeneousMatrix cMo = vpExponentialMap::direct(n, d).inverse() * cdMo;
+    double sum = 0.0;
+    for (size_t i = 0; i < paperTarget().size(); ++i) {
+      vpPoint p = paperTarget()[i];
+      p.track(cMo);
+      sum += std::pow(800.0 * (p.get_x() - pts[i].x), 2) + std::pow(800.0 * (p.get_y() - pts[i].y), 2);
+    }
+    return std::sqrt(sum / 6.0);
+  };
+  const double small = rmsPx(0.003), large = rmsPx(0.03);
+  // Quadratic: 10 times the motion, 100 times the image change (a first-order change would give 10).
+  EXPECT_NEAR(large / small, 100.0, 5.0);
+  // 0.003 along the unit twist is 1.35 mm and 0.15 deg of camera motion: 1e-4 px RMS in the image.
+  EXPECT_LT(small, 2e-4);
+  EXPECT_GT(small, 5e-5);
+  // A generic twist of the same size moves the image at first order, by about a pixel.
+  vpColVector g(6, 0.0);
+  g[0] = 1.0;
+  const vpHomogeneousMatrix cMo = vpExponentialMap::direct(g, 0.00135).inverse() * cdMo;
+  vpPoint p = paperTarget()[0];
+  p.track(cMo);
+  EXPECT_GT(800.0 * std::fabs(p.get_x() - pts[0].x), 1.0);
 }
 
 TEST(SingularConfiguration, OffTheCylinderHasRank6)
