@@ -28,6 +28,7 @@
 #include <halleyvs/simulation.h>
 
 #include "../hvs-servo/interrupt.h"
+#include "../hvs-servo/plot_script.h"
 #include "../hvs-servo/scenario_options.h"
 #include "seed_stats.h"
 
@@ -72,22 +73,6 @@ void parallelFor(std::size_t count, unsigned int threads, const std::string &wha
   for (const auto &e : errors)
     if (!e.empty())
       throw hvs::Exception(vpException::fatalError, e);
-}
-
-std::string findPlotScript(const std::string &given)
-{
-  if (!given.empty())
-    return given;
-  char exe[4096];
-  const ssize_t n = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
-  if (n > 0) {
-    std::string dir(exe, static_cast<std::size_t>(n));
-    dir = dir.substr(0, dir.find_last_of('/'));
-    const std::string installed = dir + "/../" HVS_INSTALL_DATADIR "/halleyvs/plot_fig2.py";
-    if (access(installed.c_str(), R_OK) == 0)
-      return installed;
-  }
-  return HVS_SOURCE_PLOT_SCRIPT;
 }
 
 int runPlot(const std::string &python, const std::string &script, const std::string &dir)
@@ -250,7 +235,7 @@ int main(int argc, char **argv)
 
     hvs_apps::throwIfInterrupted();
     if (!no_plot) {
-      const std::string path = findPlotScript(script);
+      const std::string path = hvs_apps::findPlotScript(script, "plot_fig2.py");
       const int rc = runPlot(python, path, out_dir);
       if (rc != 0)
         throw hvs::Exception(vpException::ioError, "plotting failed: " + python + " " + path + " " + out_dir +

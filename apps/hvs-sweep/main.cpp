@@ -22,6 +22,7 @@
 #include <halleyvs/exception.h>
 #include <halleyvs/sweep.h>
 
+#include "../hvs-servo/plot_script.h"
 #include "../hvs-servo/scenario_options.h"
 
 namespace {
@@ -41,22 +42,6 @@ struct PlotOptions {
       throw hvs::Exception("--python: not an executable file, got " + python);
   }
 };
-
-std::string findPlotScript(const std::string &given)
-{
-  if (!given.empty())
-    return given;
-  char exe[4096];
-  const ssize_t n = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
-  if (n > 0) {
-    std::string dir(exe, static_cast<std::size_t>(n));
-    dir = dir.substr(0, dir.find_last_of('/'));
-    const std::string installed = dir + "/../" HVS_INSTALL_DATADIR "/halleyvs/plot_sweep.py";
-    if (access(installed.c_str(), R_OK) == 0)
-      return installed;
-  }
-  return HVS_SOURCE_PLOT_SCRIPT;
-}
 
 std::string readFile(const std::string &path)
 {
@@ -82,7 +67,7 @@ void writeSummaryAndPlots(const std::string &csv_path, const std::string &csv_te
   std::cout << "wrote " << csv_path << " and " << stem << "-summary.csv" << std::endl;
   if (po.no_plot)
     return;
-  const std::string script = findPlotScript(po.script);
+  const std::string script = hvs_apps::findPlotScript(po.script, "plot_sweep.py");
   const pid_t pid = fork();
   if (pid == 0) {
     execl(po.python.c_str(), po.python.c_str(), script.c_str(), csv_path.c_str(), (stem + "-summary.csv").c_str(),
