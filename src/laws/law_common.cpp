@@ -145,6 +145,25 @@ RowMatrixX6 halleyMatrix(const Eigen::Ref<const RowMatrixX6> &A, const std::vect
   return K;
 }
 
+RowMatrixX6 rowwiseHalleyMatrix(const Eigen::Ref<const RowMatrixX6> &L, const std::vector<vpMatrix> &H,
+                                const Eigen::Ref<const Eigen::VectorXd> &e, double lambda1, double mu2)
+{
+  const Eigen::Index k = L.rows();
+  const double half = 0.5 * lambda1;
+  RowMatrixX6 K(k, 6);
+  for (Eigen::Index i = 0; i < k; ++i) {
+    // With mu2 = 0 the only singular value |L_i| of the row is never <= threshold * |L_i| unless it is zero,
+    // so the SVD threshold changes nothing here.
+    const double den = L.row(i).squaredNorm() + mu2;
+    K.row(i) = L.row(i);
+    if (den > 0.0) {
+      const Vector6 wi = L.row(i).transpose() * (e[i] / den); // L_i^+ e_i (eq. 12 without -lambda1)
+      K.row(i) -= half * (wi.transpose() * view6(H[static_cast<std::size_t>(i)]));
+    }
+  }
+  return K;
+}
+
 } // namespace detail
 
 ParametrizedLaw::ParametrizedLaw(const LawParams &params, const char *who) : params_(params)

@@ -51,5 +51,11 @@ LawResult makeResult(const Vector6 &x, double lambda, const Eigen::Ref<const Row
 RowMatrixX6 halleyMatrix(const Eigen::Ref<const RowMatrixX6> &A, const std::vector<vpMatrix> &H, const Vector6 &w,
                          double lambda1);
 
+/// Halley's matrix of Ki and KiDLS, feature by feature (paper eq. 13):
+/// L - (lambda1/2) [ e_1 r_1^T H_1 ; ... ; e_k r_k^T H_k ] with r_i = L_i^T / (|L_i|^2 + mu2), the inverse of the
+/// 1 x 6 row L_i (mu2 = 0: its pseudo-inverse, zero for a zero row; mu2 = mu^2: its damped inverse).
+RowMatrixX6 rowwiseHalleyMatrix(const Eigen::Ref<const RowMatrixX6> &L, const std::vector<vpMatrix> &H,
+                                const Eigen::Ref<const Eigen::VectorXd> &e, double lambda1, double mu2);
+
 } // namespace detail
 } // namespace hvs
