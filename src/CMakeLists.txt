@@ -18,6 +18,7 @@ add_library(halleyvs
   laws/damped_lm.cpp
   laws/damped_kdls.cpp
   laws/damped_kidls.cpp
+  ellipse_fit.cpp
   numerical_features.cpp
   pose_estimator.cpp
   scenario.cpp

@@ -10,6 +10,7 @@
 #include <visp3/visual_features/vpFeatureLine.h>
 #include <visp3/visual_features/vpFeaturePoint.h>
 
+#include <halleyvs/ellipse_fit.h>
 #include <halleyvs/exception.h>
 
 namespace hvs {
@@ -130,13 +131,15 @@ FeatureDerivatives differentiateFeatures(const FeatureFunction &f, const vpHomog
     const vpColVector v = unit(j, cj);
     const vpColVector p2 = sample.delta(v, 2 * hL), p1 = sample.delta(v, hL), m1 = sample.delta(v, -hL),
                       m2 = sample.delta(v, -2 * hL);
-    const vpColVector q = second(v);
-    for (unsigned int i = 0; i < k; ++i) {
+    for (unsigned int i = 0; i < k; ++i)
       out.L[i][j] = (-p2[i] + 8.0 * p1[i] - 8.0 * m1[i] + m2[i]) / (12.0 * hL * cj);
-      out.H[i][j][j] = q[i] / (cj * cj);
+    if (options.hessians) {
+      const vpColVector q = second(v);
+      for (unsigned int i = 0; i < k; ++i)
+        out.H[i][j][j] = q[i] / (cj * cj);
     }
   }
-  for (unsigned int j = 0; j < 6; ++j)
+  for (unsigned int j = 0; j < 6 && options.hessians; ++j)
     for (unsigned int l = j + 1; l < 6; ++l) {
       const double cj = options.twist_scale[j], cl = options.twist_scale[l];
       const vpColVector plus = unit(j, cj) + unit(l, cl), minus = unit(j, cj) - unit(l, cl);
@@ -169,12 +172,20 @@ FeatureFunction pointFeatures(const std::vector<vpPoint> &points)
 
 FeatureFunction circleFeatures(const vpCircle &circle)
 {
-  return [circle](const vpHomogeneousMatrix &cMo) {
-    vpCircle c = circle;
-    c.track(cMo);
-    vpFeatureEllipse e;
-    vpFeatureBuilder::create(e, c);
-    return e.get_s();
+  const vpColVector oP = circle.oP; // (A, B, C, X0, Y0, Z0, R): plane normal, centre, radius
+  const double nn = std::sqrt(oP[0] * oP[0] + oP[1] * oP[1] + oP[2] * oP[2]);
+  // Precondition: a plane normal and a radius.
+  if (oP.getRows() != 7 || !(nn > 0.0) || !(oP[6] > 0.0))
+    throw Exception(vpException::badValue, "hvs::circleFeatures: the circle needs a non-zero normal (A, B, C) and a "
+                                           "radius > 0, got |(A, B, C)| = " + number(nn) + ", R = " +
+                                               number(oP.getRows() == 7 ? oP[6] : 0.0));
+  return [oP, nn](const vpHomogeneousMatrix &cMo) {
+    std::array<double, 3> c{}, n{};
+    for (unsigned int i = 0; i < 3; ++i) {
+      c[i] = cMo[i][0] * oP[3] + cMo[i][1] * oP[4] + cMo[i][2] * oP[5] + cMo[i][3];
+      n[i] = (cMo[i][0] * oP[0] + cMo[i][1] * oP[1] + cMo[i][2] * oP[2]) / nn;
+    }
+    return circleImageFeatures(c, n, oP[6]);
   };
 }
 

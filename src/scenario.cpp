@@ -10,6 +10,7 @@
 
 #include <sys/stat.h>
 
+#include <visp3/core/vpColVector.h>
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpThetaUVector.h>
 #include <visp3/core/vpTranslationVector.h>
@@ -78,14 +79,53 @@ void checkVector(const std::string &key, const std::array<double, 3> &v)
 void checkInFront(const Scenario &sc, const PoseSpec &pose, const char *which)
 {
   const vpHomogeneousMatrix cMo = pose.matrix();
-  for (std::size_t i = 0; i < sc.target_points.size(); ++i) {
-    const auto &p = sc.target_points[i];
+  const bool circle = sc.target == TargetKind::Circle;
+  const std::vector<std::array<double, 3>> pts = circle ? circleContour(sc.circle) : sc.target_points;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const auto &p = pts[i];
     const double Z = cMo[2][0] * p[0] + cMo[2][1] * p[1] + cMo[2][2] * p[2] + cMo[2][3];
     if (!(Z > 0.0))
-      fail("target.points[" + std::to_string(i) + "]", std::string("behind the camera at ") + which + " (Z = " +
-                                                            num(Z) + " m), got [" + num(p[0]) + ", " + num(p[1]) +
-                                                            ", " + num(p[2]) + "]");
+      fail(circle ? std::string("target.circle") : "target.points[" + std::to_string(i) + "]",
+           std::string(circle ? "contour point " + std::to_string(i) + " " : "") + "behind the camera at " + which +
+               " (Z = " + num(Z) + " m), got [" + num(p[0]) + ", " + num(p[1]) + ", " + num(p[2]) + "]");
   }
+}
+
+void validatePoints(const Scenario &sc)
+{
+  if (sc.target_points.size() < 3)
+    fail("target.points", "needs at least 3 points, got " + std::to_string(sc.target_points.size()));
+  for (std::size_t i = 0; i < sc.target_points.size(); ++i)
+    checkVector("target.points[" + std::to_string(i) + "]", sc.target_points[i]);
+  // Not all collinear: some pair of edges from point 0 spans a triangle of non-negligible area.
+  double best = 0.0, scale = 0.0;
+  const auto &p0 = sc.target_points[0];
+  for (std::size_t i = 1; i < sc.target_points.size(); ++i)
+    for (std::size_t j = i + 1; j < sc.target_points.size(); ++j) {
+      const auto &a = sc.target_points[i], &b = sc.target_points[j];
+      const double u[3] = {a[0] - p0[0], a[1] - p0[1], a[2] - p0[2]};
+      const double w[3] = {b[0] - p0[0], b[1] - p0[1], b[2] - p0[2]};
+      const double c[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+      best = std::max(best, std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]));
+      scale = std::max({scale, u[0] * u[0] + u[1] * u[1] + u[2] * u[2], w[0] * w[0] + w[1] * w[1] + w[2] * w[2]});
+    }
+  if (!(best > 1e-9 * scale) || scale == 0.0)
+    fail("target.points", "the points are collinear or coincide, got " + std::to_string(sc.target_points.size()) +
+                              " points with cross-product norm " + num(best) + " m^2");
+}
+
+void validateCircle(const CircleSpec &c)
+{
+  checkVector("target.circle.center", c.center);
+  checkVector("target.circle.normal", c.normal);
+  const double n = std::sqrt(c.normal[0] * c.normal[0] + c.normal[1] * c.normal[1] + c.normal[2] * c.normal[2]);
+  if (!(n > 1e-12))
+    fail("target.circle.normal", "must be a non-zero vector, got [" + num(c.normal[0]) + ", " + num(c.normal[1]) +
+                                     ", " + num(c.normal[2]) + "]");
+  checkPositive("target.circle.radius", c.radius);
+  if (c.contour_points < 5)
+    fail("target.circle.contour_points",
+         "must be an integer >= 5 (an ellipse fit needs 5 points), got " + std::to_string(c.contour_points));
 }
 
 // ---- JSON reading: every key known, every type checked, the message names the key and the value ----
@@ -227,6 +267,45 @@ DepthMode depthModeFromString(const std::string &text, const std::string &who)
   throw Exception(vpException::badValue, who + ": unknown depth mode '" + text + "' (expected true, desired or pose)");
 }
 
+std::string toString(TargetKind kind)
+{
+  return kind == TargetKind::Circle ? "circle" : "points";
+}
+
+vpHomogeneousMatrix circleFrame(const CircleSpec &c)
+{
+  const vpColVector n = vpColVector({c.normal[0], c.normal[1], c.normal[2]}).normalize();
+  // e: the target axis least aligned with the normal, so that x = n x e is far from zero.
+  unsigned int least = 0;
+  for (unsigned int i = 1; i < 3; ++i)
+    if (std::fabs(n[i]) < std::fabs(n[least]))
+      least = i;
+  vpColVector e(3, 0.0);
+  e[least] = 1.0;
+  const vpColVector x = vpColVector::crossProd(n, e).normalize();
+  const vpColVector y = vpColVector::crossProd(n, x);
+  vpHomogeneousMatrix oMa;
+  for (unsigned int i = 0; i < 3; ++i) {
+    oMa[i][0] = x[i];
+    oMa[i][1] = y[i];
+    oMa[i][2] = n[i];
+    oMa[i][3] = c.center[i];
+  }
+  return oMa;
+}
+
+std::vector<std::array<double, 3>> circleContour(const CircleSpec &c)
+{
+  const vpHomogeneousMatrix oMa = circleFrame(c);
+  std::vector<std::array<double, 3>> out(c.contour_points);
+  for (unsigned int k = 0; k < c.contour_points; ++k) {
+    const double a = 2.0 * M_PI * k / c.contour_points, px = c.radius * std::cos(a), py = c.radius * std::sin(a);
+    for (unsigned int i = 0; i < 3; ++i)
+      out[k][i] = oMa[i][0] * px + oMa[i][1] * py + oMa[i][3];
+  }
+  return out;
+}
+
 vpHomogeneousMatrix PoseSpec::matrix() const
 {
   const vpTranslationVector tv(t[0], t[1], t[2]);
@@ -236,25 +315,12 @@ vpHomogeneousMatrix PoseSpec::matrix() const
 
 void validateScenario(const Scenario &sc)
 {
-  if (sc.target_points.size() < 3)
-    fail("target.points", "needs at least 3 points, got " + std::to_string(sc.target_points.size()));
-  for (std::size_t i = 0; i < sc.target_points.size(); ++i)
-    checkVector("target.points[" + std::to_string(i) + "]", sc.target_points[i]);
-  // Not all collinear: some pair of edges from point 0 spans a triangle of non-negligible area.
-  double best = 0.0, scale = 0.0;
-  const auto &p0 = sc.target_points[0];
-  for (std::size_t i = 1; i < sc.target_points.size(); ++i)
-    for (std::size_t j = i + 1; j < sc.target_points.size(); ++j) {
-      const auto &a = sc.target_points[i], &b = sc.target_points[j];
-      const double u[3] = {a[0] - p0[0], a[1] - p0[1], a[2] - p0[2]};
-      const double w[3] = {b[0] - p0[0], b[1] - p0[1], b[2] - p0[2]};
-      const double c[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
-      best = std::max(best, std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]));
-      scale = std::max({scale, u[0] * u[0] + u[1] * u[1] + u[2] * u[2], w[0] * w[0] + w[1] * w[1] + w[2] * w[2]});
-    }
-  if (!(best > 1e-9 * scale) || scale == 0.0)
-    fail("target.points", "the points are collinear or coincide, got " + std::to_string(sc.target_points.size()) +
-                              " points with cross-product norm " + num(best) + " m^2");
+  if (sc.target == TargetKind::Points)
+    validatePoints(sc);
+  else if (sc.target == TargetKind::Circle)
+    validateCircle(sc.circle);
+  else
+    fail("target", "unknown target kind " + std::to_string(static_cast<int>(sc.target)));
 
   checkVector("desired_pose.t", sc.desired_pose.t);
   checkVector("desired_pose.thetau_deg", sc.desired_pose.thetau_deg);
@@ -273,6 +339,7 @@ void validateScenario(const Scenario &sc)
   checkPositive("servo.lambda", sc.servo.lambda);
   checkPositive("servo.lambda1", sc.servo.lambda1);
   checkThreshold("servo.svd_threshold", sc.servo.svd_threshold);
+  checkNonNegative("servo.damping", sc.servo.damping);
   checkPositive("servo.sampling_time", sc.servo.sampling_time);
   checkIterations("servo.iterations", sc.servo.iterations);
 
@@ -283,6 +350,9 @@ void validateScenario(const Scenario &sc)
 
   if (sc.depth != DepthMode::True && sc.depth != DepthMode::Desired && sc.depth != DepthMode::Pose)
     fail("depth", "unknown depth mode " + std::to_string(static_cast<int>(sc.depth)));
+  if (sc.target == TargetKind::Circle && sc.depth == DepthMode::Pose)
+    fail("depth", "'pose' needs a point target (the pose filter tracks three points); a circle target takes "
+                  "true or desired, got pose");
 
   checkInFront(sc, sc.initial_pose, "initial_pose");
   checkInFront(sc, sc.desired_pose, "desired_pose");
@@ -307,7 +377,20 @@ Scenario parseScenario(const std::string &json_text, const std::string &source)
     r.error("description", "expected a string, got " + root.at("description").dump());
 
   if (const json *o = r.object(root, "target", "target")) {
-    r.onlyKeys(*o, "target.", {"points"});
+    r.onlyKeys(*o, "target.", {"points", "circle"});
+    if (o->contains("points") && o->contains("circle"))
+      r.error("target", "give either points or circle, not both");
+    if (const json *c = r.object(*o, "circle", "target.circle")) {
+      r.onlyKeys(*c, "target.circle.", {"center", "normal", "radius", "contour_points"});
+      sc.target = TargetKind::Circle;
+      sc.target_points.clear();
+      if (c->contains("center"))
+        sc.circle.center = r.triple(c->at("center"), "target.circle.center");
+      if (c->contains("normal"))
+        sc.circle.normal = r.triple(c->at("normal"), "target.circle.normal");
+      r.read(*c, "radius", "target.circle.radius", sc.circle.radius);
+      r.readUnsigned(*c, "contour_points", "target.circle.contour_points", sc.circle.contour_points, 0);
+    }
     if (o->contains("points")) {
       const json &pts = o->at("points");
       if (!pts.is_array())
@@ -330,10 +413,11 @@ Scenario parseScenario(const std::string &json_text, const std::string &source)
     r.read(*o, "v0", "camera.v0", sc.camera.v0);
   }
   if (const json *o = r.object(root, "servo", "servo")) {
-    r.onlyKeys(*o, "servo.", {"lambda", "lambda1", "svd_threshold", "sampling_time", "iterations"});
+    r.onlyKeys(*o, "servo.", {"lambda", "lambda1", "svd_threshold", "damping", "sampling_time", "iterations"});
     r.read(*o, "lambda", "servo.lambda", sc.servo.lambda);
     r.read(*o, "lambda1", "servo.lambda1", sc.servo.lambda1);
     r.read(*o, "svd_threshold", "servo.svd_threshold", sc.servo.svd_threshold);
+    r.read(*o, "damping", "servo.damping", sc.servo.damping);
     r.read(*o, "sampling_time", "servo.sampling_time", sc.servo.sampling_time);
     r.readUnsigned(*o, "iterations", "servo.iterations", sc.servo.iterations, 1);
   }
@@ -386,10 +470,17 @@ std::string scenarioToJson(const Scenario &sc)
   using ojson = nlohmann::ordered_json;
   auto arr = [](const std::array<double, 3> &a) { return ojson::array({a[0], a[1], a[2]}); };
   ojson root;
-  ojson pts = ojson::array();
-  for (const auto &p : sc.target_points)
-    pts.push_back(arr(p));
-  root["target"]["points"] = pts;
+  if (sc.target == TargetKind::Circle) {
+    root["target"]["circle"] = {{"center", arr(sc.circle.center)},
+                                {"normal", arr(sc.circle.normal)},
+                                {"radius", sc.circle.radius},
+                                {"contour_points", sc.circle.contour_points}};
+  } else {
+    ojson pts = ojson::array();
+    for (const auto &p : sc.target_points)
+      pts.push_back(arr(p));
+    root["target"]["points"] = pts;
+  }
   root["desired_pose"]["t"] = arr(sc.desired_pose.t);
   root["desired_pose"]["thetau_deg"] = arr(sc.desired_pose.thetau_deg);
   root["initial_pose"]["t"] = arr(sc.initial_pose.t);
@@ -399,6 +490,7 @@ std::string scenarioToJson(const Scenario &sc)
   root["servo"] = {{"lambda", sc.servo.lambda},
                    {"lambda1", sc.servo.lambda1},
                    {"svd_threshold", sc.servo.svd_threshold},
+                   {"damping", sc.servo.damping},
                    {"sampling_time", sc.servo.sampling_time},
                    {"iterations", sc.servo.iterations}};
   root["saturation"] = {{"max_translation", sc.saturation.max_translation},
@@ -420,8 +512,12 @@ void applyOverrides(Scenario &sc, const ScenarioOverrides &o)
   }
   if (o.seed)
     sc.noise.seed = *o.seed;
-  if (o.depth)
+  if (o.depth) {
     sc.depth = depthModeFromString(*o.depth, "--depth");
+    if (sc.target == TargetKind::Circle && sc.depth == DepthMode::Pose)
+      fail("--depth", "'pose' needs a point target (the pose filter tracks three points); this scenario's "
+                      "target is a circle: use true or desired, got pose");
+  }
   if (o.lambda) {
     checkPositive("--lambda", *o.lambda);
     sc.servo.lambda = *o.lambda;
@@ -433,6 +529,10 @@ void applyOverrides(Scenario &sc, const ScenarioOverrides &o)
   if (o.threshold) {
     checkThreshold("--threshold", *o.threshold);
     sc.servo.svd_threshold = *o.threshold;
+  }
+  if (o.damping) {
+    checkNonNegative("--damping", *o.damping);
+    sc.servo.damping = *o.damping;
   }
   validateScenario(sc);
 }

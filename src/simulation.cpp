@@ -15,6 +15,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <visp3/core/vpCircle.h>
 #include <visp3/core/vpExponentialMap.h>
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpPoint.h>
@@ -22,7 +23,9 @@
 #include <visp3/robot/vpRobot.h>
 #include <visp3/robot/vpSimulatorCamera.h>
 
+#include <halleyvs/ellipse_fit.h>
 #include <halleyvs/exception.h>
+#include <halleyvs/numerical_features.h>
 #include <halleyvs/point_features.h>
 #include <halleyvs/pose_estimator.h>
 
@@ -52,13 +55,34 @@ private:
   std::mt19937_64 rng_;
 };
 
-void poseErrors(const vpHomogeneousMatrix &cdMo, const vpHomogeneousMatrix &cMo, double &t_mm, double &r_deg)
+void cdMcErrors(const vpHomogeneousMatrix &cdMc, double &t_mm, double &r_deg)
 {
-  const vpHomogeneousMatrix cdMc = cdMo * cMo.inverse();
   const vpTranslationVector t = cdMc.getTranslationVector();
   const vpThetaUVector tu = cdMc.getThetaUVector();
   t_mm = 1000.0 * std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
   r_deg = vpMath::deg(std::sqrt(tu[0] * tu[0] + tu[1] * tu[1] + tu[2] * tu[2]));
+}
+
+vpCircle circleObject(const CircleSpec &c)
+{
+  vpCircle circle;
+  circle.setWorldCoordinates(c.normal[0], c.normal[1], c.normal[2], c.center[0], c.center[1], c.center[2], c.radius);
+  return circle;
+}
+
+// The target's image points in the target frame: the points, or the circle's contour points.
+std::vector<vpPoint> imagePoints(const Scenario &sc)
+{
+  std::vector<vpPoint> out;
+  for (const auto &p : sc.target == TargetKind::Circle ? circleContour(sc.circle) : sc.target_points)
+    out.emplace_back(p[0], p[1], p[2]);
+  return out;
+}
+
+// Depth of the circle's centre at cMo.
+double centreDepth(const CircleSpec &c, const vpHomogeneousMatrix &cMo)
+{
+  return cMo[2][0] * c.center[0] + cMo[2][1] * c.center[1] + cMo[2][2] * c.center[2] + cMo[2][3];
 }
 
 std::string fmtReason(const std::string &what, unsigned int iter)
@@ -153,14 +177,79 @@ LawParams lawParams(const Scenario &sc)
   p.lambda = sc.servo.lambda;
   p.lambda1 = sc.servo.lambda1;
   p.svd_threshold = sc.servo.svd_threshold;
+  p.damping = sc.servo.damping;
   return p;
+}
+
+std::size_t featureCount(const Scenario &sc)
+{
+  return sc.target == TargetKind::Circle ? 5 : 2 * sc.target_points.size();
+}
+
+std::size_t depthCount(const Scenario &sc)
+{
+  return sc.target == TargetKind::Circle ? 1 : sc.target_points.size();
+}
+
+vpColVector targetFeatures(const Scenario &sc, const vpHomogeneousMatrix &cMo)
+{
+  if (!targetInFront(sc, cMo))
+    throw Exception(vpException::badValue, "hvs::targetFeatures: a " +
+                                               std::string(sc.target == TargetKind::Circle ? "contour " : "") +
+                                               "point of the target is behind the camera at this pose");
+  if (sc.target == TargetKind::Circle)
+    return circleFeatures(circleObject(sc.circle))(cMo);
+  std::vector<vpPoint> pts;
+  for (const auto &p : sc.target_points)
+    pts.emplace_back(p[0], p[1], p[2]);
+  return pointFeatures(pts)(cMo);
+}
+
+std::vector<double> featurePixelScales(const Scenario &sc)
+{
+  const double sx = sc.camera.px, sy = sc.camera.py;
+  if (sc.target != TargetKind::Circle) {
+    std::vector<double> scales(featureCount(sc));
+    for (std::size_t k = 0; k < scales.size(); ++k)
+      scales[k] = k % 2 == 0 ? sx : sy;
+    return scales;
+  }
+  const vpColVector sd = targetFeatures(sc, sc.desired_pose.matrix());
+  const double f = std::sqrt(sx * sy), m = 0.5 * (sd[2] + sd[4]);
+  return {sx, sy, f / std::sqrt(sd[2]), f / std::sqrt(m), f / std::sqrt(sd[4])};
+}
+
+bool targetInFront(const Scenario &sc, const vpHomogeneousMatrix &cMo)
+{
+  for (const auto &p : sc.target == TargetKind::Circle ? circleContour(sc.circle) : sc.target_points)
+    if (!(cMo[2][0] * p[0] + cMo[2][1] * p[1] + cMo[2][2] * p[2] + cMo[2][3] > 0.0))
+      return false;
+  return true;
+}
+
+void poseErrors(const Scenario &sc, const vpHomogeneousMatrix &cdMo, const vpHomogeneousMatrix &cMo, double &t_mm,
+                double &r_deg)
+{
+  if (sc.target != TargetKind::Circle) {
+    cdMcErrors(cdMo * cMo.inverse(), t_mm, r_deg);
+    return;
+  }
+  // The image of the circle is that of cMo * oMa * Rz(phi) * aMo for every phi. With N = R_a^T R^T R_d R_a, the
+  // rotation error of cdMo (cMo oMa Rz(phi) aMo)^-1 is smallest where trace(N Rz(-phi)) is largest:
+  // -phi = atan2(N01 - N10, N00 + N11).
+  const vpHomogeneousMatrix oMa = circleFrame(sc.circle);
+  const vpRotationMatrix N = oMa.getRotationMatrix().t() * cMo.getRotationMatrix().t() * cdMo.getRotationMatrix() *
+                             oMa.getRotationMatrix();
+  const double psi = std::atan2(N[0][1] - N[1][0], N[0][0] + N[1][1]);
+  const vpHomogeneousMatrix turn(vpTranslationVector(0, 0, 0), vpThetaUVector(0, 0, -psi)); // Rz(phi)
+  const vpHomogeneousMatrix cMo_closest = cMo * oMa * turn * oMa.inverse();
+  cdMcErrors(cdMo * cMo_closest.inverse(), t_mm, r_deg);
 }
 
 std::vector<std::array<double, 2>> projectPixels(const Scenario &sc, const vpHomogeneousMatrix &cMo)
 {
   std::vector<std::array<double, 2>> uv;
-  for (const auto &p : sc.target_points) {
-    vpPoint P(p[0], p[1], p[2]);
+  for (vpPoint P : imagePoints(sc)) {
     P.track(cMo);
     uv.push_back({sc.camera.u0 + sc.camera.px * P.get_x(), sc.camera.v0 + sc.camera.py * P.get_y()});
   }
@@ -170,6 +259,26 @@ std::vector<std::array<double, 2>> projectPixels(const Scenario &sc, const vpHom
 vpImage<unsigned char> renderDots(const Scenario &sc, const vpHomogeneousMatrix &cMo, double dot_radius_m)
 {
   vpImage<unsigned char> I(sc.camera.height, sc.camera.width, 0);
+  if (sc.target == TargetKind::Circle) {
+    if (!targetInFront(sc, cMo))
+      return I;
+    // Inside the ellipse: (p - c)^T Q^-1 (p - c) <= 1 with Q = 4 [n20 n11; n11 n02], in pixels.
+    const vpColVector s = targetFeatures(sc, cMo);
+    const double uc = sc.camera.u0 + sc.camera.px * s[0], vc = sc.camera.v0 + sc.camera.py * s[1];
+    const double qa = 4 * s[2] * sc.camera.px * sc.camera.px, qb = 4 * s[3] * sc.camera.px * sc.camera.py,
+                 qc = 4 * s[4] * sc.camera.py * sc.camera.py, det = qa * qc - qb * qb;
+    for (unsigned int i = 0; i < sc.camera.height; ++i)
+      for (unsigned int j = 0; j < sc.camera.width; ++j) {
+        int inside = 0;
+        for (int a = 0; a < 4; ++a)
+          for (int b = 0; b < 4; ++b) {
+            const double du = j - 0.375 + 0.25 * b - uc, dv = i - 0.375 + 0.25 * a - vc;
+            inside += (qc * du * du - 2 * qb * du * dv + qa * dv * dv) <= det;
+          }
+        I[i][j] = static_cast<unsigned char>((255 * inside + 8) / 16);
+      }
+    return I;
+  }
   for (const auto &p : sc.target_points) {
     vpPoint P(p[0], p[1], p[2]);
     P.track(cMo);
@@ -201,22 +310,42 @@ vpImage<unsigned char> renderDots(const Scenario &sc, const vpHomogeneousMatrix 
 RunSummary runServo(const Scenario &sc, const ControlLaw &law, const RunOptions &options, const RowCallback &on_row)
 {
   validateScenario(sc);
-  const std::size_t n = sc.target_points.size();
+  const bool circle = sc.target == TargetKind::Circle;
+  const std::size_t k = featureCount(sc), nz = depthCount(sc);
   const double dt = sc.servo.sampling_time;
   const vpHomogeneousMatrix cdMo = sc.desired_pose.matrix();
 
-  std::vector<vpPoint> target;
-  for (const auto &p : sc.target_points)
-    target.emplace_back(p[0], p[1], p[2]);
+  // What the camera measures: the target points, or the contour points of the circle.
+  const std::vector<vpPoint> target = imagePoints(sc);
+  const std::size_t n = target.size();
+  const char *what = circle ? "contour point " : "point ";
 
   // Desired features, exact.
-  std::vector<ImagePoint> desired(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    vpPoint P = target[i];
-    P.track(cdMo);
-    desired[i] = {P.get_x(), P.get_y(), P.get_Z()};
+  std::vector<ImagePoint> desired(circle ? 0 : n);
+  FeatureFunction ellipse;
+  DifferentiationOptions diff;
+  diff.hessians = law.usesHessians();
+  ServoState state; // the law's input; its desired part is the same at every iteration
+  double z_star_centre = 0.0;
+  if (circle) {
+    ellipse = circleFeatures(circleObject(sc.circle));
+    const FeatureDerivatives fd = differentiateFeatures(ellipse, cdMo);
+    state.s_star = fd.s;
+    state.L_star = fd.L;
+    state.H_star = fd.H;
+    z_star_centre = centreDepth(sc.circle, cdMo);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) {
+      vpPoint P = target[i];
+      P.track(cdMo);
+      desired[i] = {P.get_x(), P.get_y(), P.get_Z()};
+    }
+    const PointFeatures fd = stackPointFeatures(desired);
+    state.s_star = fd.s;
+    state.L_star = fd.L;
+    state.H_star = fd.H;
   }
-  const PointFeatures fd = stackPointFeatures(desired);
+  const std::vector<double> pixel_scale = featurePixelScales(sc);
 
   vpSimulatorCamera robot;
   robot.setSamplingTime(dt);
@@ -230,7 +359,7 @@ RunSummary runServo(const Scenario &sc, const ControlLaw &law, const RunOptions 
   }
 
   std::unique_ptr<ThreePointPoseEstimator> estimator;
-  if (sc.depth == DepthMode::Pose) {
+  if (sc.depth == DepthMode::Pose) { // points only (validateScenario())
     PoseEstimatorParams ep;
     // The filter needs sigma > 0: a noise-free run is given a 0.01 px measurement noise.
     ep.sigma_image = std::max(sc.noise.sigma_px, 0.01) / std::sqrt(sc.camera.px * sc.camera.py);
@@ -243,19 +372,14 @@ RunSummary runServo(const Scenario &sc, const ControlLaw &law, const RunOptions 
 
   RunSummary sum;
   IterationRow row;
-  row.e.resize(2 * n);
-  row.Z.resize(n);
-  row.Z_err.resize(n);
-  std::vector<ImagePoint> current(n);
+  row.e.resize(k);
+  row.Z.resize(nz);
+  row.Z_err.resize(nz);
+  std::vector<ImagePoint> current(circle ? 0 : n);
   std::vector<std::array<double, 2>> xy(n);
-  std::vector<double> z_true(n);
+  std::vector<double> z_true(nz), z(nz);
   vpColVector v_applied(6, 0.0);
   double e_px_initial = -1.0;
-  // The law's input; its desired part is the same at every iteration.
-  ServoState state;
-  state.s_star = fd.s;
-  state.L_star = fd.L;
-  state.H_star = fd.H;
 
   auto stop = [&](RunStatus status, const std::string &reason) {
     sum.status = status;
@@ -271,10 +395,11 @@ RunSummary runServo(const Scenario &sc, const ControlLaw &law, const RunOptions 
     for (std::size_t i = 0; i < n && visible; ++i) {
       vpPoint P = target[i];
       P.track(cMo);
-      z_true[i] = P.get_Z();
+      if (!circle)
+        z_true[i] = P.get_Z();
       const std::array<double, 2> g = noise.next();
       if (!(P.get_Z() > 0.0)) {
-        stop(RunStatus::Diverged, fmtReason("point " + std::to_string(i + 1) + " is behind the camera (Z = " +
+        stop(RunStatus::Diverged, fmtReason(what + std::to_string(i + 1) + " is behind the camera (Z = " +
                                                 formatNumber(P.get_Z()) + " m)",
                                             it));
         visible = false;
@@ -282,7 +407,7 @@ RunSummary runServo(const Scenario &sc, const ControlLaw &law, const RunOptions 
       }
       const double u = sc.camera.u0 + sx * P.get_x(), v = sc.camera.v0 + sy * P.get_y();
       if (!(u >= 0.0 && u < sc.camera.width && v >= 0.0 && v < sc.camera.height)) {
-        stop(RunStatus::Diverged, fmtReason("point " + std::to_string(i + 1) + " left the image (u = " +
+        stop(RunStatus::Diverged, fmtReason(what + std::to_string(i + 1) + " left the image (u = " +
                                                 formatNumber(u) + ", v = " + formatNumber(v) + " px)",
                                             it));
         visible = false;
@@ -294,37 +419,62 @@ RunSummary runServo(const Scenario &sc, const ControlLaw &law, const RunOptions 
     if (!visible)
       break;
 
-    // Depths.
-    std::vector<double> z(n);
-    if (sc.depth == DepthMode::True) {
-      z = z_true;
-    } else if (sc.depth == DepthMode::Desired) {
-      for (std::size_t i = 0; i < n; ++i)
-        z[i] = desired[i].Z;
-    } else {
-      if (it == 0)
-        estimator->initialize(xy, cdMo);
-      else
-        estimator->update(v_applied, dt, xy);
-      z = estimator->depths();
-    }
-    bool depth_ok = z.size() == n;
-    for (std::size_t i = 0; i < z.size() && depth_ok; ++i)
-      if (!std::isfinite(z[i]) || z[i] <= 0.0) {
-        stop(RunStatus::Diverged, fmtReason("the depth estimate of point " + std::to_string(i + 1) + " is " +
-                                                (std::isfinite(z[i]) ? formatNumber(z[i]) : std::string("not finite")),
-                                            it));
-        depth_ok = false;
+    if (circle) {
+      // s: the ellipse fitted to the noisy contour; L, H: at the true pose, or the desired ones.
+      try {
+        state.s = fitEllipseFeatures(xy);
+      } catch (const Exception &e) {
+        stop(RunStatus::Diverged, fmtReason("the ellipse fit failed (" + e.getStringMessage() + ")", it));
+        break;
       }
-    if (!depth_ok)
-      break;
+      z_true[0] = centreDepth(sc.circle, cMo);
+      if (sc.depth == DepthMode::True) {
+        try { // the stencils probe poses up to 2 h away, where the ellipse may already be degenerate
+          const FeatureDerivatives fc = differentiateFeatures(ellipse, cMo, diff);
+          state.L = fc.L;
+          state.H = fc.H;
+        } catch (const Exception &e) {
+          stop(RunStatus::Diverged, fmtReason("the numerical derivatives failed (" + e.getStringMessage() + ")", it));
+          break;
+        }
+        z[0] = z_true[0];
+      } else {
+        state.L = state.L_star;
+        state.H = state.H_star;
+        z[0] = z_star_centre;
+      }
+    } else {
+      // Depths.
+      if (sc.depth == DepthMode::True) {
+        z = z_true;
+      } else if (sc.depth == DepthMode::Desired) {
+        for (std::size_t i = 0; i < n; ++i)
+          z[i] = desired[i].Z;
+      } else {
+        if (it == 0)
+          estimator->initialize(xy, cdMo);
+        else
+          estimator->update(v_applied, dt, xy);
+        z = estimator->depths();
+      }
+      bool depth_ok = z.size() == n;
+      for (std::size_t i = 0; i < z.size() && depth_ok; ++i)
+        if (!std::isfinite(z[i]) || z[i] <= 0.0) {
+          stop(RunStatus::Diverged, fmtReason("the depth estimate of point " + std::to_string(i + 1) + " is " +
+                                                  (std::isfinite(z[i]) ? formatNumber(z[i]) : std::string("not finite")),
+                                              it));
+          depth_ok = false;
+        }
+      if (!depth_ok)
+        break;
 
-    for (std::size_t i = 0; i < n; ++i)
-      current[i] = {xy[i][0], xy[i][1], z[i]};
-    const PointFeatures fc = stackPointFeatures(current);
-    state.s = fc.s; // assigned in place: same sizes at every iteration, no allocation
-    state.L = fc.L;
-    state.H = fc.H;
+      for (std::size_t i = 0; i < n; ++i)
+        current[i] = {xy[i][0], xy[i][1], z[i]};
+      const PointFeatures fc = stackPointFeatures(current);
+      state.s = fc.s; // assigned in place: same sizes at every iteration, no allocation
+      state.L = fc.L;
+      state.H = fc.H;
+    }
 
     const LawResult res = law.compute(state);
     bool finite = res.v.size() == 6;
@@ -340,20 +490,20 @@ RunSummary runServo(const Scenario &sc, const ControlLaw &law, const RunOptions 
     for (unsigned int k = 0; k < 6; ++k)
       row.v[k] = res.v[k];
     double e2 = 0.0, epx2 = 0.0;
-    for (std::size_t k = 0; k < 2 * n; ++k) {
-      row.e[k] = fc.s[static_cast<unsigned int>(k)] - fd.s[static_cast<unsigned int>(k)];
-      e2 += row.e[k] * row.e[k];
-      const double p = row.e[k] * (k % 2 == 0 ? sx : sy);
+    for (std::size_t i = 0; i < k; ++i) {
+      row.e[i] = state.s[static_cast<unsigned int>(i)] - state.s_star[static_cast<unsigned int>(i)];
+      e2 += row.e[i] * row.e[i];
+      const double p = row.e[i] * pixel_scale[i];
       epx2 += p * p;
     }
     row.e_norm = std::sqrt(e2);
-    row.e_px = std::sqrt(epx2 / static_cast<double>(2 * n));
+    row.e_px = std::sqrt(epx2 / static_cast<double>(k));
     row.rank = res.rank;
     row.sv.fill(0.0);
     for (unsigned int k = 0; k < std::min(6u, res.singular_values.size()); ++k)
       row.sv[k] = res.singular_values[k];
-    poseErrors(cdMo, cMo, row.t_err_mm, row.r_err_deg);
-    for (std::size_t i = 0; i < n; ++i) {
+    poseErrors(sc, cdMo, cMo, row.t_err_mm, row.r_err_deg);
+    for (std::size_t i = 0; i < nz; ++i) {
       row.Z[i] = z[i];
       row.Z_err[i] = z[i] - z_true[i];
       sum.max_depth_err_mm = std::max(sum.max_depth_err_mm, 1000.0 * std::fabs(row.Z_err[i]));
@@ -421,10 +571,11 @@ std::string formatNumber(double value)
   return std::string(buf, res.ptr); // as printf("%.10g"): no trailing zeros
 }
 
-std::string csvHeader(std::size_t n_points)
+std::string csvHeader(const Scenario &sc)
 {
+  const std::size_t n_features = featureCount(sc), n_points = depthCount(sc);
   std::string h = "iter,vx,vy,vz,wx,wy,wz";
-  for (std::size_t k = 1; k <= 2 * n_points; ++k)
+  for (std::size_t k = 1; k <= n_features; ++k)
     h += ",e" + std::to_string(k);
   h += ",rank,t_err_mm,r_err_deg";
   for (int k = 1; k <= 6; ++k)

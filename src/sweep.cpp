@@ -233,15 +233,11 @@ SweepRow runSweepRun(const Scenario &scenario, const SweepConfig &c, std::size_t
 
   const vpHomogeneousMatrix cMo = sampleInitialPose(scenario.desired_pose.matrix(), shell, c.seed, run.shell, run.pose);
   // A point behind the camera at the start is a divergence of this run, not a broken contract.
-  for (const auto &p : scenario.target_points) {
-    vpPoint P(p[0], p[1], p[2]);
-    P.track(cMo);
-    if (!(P.get_Z() > 0.0)) {
-      row.status = RunStatus::Diverged;
-      row.t_err_mm = shell.radius_mm;
-      row.r_err_deg = shell.angle_deg;
-      return row;
-    }
+  if (!targetInFront(scenario, cMo)) {
+    row.status = RunStatus::Diverged;
+    row.t_err_mm = shell.radius_mm;
+    row.r_err_deg = shell.angle_deg;
+    return row;
   }
   Scenario sc = scenario;
   const vpTranslationVector t = cMo.getTranslationVector();

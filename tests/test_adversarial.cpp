@@ -29,16 +29,14 @@
 #include <halleyvs/point_features.h>
 #include <halleyvs/pose_estimator.h>
 
+#include "property_count.h"
+
 namespace {
 
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 const double kInf = std::numeric_limits<double>::infinity();
 
-int propertyCount(int fallback)
-{
-  const char *env = std::getenv("HVS_PROPERTY_COUNT");
-  return env ? std::max(1, std::atoi(env)) : fallback;
-}
+using hvs_test::propertyCount;
 
 // The library writes doubles in its messages with 17 significant digits ("nan", "inf", "-inf").
 std::string text(double value)

@@ -28,16 +28,14 @@
 #include <halleyvs/laws.h>
 #include <halleyvs/point_features.h>
 
+#include "property_count.h"
+
 namespace {
 
 using Mat = Eigen::MatrixXd;
 using Vec = Eigen::VectorXd;
 
-int propertyCount(int fallback)
-{
-  const char *env = std::getenv("HVS_PROPERTY_COUNT");
-  return env ? std::max(1, std::atoi(env)) : fallback;
-}
+using hvs_test::propertyCount;
 
 Mat toEigen(const vpMatrix &A)
 {

@@ -486,6 +486,30 @@ TEST(SecondOrderLaws, WithZeroHessiansReduceToGaussNewtonCAndD)
   EXPECT_LT(near, 5);
 }
 
+// usesHessians() is what runServo() trusts to skip the numerical Hessians: a law that says false gives the same
+// twist with the Hessians zeroed, bit for bit; a law that says true gives a different one on generic states.
+TEST(AllLaws, UsesHessiansSaysWhetherTheHessiansChangeTheTwist)
+{
+  std::mt19937 rng(43);
+  for (const std::string &name : hvs::lawNames()) {
+    const auto law = hvs::makeLaw(name);
+    int changed = 0;
+    for (int n = 0; n < 20; ++n) {
+      const vpHomogeneousMatrix cdMo = randomDesired(rng);
+      const hvs::ServoState st = scenario(randomCurrent(rng, cdMo), cdMo).state;
+      const vpColVector a = law->compute(st).v, b = law->compute(withZeroHessians(st)).v;
+      changed += (a - b).frobeniusNorm() > 1e-12 * a.frobeniusNorm();
+      if (!law->usesHessians()) {
+        for (unsigned int i = 0; i < 6; ++i)
+          EXPECT_EQ(a[i], b[i]) << name << " state " << n;
+      }
+    }
+    if (law->usesHessians()) {
+      EXPECT_EQ(changed, 20) << name;
+    }
+  }
+}
+
 TEST(AllLaws, AtZeroErrorReturnZeroAndTheInteractionMatrix)
 {
   for (const vpHomogeneousMatrix &cMo : {kSingularDesired, pose(0.01, -0.02, 0.6, 5, -3, 10)}) {

@@ -29,13 +29,11 @@
 #include <halleyvs/numerical_features.h>
 #include <halleyvs/point_features.h>
 
+#include "property_count.h"
+
 namespace {
 
-int propertyCount(int fallback)
-{
-  const char *env = std::getenv("HVS_PROPERTY_COUNT");
-  return env ? std::max(1, std::atoi(env)) : fallback;
-}
+using hvs_test::propertyCount;
 
 vpHomogeneousMatrix pose(double tx, double ty, double tz, double rx_deg = 0, double ry_deg = 0, double rz_deg = 0)
 {
@@ -175,7 +173,7 @@ TEST(NumericalFeatures, EllipseMatchesViSPsInteractionMatrix)
   std::mt19937 rng(82);
   std::uniform_real_distribution<double> r(0.02, 0.1);
   const int count = propertyCount(200);
-  double worst = 0, worstRow = 0;
+  double worst = 0, worstRow = 0, worstS = 0;
   for (int n = 0; n < count; ++n) {
     const vpCircle c = circle(r(rng));
     const vpHomogeneousMatrix cMo = randomPose(rng);
@@ -183,8 +181,14 @@ TEST(NumericalFeatures, EllipseMatchesViSPsInteractionMatrix)
     const vpMatrix Lv = vispEllipseInteraction(c, cMo, &s);
     const hvs::FeatureDerivatives d = hvs::differentiateFeatures(hvs::circleFeatures(c), cMo);
     ASSERT_EQ(d.s.getRows(), 5u);
-    for (unsigned int i = 0; i < 5; ++i)
-      EXPECT_EQ(d.s[i], s[i]);
+    // hvs::circleFeatures() is the closed-form conic (circleImageFeatures()), ViSP's the angle-and-axes form of
+    // vpCircle::projection(): the same values up to rounding, relative to the image size (xc, yc ~ 0.1, moments
+    // ~ 1e-4 to 1e-3 here).
+    for (unsigned int i = 0; i < 5; ++i) {
+      const double ref = i < 2 ? 1.0 : std::fabs(s[2]) + std::fabs(s[4]);
+      worstS = std::max(worstS, std::fabs(d.s[i] - s[i]) / ref);
+      EXPECT_LE(std::fabs(d.s[i] - s[i]), 1e-11 * ref) << "state " << n << " s[" << i << "]"; // measured 7e-13
+    }
     // Relative to the largest entry of L, the scale at which singular values and ranks are judged. (Relative to
     // each row's largest entry the worst error is 2e-9: the moment rows are ~1e-4 of the matrix at these sizes
     // and vpCircle::projection() rounds in absolute terms, ~1e-16 on O(1) intermediates, i.e. ~3e-13 in L.)
@@ -202,8 +206,8 @@ TEST(NumericalFeatures, EllipseMatchesViSPsInteractionMatrix)
       }
     }
   }
-  std::cout << "ellipse: worst error of L relative to its largest entry " << worst << ", to its row's largest entry "
-            << worstRow << std::endl;
+  std::cout << "ellipse: worst error of s against ViSP's, relative " << worstS << "; of L relative to its largest "
+            << "entry " << worst << ", to its row's largest entry " << worstRow << std::endl;
 }
 
 // A line: the intersection of two planes of the object frame, here the line X = a, Z = b turned about Z by phi.

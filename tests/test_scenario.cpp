@@ -28,7 +28,13 @@ std::string parseError(const std::string &json) { return errorOf([&] { hvs::pars
 
 void expectSame(const hvs::Scenario &a, const hvs::Scenario &b)
 {
+  EXPECT_EQ(a.target, b.target);
   EXPECT_EQ(a.target_points, b.target_points);
+  EXPECT_EQ(a.circle.center, b.circle.center);
+  EXPECT_EQ(a.circle.normal, b.circle.normal);
+  EXPECT_EQ(a.circle.radius, b.circle.radius);
+  EXPECT_EQ(a.circle.contour_points, b.circle.contour_points);
+  EXPECT_EQ(a.servo.damping, b.servo.damping);
   EXPECT_EQ(a.desired_pose.t, b.desired_pose.t);
   EXPECT_EQ(a.desired_pose.thetau_deg, b.desired_pose.thetau_deg);
   EXPECT_EQ(a.initial_pose.t, b.initial_pose.t);
@@ -87,6 +93,46 @@ TEST(Scenario, PaperFileHasEveryKeyAndEqualsTheDefaults)
   expectSame(s, hvs::Scenario{});
 }
 
+TEST(Scenario, CircleFileIsReadAndWrittenBack)
+{
+  const hvs::Scenario s = hvs::loadScenario(HVS_DATA_DIR "/centered-circle.json");
+  EXPECT_EQ(s.target, hvs::TargetKind::Circle);
+  EXPECT_TRUE(s.target_points.empty());
+  EXPECT_EQ(s.circle.center, (std::array<double, 3>{0, 0, 0}));
+  EXPECT_EQ(s.circle.normal, (std::array<double, 3>{0, 0, 1}));
+  EXPECT_EQ(s.circle.radius, 0.05);
+  EXPECT_EQ(s.circle.contour_points, 36u);
+  EXPECT_EQ(s.depth, hvs::DepthMode::True);
+  EXPECT_EQ(s.servo.damping, 3e-3);
+  // The same initial and desired poses as the paper's three-point experiment.
+  EXPECT_EQ(s.initial_pose.t, hvs::Scenario{}.initial_pose.t);
+  EXPECT_EQ(s.initial_pose.thetau_deg, hvs::Scenario{}.initial_pose.thetau_deg);
+  EXPECT_EQ(s.desired_pose.t, hvs::Scenario{}.desired_pose.t);
+  expectSame(hvs::parseScenario(hvs::scenarioToJson(s)), s);
+}
+
+TEST(Scenario, CircleContourLiesOnTheCircle)
+{
+  hvs::CircleSpec c;
+  c.center = {0.1, -0.2, 0.3};
+  c.normal = {1, 2, 2}; // |n| = 3
+  c.radius = 0.07;
+  c.contour_points = 12;
+  const auto pts = hvs::circleContour(c);
+  ASSERT_EQ(pts.size(), 12u);
+  for (const auto &p : pts) {
+    const double d[3] = {p[0] - c.center[0], p[1] - c.center[1], p[2] - c.center[2]};
+    EXPECT_NEAR(std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), 0.07, 1e-15);
+    EXPECT_NEAR((d[0] * 1 + d[1] * 2 + d[2] * 2) / 3, 0.0, 1e-15); // in the plane
+  }
+  // The frame: orthonormal, z along the normal, origin at the centre.
+  const vpHomogeneousMatrix oMa = hvs::circleFrame(c);
+  EXPECT_TRUE(oMa.isAnHomogeneousMatrix());
+  EXPECT_NEAR(oMa[0][2], 1.0 / 3, 1e-15);
+  EXPECT_NEAR(oMa[1][2], 2.0 / 3, 1e-15);
+  EXPECT_NEAR(oMa[2][3], 0.3, 1e-15);
+}
+
 TEST(Scenario, EveryKeyIsRead)
 {
   const std::string text = R"({
@@ -95,7 +141,8 @@ TEST(Scenario, EveryKeyIsRead)
     "desired_pose": {"t": [0.01, 0.02, 0.6], "thetau_deg": [1, 2, 3]},
     "initial_pose": {"t": [0.03, 0.04, 0.7], "thetau_deg": [4, 5, 6]},
     "camera": {"width": 800, "height": 600, "px": 900, "py": 901, "u0": 400, "v0": 300},
-    "servo": {"lambda": 0.7, "lambda1": 0.8, "svd_threshold": 0.001, "sampling_time": 0.02, "iterations": 42},
+    "servo": {"lambda": 0.7, "lambda1": 0.8, "svd_threshold": 0.001, "damping": 0.02, "sampling_time": 0.02,
+              "iterations": 42},
     "saturation": {"max_translation": 0.3, "max_rotation_deg": 45},
     "noise": {"sigma_px": 0.25, "seed": 18446744073709551615},
     "depth": "desired"
@@ -116,6 +163,7 @@ TEST(Scenario, EveryKeyIsRead)
   EXPECT_EQ(s.servo.lambda, 0.7);
   EXPECT_EQ(s.servo.lambda1, 0.8);
   EXPECT_EQ(s.servo.svd_threshold, 0.001);
+  EXPECT_EQ(s.servo.damping, 0.02);
   EXPECT_EQ(s.servo.sampling_time, 0.02);
   EXPECT_EQ(s.servo.iterations, 42u);
   EXPECT_EQ(s.saturation.max_translation, 0.3);
@@ -180,10 +228,29 @@ TEST(Scenario, EachErrorNamesKeyAndValue)
       {R"({"depth": "estimated"})", "depth: unknown depth mode 'estimated' (expected true, desired or pose)"},
       {R"({"depth": 1})", "depth: expected a string (true, desired or pose), got 1"},
       {R"({"servo": {"lamda": 0.5}})",
-       "unknown key 'servo.lamda' (known keys of servo: lambda, lambda1, svd_threshold, sampling_time, iterations)"},
+       "unknown key 'servo.lamda' (known keys of servo: lambda, lambda1, svd_threshold, damping, sampling_time, iterations)"},
       {R"({"nosie": {}})", "unknown key 'nosie' (known keys: description, target, desired_pose, initial_pose, camera, "
                            "servo, saturation, noise, depth)"},
       {R"([1, 2])", "expected a JSON object at the top, got [1,2]"},
+      {R"({"servo": {"damping": -0.003}})", "servo.damping: must be a finite number >= 0, got -0.003"},
+      {R"({"target": {"points": [[0, 0, 0], [0.06, 0, 0], [0, 0.06, 0]], "circle": {}}})",
+       "target: give either points or circle, not both"},
+      {R"({"target": {"circle": {"radius": 0}}})", "target.circle.radius: must be a finite number > 0, got 0"},
+      {R"({"target": {"circle": {"radius": "5cm"}}})", "target.circle.radius: expected a number, got \"5cm\""},
+      {R"({"target": {"circle": {"normal": [0, 0, 0]}}})",
+       "target.circle.normal: must be a non-zero vector, got [0, 0, 0]"},
+      {R"({"target": {"circle": {"center": [0, 0]}}})",
+       "target.circle.center: expected an array of 3 numbers, got [0,0]"},
+      {R"({"target": {"circle": {"contour_points": 4}}})",
+       "target.circle.contour_points: must be an integer >= 5 (an ellipse fit needs 5 points), got 4"},
+      {R"({"target": {"circle": {"radius": 0.05, "centre": [0, 0, 0]}}})",
+       "unknown key 'target.circle.centre' (known keys of target.circle: center, normal, radius, contour_points)"},
+      {R"({"target": {"circle": {}}, "depth": "pose"})",
+       "depth: 'pose' needs a point target (the pose filter tracks three points); a circle target takes true or "
+       "desired, got pose"},
+      {R"({"target": {"circle": {"center": [0, 0, -0.6]}}, "depth": "true"})",
+       "target.circle: contour point 0 behind the camera at initial_pose (Z = -0.09822697573463235 m), got [0, 0.05, "
+       "-0.6]"},
   };
   for (const auto &c : cases) {
     const std::string msg = parseError(c.json);
@@ -225,6 +292,15 @@ TEST(Scenario, OverridesNameTheOption)
   EXPECT_EQ(bad([](auto &o) { o.iterations = 0; }), "--iterations: must be an integer >= 1, got 0");
   EXPECT_EQ(bad([](auto &o) { o.noise_px = -1; }), "--noise-px: must be a finite number >= 0, got -1");
   EXPECT_EQ(bad([](auto &o) { o.depth = "x"; }), "--depth: unknown depth mode 'x' (expected true, desired or pose)");
+  EXPECT_EQ(bad([](auto &o) { o.damping = -1; }), "--damping: must be a finite number >= 0, got -1");
+  {
+    hvs::Scenario c = hvs::loadScenario(HVS_DATA_DIR "/centered-circle.json");
+    hvs::ScenarioOverrides o;
+    o.depth = "pose";
+    EXPECT_EQ(errorOf([&] { hvs::applyOverrides(c, o); }),
+              "--depth: 'pose' needs a point target (the pose filter tracks three points); this scenario's target is "
+              "a circle: use true or desired, got pose");
+  }
 
   hvs::Scenario s;
   hvs::ScenarioOverrides o;
@@ -235,7 +311,9 @@ TEST(Scenario, OverridesNameTheOption)
   o.lambda = 0.25;
   o.lambda1 = 2;
   o.threshold = 1e-3;
+  o.damping = 0.01;
   hvs::applyOverrides(s, o);
+  EXPECT_EQ(s.servo.damping, 0.01);
   EXPECT_EQ(s.servo.iterations, 7u);
   EXPECT_EQ(s.noise.sigma_px, 0.5);
   EXPECT_EQ(s.noise.seed, 9u);

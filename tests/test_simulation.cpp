@@ -103,7 +103,7 @@ TEST(Simulation, DHasRank5AtEveryIterationAndCStartsAtRank6)
 std::string csvOf(const hvs::Scenario &s, const std::string &law_name)
 {
   const auto law = hvs::makeLaw(law_name, hvs::lawParams(s));
-  std::string text = hvs::csvHeader(s.target_points.size()) + "\n";
+  std::string text = hvs::csvHeader(s) + "\n";
   hvs::runServo(s, *law, {}, [&](const hvs::IterationRow &row) { text += hvs::csvRow(row) + "\n"; });
   return text;
 }

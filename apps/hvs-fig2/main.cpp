@@ -1,7 +1,7 @@
 // hvs-fig2: the paper's Fig. 2. Runs D, C, M, K, Ki (fig2.png) and G, N, Ks (fig2-extra.png) on a scenario,
 // writes one CSV per law, summary.csv, the initial and desired camera images, and plots with matplotlib.
-// With --seeds N, also N seeds x 12 laws x 3 depth modes: seeds.csv and seeds-summary.csv. --damping sets mu of
-// the damped laws DLS, LM, KDLS, KiDLS (their CSVs are written; plot_fig2.py plots the paper's eight).
+// With --seeds N, also N seeds x 12 laws x 3 depth modes (2 for a circle target, which has no pose filter):
+// seeds.csv and seeds-summary.csv. --damping (servo.damping) sets mu of the damped laws DLS, LM, KDLS, KiDLS.
 // Exit status: 0 done, 1 output or plotting error, 2 bad option or scenario value, 130 / 143 interrupted by
 // SIGINT / SIGTERM (files not yet complete are not written; earlier ones under the same names are kept).
 #include <algorithm>
@@ -89,12 +89,6 @@ int runPlot(const std::string &python, const std::string &script, const std::str
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-hvs::LawParams withDamping(hvs::LawParams p, double damping)
-{
-  p.damping = damping;
-  return p;
-}
-
 std::string quote(const std::string &s)
 {
   std::string q = "\"";
@@ -115,15 +109,12 @@ int main(int argc, char **argv)
   int seeds = 0;
   unsigned int threads = std::max(1u, std::thread::hardware_concurrency());
   bool no_plot = false;
-  double damping = hvs::LawParams().damping;
   app.add_option("--output-dir", out_dir, "Folder of the results (created if missing)")->required();
   app.add_option("--seeds", seeds, "Also run this many seeds (seed, seed+1, ...) per law and depth mode (>= 0)");
   app.add_option("--threads", threads, "Runs in parallel (>= 1)")->capture_default_str();
   app.add_option("--python", python, "Interpreter with matplotlib (Debian's own)")->capture_default_str();
   app.add_option("--plot-script", script, "plot_fig2.py (default: installed share/halleyvs, else the source tree)");
   app.add_flag("--no-plot", no_plot, "Write the CSVs and images only");
-  app.add_option("--damping", damping, "Damping mu of DLS, KDLS, KiDLS (absolute, units of L) and LM (relative), >= 0")
-      ->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp &e) {
@@ -138,8 +129,6 @@ int main(int argc, char **argv)
     sc = so.load();
     if (seeds < 0)
       throw hvs::Exception("--seeds: must be an integer >= 0, got " + std::to_string(seeds));
-    if (!std::isfinite(damping) || damping < 0.0)
-      throw hvs::Exception("--damping: must be a finite number >= 0, got " + hvs::formatNumber(damping));
     if (threads < 1)
       throw hvs::Exception("--threads: must be an integer >= 1, got " + std::to_string(threads));
     if (!no_plot && access(python.c_str(), X_OK) != 0)
@@ -158,13 +147,30 @@ int main(int argc, char **argv)
     if (stat(out_dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
       throw hvs::Exception(vpException::ioError, out_dir + ": not a folder");
     const std::string dir = out_dir + "/";
-    std::cout << "scenario: depth " << hvs::toString(sc.depth) << ", noise " << sc.noise.sigma_px << " px (seed "
+    std::cout << "scenario: target " << hvs::toString(sc.target) << ", depth " << hvs::toString(sc.depth) << ", noise " << sc.noise.sigma_px << " px (seed "
               << sc.noise.seed << "), " << sc.servo.iterations << " iterations of " << sc.servo.sampling_time
               << " s; saturation (vpSimulatorCamera, whole twist scaled): " << sc.saturation.max_translation
               << " m/s, " << sc.saturation.max_rotation_deg << " deg/s per axis" << std::endl;
 
-    // The scenario as run, and the camera images at the initial and desired poses.
+    // The scenario as run, its exact features at the initial and desired poses (for the plots), and the camera
+    // images at those poses.
     hvs::writeFileAtomically(dir + "scenario.json", hvs::scenarioToJson(sc));
+    {
+      std::ostringstream f;
+      f << "pose";
+      for (std::size_t i = 1; i <= hvs::featureCount(sc); ++i)
+        f << ",s" << i;
+      f << '\n';
+      for (const auto &[name, pose] : {std::pair{std::string("initial"), sc.initial_pose},
+                                       std::pair{std::string("desired"), sc.desired_pose}}) {
+        const vpColVector s = hvs::targetFeatures(sc, pose.matrix());
+        f << name;
+        for (unsigned int i = 0; i < s.getRows(); ++i)
+          f << ',' << hvs::formatNumber(s[i]);
+        f << '\n';
+      }
+      hvs::writeFileAtomically(dir + "features.csv", f.str());
+    }
     for (const auto &[name, pose] : {std::pair{std::string("initial"), sc.initial_pose},
                                      std::pair{std::string("desired"), sc.desired_pose}}) {
       hvs::AtomicFile png(dir + name + ".png");
@@ -175,10 +181,10 @@ int main(int argc, char **argv)
     // Figure runs: the full length (no early stop), one CSV per law.
     std::vector<hvs::RunSummary> sums(kFigureLaws.size());
     parallelFor(kFigureLaws.size(), threads, "figure", [&](std::size_t i) {
-      const auto law = hvs::makeLaw(kFigureLaws[i], withDamping(hvs::lawParams(sc), damping));
+      const auto law = hvs::makeLaw(kFigureLaws[i], hvs::lawParams(sc));
       hvs::AtomicFile file(dir + kFigureLaws[i] + ".csv");
       std::ofstream csv(file.tempPath(), std::ios::binary | std::ios::trunc);
-      csv << hvs::csvHeader(sc.target_points.size()) << '\n';
+      csv << hvs::csvHeader(sc) << '\n';
       sums[i] = hvs::runServo(sc, *law, {}, [&](const hvs::IterationRow &row) {
         hvs_apps::throwIfInterrupted();
         csv << hvs::csvRow(row) << '\n';
@@ -198,7 +204,9 @@ int main(int argc, char **argv)
 
     // Many seeds: every law, every depth mode, seeds seed .. seed + N - 1 (the same noise for every law).
     if (seeds > 0) {
-      const std::vector<hvs::DepthMode> modes{hvs::DepthMode::True, hvs::DepthMode::Desired, hvs::DepthMode::Pose};
+      std::vector<hvs::DepthMode> modes{hvs::DepthMode::True, hvs::DepthMode::Desired, hvs::DepthMode::Pose};
+      if (sc.target == hvs::TargetKind::Circle)
+        modes.pop_back(); // the pose filter tracks three points
       struct Job {
         std::string law;
         hvs::DepthMode depth;
@@ -214,7 +222,7 @@ int main(int argc, char **argv)
         hvs::Scenario s = sc;
         s.depth = jobs[i].depth;
         s.noise.seed = jobs[i].seed;
-        const auto law = hvs::makeLaw(jobs[i].law, withDamping(hvs::lawParams(s), damping));
+        const auto law = hvs::makeLaw(jobs[i].law, hvs::lawParams(s));
         jobs[i].sum = hvs::runServo(s, *law, {}, [](const hvs::IterationRow &) { hvs_apps::throwIfInterrupted(); });
       });
       std::ostringstream rows;

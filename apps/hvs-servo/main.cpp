@@ -59,7 +59,7 @@ int main(int argc, char **argv)
         throw hvs::Exception(vpException::ioError, output + ": is a folder, not a file");
       file = std::make_unique<hvs::AtomicFile>(output);
       csv.open(file->tempPath(), std::ios::binary | std::ios::trunc);
-      csv << hvs::csvHeader(sc.target_points.size()) << '\n';
+      csv << hvs::csvHeader(sc) << '\n';
     }
     const auto t0 = std::chrono::steady_clock::now();
     auto last = t0;

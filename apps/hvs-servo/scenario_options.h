@@ -29,10 +29,10 @@ template <typename T> T parseDecimal(const std::string &text, const std::string 
 struct ScenarioOptions {
   std::string scenario_file; // empty: the built-in defaults, which equal data/paper-fig2.json
   std::string iterations, seed; // integers, parsed by parseDecimal()
-  double noise_px = 0.0, lambda = 0.0, lambda1 = 0.0, threshold = 0.0;
+  double noise_px = 0.0, lambda = 0.0, lambda1 = 0.0, threshold = 0.0, damping = 0.0;
   std::string depth;
   CLI::Option *o_iterations = nullptr, *o_noise = nullptr, *o_seed = nullptr, *o_depth = nullptr,
-              *o_lambda = nullptr, *o_lambda1 = nullptr, *o_threshold = nullptr;
+              *o_lambda = nullptr, *o_lambda1 = nullptr, *o_threshold = nullptr, *o_damping = nullptr;
 
   void add(CLI::App &app)
   {
@@ -46,6 +46,8 @@ struct ScenarioOptions {
     o_lambda = app.add_option("--lambda", lambda, "servo.lambda: gain of every law (> 0)");
     o_lambda1 = app.add_option("--lambda1", lambda1, "servo.lambda1: inner gain of K, Ks, Ki (> 0)");
     o_threshold = app.add_option("--threshold", threshold, "servo.svd_threshold: relative SVD threshold, in (0, 1)");
+    o_damping = app.add_option("--damping", damping,
+                               "servo.damping: mu of DLS, KDLS, KiDLS (absolute, units of L) and LM (relative), >= 0");
   }
 
   // Loads the file (or the defaults) and applies the options given. Throws hvs::Exception naming the
@@ -68,6 +70,8 @@ struct ScenarioOptions {
       o.lambda1 = lambda1;
     if (o_threshold->count())
       o.threshold = threshold;
+    if (o_damping->count())
+      o.damping = damping;
     hvs::applyOverrides(sc, o);
     return sc;
   }

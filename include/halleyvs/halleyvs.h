@@ -5,6 +5,7 @@
 #pragma once
 
 #include <halleyvs/control_law.h>
+#include <halleyvs/ellipse_fit.h>
 #include <halleyvs/exception.h>
 #include <halleyvs/laws.h>
 #include <halleyvs/numerical_features.h>

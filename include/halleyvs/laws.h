@@ -45,6 +45,7 @@ public:
   explicit LawD(const LawParams &params = {});
   LawResult compute(const ServoState &state) const override;
   std::string name() const override { return "D"; }
+  bool usesHessians() const override { return false; }
 };
 
 /**
@@ -56,6 +57,7 @@ public:
   explicit LawC(const LawParams &params = {});
   LawResult compute(const ServoState &state) const override;
   std::string name() const override { return "C"; }
+  bool usesHessians() const override { return false; }
 };
 
 /**
@@ -68,6 +70,7 @@ public:
   explicit LawM(const LawParams &params = {});
   LawResult compute(const ServoState &state) const override;
   std::string name() const override { return "M"; }
+  bool usesHessians() const override { return false; }
 };
 
 /**
@@ -80,6 +83,7 @@ public:
   explicit LawGradient(const LawParams &params = {});
   LawResult compute(const ServoState &state) const override;
   std::string name() const override { return "G"; }
+  bool usesHessians() const override { return false; }
 };
 
 /**
@@ -161,6 +165,7 @@ public:
   explicit LawDLS(const LawParams &params = {});
   LawResult compute(const ServoState &state) const override;
   std::string name() const override { return "DLS"; }
+  bool usesHessians() const override { return false; }
 };
 
 /**
@@ -179,6 +184,7 @@ public:
   explicit LawLM(const LawParams &params = {});
   LawResult compute(const ServoState &state) const override;
   std::string name() const override { return "LM"; }
+  bool usesHessians() const override { return false; }
 };
 
 /**

@@ -46,6 +46,9 @@ struct DifferentiationOptions {
   double hessian_step = kHessianStep;   ///< time step h of the second-derivative stencils, for H (s), finite, > 0
   std::array<double, 6> twist_scale{{1, 1, 1, 1, 1, 1}}; ///< length of probing twist j (m/s or rad/s), > 0
   std::vector<unsigned int> angles; ///< indices of s that are angles (rad): differences taken modulo 2 pi
+  /// false: L only (1 + 24 evaluations), the Hessians are left zero, for laws that do not read them
+  /// (ControlLaw::usesHessians()).
+  bool hessians = true;
 };
 
 /// Features, interaction matrix and Hessians at one pose.
@@ -74,8 +77,10 @@ FeatureDerivatives differentiateFeatures(const FeatureFunction &f, const vpHomog
 FeatureFunction pointFeatures(const std::vector<vpPoint> &points);
 
 /// The ellipse of the circle, s = (xc, yc, n20, n11, n02) (ViSP 3.5's vpFeatureEllipse: centre and normalized
-/// centred second-order moments), from vpCircle::track(cMo) and vpFeatureBuilder::create(vpFeatureEllipse,
-/// vpCircle).
+/// centred second-order moments): the values of vpCircle::track(cMo) and vpFeatureBuilder::create(vpFeatureEllipse,
+/// vpCircle), computed in closed form by circleImageFeatures() (ellipse_fit.h), which stays finite at the poses
+/// near parallel where ViSP 3.5's vpCircle::projection() returns NaN. Throws hvs::Exception if the circle has a
+/// zero normal or radius, or (when called) if its image is not an ellipse.
 FeatureFunction circleFeatures(const vpCircle &circle);
 
 /// The image line of the 3-D line, s = (rho, theta) as vpFeatureBuilder::create(vpFeatureLine, vpLine) after

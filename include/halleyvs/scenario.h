@@ -8,13 +8,16 @@
  *
  *     description                                  free text (string), ignored
  *     target.points                                [[X, Y, Z], ...] in the target frame (m), >= 3
+ *     target.circle.{center, normal, radius, contour_points}
+ *                                                  instead of points: a circle (m, target frame), seen as the
+ *                                                  ellipse features (xc, yc, n20, n11, n02) of vpFeatureEllipse
  *     desired_pose.t, desired_pose.thetau_deg      cdMo: translation (m), theta-u rotation (deg)
  *     initial_pose.t, initial_pose.thetau_deg      cMo at the start
  *     camera.{width, height, px, py, u0, v0}       pixels; no distortion
- *     servo.{lambda, lambda1, svd_threshold, sampling_time, iterations}
+ *     servo.{lambda, lambda1, svd_threshold, damping, sampling_time, iterations}
  *     saturation.{max_translation, max_rotation_deg}   m/s, deg/s (vpSimulatorCamera's defaults)
  *     noise.{sigma_px, seed}                       Gaussian image noise (px), seed of its generator
- *     depth                                        "true" | "desired" | "pose"
+ *     depth                                        "true" | "desired" | "pose" ("pose": point targets only)
  *
  * Validation happens before any work (validateScenario()); each error throws hvs::Exception whose
  * message starts with the key and ends with the bad value, e.g.
@@ -34,9 +37,17 @@ namespace hvs {
 
 /// Where the depths Z used in L and in the Hessians come from.
 enum class DepthMode {
-  True,    ///< "true": the simulator's exact depth of each point
-  Desired, ///< "desired": Z* of each point, constant
-  Pose     ///< "pose": estimated at each iteration from the noisy image (ThreePointPoseEstimator), as the paper
+  True,    ///< "true": the simulator's exact depth of each point (circle: L and H at the true pose)
+  Desired, ///< "desired": Z* of each point, constant (circle: L = L*, H = H*)
+  Pose     ///< "pose": estimated at each iteration from the noisy image (ThreePointPoseEstimator), as the paper;
+           ///< point targets only
+};
+
+/// What the camera looks at.
+enum class TargetKind {
+  Points, ///< "points": image points (x, y) of 3-D points, analytic L and Hessians (point_features.h)
+  Circle  ///< "circle": the ellipse (xc, yc, n20, n11, n02) of a 3-D circle, numerical L and Hessians
+          ///< (numerical_features.h), measured by an ellipse fit to noisy contour points (ellipse_fit.h)
 };
 
 /// "true", "desired" or "pose".
@@ -44,6 +55,9 @@ std::string toString(DepthMode mode);
 
 /// Parses "true", "desired" or "pose". Throws hvs::Exception "<who>: unknown depth mode '<text>' (...)".
 DepthMode depthModeFromString(const std::string &text, const std::string &who = "depth");
+
+/// "points" or "circle".
+std::string toString(TargetKind kind);
 
 /// A pose cMo given as translation and theta-u rotation.
 struct PoseSpec {
@@ -62,11 +76,22 @@ struct CameraSpec {
   double v0 = 240.0;         ///< principal point, row (px)
 };
 
+/// A circle target: centre, normal of its plane and radius in the target frame.
+struct CircleSpec {
+  std::array<double, 3> center{0.0, 0.0, 0.0}; ///< centre (m), finite
+  std::array<double, 3> normal{0.0, 0.0, 1.0}; ///< normal of its plane, finite, non-zero (normalized on use)
+  double radius = 0.05;                        ///< radius (m), finite, > 0
+  /// Points of the contour the camera measures (each with the image noise) and fits the ellipse to, >= 5
+  /// (a conic has 5 degrees of freedom). 36 = one every 10 degrees, a coarse edge tracker (vpMeEllipse).
+  unsigned int contour_points = 36;
+};
+
 /// Gains and timing of the servo (paper Section V).
 struct ServoSpec {
   double lambda = 0.5;         ///< gain of every law (1/s), > 0
   double lambda1 = 1.0;        ///< gain of the inner Newton step of K, Ks, Ki (dimensionless), > 0
   double svd_threshold = 1e-4; ///< relative SVD threshold of the pseudo-inverses, in (0, 1)
+  double damping = 3e-3;       ///< damping mu of DLS, LM, KDLS, KiDLS (LawParams::damping), finite, >= 0
   double sampling_time = 0.04; ///< simulator sampling time (s), > 0
   /// Number of iterations (>= 1). 1500 x 0.04 s = 60 s = 30 time constants 1/lambda: the exponential
   /// part of every law is over (e^-30), so what remains at the end is the behaviour at the singularity.
@@ -89,8 +114,10 @@ struct NoiseSpec {
 
 /// One experiment. The defaults are the paper's (Section V; noise level and iterations chosen, see above).
 struct Scenario {
-  /// Target points in the target frame (m): the right isosceles triangle of legs 0.06 m.
+  TargetKind target = TargetKind::Points; ///< which of target_points and circle is the target
+  /// Target points in the target frame (m): the right isosceles triangle of legs 0.06 m. Empty for a circle.
   std::vector<std::array<double, 3>> target_points{{0.0, 0.0, 0.0}, {0.06, 0.0, 0.0}, {0.0, 0.06, 0.0}};
+  CircleSpec circle; ///< the target when target == TargetKind::Circle
   PoseSpec desired_pose{{0.0, 0.0, 0.5}, {0.0, 0.0, 0.0}};      ///< cdMo: parallel at 0.5 m, point 1 on the axis
   PoseSpec initial_pose{{0.0022, 0.001, 0.501}, {0.8, 0.4, 0.6}}; ///< cMo at the start: the paper's p_i
   CameraSpec camera;
@@ -101,8 +128,18 @@ struct Scenario {
 };
 
 /**
- * @brief Checks every field (ranges, finiteness, >= 3 non-collinear target points, every point in front
- *        of the camera at the initial and at the desired pose).
+ * @brief The circle's frame in the target frame, oMa: origin at the centre, z along the normal, x along
+ *        normal x e where e is the target axis least aligned with the normal. Precondition: valid circle.
+ */
+vpHomogeneousMatrix circleFrame(const CircleSpec &circle);
+
+/// The contour_points points of the circle in the target frame: oMa * (r cos a, r sin a, 0), a = 2 pi k / n.
+std::vector<std::array<double, 3>> circleContour(const CircleSpec &circle);
+
+/**
+ * @brief Checks every field (ranges, finiteness, >= 3 non-collinear target points or a valid circle, every
+ *        point / contour point in front of the camera at the initial and at the desired pose, depth "pose" only
+ *        with points).
  *
  * Throws hvs::Exception whose message names the key and the bad value.
  */
@@ -132,6 +169,7 @@ struct ScenarioOverrides {
   std::optional<double> lambda;          ///< --lambda: servo.lambda
   std::optional<double> lambda1;         ///< --lambda1: servo.lambda1
   std::optional<double> threshold;       ///< --threshold: servo.svd_threshold
+  std::optional<double> damping;         ///< --damping: servo.damping
 };
 
 /**

@@ -5,19 +5,27 @@
  *
  * The loop (runServo()), at iteration n = 0, 1, ...:
  *   1. cMo = wMc^-1 from vpSimulatorCamera (wMo = identity; the run starts at wMc = initial cMo^-1);
- *   2. each target vpPoint is projected (vpPoint::track(cMo)); a point behind the camera or outside the
- *      image [0, width) x [0, height) ends the run as `diverged`;
- *   3. Gaussian noise of sigma_px is added to u and v of each point, then x = (u - u0)/px, y = (v - v0)/py;
+ *   2. the image points are projected (vpPoint::track(cMo)): the target points, or the circle's contour
+ *      points (circleContour()); one behind the camera or outside the image [0, width) x [0, height) ends the
+ *      run as `diverged`;
+ *   3. Gaussian noise of sigma_px is added to u and v of each image point, then x = (u - u0)/px, y = (v - v0)/py;
+ *      a circle's features are the ellipse fitted to its noisy contour points (fitEllipseFeatures());
  *   4. depths by Scenario::depth: the simulator's Z, the constant Z*, or ThreePointPoseEstimator (initialised
  *      at n = 0 with the desired pose as prior, then updated with the twist applied at n - 1);
- *   5. s, L, H from the measured x, y and those depths; s*, L*, H* exact at the desired pose;
+ *   5. s, L, H: for points from the measured x, y and those depths (point_features.h); for a circle s is the
+ *      fit and L, H are the numerical derivatives (numerical_features.h) of the exact ellipse at the true pose
+ *      ("true"; H left zero for a law that does not read it) or L*, H* ("desired"); s*, L*, H* exact at the
+ *      desired pose;
  *   6. v = law.compute(state); the row of iteration n is delivered; v is saturated exactly as
  *      vpSimulatorCamera does (vpRobot::saturateVelocities, one scale for the whole twist) and applied.
+ *
+ * The pose errors are those of cdMc = cdMo * cMo^-1; for a circle, whose image does not change when the camera
+ * turns about the circle's axis, of the closest pose modulo that rotation (poseErrors()).
  *
  * Noise stream: the generator of a run is std::mt19937_64 seeded with
  * splitmix64(splitmix64(noise.seed) ^ RunOptions::noise_stream). Each iteration draws, for each point
  * in order, two 53-bit uniforms (u1 in (0, 1], u2 in [0, 1)) and turns them by Box-Muller into
- * (n_u, n_v) = sqrt(-2 ln u1) (cos 2 pi u2, sin 2 pi u2). std::normal_distribution is not used: its
+ * (n_u, n_v) = sqrt(-2 ln u1) (cos 2 pi u2, sin 2 pi u2). A circle draws a pair per contour point instead. std::normal_distribution is not used: its
  * algorithm is implementation-defined, this is not, so a seed gives the same CSV with any standard library.
  * The draws do not depend on the law, so all laws of one seed see the same noise.
  */
@@ -51,7 +59,7 @@ enum class RunStatus {
 std::string toString(RunStatus status);
 
 /**
- * @brief Thresholds of the classification. With e_px the RMS over the 2N coordinates of e in pixels,
+ * @brief Thresholds of the classification. With e_px the RMS image error in pixels (IterationRow::e_px),
  *        q = t_err/t_tol_mm + r_err/r_tol_deg, and "stagnant" meaning the mean of a series over the last
  *        window/2 iterations is >= stagnation_ratio times its mean over the window/2 before:
  *
@@ -113,16 +121,19 @@ struct RunOptions {
 struct IterationRow {
   unsigned int iter = 0;                  ///< iteration index, from 0 (time = iter * sampling_time)
   std::array<double, 6> v{};              ///< twist computed by the law, before saturation (m/s, rad/s)
-  std::vector<double> e;                  ///< e = s - s*, 2N normalized coordinates (measured s, exact s*)
+  std::vector<double> e;                  ///< e = s - s*, k features (measured s, exact s*): 2N normalized
+                                          ///< coordinates of N points, or the 5 ellipse features of a circle
   unsigned int rank = 0;                  ///< rank of the law's control matrix
   std::array<double, 6> sv{};             ///< its singular values, largest first (0 where fewer)
   double t_err_mm = 0.0;                  ///< |translation of cdMc| (mm), cdMc = cdMo * cMo^-1
   double r_err_deg = 0.0;                 ///< |theta-u of cdMc| (deg)
-  std::vector<double> Z;                  ///< depth used for each point (m)
-  std::vector<double> Z_err;              ///< depth used minus true depth, each point (m)
+  std::vector<double> Z;                  ///< depth used for each point (m); circle: of its centre
+  std::vector<double> Z_err;              ///< depth used minus true depth, each point (m); circle: of its centre
   bool saturated = false;                 ///< the simulator scaled this twist down
   double e_norm = 0.0;                    ///< |e| (normalized units)
-  double e_px = 0.0;                      ///< RMS of e over the 2N coordinates, in pixels (x * px, y * py)
+  /// RMS over the k features of e_i times featurePixelScales()[i]: in pixels, the image displacement each
+  /// error stands for (points: x * px, y * py; ellipse: centre likewise, moments as contour displacement)
+  double e_px = 0.0;
 };
 
 /// How a run went.
@@ -134,7 +145,7 @@ struct RunSummary {
   double r_err_deg = 0.0;                 ///< final rotation error (deg), last row
   double e_norm = 0.0;                    ///< final |e| (normalized units), last row
   double e_px = 0.0;                      ///< final RMS image error (px), last row
-  unsigned int rank6_iterations = 0;      ///< rows whose control matrix had rank 6
+  unsigned int rank6_iterations = 0;      ///< rows whose control matrix had rank 6 (never for k = 5 ellipse features)
   unsigned int saturated_iterations = 0;  ///< rows whose twist was saturated
   double peak_v_mps = 0.0;                ///< max over rows of |(vx, vy, vz)| before saturation (m/s)
   double peak_w_dps = 0.0;                ///< max over rows of |(wx, wy, wz)| before saturation (deg/s)
@@ -153,15 +164,46 @@ using RowCallback = std::function<void(const IterationRow &)>;
 RunSummary runServo(const Scenario &scenario, const ControlLaw &law, const RunOptions &options = {},
                     const RowCallback &on_row = {});
 
-/// The scenario's gains as LawParams.
+/// The scenario's gains as LawParams (lambda, lambda1, svd_threshold, damping).
 LawParams lawParams(const Scenario &scenario);
 
-/// Pixel coordinates (u, v) of the target points seen from cMo (no noise).
+/// Number k of features of the scenario's target: 2N for N points, 5 for a circle.
+std::size_t featureCount(const Scenario &scenario);
+/// Number of depths of a row (IterationRow::Z): N for N points, 1 for a circle (its centre).
+std::size_t depthCount(const Scenario &scenario);
+
+/// The exact features s of the target seen from cMo, no noise: (x1, y1, ..., xN, yN) as vpFeaturePoint, or
+/// (xc, yc, n20, n11, n02) as vpFeatureEllipse. Precondition: every (contour) point in front of the camera.
+vpColVector targetFeatures(const Scenario &scenario, const vpHomogeneousMatrix &cMo);
+
+/**
+ * @brief The pixel scale of each feature, for IterationRow::e_px, from the desired features s*.
+ *
+ * Points: (px, py, px, py, ...). Ellipse: (px, py, f / sqrt(n20*), f / sqrt(m*), f / sqrt(n02*)) with
+ * f = sqrt(px py) and m* = (n20* + n02*) / 2: a circle of image radius r has n20 = r^2 / 4, so a change dn20 moves
+ * its contour by dr = dn20 / sqrt(n20) (likewise a shear dn11 stretches its diagonals by dn11 / sqrt(m)).
+ */
+std::vector<double> featurePixelScales(const Scenario &scenario);
+
+/// Whether every target point (every contour point of a circle) is in front of the camera at cMo (Z > 0).
+bool targetInFront(const Scenario &scenario, const vpHomogeneousMatrix &cMo);
+
+/**
+ * @brief Translation (mm) and rotation (deg) of cdMc = cdMo * cMo^-1. For a circle target, of the pose closest
+ *        in rotation among those the image cannot tell from cMo (cMo turned about the circle's axis by any phi):
+ *        phi in closed form, the maximum of trace(R_d R_phi^T R^T).
+ */
+void poseErrors(const Scenario &scenario, const vpHomogeneousMatrix &cdMo, const vpHomogeneousMatrix &cMo,
+                double &t_err_mm, double &r_err_deg);
+
+/// Pixel coordinates (u, v) of the target's image points seen from cMo (no noise): the points, or the
+/// circle's contour points.
 std::vector<std::array<double, 2>> projectPixels(const Scenario &scenario, const vpHomogeneousMatrix &cMo);
 
 /**
  * @brief The camera image of the target seen from cMo: black background, each point a white disc of
- *        radius dot_radius_m (metres, on the target), anti-aliased by 4 x 4 supersampling.
+ *        radius dot_radius_m (metres, on the target), anti-aliased by 4 x 4 supersampling; a circle target is
+ *        drawn as its white filled ellipse.
  */
 vpImage<unsigned char> renderDots(const Scenario &scenario, const vpHomogeneousMatrix &cMo, double dot_radius_m = 0.004);
 
@@ -170,9 +212,9 @@ vpImage<unsigned char> renderDots(const Scenario &scenario, const vpHomogeneousM
 /// A double as text: 10 significant digits, shortest form, "0" for -0. Never called with non-finite values.
 std::string formatNumber(double value);
 
-/// Header of the per-iteration CSV: iter,vx..wz,e1..e(2N),rank,t_err_mm,r_err_deg,sv1..sv6,Z1..ZN,
-/// Zerr1..ZerrN (m),saturated,e_norm,e_px.
-std::string csvHeader(std::size_t n_points);
+/// Header of the per-iteration CSV: iter,vx..wz,e1..ek,rank,t_err_mm,r_err_deg,sv1..sv6,Z1..Zn,
+/// Zerr1..Zerrn (m),saturated,e_norm,e_px, for k = featureCount() and n = depthCount().
+std::string csvHeader(const Scenario &scenario);
 /// One row of that CSV (no trailing newline).
 std::string csvRow(const IterationRow &row);
 
