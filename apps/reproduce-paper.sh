@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Reproduces the paper's Fig. 2 in simulation: installs the Debian dependencies, builds (Release, in build/),
 # runs hvs-fig2 on data/paper-fig2.json with 20 seeds per law and depth mode into results/fig2/, and prints
-# the summary tables. Takes a few minutes on 2 cores.
+# the summary tables, the noise study (results/noise/), then the centered circle (./apps/reproduce-circle.sh,
+# results/circle*/). About 10 minutes on 2 cores once built.
 #   ./apps/reproduce-paper.sh [extra hvs-fig2 options, e.g. --noise-px 0.5]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -45,3 +46,6 @@ cp results/fig2/fig2.png results/fig2/fig2-extra.png results/fig2/fig2-damped.pn
    results/noise/noise.png docs/
 echo
 echo "figures: results/fig2/fig2.png, fig2-extra.png, fig2-damped.png (copied to docs/); per-law CSVs and seeds.csv in results/fig2/"
+echo
+# The paper's second open question: the centered circle.
+./apps/reproduce-circle.sh

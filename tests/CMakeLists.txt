@@ -45,7 +45,7 @@ endif()
 if(HALLEYVS_BUILD_APPS)
   add_test(NAME apps.smoke
     COMMAND ${CMAKE_COMMAND} -DSERVO=$<TARGET_FILE:hvs-servo> -DFIG2=$<TARGET_FILE:hvs-fig2> -DPLOT=ON
-            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/apps_smoke -P ${CMAKE_CURRENT_SOURCE_DIR}/test_apps_smoke.cmake)
+            -DDATA=${PROJECT_SOURCE_DIR}/data -DWORK=${CMAKE_CURRENT_BINARY_DIR}/apps_smoke -P ${CMAKE_CURRENT_SOURCE_DIR}/test_apps_smoke.cmake)
   set_tests_properties(apps.smoke PROPERTIES LABELS apps TIMEOUT 300)
   set(hvs_bad_servo
     "lambda|--lambda,-1|^hvs-servo: --lambda: must be a finite number > 0, got -1$"
@@ -149,7 +149,11 @@ if(HALLEYVS_BUILD_APPS)
     "depth_unknown|{\"depth\": \"guess\"}|depth: unknown depth mode 'guess'"
     "depth_type|{\"depth\": 1}|depth: expected a string"
     "not_object|[1, 2]|expected a JSON object at the top, got \\[1,2\\]"
-    "truncated|{\"servo\": {|invalid JSON")
+    "truncated|{\"servo\": {|invalid JSON"
+    "damping_negative|{\"servo\": {\"damping\": -1}}|servo.damping: must be a finite number >= 0, got -1"
+    "circle_radius|{\"target\": {\"circle\": {\"radius\": -0.05}}}|target.circle.radius: must be a finite number > 0, got -0.05"
+    "circle_pose|{\"target\": {\"circle\": {}}, \"depth\": \"pose\"}|depth: 'pose' needs a point target"
+    "circle_and_points|{\"target\": {\"circle\": {}, \"points\": []}}|target: give either points or circle, not both")
   foreach(case IN LISTS hvs_bad_scenarios)
     string(REPLACE "|" ";" parts "${case}")
     list(GET parts 0 name)
@@ -166,6 +170,11 @@ if(HALLEYVS_BUILD_APPS)
   set_tests_properties(apps.bad_input.servo.scenario_unreadable PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
   hvs_bad_input(fig2.threads hvs-fig2 "--threads: must be an integer >= 1, got 0$" "--threads,0")
   hvs_bad_input(fig2.damping hvs-fig2 "--damping: must be a finite number >= 0, got -0.01$" "--damping,-0.01")
+  hvs_bad_input(servo.damping hvs-servo "--damping: must be a finite number >= 0, got -0.01$" "--damping,-0.01")
+  hvs_bad_input(servo.circle_depth_pose hvs-servo "--depth: 'pose' needs a point target .* got pose$"
+                "--scenario,${PROJECT_SOURCE_DIR}/data/centered-circle.json,--depth,pose")
+  hvs_bad_input(fig2.circle_depth_pose hvs-fig2 "--depth: 'pose' needs a point target .* got pose$"
+                "--scenario,${PROJECT_SOURCE_DIR}/data/centered-circle.json,--depth,pose")
   hvs_bad_input(fig2.python hvs-fig2 "--python: not an executable file, got /nonexistent/python3$"
                 "--python,/nonexistent/python3")
   hvs_bad_input(fig2.seeds_text hvs-fig2 "Could not convert: --seeds = abc" "--seeds,abc")
@@ -211,7 +220,7 @@ endif()
 if(TARGET hvs-sweep)
   add_test(NAME apps.sweep
     COMMAND ${CMAKE_COMMAND} -DSWEEP=$<TARGET_FILE:hvs-sweep> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/apps_sweep -DPLOT=ON
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_app.cmake)
+            -DDATA=${PROJECT_SOURCE_DIR}/data -P ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_app.cmake)
   set_tests_properties(apps.sweep PROPERTIES LABELS apps TIMEOUT 300)
   set(hvs_bad_sweep
     "radii|--radii-mm,1,--radii-mm,-1|^hvs-sweep: --radii-mm: each radius must be a finite number >= 0, got -1$"

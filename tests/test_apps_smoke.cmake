@@ -1,8 +1,17 @@
 # ctest driver: short runs of the apps; checks exit status, the CSV header, and that two runs with the
-# same seed write byte-identical CSVs. Arguments: -DSERVO= -DFIG2= -DWORK= [-DPLOT=ON]
+# same seed write byte-identical CSVs; then the same on the centered-circle scenario.
+# Arguments: -DSERVO= -DFIG2= -DDATA= (the data folder) -DWORK= [-DPLOT=ON]
 cmake_minimum_required(VERSION 3.16)
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
+# Fails unless `file` has `expected` lines.
+function(expect_lines file expected)
+  file(STRINGS ${file} rows)
+  list(LENGTH rows n)
+  if(NOT n EQUAL expected)
+    message(FATAL_ERROR "${file}: expected ${expected} lines, got ${n}")
+  endif()
+endfunction()
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
@@ -37,7 +46,7 @@ if(PLOT)
 endif()
 run(${FIG2} --output-dir ${WORK}/fig2 --iterations 30 --seeds 1 --threads 2 ${extra})
 foreach(f D.csv C.csv M.csv K.csv Ki.csv G.csv N.csv Ks.csv DLS.csv LM.csv KDLS.csv KiDLS.csv summary.csv seeds.csv seeds-summary.csv
-          initial.png desired.png scenario.json)
+          initial.png desired.png scenario.json features.csv)
   if(NOT EXISTS ${WORK}/fig2/${f})
     message(FATAL_ERROR "hvs-fig2 did not write ${f}")
   endif()
@@ -49,8 +58,23 @@ if(PLOT)
     endif()
   endforeach()
 endif()
-file(STRINGS ${WORK}/fig2/seeds.csv rows)
-list(LENGTH rows n)
-if(NOT n EQUAL 37) # header + 12 laws x 3 depth modes x 1 seed
-  message(FATAL_ERROR "seeds.csv: expected 37 lines, got ${n}")
+expect_lines(${WORK}/fig2/seeds.csv 37) # header + 12 laws x 3 depth modes x 1 seed
+
+# The circle target: 5 ellipse features and one depth per row; 2 depth modes in the seeds (no pose filter).
+run(${SERVO} --scenario ${DATA}/centered-circle.json --law Ki --iterations 20 --output ${WORK}/circle.csv)
+file(READ ${WORK}/circle.csv c)
+string(FIND "${c}" "iter,vx,vy,vz,wx,wy,wz,e1,e2,e3,e4,e5,rank,t_err_mm,r_err_deg,sv1,sv2,sv3,sv4,sv5,sv6,Z1,Zerr1,saturated," pos)
+if(NOT pos EQUAL 0)
+  message(FATAL_ERROR "circle CSV header is not the required one: ${c}")
 endif()
+run(${FIG2} --scenario ${DATA}/centered-circle.json --output-dir ${WORK}/circle --iterations 20 --seeds 1 --threads 2
+    ${extra})
+foreach(f Ki.csv KiDLS.csv summary.csv seeds.csv features.csv initial.png desired.png)
+  if(NOT EXISTS ${WORK}/circle/${f})
+    message(FATAL_ERROR "hvs-fig2 did not write circle/${f}")
+  endif()
+endforeach()
+if(PLOT AND NOT EXISTS ${WORK}/circle/fig2.png)
+  message(FATAL_ERROR "hvs-fig2 did not plot circle/fig2.png")
+endif()
+expect_lines(${WORK}/circle/seeds.csv 25) # header + 12 laws x 2 depth modes x 1 seed

@@ -1,6 +1,7 @@
 # ctest driver of hvs-sweep: a small sweep gives the same CSV with 1 and 2 threads and as 3 merged shards
 # (byte for byte), the summary and plots are written, progress goes to stderr, and merge refuses a missing
-# part and an overlap (exit 2, one line, nothing written). Arguments: -DSWEEP= -DWORK= [-DPLOT=ON]
+# part and an overlap (exit 2, one line, nothing written); a small sweep of the centered circle runs and
+# gives the same CSV with 1 and 2 threads. Arguments: -DSWEEP= -DWORK= -DDATA= (the data folder) [-DPLOT=ON]
 cmake_minimum_required(VERSION 3.16)
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
@@ -67,3 +68,15 @@ refuse("overlap: .*part2.csv and .*part2.csv are both shard 2/3" ${WORK}/part1.c
        ${WORK}/part2.csv ${WORK}/part3.csv)
 refuse("one.csv: not a shard file" ${WORK}/one.csv)
 refuse("none.csv: cannot read the file" ${WORK}/none.csv)
+
+# The circle target (numerical L and H at every iteration): a small sweep, deterministic across threads.
+set(circle --scenario ${DATA}/centered-circle.json --laws C,Ki,KiDLS --radii-mm 2 --angles-deg 0.5 --poses 2
+    --max-iterations 60 --seed 5 --no-plot)
+run(${SWEEP} ${circle} --threads 1 --output ${WORK}/circle1.csv)
+run(${SWEEP} ${circle} --threads 2 --output ${WORK}/circle2.csv)
+same(${WORK}/circle1.csv ${WORK}/circle2.csv)
+file(STRINGS ${WORK}/circle1.csv rows)
+list(LENGTH rows n)
+if(NOT n EQUAL 8) # the "# hvs-sweep" line, the header, 3 laws x 2 poses
+  message(FATAL_ERROR "circle sweep: expected 8 lines, got ${n}")
+endif()

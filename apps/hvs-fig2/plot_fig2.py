@@ -3,11 +3,13 @@
 
     /usr/bin/python3 plot_fig2.py DIR
 
-reads DIR/scenario.json and DIR/<law>.csv, writes DIR/fig2.png (D, C, M, K, Ki), DIR/fig2-damped.png (C, Ki, DLS, LM, KDLS, KiDLS) and DIR/fig2-extra.png
+reads DIR/scenario.json, DIR/features.csv and DIR/<law>.csv, writes DIR/fig2.png (D, C, M, K, Ki), DIR/fig2-damped.png (C, Ki, DLS, LM, KDLS, KiDLS) and DIR/fig2-extra.png
 (G, N, Ks): one column per law; rows: initial and desired image points (with the image trajectory),
 translational velocity (cm/s), rotational velocity (deg/s), feature errors (px), rank of the control
-matrix, translation error (mm), rotation error (deg). Files are written under a temporary name and
-renamed when complete.
+matrix, translation error (mm), rotation error (deg). For a circle target the image row shows the
+trajectory of the ellipse's centre (zoomed; the initial and desired ellipses where they fall in view) and the
+feature errors are in pixels of contour motion, as hvs::featurePixelScales(). Files are written under a
+temporary name and renamed when complete.
 """
 import csv
 import json
@@ -54,17 +56,73 @@ def read(path):
     return cols
 
 
-def plot(out_dir, sc, laws, name):
-    desired = project(sc, sc["desired_pose"])
-    initial = project(sc, sc["initial_pose"])
+def read_features(out_dir):
+    """The exact features at the initial and desired poses (features.csv of hvs-fig2)."""
+    with open(os.path.join(out_dir, "features.csv"), newline="") as f:
+        return {r["pose"]: [float(r[k]) for k in r if k != "pose"] for r in csv.DictReader(f)}
+
+
+def pixel_scales(sc, desired_s):
+    """Pixels per unit of each feature error, as hvs::featurePixelScales()."""
     cam = sc["camera"]
-    npts = len(desired)
+    if "circle" not in sc["target"]:
+        return [cam["px"] if k % 2 == 0 else cam["py"] for k in range(len(desired_s))]
+    f = math.sqrt(cam["px"] * cam["py"])
+    m = 0.5 * (desired_s[2] + desired_s[4])
+    return [cam["px"], cam["py"], f / math.sqrt(desired_s[2]), f / math.sqrt(m), f / math.sqrt(desired_s[4])]
+
+
+def ellipse_outline(cam, s, n=200):
+    """Pixel outline of the ellipse (xc, yc, n20, n11, n02): c + chol(4 [n20 n11; n11 n02]) (cos t, sin t)."""
+    a, b, c = 4 * s[2], 4 * s[3], 4 * s[4]
+    l11 = math.sqrt(a)
+    l21 = b / l11
+    l22 = math.sqrt(max(c - l21 * l21, 0.0))
+    ts = [2 * math.pi * k / n for k in range(n + 1)]
+    us = [cam["u0"] + cam["px"] * (s[0] + l11 * math.cos(t)) for t in ts]
+    vs = [cam["v0"] + cam["py"] * (s[1] + l21 * math.cos(t) + l22 * math.sin(t)) for t in ts]
+    return us, vs
+
+
+def image_panel_circle(ax, cam, d, it, feats):
+    """The ellipse centre's trajectory, zoomed, with the initial and desired ellipses."""
+    sd, si = feats["desired"], feats["initial"]
+    cu = lambda x: cam["u0"] + cam["px"] * x  # noqa: E731
+    cv = lambda y: cam["v0"] + cam["py"] * y  # noqa: E731
+    us, vs = [cu(sd[0]), cu(si[0])], [cv(sd[1]), cv(si[1])]
+    if it:
+        tu = [cu(sd[0] + e) for e in d["e1"]]
+        tv = [cv(sd[1] + e) for e in d["e2"]]
+        ax.plot(tu, tv, color="0.6", lw=0.6)
+        us += tu
+        vs += tv
+    for s, style in ((si, dict(color="tab:blue", lw=1.2)), (sd, dict(color="tab:red", lw=1.2, ls="--"))):
+        ax.plot(*ellipse_outline(cam, s), **style)
+    ax.plot(cu(si[0]), cv(si[1]), "o", mfc="none", mec="tab:blue", mew=1.5, ms=9, label="initial centre")
+    ax.plot(cu(sd[0]), cv(sd[1]), "+", color="tab:red", ms=12, mew=2, label="desired centre")
+    m = max(0.5, 0.25 * max(max(us) - min(us), max(vs) - min(vs)))
+    ax.set_xlim(min(us) - m, max(us) + m)
+    ax.set_ylim(max(vs) + m, min(vs) - m)  # image rows grow downwards
+    ax.set_aspect("equal")
+
+
+def plot(out_dir, sc, laws, name):
+    circle = "circle" in sc["target"]
+    feats = read_features(out_dir)
+    scales = pixel_scales(sc, feats["desired"])
+    cam = sc["camera"]
+    if not circle:
+        desired = project(sc, sc["desired_pose"])
+        initial = project(sc, sc["initial_pose"])
+    npts = 0 if circle else len(desired)
     fig, axes = plt.subplots(len(ROWS), len(laws), figsize=(3.4 * len(laws), 15), squeeze=False)
     for j, law in enumerate(laws):
         d = read(os.path.join(out_dir, law + ".csv"))
         it = d.get("iter", [])
         ax = axes[0][j]
         ax.set_title(law, fontsize=14, fontweight="bold")
+        if circle:
+            image_panel_circle(ax, cam, d, it, feats)
         for i in range(npts):
             if it:
                 u = [desired[i][0] + cam["px"] * e for e in d["e%d" % (2 * i + 1)]]
@@ -72,12 +130,13 @@ def plot(out_dir, sc, laws, name):
                 ax.plot(u, v, color="0.6", lw=0.6)
             ax.plot(*initial[i], "o", mfc="none", mec="tab:blue", mew=1.5, ms=9, label="initial" if i == 0 else None)
             ax.plot(*desired[i], "+", color="tab:red", ms=12, mew=2, label="desired" if i == 0 else None)
-        us = [p[0] for p in desired + initial]
-        vs = [p[1] for p in desired + initial]
-        m = 0.25 * max(max(us) - min(us), max(vs) - min(vs))
-        ax.set_xlim(min(us) - m, max(us) + m)
-        ax.set_ylim(max(vs) + m, min(vs) - m)  # image rows grow downwards
-        ax.set_aspect("equal")
+        if not circle:
+            us = [p[0] for p in desired + initial]
+            vs = [p[1] for p in desired + initial]
+            m = 0.25 * max(max(us) - min(us), max(vs) - min(vs))
+            ax.set_xlim(min(us) - m, max(us) + m)
+            ax.set_ylim(max(vs) + m, min(vs) - m)  # image rows grow downwards
+            ax.set_aspect("equal")
         ax.set_xlabel("u (px)", fontsize=8)
         if j == 0:
             ax.legend(fontsize=7, loc="lower right")
@@ -86,7 +145,7 @@ def plot(out_dir, sc, laws, name):
         series = [
             [("vx", 100.0), ("vy", 100.0), ("vz", 100.0)],
             [("wx", 180.0 / math.pi), ("wy", 180.0 / math.pi), ("wz", 180.0 / math.pi)],
-            [("e%d" % (k + 1), cam["px"] if k % 2 == 0 else cam["py"]) for k in range(2 * npts)],
+            [("e%d" % (k + 1), scales[k]) for k in range(len(scales))],
             [("rank", 1.0)],
             [("t_err_mm", 1.0)],
             [("r_err_deg", 1.0)],
@@ -107,12 +166,13 @@ def plot(out_dir, sc, laws, name):
                 ax.set_xlabel("iteration", fontsize=9)
             if j == 0 and r in (1, 2):
                 ax.legend(fontsize=7, loc="upper right", ncol=3)
-        axes[5][j].set_ylim(bottom=0)
-        axes[6][j].set_ylim(bottom=0)
+        for r, c in ((5, "t_err_mm"), (6, "r_err_deg")):  # from 0, the top above a constant error
+            axes[r][j].set_ylim(0, 1.08 * max(d[c]) + 1e-12)
     for r, label in enumerate(ROWS):
         axes[r][0].set_ylabel(label, fontsize=11)
-    fig.suptitle("depth: %s, noise %g px (seed %d), lambda %g, lambda1 %g, SVD threshold %g" % (
-        sc["depth"], sc["noise"]["sigma_px"], sc["noise"]["seed"], sc["servo"]["lambda"], sc["servo"]["lambda1"],
+    target = "circle r = %g m" % sc["target"]["circle"]["radius"] if circle else "%d points" % npts
+    fig.suptitle("%s, depth: %s, noise %g px (seed %d), lambda %g, lambda1 %g, SVD threshold %g" % (
+        target, sc["depth"], sc["noise"]["sigma_px"], sc["noise"]["seed"], sc["servo"]["lambda"], sc["servo"]["lambda1"],
         sc["servo"]["svd_threshold"]), fontsize=12)
     fig.tight_layout(rect=(0, 0, 1, 0.98))
     final = os.path.join(out_dir, name)

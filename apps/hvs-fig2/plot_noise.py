@@ -5,6 +5,7 @@
 usage: plot_noise.py OUT_DIR RUN_DIR [RUN_DIR ...]
 Run with Debian's /usr/bin/python3 (python3-matplotlib)."""
 import csv
+import json
 import os
 import sys
 
@@ -40,7 +41,8 @@ def main(argv):
             w.writerow([r[k] for k in keys])
     os.replace(tmp, os.path.join(out_dir, "noise-summary.csv"))
 
-    depths = ["true", "pose"]
+    # The pose-filter column where there is one (points), else the desired-depth one (a circle target).
+    depths = [d for d in ("true", "pose", "desired") if any(r["depth"] == d for r in rows)][:2]
     fig, axes = plt.subplots(2, len(depths), figsize=(11, 7), sharex=True)
     colors = dict(zip(LAWS, ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"]))
     for col, depth in enumerate(depths):
@@ -65,7 +67,11 @@ def main(argv):
             ax.grid(True, alpha=0.3)
             ax.legend(fontsize=8)
     runs = rows[0]["runs"]
-    fig.suptitle(f"Paper's scenario (singular goal, start p_i), {runs} seeds per point, 1500 iterations")
+    with open(os.path.join(run_dirs[0], "scenario.json")) as f:
+        sc = json.load(f)
+    what = ("Centered circle (rank-3 goal)" if "circle" in sc["target"] else "Paper's scenario (singular goal)")
+    fig.suptitle(f"{what}, start p_i, SVD threshold {sc['servo']['svd_threshold']:g}, {runs} seeds per point, "
+                 f"{sc['servo']['iterations']} iterations")
     fig.tight_layout()
     tmp = os.path.join(out_dir, ".noise.tmp.png")
     fig.savefig(tmp, dpi=110)
