@@ -27,9 +27,9 @@
 #include <halleyvs/exception.h>
 #include <halleyvs/simulation.h>
 
-#include "../hvs-servo/interrupt.h"
-#include "../hvs-servo/plot_script.h"
-#include "../hvs-servo/scenario_options.h"
+#include "../common/interrupt.h"
+#include "../common/plot_script.h"
+#include "../common/scenario_options.h"
 #include "seed_stats.h"
 
 namespace {
@@ -106,12 +106,14 @@ int main(int argc, char **argv)
   hvs_apps::ScenarioOptions so;
   so.add(app);
   std::string out_dir, python = "/usr/bin/python3", script;
-  int seeds = 0;
-  unsigned int threads = std::max(1u, std::thread::hardware_concurrency());
+  // Integers as text, parsed as decimal by hvs_apps::parseDecimal() (CLI11 would read "010" as 8).
+  std::string seeds_text = "0", threads_text = std::to_string(std::max(1u, std::thread::hardware_concurrency()));
+  long long seeds = 0, threads = 1;
   bool no_plot = false;
   app.add_option("--output-dir", out_dir, "Folder of the results (created if missing)")->required();
-  app.add_option("--seeds", seeds, "Also run this many seeds (seed, seed+1, ...) per law and depth mode (>= 0)");
-  app.add_option("--threads", threads, "Runs in parallel (>= 1)")->capture_default_str();
+  app.add_option("--seeds", seeds_text, "Also run this many seeds (seed, seed+1, ...) per law and depth mode (>= 0)")
+      ->type_name("INT");
+  app.add_option("--threads", threads_text, "Runs in parallel (>= 1)")->type_name("INT")->capture_default_str();
   app.add_option("--python", python, "Interpreter with matplotlib (Debian's own)")->capture_default_str();
   app.add_option("--plot-script", script, "plot_fig2.py (default: installed share/halleyvs, else the source tree)");
   app.add_flag("--no-plot", no_plot, "Write the CSVs and images only");
@@ -127,10 +129,12 @@ int main(int argc, char **argv)
   hvs::Scenario sc;
   try {
     sc = so.load();
-    if (seeds < 0)
-      throw hvs::Exception("--seeds: must be an integer >= 0, got " + std::to_string(seeds));
-    if (threads < 1)
-      throw hvs::Exception("--threads: must be an integer >= 1, got " + std::to_string(threads));
+    seeds = hvs_apps::parseDecimal<long long>(seeds_text, "--seeds", "an integer >= 0");
+    if (seeds < 0 || seeds > 1000000)
+      throw hvs::Exception("--seeds: must be an integer in [0, 1000000], got " + seeds_text);
+    threads = hvs_apps::parseDecimal<long long>(threads_text, "--threads", "an integer >= 1");
+    if (threads < 1 || threads > 1024)
+      throw hvs::Exception("--threads: must be an integer in [1, 1024], got " + threads_text);
     if (!no_plot && access(python.c_str(), X_OK) != 0)
       throw hvs::Exception("--python: not an executable file, got " + python);
   } catch (const vpException &e) {
@@ -180,7 +184,7 @@ int main(int argc, char **argv)
 
     // Figure runs: the full length (no early stop), one CSV per law.
     std::vector<hvs::RunSummary> sums(kFigureLaws.size());
-    parallelFor(kFigureLaws.size(), threads, "figure", [&](std::size_t i) {
+    parallelFor(kFigureLaws.size(), static_cast<unsigned int>(threads), "figure", [&](std::size_t i) {
       const auto law = hvs::makeLaw(kFigureLaws[i], hvs::lawParams(sc));
       hvs::AtomicFile file(dir + kFigureLaws[i] + ".csv");
       std::ofstream csv(file.tempPath(), std::ios::binary | std::ios::trunc);
@@ -218,7 +222,7 @@ int main(int argc, char **argv)
         for (auto mode : modes)
           for (int k = 0; k < seeds; ++k)
             jobs.push_back({law, mode, sc.noise.seed + static_cast<std::uint64_t>(k), {}});
-      parallelFor(jobs.size(), threads, "seeds", [&](std::size_t i) {
+      parallelFor(jobs.size(), static_cast<unsigned int>(threads), "seeds", [&](std::size_t i) {
         hvs::Scenario s = sc;
         s.depth = jobs[i].depth;
         s.noise.seed = jobs[i].seed;

@@ -14,8 +14,8 @@
 #include <halleyvs/exception.h>
 #include <halleyvs/simulation.h>
 
-#include "interrupt.h"
-#include "scenario_options.h"
+#include "../common/interrupt.h"
+#include "../common/scenario_options.h"
 
 int main(int argc, char **argv)
 {
@@ -25,7 +25,8 @@ int main(int argc, char **argv)
   so.add(app);
   std::string law_name = "Ki", output;
   bool stop_early = false;
-  app.add_option("--law", law_name, "Control law: D, C, M, G, N, K, Ks, Ki")->capture_default_str();
+  app.add_option("--law", law_name, "Control law: D, C, M, G, N, K, Ks, Ki, DLS, LM, KDLS or KiDLS (hvs::lawNames())")
+      ->capture_default_str();
   app.add_option("--output", output, "Per-iteration CSV (written to a temporary file, renamed when complete)");
   app.add_flag("--stop-early", stop_early, "Stop as soon as the status is decided (divergence always stops)");
   try {

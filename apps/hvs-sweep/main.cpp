@@ -22,8 +22,8 @@
 #include <halleyvs/exception.h>
 #include <halleyvs/sweep.h>
 
-#include "../hvs-servo/plot_script.h"
-#include "../hvs-servo/scenario_options.h"
+#include "../common/plot_script.h"
+#include "../common/scenario_options.h"
 
 namespace {
 
@@ -131,8 +131,10 @@ int main(int argc, char **argv)
   so.add(app);
   hvs::SweepConfig cfg;
   cfg.laws = hvs::lawNames();
-  long long poses = cfg.poses, seeds = cfg.seeds, max_iterations = 0;
-  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  // Integers as text, parsed as decimal by hvs_apps::parseDecimal() (CLI11 would read "010" as 8).
+  std::string poses_text = std::to_string(cfg.poses), seeds_text = std::to_string(cfg.seeds), max_text,
+              threads_text = std::to_string(std::max(1u, std::thread::hardware_concurrency()));
+  long long poses = 0, seeds = 0, threads = 1;
   std::string output, shard_text;
   PlotOptions po;
   app.add_option("--laws", cfg.laws, "Laws, comma-separated (default: all of hvs::lawNames())")->delimiter(',');
@@ -142,16 +144,19 @@ int main(int argc, char **argv)
   app.add_option("--angles-deg", cfg.angles_deg, "Rotation angles of the shells (deg), comma-separated")
       ->delimiter(',')
       ->capture_default_str();
-  app.add_option("--poses", poses, "Initial poses per shell (>= 1)")->capture_default_str();
-  app.add_option("--seeds", seeds, "Noise seeds per pose (>= 1)")->capture_default_str();
-  auto *o_max = app.add_option("--max-iterations", max_iterations, "Same as --iterations: iterations per run (>= 1)");
+  app.add_option("--poses", poses_text, "Initial poses per shell (>= 1)")->type_name("INT")->capture_default_str();
+  app.add_option("--seeds", seeds_text, "Noise seeds per pose (>= 1)")->type_name("INT")->capture_default_str();
+  auto *o_max = app.add_option("--max-iterations", max_text, "Same as --iterations: iterations per run (>= 1)")
+                    ->type_name("INT");
   app.add_option("--t-tol-mm", cfg.criteria.t_tol_mm, "Translation tolerance of 'converged' (mm)")
       ->capture_default_str();
   app.add_option("--r-tol-deg", cfg.criteria.r_tol_deg, "Rotation tolerance of 'converged' (deg)")
       ->capture_default_str();
   bool full_length = false;
   app.add_flag("--full-length", full_length, "Run every run to the last iteration (default: stop once decided)");
-  app.add_option("--threads", threads, "Worker threads (>= 1; default: all cores)")->capture_default_str();
+  app.add_option("--threads", threads_text, "Worker threads (>= 1; default: all cores)")
+      ->type_name("INT")
+      ->capture_default_str();
   app.add_option("--output", output, "Runs CSV (written to a temporary file, renamed when complete)");
   app.add_option("--shard", shard_text, "Run only part i of n (i/n, 1 <= i <= n); join the parts with 'merge'");
   po.add(app);
@@ -207,7 +212,7 @@ int main(int argc, char **argv)
     sc = so.load();
     if (o_max->count()) {
       hvs::ScenarioOverrides o;
-      o.iterations = max_iterations;
+      o.iterations = hvs_apps::parseDecimal<long long>(max_text, "--max-iterations", "an integer >= 1");
       try {
         hvs::applyOverrides(sc, o);
       } catch (const vpException &e) {
@@ -218,6 +223,9 @@ int main(int argc, char **argv)
         throw hvs::Exception(m);
       }
     }
+    poses = hvs_apps::parseDecimal<long long>(poses_text, "--poses", "an integer in [1, 1000000]");
+    seeds = hvs_apps::parseDecimal<long long>(seeds_text, "--seeds", "an integer in [1, 1000000]");
+    threads = hvs_apps::parseDecimal<long long>(threads_text, "--threads", "an integer >= 1");
     if (poses < 1 || poses > 1000000)
       throw hvs::Exception("--poses: must be an integer in [1, 1000000], got " + std::to_string(poses));
     if (seeds < 1 || seeds > 1000000)
@@ -227,8 +235,8 @@ int main(int argc, char **argv)
     cfg.seed = sc.noise.seed;
     cfg.stop_early = !full_length;
     hvs::validateSweepConfig(cfg);
-    if (threads < 1)
-      throw hvs::Exception("--threads: must be an integer >= 1, got " + std::to_string(threads));
+    if (threads < 1 || threads > 1024)
+      throw hvs::Exception("--threads: must be an integer in [1, 1024], got " + threads_text);
     if (output.empty())
       throw hvs::Exception("--output: required (the runs CSV)");
     if (!shard_text.empty())
@@ -276,7 +284,8 @@ int main(int argc, char **argv)
     std::snprintf(timing, sizeof(timing),
                   "%zu runs, %zu iterations in %.1f s on %d threads: %.2f runs/s (%.2f per thread); CPU %.1f s: "
                   "%.2f runs per CPU second, %.0f us per iteration",
-                  rows.size(), iterations, seconds, threads, rows.size() / seconds, rows.size() / seconds / threads,
+                  rows.size(), iterations, seconds, static_cast<int>(threads), rows.size() / seconds,
+                  rows.size() / seconds / static_cast<double>(threads),
                   cpu, rows.size() / cpu, iterations ? 1e6 * cpu / static_cast<double>(iterations) : 0.0);
     std::cout << timing << std::endl;
     if (shard.count > 1)
