@@ -16,6 +16,9 @@
 //   BM_LoopIteration/<name>/<depth>  one iteration of hvs::runServo() (projection, noise, depth, law, row,
 //                              saturation, simulator step; no file output), depth "true" (the simulator's Z) or
 //                              "pose" (the pose filter); see loopIteration() for how it is timed.
+//   BM_LoopIteration/<name>/circle  the same on the centered circle (data/centered-circle.json: the paper's poses,
+//                              a circle target, depth true): 36 contour points, the ellipse fit, and numerical L
+//                              (and H for the laws that use them, ControlLaw::usesHessians()) at every iteration.
 // where <state> is
 //   initial  the camera at the paper's initial pose (rank 6, e about 12 px), exact image, true depths;
 //   desired  the camera at the paper's singular desired pose (L* of rank 5), the image moved by a fixed
@@ -202,10 +205,22 @@ struct Clocks {
   }
 };
 
-void loopIteration(benchmark::State &bs, const std::string &law_name, hvs::DepthMode depth)
+// The scenario of BM_LoopIteration/<law>/<variant>: the paper's with depth true or pose, or the centered circle
+// (the defaults with a circle target are data/centered-circle.json).
+hvs::Scenario loopScenario(const std::string &variant)
 {
   hvs::Scenario sc;
-  sc.depth = depth;
+  sc.depth = variant == "pose" ? hvs::DepthMode::Pose : hvs::DepthMode::True;
+  if (variant == "circle") {
+    sc.target = hvs::TargetKind::Circle;
+    sc.target_points.clear();
+  }
+  return sc;
+}
+
+void loopIteration(benchmark::State &bs, const std::string &law_name, const std::string &variant)
+{
+  const hvs::Scenario sc = loopScenario(variant);
   const std::unique_ptr<hvs::ControlLaw> law = hvs::makeLaw(law_name, hvs::lawParams(sc));
   const unsigned int last_row = sc.servo.iterations - 1;
   Clocks first, last;
@@ -251,12 +266,9 @@ void registerAll()
                                    c.second, st);
   benchmark::RegisterBenchmark("BM_PointHessians", pointHessians);
   benchmark::RegisterBenchmark("BM_Pose", poseUpdate);
-  const std::pair<const char *, hvs::DepthMode> depths[] = {{"true", hvs::DepthMode::True},
-                                                            {"pose", hvs::DepthMode::Pose}};
-  for (const auto &d : depths)
+  for (const std::string variant : {"true", "pose", "circle"})
     for (const std::string &name : hvs::lawNames())
-      benchmark::RegisterBenchmark(("BM_LoopIteration/" + name + "/" + d.first).c_str(), loopIteration, name,
-                                   d.second)
+      benchmark::RegisterBenchmark(("BM_LoopIteration/" + name + "/" + variant).c_str(), loopIteration, name, variant)
           ->Unit(benchmark::kMillisecond);
 }
 

@@ -82,11 +82,11 @@ def main(argv):
               f"{fmt_us(cpu(f'BM_vpServo/{law}/desired'))} |")
     print(f"| BM_PointHessians | {fmt_us(cpu('BM_PointHessians'))} | |")
     print(f"| BM_Pose | {fmt_us(cpu('BM_Pose'))} | |")
-    print("\n| loop iteration (per_iteration) | depth true | depth pose |")
-    print("|---|---|---|")
+    print("\n| loop iteration (per_iteration) | depth true | depth pose | centered circle (true) |")
+    print("|---|---|---|---|")
     for law in laws:
         print(f"| BM_LoopIteration/{law} | {fmt_us(loop(f'BM_LoopIteration/{law}/true'))} | "
-              f"{fmt_us(loop(f'BM_LoopIteration/{law}/pose'))} |")
+              f"{fmt_us(loop(f'BM_LoopIteration/{law}/pose'))} | {fmt_us(loop(f'BM_LoopIteration/{law}/circle'))} |")
 
     # Ratios: (label, numerator per state, denominator per state, target).
     rows = []
