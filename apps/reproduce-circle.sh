@@ -2,7 +2,7 @@
 # The paper's second open question, in simulation: the centered circle (data/centered-circle.json), every law,
 # 20 seeds per law and depth mode (true, desired), at the paper's SVD threshold 1e-4, at 1e-6, with the damping
 # scaled to the circle's weak singular values (mu = 1e-5), and a noise study at 1e-6. Called by
-# ./apps/reproduce-paper.sh after the three-point experiment (which builds build/); about 8 minutes on 2 cores.
+# ./apps/reproduce-paper.sh after the three-point experiment (which builds build/); about 4.5 minutes on 2 cores.
 #   ./apps/reproduce-circle.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."

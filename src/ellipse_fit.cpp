@@ -26,14 +26,15 @@ vpColVector ellipseFeaturesFromConic(const std::array<double, 6> &q, const char 
   const double det = a * c - 0.25 * b * b; // det M = -(b^2 - 4ac) / 4
   if (!(det > 0.0))
     throw Exception(vpException::badValue, std::string(who) + ": the conic is not an ellipse (b^2 - 4ac = " +
-                                               num(-4.0 * det) + " >= 0)");
+                                               num(det == 0.0 ? 0.0 : -4.0 * det) + " >= 0)");
   // Centre: M c0 = -(d, e) / 2.
   const double x0 = (-0.5 * d * c + 0.25 * b * e) / det, y0 = (-0.5 * e * a + 0.25 * b * d) / det;
   const double F0 = f + 0.5 * (d * x0 + e * y0); // F(c0)
   // Q = -F(c0) M^-1, M^-1 = [c, -b/2; -b/2, a] / det; positive definite iff -F(c0) a > 0 (det > 0 already).
   const double k = -F0 / det;
   if (!(k * c > 0.0 && k * a > 0.0))
-    throw Exception(vpException::badValue, std::string(who) + ": the conic is an empty (imaginary) ellipse");
+    throw Exception(vpException::badValue, std::string(who) + ": the conic is an empty (imaginary) ellipse (a = " +
+                                               num(a) + ", F(centre) = " + num(F0) + ": same sign)");
   vpColVector s(5);
   s[0] = x0;
   s[1] = y0;

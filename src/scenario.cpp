@@ -1,5 +1,6 @@
 #include <halleyvs/scenario.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -15,6 +16,7 @@
 #include <visp3/core/vpThetaUVector.h>
 #include <visp3/core/vpTranslationVector.h>
 
+#include <halleyvs/ellipse_fit.h>
 #include <halleyvs/exception.h>
 
 namespace hvs {
@@ -76,18 +78,49 @@ void checkVector(const std::string &key, const std::array<double, 3> &v)
     checkFinite(key + "[" + std::to_string(i) + "]", v[i]);
 }
 
+std::string text3(const std::array<double, 3> &v)
+{
+  return "[" + num(v[0]) + ", " + num(v[1]) + ", " + num(v[2]) + "]";
+}
+
+// The whole circle in front of the camera (its smallest depth c_z - r sqrt(1 - n_z^2), in the camera frame, > 0)
+// and its image an ellipse (not the segment seen from within its plane).
+void checkCircleSeen(const CircleSpec &circle, const vpHomogeneousMatrix &cMo, const char *which)
+{
+  const double nn = std::sqrt(circle.normal[0] * circle.normal[0] + circle.normal[1] * circle.normal[1] +
+                              circle.normal[2] * circle.normal[2]);
+  std::array<double, 3> c{}, n{};
+  for (unsigned int i = 0; i < 3; ++i) {
+    c[i] = cMo[i][0] * circle.center[0] + cMo[i][1] * circle.center[1] + cMo[i][2] * circle.center[2] + cMo[i][3];
+    n[i] = (cMo[i][0] * circle.normal[0] + cMo[i][1] * circle.normal[1] + cMo[i][2] * circle.normal[2]) / nn;
+  }
+  const std::string got = ", got center " + text3(circle.center) + ", normal " + text3(circle.normal) +
+                          ", radius " + num(circle.radius);
+  const double z_min = c[2] - circle.radius * std::sqrt(std::max(0.0, 1.0 - n[2] * n[2]));
+  if (!(z_min > 0.0))
+    fail("target.circle", std::string("part of the circle is behind the camera at ") + which +
+                              " (smallest depth " + num(z_min) + " m)" + got);
+  try {
+    circleImageFeatures(c, n, circle.radius);
+  } catch (const Exception &e) {
+    fail("target.circle", std::string("its image at ") + which + " is not an ellipse (" + e.getStringMessage() + ")" +
+                              got);
+  }
+}
+
 void checkInFront(const Scenario &sc, const PoseSpec &pose, const char *which)
 {
   const vpHomogeneousMatrix cMo = pose.matrix();
-  const bool circle = sc.target == TargetKind::Circle;
-  const std::vector<std::array<double, 3>> pts = circle ? circleContour(sc.circle) : sc.target_points;
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    const auto &p = pts[i];
+  if (sc.target == TargetKind::Circle) {
+    checkCircleSeen(sc.circle, cMo, which);
+    return;
+  }
+  for (std::size_t i = 0; i < sc.target_points.size(); ++i) {
+    const auto &p = sc.target_points[i];
     const double Z = cMo[2][0] * p[0] + cMo[2][1] * p[1] + cMo[2][2] * p[2] + cMo[2][3];
     if (!(Z > 0.0))
-      fail(circle ? std::string("target.circle") : "target.points[" + std::to_string(i) + "]",
-           std::string(circle ? "contour point " + std::to_string(i) + " " : "") + "behind the camera at " + which +
-               " (Z = " + num(Z) + " m), got [" + num(p[0]) + ", " + num(p[1]) + ", " + num(p[2]) + "]");
+      fail("target.points[" + std::to_string(i) + "]", std::string("behind the camera at ") + which + " (Z = " +
+                                                            num(Z) + " m), got " + text3(p));
   }
 }
 

@@ -169,8 +169,8 @@ if(HALLEYVS_BUILD_APPS)
                 "--scenario,@WORK@/locked.json" -DUNREADABLE=@WORK@/locked.json)
   set_tests_properties(apps.bad_input.servo.scenario_unreadable PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
   hvs_bad_input(fig2.threads hvs-fig2 "--threads: must be an integer in .1, 1024., got 0$" "--threads,0")
-  hvs_bad_input(fig2.threads_hex hvs-fig2 "--threads: must be an integer >= 1, got 0x2$" "--threads,0x2")
-  hvs_bad_input(fig2.seeds_hex hvs-fig2 "--seeds: must be an integer >= 0, got 0x10$" "--seeds,0x10")
+  hvs_bad_input(fig2.threads_hex hvs-fig2 "--threads: must be an integer in .1, 1024., got 0x2$" "--threads,0x2")
+  hvs_bad_input(fig2.seeds_hex hvs-fig2 "--seeds: must be an integer in .0, 1000000., got 0x10$" "--seeds,0x10")
   hvs_bad_input(fig2.damping hvs-fig2 "--damping: must be a finite number >= 0, got -0.01$" "--damping,-0.01")
   hvs_bad_input(servo.damping hvs-servo "--damping: must be a finite number >= 0, got -0.01$" "--damping,-0.01")
   hvs_bad_input(servo.circle_depth_pose hvs-servo "--depth: 'pose' needs a point target .* got pose$"
@@ -179,7 +179,7 @@ if(HALLEYVS_BUILD_APPS)
                 "--scenario,${PROJECT_SOURCE_DIR}/data/centered-circle.json,--depth,pose")
   hvs_bad_input(fig2.python hvs-fig2 "--python: not an executable file, got /nonexistent/python3$"
                 "--python,/nonexistent/python3")
-  hvs_bad_input(fig2.seeds_text hvs-fig2 "--seeds: must be an integer >= 0, got abc$" "--seeds,abc")
+  hvs_bad_input(fig2.seeds_text hvs-fig2 "--seeds: must be an integer in .0, 1000000., got abc$" "--seeds,abc")
   hvs_bad_input(fig2.iterations_text hvs-fig2 "--iterations: must be an integer >= 1, got 1e3$" "--iterations,1e3")
   hvs_bad_input(fig2.depth hvs-fig2 "--depth: unknown depth mode 'Pose'" "--depth,Pose")
   # An output folder that cannot be created or written: exit 1, one line, nothing else touched.
@@ -232,7 +232,7 @@ if(TARGET hvs-sweep)
     "poses|--poses,0|--poses: must be an integer in .1, 1000000., got 0"
     "seeds|--seeds,0|--seeds: must be an integer in .1, 1000000., got 0"
     "threads|--threads,0|--threads: must be an integer in .1, 1024., got 0"
-    "threads_text|--threads,two|--threads: must be an integer >= 1, got two"
+    "threads_text|--threads,two|--threads: must be an integer in .1, 1024., got two"
     "poses_hex|--poses,0x4|--poses: must be an integer in .1, 1000000., got 0x4"
     "max_iterations_text|--max-iterations,1e3|--max-iterations: must be an integer >= 1, got 1e3"
     "iterations|--max-iterations,0|--max-iterations: must be an integer >= 1, got 0"

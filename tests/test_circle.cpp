@@ -152,20 +152,17 @@ TEST(CircleTarget, ThresholdDecidesWhetherTheWeakDirectionsAreCorrected)
   EXPECT_EQ(m.status, hvs::RunStatus::Converged);
 }
 
-// "desired": L = L* at every iteration (the singular values of D's matrix never change and are L*'s).
+// "desired": L = L* at every iteration (the singular values of C's control matrix never change and are L*'s).
 TEST(CircleTarget, DesiredDepthUsesTheDesiredMatrix)
 {
   hvs::Scenario sc = circleScenario();
   sc.depth = hvs::DepthMode::Desired;
   sc.servo.iterations = 30;
   const auto rows = run(sc, "C");
-  const hvs::FeatureDerivatives d = hvs::differentiateFeatures(
-      hvs::circleFeatures([&] {
-        vpCircle c;
-        c.setWorldCoordinates(0, 0, 1, 0, 0, 0, 0.05);
-        return c;
-      }()),
-      sc.desired_pose.matrix());
+  vpCircle circle;
+  circle.setWorldCoordinates(sc.circle.normal[0], sc.circle.normal[1], sc.circle.normal[2], sc.circle.center[0],
+                             sc.circle.center[1], sc.circle.center[2], sc.circle.radius);
+  const hvs::FeatureDerivatives d = hvs::differentiateFeatures(hvs::circleFeatures(circle), sc.desired_pose.matrix());
   vpColVector sv;
   vpMatrix L = d.L, V;
   L.svd(sv, V);

@@ -160,6 +160,11 @@ TEST(EllipseFit, ClosedFormIsFiniteWhereViSPsProjectionIsNot)
   }
   std::cout << "ViSP's vpCircle::projection() returned NaN at " << visp_nan << " of " << count
             << " near-parallel poses; the closed form at none" << std::endl;
+  // The README's note on ViSP rests on this: with the full count ViSP 3.5 gives NaN at some of these poses (14 of
+  // 20000 measured). Should a ViSP release fix its projection, this fails: drop the note, keep the closed form.
+  if (count >= 20000) {
+    EXPECT_GT(visp_nan, 0);
+  }
 }
 
 // With noise sigma on each of M contour points of a circle, the fitted centre has, per axis, the standard deviation

@@ -486,8 +486,9 @@ TEST(SecondOrderLaws, WithZeroHessiansReduceToGaussNewtonCAndD)
   EXPECT_LT(near, 5);
 }
 
-// usesHessians() is what runServo() trusts to skip the numerical Hessians: a law that says false gives the same
-// twist with the Hessians zeroed, bit for bit; a law that says true gives a different one on generic states.
+// usesHessians() is what runServo() trusts to skip the numerical Hessians at the current pose: a law that says
+// false gives the same twist with the current Hessians H zeroed, bit for bit; a law that says true gives a
+// different one on generic states.
 TEST(AllLaws, UsesHessiansSaysWhetherTheHessiansChangeTheTwist)
 {
   std::mt19937 rng(43);
@@ -497,7 +498,10 @@ TEST(AllLaws, UsesHessiansSaysWhetherTheHessiansChangeTheTwist)
     for (int n = 0; n < 20; ++n) {
       const vpHomogeneousMatrix cdMo = randomDesired(rng);
       const hvs::ServoState st = scenario(randomCurrent(rng, cdMo), cdMo).state;
-      const vpColVector a = law->compute(st).v, b = law->compute(withZeroHessians(st)).v;
+      hvs::ServoState zeroed = st;
+      for (vpMatrix &H : zeroed.H)
+        H = 0.0;
+      const vpColVector a = law->compute(st).v, b = law->compute(zeroed).v;
       changed += (a - b).frobeniusNorm() > 1e-12 * a.frobeniusNorm();
       if (!law->usesHessians()) {
         for (unsigned int i = 0; i < 6; ++i)

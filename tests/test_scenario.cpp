@@ -249,8 +249,12 @@ TEST(Scenario, EachErrorNamesKeyAndValue)
        "depth: 'pose' needs a point target (the pose filter tracks three points); a circle target takes true or "
        "desired, got pose"},
       {R"({"target": {"circle": {"center": [0, 0, -0.6]}}, "depth": "true"})",
-       "target.circle: contour point 0 behind the camera at initial_pose (Z = -0.09822697573463235 m), got [0, 0.05, "
-       "-0.6]"},
+       "target.circle: part of the circle is behind the camera at initial_pose (smallest depth -0.0997073936744414 "
+       "m), got center [0, 0, -0.6], normal [0, 0, 1], radius 0.05"},
+      // The camera centre in the circle's plane at the desired pose: every point in front, the image a segment.
+      {R"({"target": {"circle": {"normal": [1, 0, 0]}}, "depth": "true"})",
+       "target.circle: its image at desired_pose is not an ellipse (hvs::circleImageFeatures: the conic is not an "
+       "ellipse (b^2 - 4ac = 0 >= 0)), got center [0, 0, 0], normal [1, 0, 0], radius 0.05"},
   };
   for (const auto &c : cases) {
     const std::string msg = parseError(c.json);

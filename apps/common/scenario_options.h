@@ -77,7 +77,8 @@ struct ScenarioOptions {
   }
 };
 
-// "--law: unknown law 'X' (expected D, C, M, G, N, K, Ks, Ki)" unless name is one of hvs::lawNames().
+// "--law: unknown law 'X' (expected D, C, M, G, N, K, Ks, Ki, DLS, LM, KDLS, KiDLS)" unless name is one of
+// hvs::lawNames().
 inline std::string checkLawName(const std::string &name, const std::string &option)
 {
   std::string list;

@@ -129,10 +129,10 @@ int main(int argc, char **argv)
   hvs::Scenario sc;
   try {
     sc = so.load();
-    seeds = hvs_apps::parseDecimal<long long>(seeds_text, "--seeds", "an integer >= 0");
+    seeds = hvs_apps::parseDecimal<long long>(seeds_text, "--seeds", "an integer in [0, 1000000]");
     if (seeds < 0 || seeds > 1000000)
       throw hvs::Exception("--seeds: must be an integer in [0, 1000000], got " + seeds_text);
-    threads = hvs_apps::parseDecimal<long long>(threads_text, "--threads", "an integer >= 1");
+    threads = hvs_apps::parseDecimal<long long>(threads_text, "--threads", "an integer in [1, 1024]");
     if (threads < 1 || threads > 1024)
       throw hvs::Exception("--threads: must be an integer in [1, 1024], got " + threads_text);
     if (!no_plot && access(python.c_str(), X_OK) != 0)

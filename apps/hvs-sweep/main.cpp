@@ -225,7 +225,7 @@ int main(int argc, char **argv)
     }
     poses = hvs_apps::parseDecimal<long long>(poses_text, "--poses", "an integer in [1, 1000000]");
     seeds = hvs_apps::parseDecimal<long long>(seeds_text, "--seeds", "an integer in [1, 1000000]");
-    threads = hvs_apps::parseDecimal<long long>(threads_text, "--threads", "an integer >= 1");
+    threads = hvs_apps::parseDecimal<long long>(threads_text, "--threads", "an integer in [1, 1024]");
     if (poses < 1 || poses > 1000000)
       throw hvs::Exception("--poses: must be an integer in [1, 1000000], got " + std::to_string(poses));
     if (seeds < 1 || seeds > 1000000)

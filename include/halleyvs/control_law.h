@@ -59,8 +59,9 @@ public:
   virtual LawResult compute(const ServoState &state) const = 0;
   /// The name accepted by makeLaw() ("D", "C", "M", "G", "N", "K", "Ks", "Ki", "DLS", "LM", "KDLS", "KiDLS").
   virtual std::string name() const = 0;
-  /// Whether compute() reads H and H* (the second-order laws N, K, Ks, Ki, KDLS, KiDLS). A law that does not
-  /// still needs them sized (validateServoState()), but a caller with costly Hessians may pass zeros.
+  /// Whether compute() reads the current Hessians H (N, K, Ki, KDLS, KiDLS; K* reads only H*, which a loop
+  /// computes once at the desired pose). A law that does not still needs H sized (validateServoState()), but a
+  /// caller with costly Hessians may pass zeros.
   virtual bool usesHessians() const { return true; }
 };
 

@@ -35,8 +35,11 @@ vpColVector ellipseFeaturesFromConic(const std::array<double, 6> &conic,
  *        Q = d^2 I - d (c n^T + n c^T) + (|c|^2 - r^2) n n^T with d = n . c, then ellipseFeaturesFromConic().
  *
  * ViSP 3.5's vpCircle::projection() returns NaN moments at some poses within 1e-5 rad of parallel (a test shows
- * one); this closed form is finite wherever the image is an ellipse. Throws hvs::Exception otherwise (the camera
- * in or behind the circle's plane, or the circle through the camera's focal plane).
+ * them); this closed form is finite wherever the image is an ellipse. Throws hvs::Exception otherwise: the camera
+ * centre in the circle's plane (the image is a segment), or the circle crossing the camera's focal plane Z = 0
+ * (a hyperbola or a parabola). Q does not change with the sign of the normal nor with c -> -c, so a circle wholly
+ * behind the camera gives the ellipse of its mirror image: the caller checks that the circle is in front
+ * (smallest depth of the circle: c_z - r sqrt(1 - n_z^2) > 0).
  */
 vpColVector circleImageFeatures(const std::array<double, 3> &centre, const std::array<double, 3> &normal,
                                 double radius);

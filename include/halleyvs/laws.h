@@ -127,6 +127,7 @@ public:
   explicit LawKStar(const LawParams &params = {});
   LawResult compute(const ServoState &state) const override;
   std::string name() const override { return "Ks"; }
+  bool usesHessians() const override { return false; } // H* only
 };
 
 /**
