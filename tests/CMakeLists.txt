@@ -233,6 +233,7 @@ if(TARGET hvs-sweep)
     "seeds|--seeds,0|--seeds: must be an integer in .1, 1000000., got 0"
     "threads|--threads,0|--threads: must be an integer in .1, 1024., got 0"
     "threads_text|--threads,two|--threads: must be an integer in .1, 1024., got two"
+    "early_and_full|--stop-early,--full-length|--stop-early and --full-length exclude each other, got both"
     "poses_hex|--poses,0x4|--poses: must be an integer in .1, 1000000., got 0x4"
     "max_iterations_text|--max-iterations,1e3|--max-iterations: must be an integer >= 1, got 1e3"
     "iterations|--max-iterations,0|--max-iterations: must be an integer >= 1, got 0"

@@ -333,11 +333,19 @@ TEST(SweepStatus, CConvergesToAGenericGoal)
   c.poses = 3;
   c.radii_mm = {10.0};
   c.angles_deg = {2.0};
-  for (const auto &row : hvs::runSweep(s, c, {}, 2)) {
-    EXPECT_EQ(row.status, hvs::RunStatus::Converged) << row.law << " pose " << row.pose;
-    EXPECT_LT(row.t_err_mm, c.criteria.t_tol_mm);
-    EXPECT_LT(row.r_err_deg, c.criteria.r_tol_deg);
-    EXPECT_LT(row.iterations, 1500u);
+  // Full length (the default) and stopped early: converged both ways, and the early stop does stop.
+  for (bool early : {false, true}) {
+    c.stop_early = early;
+    for (const auto &row : hvs::runSweep(s, c, {}, 2)) {
+      EXPECT_EQ(row.status, hvs::RunStatus::Converged) << row.law << " pose " << row.pose;
+      EXPECT_LT(row.t_err_mm, c.criteria.t_tol_mm);
+      EXPECT_LT(row.r_err_deg, c.criteria.r_tol_deg);
+      if (early) {
+        EXPECT_LT(row.iterations, 1500u);
+      } else {
+        EXPECT_EQ(row.iterations, 1500u);
+      }
+    }
   }
 }
 

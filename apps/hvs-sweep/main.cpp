@@ -152,8 +152,11 @@ int main(int argc, char **argv)
       ->capture_default_str();
   app.add_option("--r-tol-deg", cfg.criteria.r_tol_deg, "Rotation tolerance of 'converged' (deg)")
       ->capture_default_str();
-  bool full_length = false;
-  app.add_flag("--full-length", full_length, "Run every run to the last iteration (default: stop once decided)");
+  bool full_length = false, stop_early = false;
+  app.add_flag("--stop-early", stop_early,
+               "Stop each run once its status is decided: faster, but biased where noise moves the camera in and "
+               "out of the tolerance (see docs/sweep/README.md)");
+  app.add_flag("--full-length", full_length, "Run every run to the last iteration (the default)");
   app.add_option("--threads", threads_text, "Worker threads (>= 1; default: all cores)")
       ->type_name("INT")
       ->capture_default_str();
@@ -233,7 +236,9 @@ int main(int argc, char **argv)
     cfg.poses = static_cast<unsigned int>(poses);
     cfg.seeds = static_cast<unsigned int>(seeds);
     cfg.seed = sc.noise.seed;
-    cfg.stop_early = !full_length;
+    if (stop_early && full_length)
+      throw hvs::Exception("--stop-early and --full-length exclude each other, got both");
+    cfg.stop_early = stop_early;
     hvs::validateSweepConfig(cfg);
     if (threads < 1 || threads > 1024)
       throw hvs::Exception("--threads: must be an integer in [1, 1024], got " + threads_text);

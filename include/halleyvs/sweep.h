@@ -66,9 +66,12 @@ struct SweepConfig {
   unsigned int seeds = 1;                ///< noise seeds per pose, >= 1
   std::uint64_t seed = 1;                ///< seed of the poses (the noise uses the scenario's noise.seed)
   StatusCriteria criteria;               ///< classification thresholds (the tolerances of `converged`)
-  /// Stop each run once its status is decided (RunOptions::stop_early). Off: every run goes to the scenario's
-  /// iterations, and the final errors are those at the end (slow drifts along the singular valley included).
-  bool stop_early = true;
+  /// Stop each run once its status is decided (RunOptions::stop_early). Off (the default): every run goes to the
+  /// scenario's iterations, and its status and errors are those at the end (slow drifts included). On is faster
+  /// but biased wherever noise moves the camera in and out of the tolerance: on the paper's scenario (true depth,
+  /// 1280 runs) it counted C `converged` in 26 of 160 runs against 7 at the end, K 27 against 1; at the centered
+  /// circle under threshold 1e-6, M 13 of 80 against 65 (docs/sweep/README.md).
+  bool stop_early = false;
 };
 
 /// Checks a configuration; throws hvs::Exception naming the field (as the app's option) and the value.
@@ -111,7 +114,7 @@ struct SweepRow {
   unsigned int seed = 0;        ///< noise seed within the pose
   std::string law;              ///< law name
   RunStatus status = RunStatus::MaxIterations; ///< classification (StatusCriteria of the config)
-  unsigned int iterations = 0;  ///< iterations run (the run stops once its status is decided)
+  unsigned int iterations = 0;  ///< iterations run (fewer if it diverged or, with stop_early, was decided)
   double t_err_mm = 0.0;        ///< final translation error (mm)
   double r_err_deg = 0.0;       ///< final rotation error (deg)
   double e_px = 0.0;            ///< final RMS image error (px)
