@@ -1,5 +1,6 @@
 #include <halleyvs/ellipse_fit.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -42,6 +43,24 @@ vpColVector ellipseFeaturesFromConic(const std::array<double, 6> &q, const char 
   s[3] = 0.25 * k * (-0.5 * b); // n11 = Q(0,1) / 4
   s[4] = 0.25 * k * a;          // n02 = Q(1,1) / 4
   return s;
+}
+
+double CameraCircle::smallestDepth() const
+{
+  return centre[2] - radius * std::sqrt(std::max(0.0, 1.0 - normal[2] * normal[2]));
+}
+
+CameraCircle circleInCamera(const vpHomogeneousMatrix &cMo, const std::array<double, 3> &centre,
+                            const std::array<double, 3> &normal, double radius)
+{
+  const double nn = std::sqrt(normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2]);
+  CameraCircle k;
+  k.radius = radius;
+  for (unsigned int i = 0; i < 3; ++i) {
+    k.centre[i] = cMo[i][0] * centre[0] + cMo[i][1] * centre[1] + cMo[i][2] * centre[2] + cMo[i][3];
+    k.normal[i] = (cMo[i][0] * normal[0] + cMo[i][1] * normal[1] + cMo[i][2] * normal[2]) / nn;
+  }
+  return k;
 }
 
 vpColVector circleImageFeatures(const std::array<double, 3> &ctr, const std::array<double, 3> &n, double r)

@@ -182,13 +182,11 @@ FeatureFunction circleFeatures(const vpCircle &circle)
     throw Exception(vpException::badValue, "hvs::circleFeatures: the circle needs a non-zero normal (A, B, C) and a "
                                            "radius > 0, got |(A, B, C)| = " + number(nn) + ", R = " +
                                                number(oP[6]));
-  return [oP, nn](const vpHomogeneousMatrix &cMo) {
-    std::array<double, 3> c{}, n{};
-    for (unsigned int i = 0; i < 3; ++i) {
-      c[i] = cMo[i][0] * oP[3] + cMo[i][1] * oP[4] + cMo[i][2] * oP[5] + cMo[i][3];
-      n[i] = (cMo[i][0] * oP[0] + cMo[i][1] * oP[1] + cMo[i][2] * oP[2]) / nn;
-    }
-    return circleImageFeatures(c, n, oP[6]);
+  const std::array<double, 3> centre{oP[3], oP[4], oP[5]}, normal{oP[0], oP[1], oP[2]};
+  const double radius = oP[6];
+  return [centre, normal, radius](const vpHomogeneousMatrix &cMo) {
+    const CameraCircle k = circleInCamera(cMo, centre, normal, radius);
+    return circleImageFeatures(k.centre, k.normal, k.radius);
   };
 }
 

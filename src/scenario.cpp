@@ -83,25 +83,19 @@ std::string text3(const std::array<double, 3> &v)
   return "[" + num(v[0]) + ", " + num(v[1]) + ", " + num(v[2]) + "]";
 }
 
-// The whole circle in front of the camera (its smallest depth c_z - r sqrt(1 - n_z^2), in the camera frame, > 0)
-// and its image an ellipse (not the segment seen from within its plane).
+// The whole circle in front of the camera (CameraCircle::smallestDepth() > 0) and its image an ellipse (not the
+// segment seen from within its plane).
 void checkCircleSeen(const CircleSpec &circle, const vpHomogeneousMatrix &cMo, const char *which)
 {
-  const double nn = std::sqrt(circle.normal[0] * circle.normal[0] + circle.normal[1] * circle.normal[1] +
-                              circle.normal[2] * circle.normal[2]);
-  std::array<double, 3> c{}, n{};
-  for (unsigned int i = 0; i < 3; ++i) {
-    c[i] = cMo[i][0] * circle.center[0] + cMo[i][1] * circle.center[1] + cMo[i][2] * circle.center[2] + cMo[i][3];
-    n[i] = (cMo[i][0] * circle.normal[0] + cMo[i][1] * circle.normal[1] + cMo[i][2] * circle.normal[2]) / nn;
-  }
+  const CameraCircle k = circleInCamera(cMo, circle.center, circle.normal, circle.radius);
   const std::string got = ", got center " + text3(circle.center) + ", normal " + text3(circle.normal) +
                           ", radius " + num(circle.radius);
-  const double z_min = c[2] - circle.radius * std::sqrt(std::max(0.0, 1.0 - n[2] * n[2]));
+  const double z_min = k.smallestDepth();
   if (!(z_min > 0.0))
     fail("target.circle", std::string("part of the circle is behind the camera at ") + which +
                               " (smallest depth " + num(z_min) + " m)" + got);
   try {
-    circleImageFeatures(c, n, circle.radius);
+    circleImageFeatures(k.centre, k.normal, k.radius);
   } catch (const Exception &e) {
     fail("target.circle", std::string("its image at ") + which + " is not an ellipse (" + e.getStringMessage() + ")" +
                               got);

@@ -199,10 +199,7 @@ vpColVector targetFeatures(const Scenario &sc, const vpHomogeneousMatrix &cMo)
                                                "point of the target is behind the camera at this pose");
   if (sc.target == TargetKind::Circle)
     return circleFeatures(circleObject(sc.circle))(cMo);
-  std::vector<vpPoint> pts;
-  for (const auto &p : sc.target_points)
-    pts.emplace_back(p[0], p[1], p[2]);
-  return pointFeatures(pts)(cMo);
+  return pointFeatures(imagePoints(sc))(cMo);
 }
 
 std::vector<double> featurePixelScales(const Scenario &sc)
@@ -221,7 +218,9 @@ std::vector<double> featurePixelScales(const Scenario &sc)
 
 bool targetInFront(const Scenario &sc, const vpHomogeneousMatrix &cMo)
 {
-  for (const auto &p : sc.target == TargetKind::Circle ? circleContour(sc.circle) : sc.target_points)
+  if (sc.target == TargetKind::Circle) // the whole circle, as validateScenario() checks it
+    return circleInCamera(cMo, sc.circle.center, sc.circle.normal, sc.circle.radius).smallestDepth() > 0.0;
+  for (const auto &p : sc.target_points)
     if (!(cMo[2][0] * p[0] + cMo[2][1] * p[1] + cMo[2][2] * p[2] + cMo[2][3] > 0.0))
       return false;
   return true;

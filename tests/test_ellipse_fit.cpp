@@ -3,6 +3,7 @@
 // fitted centre against the Cramer-Rao bound of a circle fit, and every error path.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <random>
@@ -192,6 +193,26 @@ TEST(EllipseFit, CentreNoiseIsTheCramerRaoBoundOfACircleFit)
   if (trials >= 1000) { // the standard error of a standard deviation from N samples is 1 / sqrt(2 N): 1.1 % here
     EXPECT_NEAR(stdx / bound, 1.0, 0.06);
     EXPECT_NEAR(stdy / bound, 1.0, 0.06);
+  }
+}
+
+// The closed-form smallest depth of a circle against the depths of 3600 points of it (vpPoint::track).
+TEST(EllipseFit, SmallestDepthIsThatOfTheCirclesPoints)
+{
+  std::mt19937 rng(9);
+  for (int n = 0; n < 100; ++n) {
+    hvs::CircleSpec c = randomCircle(rng);
+    c.contour_points = 3600;
+    const vpHomogeneousMatrix cMo = randomPose(rng);
+    double z_min = 1e9;
+    for (const auto &p : hvs::circleContour(c)) {
+      vpPoint P(p[0], p[1], p[2]);
+      P.track(cMo);
+      z_min = std::min(z_min, P.get_Z());
+    }
+    const double closed = hvs::circleInCamera(cMo, c.center, c.normal, c.radius).smallestDepth();
+    EXPECT_LE(closed, z_min + 1e-12) << "case " << n;
+    EXPECT_GE(closed, z_min - c.radius * 1e-6) << "case " << n; // the samples miss the minimum by 1 - cos(0.05 deg)
   }
 }
 

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include <visp3/core/vpColVector.h>
+#include <visp3/core/vpHomogeneousMatrix.h>
 
 namespace hvs {
 
@@ -29,6 +30,20 @@ namespace hvs {
 vpColVector ellipseFeaturesFromConic(const std::array<double, 6> &conic,
                                      const char *who = "hvs::ellipseFeaturesFromConic");
 
+/// A circle in the camera frame.
+struct CameraCircle {
+  std::array<double, 3> centre{}; ///< centre (m)
+  std::array<double, 3> normal{}; ///< unit normal of its plane
+  double radius = 0.0;            ///< radius (m)
+  /// The smallest depth of its points, centre_z - radius sqrt(1 - normal_z^2): > 0 iff the whole circle is in front.
+  double smallestDepth() const;
+};
+
+/// The circle of centre `centre`, normal `normal` (any non-zero length) and radius `radius`, given in the object
+/// frame, seen from cMo. Precondition: a non-zero normal.
+CameraCircle circleInCamera(const vpHomogeneousMatrix &cMo, const std::array<double, 3> &centre,
+                            const std::array<double, 3> &normal, double radius);
+
 /**
  * @brief (xc, yc, n20, n11, n02) of the image of a circle of centre `centre`, unit normal `normal` (both in the
  *        camera frame, m) and radius `radius`: the conic m^T Q m = 0, m = (x, y, 1), of the rays through it,
@@ -39,7 +54,7 @@ vpColVector ellipseFeaturesFromConic(const std::array<double, 6> &conic,
  * centre in the circle's plane (the image is a segment), or the circle crossing the camera's focal plane Z = 0
  * (a hyperbola or a parabola). Q does not change with the sign of the normal nor with c -> -c, so a circle wholly
  * behind the camera gives the ellipse of its mirror image: the caller checks that the circle is in front
- * (smallest depth of the circle: c_z - r sqrt(1 - n_z^2) > 0).
+ * (CameraCircle::smallestDepth() > 0).
  */
 vpColVector circleImageFeatures(const std::array<double, 3> &centre, const std::array<double, 3> &normal,
                                 double radius);

@@ -185,7 +185,8 @@ vpColVector targetFeatures(const Scenario &scenario, const vpHomogeneousMatrix &
  */
 std::vector<double> featurePixelScales(const Scenario &scenario);
 
-/// Whether every target point (every contour point of a circle) is in front of the camera at cMo (Z > 0).
+/// Whether every target point is in front of the camera at cMo (Z > 0); for a circle, every point of the
+/// circle (CameraCircle::smallestDepth() > 0), as validateScenario() checks it.
 bool targetInFront(const Scenario &scenario, const vpHomogeneousMatrix &cMo);
 
 /**
