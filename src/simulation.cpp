@@ -377,6 +377,17 @@ RunSummary runServo(const Scenario &sc, const ControlLaw &law, const RunOptions 
   std::vector<ImagePoint> current(circle ? 0 : n);
   std::vector<std::array<double, 2>> xy(n);
   std::vector<double> z_true(nz), z(nz);
+  // Depth "desired": the depths, and for a circle L and H, are the desired ones at every iteration: set once.
+  if (sc.depth == DepthMode::Desired) {
+    if (circle) {
+      state.L = state.L_star;
+      state.H = state.H_star;
+      z[0] = z_star_centre;
+    } else {
+      for (std::size_t i = 0; i < n; ++i)
+        z[i] = desired[i].Z;
+    }
+  }
   vpColVector v_applied(6, 0.0);
   double e_px_initial = -1.0;
 
@@ -419,7 +430,7 @@ RunSummary runServo(const Scenario &sc, const ControlLaw &law, const RunOptions 
       break;
 
     if (circle) {
-      // s: the ellipse fitted to the noisy contour; L, H: at the true pose, or the desired ones.
+      // s: the ellipse fitted to the noisy contour; L, H at the true pose (depth "desired": set before the loop).
       try {
         state.s = fitEllipseFeatures(xy);
       } catch (const Exception &e) {
@@ -437,19 +448,12 @@ RunSummary runServo(const Scenario &sc, const ControlLaw &law, const RunOptions 
           break;
         }
         z[0] = z_true[0];
-      } else {
-        state.L = state.L_star;
-        state.H = state.H_star;
-        z[0] = z_star_centre;
       }
     } else {
       // Depths.
       if (sc.depth == DepthMode::True) {
         z = z_true;
-      } else if (sc.depth == DepthMode::Desired) {
-        for (std::size_t i = 0; i < n; ++i)
-          z[i] = desired[i].Z;
-      } else {
+      } else if (sc.depth == DepthMode::Pose) {
         if (it == 0)
           estimator->initialize(xy, cdMo);
         else
