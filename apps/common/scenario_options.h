@@ -26,6 +26,16 @@ template <typename T> T parseDecimal(const std::string &text, const std::string 
   return value;
 }
 
+// A decimal integer in [lo, hi]. Throws hvs::Exception "<option>: must be an integer in [lo, hi], got <text>".
+inline long long parseDecimalIn(const std::string &text, const std::string &option, long long lo, long long hi)
+{
+  const std::string what = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  const long long value = parseDecimal<long long>(text, option, what);
+  if (value < lo || value > hi)
+    throw hvs::Exception(option + ": must be " + what + ", got " + text);
+  return value;
+}
+
 struct ScenarioOptions {
   std::string scenario_file; // empty: the built-in defaults, which equal data/paper-fig2.json
   std::string iterations, seed; // integers, parsed by parseDecimal()

@@ -106,7 +106,7 @@ int main(int argc, char **argv)
   hvs_apps::ScenarioOptions so;
   so.add(app);
   std::string out_dir, python = "/usr/bin/python3", script;
-  // Integers as text, parsed as decimal by hvs_apps::parseDecimal() (CLI11 would read "010" as 8).
+  // Integers as text, parsed as decimal by hvs_apps::parseDecimalIn() (CLI11 would read "010" as 8).
   std::string seeds_text = "0", threads_text = std::to_string(std::max(1u, std::thread::hardware_concurrency()));
   long long seeds = 0, threads = 1;
   bool no_plot = false;
@@ -129,12 +129,8 @@ int main(int argc, char **argv)
   hvs::Scenario sc;
   try {
     sc = so.load();
-    seeds = hvs_apps::parseDecimal<long long>(seeds_text, "--seeds", "an integer in [0, 1000000]");
-    if (seeds < 0 || seeds > 1000000)
-      throw hvs::Exception("--seeds: must be an integer in [0, 1000000], got " + seeds_text);
-    threads = hvs_apps::parseDecimal<long long>(threads_text, "--threads", "an integer in [1, 1024]");
-    if (threads < 1 || threads > 1024)
-      throw hvs::Exception("--threads: must be an integer in [1, 1024], got " + threads_text);
+    seeds = hvs_apps::parseDecimalIn(seeds_text, "--seeds", 0, 1000000);
+    threads = hvs_apps::parseDecimalIn(threads_text, "--threads", 1, 1024);
     if (!no_plot && access(python.c_str(), X_OK) != 0)
       throw hvs::Exception("--python: not an executable file, got " + python);
   } catch (const vpException &e) {

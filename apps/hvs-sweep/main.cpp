@@ -131,7 +131,7 @@ int main(int argc, char **argv)
   so.add(app);
   hvs::SweepConfig cfg;
   cfg.laws = hvs::lawNames();
-  // Integers as text, parsed as decimal by hvs_apps::parseDecimal() (CLI11 would read "010" as 8).
+  // Integers as text, parsed as decimal by hvs_apps::parseDecimalIn() (CLI11 would read "010" as 8).
   std::string poses_text = std::to_string(cfg.poses), seeds_text = std::to_string(cfg.seeds), max_text,
               threads_text = std::to_string(std::max(1u, std::thread::hardware_concurrency()));
   long long poses = 0, seeds = 0, threads = 1;
@@ -226,13 +226,9 @@ int main(int argc, char **argv)
         throw hvs::Exception(m);
       }
     }
-    poses = hvs_apps::parseDecimal<long long>(poses_text, "--poses", "an integer in [1, 1000000]");
-    seeds = hvs_apps::parseDecimal<long long>(seeds_text, "--seeds", "an integer in [1, 1000000]");
-    threads = hvs_apps::parseDecimal<long long>(threads_text, "--threads", "an integer in [1, 1024]");
-    if (poses < 1 || poses > 1000000)
-      throw hvs::Exception("--poses: must be an integer in [1, 1000000], got " + std::to_string(poses));
-    if (seeds < 1 || seeds > 1000000)
-      throw hvs::Exception("--seeds: must be an integer in [1, 1000000], got " + std::to_string(seeds));
+    poses = hvs_apps::parseDecimalIn(poses_text, "--poses", 1, 1000000);
+    seeds = hvs_apps::parseDecimalIn(seeds_text, "--seeds", 1, 1000000);
+    threads = hvs_apps::parseDecimalIn(threads_text, "--threads", 1, 1024);
     cfg.poses = static_cast<unsigned int>(poses);
     cfg.seeds = static_cast<unsigned int>(seeds);
     cfg.seed = sc.noise.seed;
@@ -240,8 +236,6 @@ int main(int argc, char **argv)
       throw hvs::Exception("--stop-early and --full-length exclude each other, got both");
     cfg.stop_early = stop_early;
     hvs::validateSweepConfig(cfg);
-    if (threads < 1 || threads > 1024)
-      throw hvs::Exception("--threads: must be an integer in [1, 1024], got " + threads_text);
     if (output.empty())
       throw hvs::Exception("--output: required (the runs CSV)");
     if (!shard_text.empty())
