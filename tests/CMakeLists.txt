@@ -47,6 +47,32 @@ if(HALLEYVS_BUILD_APPS)
     COMMAND ${CMAKE_COMMAND} -DSERVO=$<TARGET_FILE:hvs-servo> -DFIG2=$<TARGET_FILE:hvs-fig2> -DPLOT=ON
             -DDATA=${PROJECT_SOURCE_DIR}/data -DWORK=${CMAKE_CURRENT_BINARY_DIR}/apps_smoke -P ${CMAKE_CURRENT_SOURCE_DIR}/test_apps_smoke.cmake)
   set_tests_properties(apps.smoke PROPERTIES LABELS apps TIMEOUT 300)
+  # hvs_bad_input(<name> <app target> <stderr regex> <comma-separated args> [-DSTATUS=1 ...]): one case of
+  # test_apps_bad_input.cmake; hvs-fig2 also gets --output-dir @WORK@ when its args give none, hvs-servo and
+  # hvs-sweep --output @OUT@ (the file that must stay untouched).
+  function(hvs_bad_input name app expect args)
+    if(app STREQUAL "hvs-fig2" AND NOT args MATCHES "--output-dir")
+      set(args "${args},--output-dir,@WORK@")
+    elseif(NOT app STREQUAL "hvs-fig2" AND NOT args MATCHES "--output")
+      set(args "${args},--output,@OUT@")
+    endif()
+    add_test(NAME apps.bad_input.${name}
+      COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:${app}> "-DARGS=${args}" "-DEXPECT=${expect}"
+              -DWORK=${CMAKE_CURRENT_BINARY_DIR}/apps_bad/${name} ${ARGN}
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/test_apps_bad_input.cmake)
+    set_tests_properties(apps.bad_input.${name} PROPERTIES LABELS apps)
+  endfunction()
+  # hvs_bad_option_cases(<prefix> <app target> <case>...): each case "<name>|<comma-separated args>|<stderr regex>"
+  # is hvs_bad_input(<prefix>.<name> ...).
+  function(hvs_bad_option_cases prefix app)
+    foreach(case IN LISTS ARGN)
+      string(REPLACE "|" ";" parts "${case}")
+      list(GET parts 0 name)
+      list(GET parts 1 args)
+      list(GET parts 2 expect)
+      hvs_bad_input(${prefix}.${name} ${app} "${expect}" "${args}")
+    endforeach()
+  endfunction()
   set(hvs_bad_servo
     "lambda|--lambda,-1|^hvs-servo: --lambda: must be a finite number > 0, got -1$"
     "lambda_nan|--lambda,nan|--lambda: must be a finite number > 0, got nan"
@@ -79,57 +105,17 @@ if(HALLEYVS_BUILD_APPS)
     "unknown_option|--lamda,1|lamda"
     "missing_file|--scenario,@WORK@/none.json|none.json: cannot read the scenario file"
     "bad_json|--scenario,@WORK@/out.csv|out.csv: invalid JSON")
-  foreach(case IN LISTS hvs_bad_servo)
-    string(REPLACE "|" ";" parts "${case}")
-    list(GET parts 0 name)
-    list(GET parts 1 args)
-    list(GET parts 2 expect)
-    set(args_escaped "${args},--output,@OUT@")
-    add_test(NAME apps.bad_input.servo.${name}
-      COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hvs-servo> "-DARGS=${args_escaped}" "-DEXPECT=${expect}"
-              -DWORK=${CMAKE_CURRENT_BINARY_DIR}/apps_bad/servo_${name}
-              -P ${CMAKE_CURRENT_SOURCE_DIR}/test_apps_bad_input.cmake)
-    set_tests_properties(apps.bad_input.servo.${name} PROPERTIES LABELS apps)
-  endforeach()
-  # Arguments are separated by commas (the driver splits them).
+  hvs_bad_option_cases(servo hvs-servo ${hvs_bad_servo})
   # A scenario file with an unknown key and one with a wrong type, through the app.
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/apps_bad_unknown_key.json "{\"servo\": {\"lamda\": 0.5}}")
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/apps_bad_type.json "{\"noise\": {\"sigma_px\": \"0.1\"}}")
-  add_test(NAME apps.bad_input.servo.unknown_key
-    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hvs-servo>
-            "-DARGS=--scenario,${CMAKE_CURRENT_BINARY_DIR}/apps_bad_unknown_key.json,--output,@OUT@"
-            "-DEXPECT=unknown key 'servo.lamda'" -DWORK=${CMAKE_CURRENT_BINARY_DIR}/apps_bad/servo_unknown_key
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/test_apps_bad_input.cmake)
-  add_test(NAME apps.bad_input.servo.wrong_type
-    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hvs-servo>
-            "-DARGS=--scenario,${CMAKE_CURRENT_BINARY_DIR}/apps_bad_type.json,--output,@OUT@"
-            "-DEXPECT=noise.sigma_px: expected a number, got \"0.1\"" -DWORK=${CMAKE_CURRENT_BINARY_DIR}/apps_bad/servo_type
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/test_apps_bad_input.cmake)
-  add_test(NAME apps.bad_input.fig2.seeds
-    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hvs-fig2> "-DARGS=--output-dir,@WORK@,--seeds,-1"
-            "-DEXPECT=--seeds: must be an integer in .0, 1000000., got -1" -DWORK=${CMAKE_CURRENT_BINARY_DIR}/apps_bad/fig2_seeds
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/test_apps_bad_input.cmake)
-  add_test(NAME apps.bad_input.fig2.lambda
-    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hvs-fig2> "-DARGS=--output-dir,@WORK@,--lambda,0"
-            "-DEXPECT=--lambda: must be a finite number > 0, got 0" -DWORK=${CMAKE_CURRENT_BINARY_DIR}/apps_bad/fig2_lambda
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/test_apps_bad_input.cmake)
-  set_tests_properties(apps.bad_input.servo.unknown_key apps.bad_input.servo.wrong_type apps.bad_input.fig2.seeds
-                       apps.bad_input.fig2.lambda PROPERTIES LABELS apps)
+  hvs_bad_input(servo.unknown_key hvs-servo "unknown key 'servo.lamda'"
+                "--scenario,${CMAKE_CURRENT_BINARY_DIR}/apps_bad_unknown_key.json")
+  hvs_bad_input(servo.wrong_type hvs-servo "noise.sigma_px: expected a number, got \"0.1\""
+                "--scenario,${CMAKE_CURRENT_BINARY_DIR}/apps_bad_type.json")
+  hvs_bad_input(fig2.seeds hvs-fig2 "--seeds: must be an integer in .0, 1000000., got -1" "--output-dir,@WORK@,--seeds,-1")
+  hvs_bad_input(fig2.lambda hvs-fig2 "--lambda: must be a finite number > 0, got 0" "--output-dir,@WORK@,--lambda,0")
 
-  # hvs_bad_input(<name> <app target> <stderr regex> <comma-separated args> [-DSTATUS=1 ...]): one case of
-  # test_apps_bad_input.cmake; hvs-fig2 also gets --output-dir @WORK@ when its args give none.
-  function(hvs_bad_input name app expect args)
-    if(app STREQUAL "hvs-fig2" AND NOT args MATCHES "--output-dir")
-      set(args "${args},--output-dir,@WORK@")
-    elseif(app STREQUAL "hvs-servo" AND NOT args MATCHES "--output")
-      set(args "${args},--output,@OUT@")
-    endif()
-    add_test(NAME apps.bad_input.${name}
-      COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:${app}> "-DARGS=${args}" "-DEXPECT=${expect}"
-              -DWORK=${CMAKE_CURRENT_BINARY_DIR}/apps_bad/${name} ${ARGN}
-              -P ${CMAKE_CURRENT_SOURCE_DIR}/test_apps_bad_input.cmake)
-    set_tests_properties(apps.bad_input.${name} PROPERTIES LABELS apps)
-  endfunction()
   # Scenario files, each given to both apps: <name>|<JSON>|<stderr regex>.
   set(hvs_bad_json_dir ${CMAKE_CURRENT_BINARY_DIR}/apps_bad_json)
   set(hvs_bad_scenarios
@@ -240,15 +226,5 @@ if(TARGET hvs-sweep)
     "shard|--shard,4/3|--shard: expected i/n with 1 <= i <= n, got '4/3'"
     "noise|--noise-px,-1|--noise-px: must be a finite number >= 0, got -1"
     "tolerance|--t-tol-mm,0|--t-tol-mm: must be a finite number > 0, got 0")
-  foreach(case IN LISTS hvs_bad_sweep)
-    string(REPLACE "|" ";" parts "${case}")
-    list(GET parts 0 name)
-    list(GET parts 1 args)
-    list(GET parts 2 expect)
-    add_test(NAME apps.bad_input.sweep.${name}
-      COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hvs-sweep> "-DARGS=${args},--output,@OUT@" "-DEXPECT=${expect}"
-              -DWORK=${CMAKE_CURRENT_BINARY_DIR}/apps_bad/sweep_${name}
-              -P ${CMAKE_CURRENT_SOURCE_DIR}/test_apps_bad_input.cmake)
-    set_tests_properties(apps.bad_input.sweep.${name} PROPERTIES LABELS apps)
-  endforeach()
+  hvs_bad_option_cases(sweep hvs-sweep ${hvs_bad_sweep})
 endif()
