@@ -245,16 +245,6 @@ void poseErrors(const Scenario &sc, const vpHomogeneousMatrix &cdMo, const vpHom
   cdMcErrors(cdMo * cMo_closest.inverse(), t_mm, r_deg);
 }
 
-std::vector<std::array<double, 2>> projectPixels(const Scenario &sc, const vpHomogeneousMatrix &cMo)
-{
-  std::vector<std::array<double, 2>> uv;
-  for (vpPoint P : imagePoints(sc)) {
-    P.track(cMo);
-    uv.push_back({sc.camera.u0 + sc.camera.px * P.get_x(), sc.camera.v0 + sc.camera.py * P.get_y()});
-  }
-  return uv;
-}
-
 vpImage<unsigned char> renderDots(const Scenario &sc, const vpHomogeneousMatrix &cMo, double dot_radius_m)
 {
   vpImage<unsigned char> I(sc.camera.height, sc.camera.width, 0);

@@ -197,10 +197,6 @@ bool targetInFront(const Scenario &scenario, const vpHomogeneousMatrix &cMo);
 void poseErrors(const Scenario &scenario, const vpHomogeneousMatrix &cdMo, const vpHomogeneousMatrix &cMo,
                 double &t_err_mm, double &r_err_deg);
 
-/// Pixel coordinates (u, v) of the target's image points seen from cMo (no noise): the points, or the
-/// circle's contour points.
-std::vector<std::array<double, 2>> projectPixels(const Scenario &scenario, const vpHomogeneousMatrix &cMo);
-
 /**
  * @brief The camera image of the target seen from cMo: black background, each point a white disc of
  *        radius dot_radius_m (metres, on the target), anti-aliased by 4 x 4 supersampling; a circle target is
