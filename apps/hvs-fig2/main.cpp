@@ -147,28 +147,31 @@ int main(int argc, char **argv)
     if (stat(out_dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
       throw hvs::Exception(vpException::ioError, out_dir + ": not a folder");
     const std::string dir = out_dir + "/";
-    std::cout << "scenario: target " << hvs::toString(sc.target) << ", depth " << hvs::toString(sc.depth) << ", noise " << sc.noise.sigma_px << " px (seed "
-              << sc.noise.seed << "), " << sc.servo.iterations << " iterations of " << sc.servo.sampling_time
+    std::cout << "scenario: target " << hvs::toString(sc.target) << ", depth " << hvs::toString(sc.depth)
+              << ", noise " << sc.noise.sigma_px << " px (seed " << sc.noise.seed << "), " << sc.servo.iterations << " iterations of " << sc.servo.sampling_time
               << " s; saturation (vpSimulatorCamera, whole twist scaled): " << sc.saturation.max_translation
               << " m/s, " << sc.saturation.max_rotation_deg << " deg/s per axis" << std::endl;
 
-    // The scenario as run, its exact features at the initial and desired poses (for the plots), and the camera
-    // images at those poses.
+    // The scenario as run; for the plots, its exact features at the initial and desired poses and the pixel scale
+    // of each feature error (hvs::featurePixelScales(), as in e_px); the camera images at those poses.
     hvs::writeFileAtomically(dir + "scenario.json", hvs::scenarioToJson(sc));
     {
       std::ostringstream f;
       f << "pose";
       for (std::size_t i = 1; i <= hvs::featureCount(sc); ++i)
         f << ",s" << i;
-      f << '\n';
+      auto row = [&f](const std::string &name, const std::vector<double> &values) {
+        f << '\n' << name;
+        for (double x : values)
+          f << ',' << hvs::formatNumber(x);
+      };
       for (const auto &[name, pose] : {std::pair{std::string("initial"), sc.initial_pose},
                                        std::pair{std::string("desired"), sc.desired_pose}}) {
         const vpColVector s = hvs::targetFeatures(sc, pose.matrix());
-        f << name;
-        for (unsigned int i = 0; i < s.getRows(); ++i)
-          f << ',' << hvs::formatNumber(s[i]);
-        f << '\n';
+        row(name, std::vector<double>(s.data, s.data + s.getRows()));
       }
+      row("pixel_scale", hvs::featurePixelScales(sc));
+      f << '\n';
       hvs::writeFileAtomically(dir + "features.csv", f.str());
     }
     for (const auto &[name, pose] : {std::pair{std::string("initial"), sc.initial_pose},

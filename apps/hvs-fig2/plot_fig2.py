@@ -8,7 +8,7 @@ reads DIR/scenario.json, DIR/features.csv and DIR/<law>.csv, writes DIR/fig2.png
 translational velocity (cm/s), rotational velocity (deg/s), feature errors (px), rank of the control
 matrix, translation error (mm), rotation error (deg). For a circle target the image row shows the
 trajectory of the ellipse's centre (zoomed; the initial and desired ellipses where they fall in view) and the
-feature errors are in pixels of contour motion, as hvs::featurePixelScales(). Files are written under a
+feature errors are in pixels of contour motion (features.csv, row pixel_scale). Files are written under a
 temporary name and renamed when complete.
 """
 import csv
@@ -57,19 +57,10 @@ def read(path):
 
 
 def read_features(out_dir):
-    """The exact features at the initial and desired poses (features.csv of hvs-fig2)."""
+    """features.csv of hvs-fig2: the exact features at the initial and desired poses, and the pixel scale of
+    each feature error (row pixel_scale, hvs::featurePixelScales())."""
     with open(os.path.join(out_dir, "features.csv"), newline="") as f:
         return {r["pose"]: [float(r[k]) for k in r if k != "pose"] for r in csv.DictReader(f)}
-
-
-def pixel_scales(sc, desired_s):
-    """Pixels per unit of each feature error, as hvs::featurePixelScales()."""
-    cam = sc["camera"]
-    if "circle" not in sc["target"]:
-        return [cam["px"] if k % 2 == 0 else cam["py"] for k in range(len(desired_s))]
-    f = math.sqrt(cam["px"] * cam["py"])
-    m = 0.5 * (desired_s[2] + desired_s[4])
-    return [cam["px"], cam["py"], f / math.sqrt(desired_s[2]), f / math.sqrt(m), f / math.sqrt(desired_s[4])]
 
 
 def ellipse_outline(cam, s, n=200):
@@ -109,7 +100,7 @@ def image_panel_circle(ax, cam, d, it, feats):
 def plot(out_dir, sc, laws, name):
     circle = "circle" in sc["target"]
     feats = read_features(out_dir)
-    scales = pixel_scales(sc, feats["desired"])
+    scales = feats["pixel_scale"]
     cam = sc["camera"]
     if not circle:
         desired = project(sc, sc["desired_pose"])
