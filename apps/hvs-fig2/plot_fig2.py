@@ -26,27 +26,9 @@ ROWS = ["image", "v (cm/s)", "w (deg/s)", "e (px)", "rank", "t err (mm)", "r err
 COLORS = ["tab:red", "tab:green", "tab:blue", "tab:orange", "tab:purple", "tab:brown"]
 
 
-def rotation(thetau_deg):
-    """Rotation matrix of a theta-u vector given in degrees (Rodrigues)."""
-    w = [math.radians(a) for a in thetau_deg]
-    th = math.sqrt(sum(a * a for a in w))
-    if th < 1e-15:
-        return [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
-    k = [a / th for a in w]
-    c, s, v = math.cos(th), math.sin(th), 1.0 - math.cos(th)
-    return [[c + k[0] * k[0] * v, k[0] * k[1] * v - k[2] * s, k[0] * k[2] * v + k[1] * s],
-            [k[1] * k[0] * v + k[2] * s, c + k[1] * k[1] * v, k[1] * k[2] * v - k[0] * s],
-            [k[2] * k[0] * v - k[1] * s, k[2] * k[1] * v + k[0] * s, c + k[2] * k[2] * v]]
-
-
-def project(sc, pose):
-    """Pixel coordinates of the target points seen from pose (cMo)."""
-    R, t, cam = rotation(pose["thetau_deg"]), pose["t"], sc["camera"]
-    out = []
-    for p in sc["target"]["points"]:
-        X = [sum(R[i][j] * p[j] for j in range(3)) + t[i] for i in range(3)]
-        out.append((cam["u0"] + cam["px"] * X[0] / X[2], cam["v0"] + cam["py"] * X[1] / X[2]))
-    return out
+def pixels(cam, s):
+    """Pixel coordinates (u, v) of the image points whose normalized coordinates are s = (x1, y1, x2, y2, ...)."""
+    return [(cam["u0"] + cam["px"] * s[2 * i], cam["v0"] + cam["py"] * s[2 * i + 1]) for i in range(len(s) // 2)]
 
 
 def read(path):
@@ -103,8 +85,8 @@ def plot(out_dir, sc, laws, name):
     scales = feats["pixel_scale"]
     cam = sc["camera"]
     if not circle:
-        desired = project(sc, sc["desired_pose"])
-        initial = project(sc, sc["initial_pose"])
+        desired = pixels(cam, feats["desired"])
+        initial = pixels(cam, feats["initial"])
     npts = 0 if circle else len(desired)
     fig, axes = plt.subplots(len(ROWS), len(laws), figsize=(3.4 * len(laws), 15), squeeze=False)
     for j, law in enumerate(laws):
