@@ -85,8 +85,7 @@ vpColVector fitEllipseFeatures(const std::vector<std::array<double, 2>> &points)
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(points[i][0]) || !std::isfinite(points[i][1]))
       throw Exception(vpException::badValue, "hvs::fitEllipseFeatures: point " + std::to_string(i) + " = (" +
-                                                 num(points[i][0]) + ", " + num(points[i][1]) +
-                                                 ") is not finite");
+                                                 num(points[i][0]) + ", " + num(points[i][1]) + ") is not finite");
     mx += points[i][0];
     my += points[i][1];
   }
@@ -113,8 +112,8 @@ vpColVector fitEllipseFeatures(const std::vector<std::array<double, 2>> &points)
   try {
     s = ellipseFeaturesFromConic({q[0], q[1], q[2], q[3], q[4], q[5]}, "hvs::fitEllipseFeatures");
   } catch (const Exception &e) {
-    throw Exception(vpException::badValue, e.getStringMessage() + " (fitted to " + std::to_string(n) +
-                                               " contour points)");
+    throw Exception(vpException::badValue,
+                    e.getStringMessage() + " (fitted to " + std::to_string(n) + " contour points)");
   }
   // Back from the normalized frame: p = m + scale p'.
   s[0] = mx + scale * s[0];

@@ -174,14 +174,14 @@ FeatureFunction circleFeatures(const vpCircle &circle)
 {
   const vpColVector oP = circle.oP; // (A, B, C, X0, Y0, Z0, R): plane normal, centre, radius
   if (oP.getRows() != 7)
-    throw Exception(vpException::dimensionError, "hvs::circleFeatures: the circle's oP has " +
-                                                     std::to_string(oP.getRows()) + " values, expected 7");
+    throw Exception(vpException::dimensionError,
+                    "hvs::circleFeatures: the circle's oP has " + std::to_string(oP.getRows()) + " values, expected 7");
   const double nn = std::sqrt(oP[0] * oP[0] + oP[1] * oP[1] + oP[2] * oP[2]);
   // Precondition: a plane normal and a radius.
   if (!(nn > 0.0) || !(oP[6] > 0.0))
     throw Exception(vpException::badValue, "hvs::circleFeatures: the circle needs a non-zero normal (A, B, C) and a "
-                                           "radius > 0, got |(A, B, C)| = " + number(nn) + ", R = " +
-                                               number(oP[6]));
+                                           "radius > 0, got |(A, B, C)| = " +
+                                               number(nn) + ", R = " + number(oP[6]));
   const std::array<double, 3> centre{oP[3], oP[4], oP[5]}, normal{oP[0], oP[1], oP[2]};
   const double radius = oP[6];
   return [centre, normal, radius](const vpHomogeneousMatrix &cMo) {

@@ -88,17 +88,17 @@ std::string text3(const std::array<double, 3> &v)
 void checkCircleSeen(const CircleSpec &circle, const vpHomogeneousMatrix &cMo, const char *which)
 {
   const CameraCircle k = circleInCamera(cMo, circle.center, circle.normal, circle.radius);
-  const std::string got = ", got center " + text3(circle.center) + ", normal " + text3(circle.normal) +
-                          ", radius " + num(circle.radius);
+  const std::string got =
+      ", got center " + text3(circle.center) + ", normal " + text3(circle.normal) + ", radius " + num(circle.radius);
   const double z_min = k.smallestDepth();
   if (!(z_min > 0.0))
-    fail("target.circle", std::string("part of the circle is behind the camera at ") + which +
-                              " (smallest depth " + num(z_min) + " m)" + got);
+    fail("target.circle", std::string("part of the circle is behind the camera at ") + which + " (smallest depth " +
+                              num(z_min) + " m)" + got);
   try {
     circleImageFeatures(k.centre, k.normal, k.radius);
   } catch (const Exception &e) {
-    fail("target.circle", std::string("its image at ") + which + " is not an ellipse (" + e.getStringMessage() + ")" +
-                              got);
+    fail("target.circle",
+         std::string("its image at ") + which + " is not an ellipse (" + e.getStringMessage() + ")" + got);
   }
 }
 
@@ -113,8 +113,8 @@ void checkInFront(const Scenario &sc, const PoseSpec &pose, const char *which)
     const auto &p = sc.target_points[i];
     const double Z = cMo[2][0] * p[0] + cMo[2][1] * p[1] + cMo[2][2] * p[2] + cMo[2][3];
     if (!(Z > 0.0))
-      fail("target.points[" + std::to_string(i) + "]", std::string("behind the camera at ") + which + " (Z = " +
-                                                            num(Z) + " m), got " + text3(p));
+      fail("target.points[" + std::to_string(i) + "]",
+           std::string("behind the camera at ") + which + " (Z = " + num(Z) + " m), got " + text3(p));
   }
 }
 
@@ -187,9 +187,9 @@ public:
         std::string list;
         for (const char *k : keys)
           list += (list.empty() ? "" : ", ") + std::string(k);
-        throw Exception(vpException::badValue, source_ + ": unknown key '" + prefix + it.key() + "' (known keys" +
-                                                   (prefix.empty() ? "" : " of " + prefix.substr(0, prefix.size() - 1)) +
-                                                   ": " + list + ")");
+        throw Exception(vpException::badValue,
+                        source_ + ": unknown key '" + prefix + it.key() + "' (known keys" +
+                            (prefix.empty() ? "" : " of " + prefix.substr(0, prefix.size() - 1)) + ": " + list + ")");
       }
     }
   }
@@ -218,8 +218,8 @@ public:
       if (v.is_number_unsigned() && v.get<unsigned long long>() > std::numeric_limits<unsigned int>::max())
         error(key, "must be an integer >= " + std::to_string(min) + " that fits 32 bits, got " + v.dump());
       value = v.get<long long>();
-    } else if (v.is_number_float() && std::isfinite(v.get<double>()) && std::floor(v.get<double>()) == v.get<double>() &&
-               std::fabs(v.get<double>()) < 4.3e9) {
+    } else if (v.is_number_float() && std::isfinite(v.get<double>()) &&
+               std::floor(v.get<double>()) == v.get<double>() && std::fabs(v.get<double>()) < 4.3e9) {
       value = static_cast<long long>(v.get<double>());
     } else {
       error(key, "expected an integer, got " + v.dump());
@@ -396,8 +396,9 @@ Scenario parseScenario(const std::string &json_text, const std::string &source)
   const Reader r(source);
   if (!root.is_object())
     throw Exception(vpException::badValue, source + ": expected a JSON object at the top, got " + root.dump());
-  r.onlyKeys(root, "",
-             {"description", "target", "desired_pose", "initial_pose", "camera", "servo", "saturation", "noise", "depth"});
+  r.onlyKeys(
+      root, "",
+      {"description", "target", "desired_pose", "initial_pose", "camera", "servo", "saturation", "noise", "depth"});
 
   Scenario sc;
   if (root.contains("description") && !root.at("description").is_string())
@@ -479,7 +480,8 @@ Scenario parseScenario(const std::string &json_text, const std::string &source)
 Scenario loadScenario(const std::string &path)
 {
   // A folder opens as a stream on Linux and reads as empty text; say what it is instead of "invalid JSON".
-  struct stat st {};
+  struct stat st {
+  };
   if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
     throw Exception(vpException::ioError, path + ": cannot read the scenario file (it is a folder)");
   std::ifstream in(path, std::ios::binary);

@@ -43,7 +43,7 @@ public:
   GaussianPairs(std::uint64_t seed, std::uint64_t stream) : rng_(splitmix64(splitmix64(seed) ^ stream)) {}
   std::array<double, 2> next()
   {
-    const double k = 1.0 / 9007199254740992.0; // 2^-53
+    const double k = 1.0 / 9007199254740992.0;                       // 2^-53
     const double u1 = (static_cast<double>(rng_() >> 11) + 1.0) * k; // (0, 1]
     const double u2 = static_cast<double>(rng_() >> 11) * k;         // [0, 1)
     const double r = std::sqrt(-2.0 * std::log(u1));
@@ -111,15 +111,16 @@ std::string toString(RunStatus status)
 
 // ---------------------------------------------------------------------------------------------------
 StatusTracker::StatusTracker(const StatusCriteria &criteria, double sigma_px)
-  : c_(criteria), image_tol_px_(criteria.image_tol_sigmas * sigma_px + criteria.image_tol_floor_px),
-    cap_(std::max(std::max(criteria.hold, criteria.window), 2u))
+    : c_(criteria), image_tol_px_(criteria.image_tol_sigmas * sigma_px + criteria.image_tol_floor_px),
+      cap_(std::max(std::max(criteria.hold, criteria.window), 2u))
 {
   // Precondition: hold >= 1, window >= 2, positive tolerances.
   if (c_.hold < 1 || c_.window < 2 || !(c_.t_tol_mm > 0.0) || !(c_.r_tol_deg > 0.0))
     throw Exception(vpException::badValue, "hvs::StatusTracker: hold must be >= 1, window >= 2 and the tolerances > 0, "
-                                           "got hold " + std::to_string(c_.hold) + ", window " +
-                                               std::to_string(c_.window) + ", t_tol_mm " + formatNumber(c_.t_tol_mm) +
-                                               ", r_tol_deg " + formatNumber(c_.r_tol_deg));
+                                           "got hold " +
+                                               std::to_string(c_.hold) + ", window " + std::to_string(c_.window) +
+                                               ", t_tol_mm " + formatNumber(c_.t_tol_mm) + ", r_tol_deg " +
+                                               formatNumber(c_.r_tol_deg));
   t_.assign(cap_, 0.0);
   r_.assign(cap_, 0.0);
   e_.assign(cap_, 0.0);
@@ -237,8 +238,8 @@ void poseErrors(const Scenario &sc, const vpHomogeneousMatrix &cdMo, const vpHom
   // rotation error of cdMo (cMo oMa Rz(phi) aMo)^-1 is smallest where trace(N Rz(-phi)) is largest:
   // -phi = atan2(N01 - N10, N00 + N11).
   const vpHomogeneousMatrix oMa = circleFrame(sc.circle);
-  const vpRotationMatrix N = oMa.getRotationMatrix().t() * cMo.getRotationMatrix().t() * cdMo.getRotationMatrix() *
-                             oMa.getRotationMatrix();
+  const vpRotationMatrix N =
+      oMa.getRotationMatrix().t() * cMo.getRotationMatrix().t() * cdMo.getRotationMatrix() * oMa.getRotationMatrix();
   const double psi = std::atan2(N[0][1] - N[1][0], N[0][0] + N[1][1]);
   const vpHomogeneousMatrix turn(vpTranslationVector(0, 0, 0), vpThetaUVector(0, 0, -psi)); // Rz(phi)
   const vpHomogeneousMatrix cMo_closest = cMo * oMa * turn * oMa.inverse();
@@ -399,16 +400,16 @@ RunSummary runServo(const Scenario &sc, const ControlLaw &law, const RunOptions 
         z_true[i] = P.get_Z();
       const std::array<double, 2> g = noise.next();
       if (!(P.get_Z() > 0.0)) {
-        stop(RunStatus::Diverged, fmtReason(what + std::to_string(i + 1) + " is behind the camera (Z = " +
-                                                formatNumber(P.get_Z()) + " m)",
-                                            it));
+        stop(RunStatus::Diverged,
+             fmtReason(what + std::to_string(i + 1) + " is behind the camera (Z = " + formatNumber(P.get_Z()) + " m)",
+                       it));
         visible = false;
         break;
       }
       const double u = sc.camera.u0 + sx * P.get_x(), v = sc.camera.v0 + sy * P.get_y();
       if (!(u >= 0.0 && u < sc.camera.width && v >= 0.0 && v < sc.camera.height)) {
-        stop(RunStatus::Diverged, fmtReason(what + std::to_string(i + 1) + " left the image (u = " +
-                                                formatNumber(u) + ", v = " + formatNumber(v) + " px)",
+        stop(RunStatus::Diverged, fmtReason(what + std::to_string(i + 1) + " left the image (u = " + formatNumber(u) +
+                                                ", v = " + formatNumber(v) + " px)",
                                             it));
         visible = false;
         break;
@@ -453,9 +454,10 @@ RunSummary runServo(const Scenario &sc, const ControlLaw &law, const RunOptions 
       bool depth_ok = z.size() == n;
       for (std::size_t i = 0; i < z.size() && depth_ok; ++i)
         if (!std::isfinite(z[i]) || z[i] <= 0.0) {
-          stop(RunStatus::Diverged, fmtReason("the depth estimate of point " + std::to_string(i + 1) + " is " +
-                                                  (std::isfinite(z[i]) ? formatNumber(z[i]) : std::string("not finite")),
-                                              it));
+          stop(RunStatus::Diverged,
+               fmtReason("the depth estimate of point " + std::to_string(i + 1) + " is " +
+                             (std::isfinite(z[i]) ? formatNumber(z[i]) : std::string("not finite")),
+                         it));
           depth_ok = false;
         }
       if (!depth_ok)
@@ -520,9 +522,10 @@ RunSummary runServo(const Scenario &sc, const ControlLaw &law, const RunOptions 
     sum.e_px = row.e_px;
     sum.rank6_iterations += row.rank == 6 ? 1 : 0;
     sum.saturated_iterations += row.saturated ? 1 : 0;
-    sum.peak_v_mps = std::max(sum.peak_v_mps, std::sqrt(row.v[0] * row.v[0] + row.v[1] * row.v[1] + row.v[2] * row.v[2]));
-    sum.peak_w_dps =
-        std::max(sum.peak_w_dps, vpMath::deg(std::sqrt(row.v[3] * row.v[3] + row.v[4] * row.v[4] + row.v[5] * row.v[5])));
+    sum.peak_v_mps =
+        std::max(sum.peak_v_mps, std::sqrt(row.v[0] * row.v[0] + row.v[1] * row.v[1] + row.v[2] * row.v[2]));
+    sum.peak_w_dps = std::max(sum.peak_w_dps,
+                              vpMath::deg(std::sqrt(row.v[3] * row.v[3] + row.v[4] * row.v[4] + row.v[5] * row.v[5])));
     if (on_row)
       on_row(row);
 
@@ -634,8 +637,8 @@ AtomicFile::AtomicFile(const std::string &path) : path_(path)
   buf.push_back('\0');
   const int fd = mkstemps(buf.data(), static_cast<int>(ext.size()));
   if (fd < 0)
-    throw Exception(vpException::ioError, path + ": cannot create a temporary file in its folder (" +
-                                              std::strerror(errno) + ")");
+    throw Exception(vpException::ioError,
+                    path + ": cannot create a temporary file in its folder (" + std::strerror(errno) + ")");
   // mkstemps creates the file 0600; give it the mode an ordinary new file would have.
   const mode_t mask = ::umask(0);
   ::umask(mask);
@@ -653,7 +656,8 @@ AtomicFile::~AtomicFile()
 void AtomicFile::commit()
 {
   if (std::rename(temp_.c_str(), path_.c_str()) != 0)
-    throw Exception(vpException::ioError, path_ + ": cannot rename " + temp_ + " onto it (" + std::strerror(errno) + ")");
+    throw Exception(vpException::ioError,
+                    path_ + ": cannot rename " + temp_ + " onto it (" + std::strerror(errno) + ")");
   done_ = true;
 }
 

@@ -349,10 +349,9 @@ std::string sweepMetadata(const Scenario &scenario, const SweepConfig &c)
          joinNumbers(c.radii_mm) + "; angles_deg " + joinNumbers(c.angles_deg) + "; poses " + std::to_string(c.poses) +
          "; seeds " + std::to_string(c.seeds) + "; seed " + std::to_string(c.seed) + "; t_tol_mm " +
          formatNumber(c.criteria.t_tol_mm) + "; r_tol_deg " + formatNumber(c.criteria.r_tol_deg) + "; stop_early " +
-         (c.stop_early ? "1" : "0") + "; depth " +
-         toString(s.depth) + "; noise_px " + formatNumber(s.noise.sigma_px) + "; noise_seed " +
-         std::to_string(s.noise.seed) + "; iterations " + std::to_string(s.servo.iterations) + "; scenario fnv1a64 " +
-         hash;
+         (c.stop_early ? "1" : "0") + "; depth " + toString(s.depth) + "; noise_px " + formatNumber(s.noise.sigma_px) +
+         "; noise_seed " + std::to_string(s.noise.seed) + "; iterations " + std::to_string(s.servo.iterations) +
+         "; scenario fnv1a64 " + hash;
 }
 
 std::string sweepCsvHeader()

@@ -117,11 +117,16 @@ enum class Kind {
   ZeroError,       // s = s*: e = 0 exactly
   RandomMatrices   // s, L, H with independent entries of magnitude 1e-6 .. 1e6, random signs
 };
-const std::vector<std::pair<Kind, const char *>> kKinds{
-    {Kind::Random, "random"},         {Kind::TinyDepth, "tiny-depth"},         {Kind::HugeDepth, "huge-depth"},
-    {Kind::NearlyCollinear, "collinear"}, {Kind::FarOffAxis, "far-off-axis"},  {Kind::Coincident, "coincident"},
-    {Kind::ZeroL, "zero-L"},          {Kind::ZeroColumn, "zero-column"},       {Kind::ZeroError, "zero-error"},
-    {Kind::RandomMatrices, "random-matrices"}};
+const std::vector<std::pair<Kind, const char *>> kKinds{{Kind::Random, "random"},
+                                                        {Kind::TinyDepth, "tiny-depth"},
+                                                        {Kind::HugeDepth, "huge-depth"},
+                                                        {Kind::NearlyCollinear, "collinear"},
+                                                        {Kind::FarOffAxis, "far-off-axis"},
+                                                        {Kind::Coincident, "coincident"},
+                                                        {Kind::ZeroL, "zero-L"},
+                                                        {Kind::ZeroColumn, "zero-column"},
+                                                        {Kind::ZeroError, "zero-error"},
+                                                        {Kind::RandomMatrices, "random-matrices"}};
 
 std::vector<hvs::ImagePoint> points(Kind kind, std::mt19937_64 &rng, unsigned int n)
 {
@@ -216,8 +221,8 @@ TEST(AdversarialLaws, EveryLawGivesAFiniteTwistOnFiniteStates)
           ++bad[std::string(kind_name) + " threw: " + msg];
           continue;
         }
-        const bool ok = r.v.size() == 6 && finite(r.v) && finite(r.singular_values) && finite(r.control_matrix) &&
-                        r.rank <= 6;
+        const bool ok =
+            r.v.size() == 6 && finite(r.v) && finite(r.singular_values) && finite(r.control_matrix) && r.rank <= 6;
         if (!ok)
           ++bad[std::string(kind_name) + ": non-finite output or rank > 6"];
         if (kind == Kind::ZeroError && r.v.size() == 6)
@@ -328,10 +333,10 @@ TEST(AdversarialPointFeatures, BadCoordinatesAreNamed)
     double x, y, Z;
     std::string want;
   };
-  const std::vector<Case> cases{{kNaN, 0, 1, "x = nan"},       {kInf, 0, 1, "x = inf"},   {0, -kInf, 1, "y = -inf"},
-                                {0, kNaN, 1, "y = nan"},        {0, 0, kNaN, "Z = nan"},   {0, 0, kInf, "Z = inf"},
-                                {0, 0, 0.0, "behind the camera"}, {0, 0, -0.0, "behind the camera"},
-                                {0, 0, -1e-300, "Z = " + text(-1e-300)}};
+  const std::vector<Case> cases{
+      {kNaN, 0, 1, "x = nan"},          {kInf, 0, 1, "x = inf"},           {0, -kInf, 1, "y = -inf"},
+      {0, kNaN, 1, "y = nan"},          {0, 0, kNaN, "Z = nan"},           {0, 0, kInf, "Z = inf"},
+      {0, 0, 0.0, "behind the camera"}, {0, 0, -0.0, "behind the camera"}, {0, 0, -1e-300, "Z = " + text(-1e-300)}};
   for (const Case &c : cases) {
     for (const auto &f : std::vector<std::function<void()>>{[&] { hvs::pointInteractionMatrix(c.x, c.y, c.Z); },
                                                             [&] { hvs::pointHessianX(c.x, c.y, c.Z); },
@@ -506,8 +511,8 @@ TEST(AdversarialPoseEstimator, NaNOrInfIsNamed)
     const unsigned int k = static_cast<unsigned int>(rng() % 6);
     v[k] = value;
     msg = thrownMessage([&] { est.update(v, 0.04, xy); }, threw);
-    EXPECT_TRUE(threw && msg.find("v_applied[" + std::to_string(k) + "] is not finite: " + text(value)) !=
-                             std::string::npos)
+    EXPECT_TRUE(threw &&
+                msg.find("v_applied[" + std::to_string(k) + "] is not finite: " + text(value)) != std::string::npos)
         << msg;
     msg = thrownMessage([&] { est.update(vpColVector(6, 0.0), value, xy); }, threw);
     EXPECT_TRUE(threw && msg.find("dt must be finite and > 0 (s), got " + text(value)) != std::string::npos) << msg;

@@ -20,9 +20,15 @@
 
 namespace {
 
-hvs::Scenario circleScenario() { return hvs::loadScenario(HVS_DATA_DIR "/centered-circle.json"); }
+hvs::Scenario circleScenario()
+{
+  return hvs::loadScenario(HVS_DATA_DIR "/centered-circle.json");
+}
 
-vpHomogeneousMatrix rotZ(double rad) { return vpHomogeneousMatrix(vpTranslationVector(0, 0, 0), vpThetaUVector(0, 0, rad)); }
+vpHomogeneousMatrix rotZ(double rad)
+{
+  return vpHomogeneousMatrix(vpTranslationVector(0, 0, 0), vpThetaUVector(0, 0, rad));
+}
 
 double plainRotationErrorDeg(const vpHomogeneousMatrix &cdMo, const vpHomogeneousMatrix &cMo)
 {
@@ -48,7 +54,8 @@ TEST(CircleTarget, PoseErrorIgnoresTheTurnAboutTheAxisAndOnlyThat)
   for (int n = 0; n < 20; ++n) {
     const vpHomogeneousMatrix cMo =
         vpHomogeneousMatrix(vpTranslationVector(0.02 * u(rng), 0.02 * u(rng), 0.02 * u(rng)),
-                            vpThetaUVector(0.3 * u(rng), 0.3 * u(rng), 3 * u(rng))) * cdMo;
+                            vpThetaUVector(0.3 * u(rng), 0.3 * u(rng), 3 * u(rng))) *
+        cdMo;
     hvs::poseErrors(sc, cdMo, cMo, t, r);
     auto err = [&](double phi_deg) {
       return plainRotationErrorDeg(cdMo, cMo * oMa * rotZ(vpMath::rad(phi_deg)) * oMa.inverse());
@@ -138,16 +145,16 @@ TEST(CircleTarget, ThresholdDecidesWhetherTheWeakDirectionsAreCorrected)
   EXPECT_EQ(r0.rank, 3u);
   EXPECT_GT(r0.sv[3], 1e-6 * r0.sv[0]);
   EXPECT_LT(r0.sv[3], 1e-4 * r0.sv[0]);
-  std::cout << "threshold 1e-4: " << hvs::toString(m.status) << ", t_err " << m.t_err_mm << " mm, r_err "
-            << m.r_err_deg << " deg, e " << m.e_px << " px" << std::endl;
+  std::cout << "threshold 1e-4: " << hvs::toString(m.status) << ", t_err " << m.t_err_mm << " mm, r_err " << m.r_err_deg
+            << " deg, e " << m.e_px << " px" << std::endl;
   EXPECT_LT(m.e_px, 0.01);
   EXPECT_GT(m.t_err_mm, 0.5 * r0.t_err_mm); // the pose error hardly changes
   EXPECT_EQ(m.status, hvs::RunStatus::WrongPose);
 
   sc.servo.svd_threshold = 1e-6;
   const auto rows6 = run(sc, "C", &m);
-  std::cout << "threshold 1e-6: " << hvs::toString(m.status) << ", t_err " << m.t_err_mm << " mm, r_err "
-            << m.r_err_deg << " deg" << std::endl;
+  std::cout << "threshold 1e-6: " << hvs::toString(m.status) << ", t_err " << m.t_err_mm << " mm, r_err " << m.r_err_deg
+            << " deg" << std::endl;
   EXPECT_EQ(rows6.front().rank, 5u);
   EXPECT_EQ(m.status, hvs::RunStatus::Converged);
 }

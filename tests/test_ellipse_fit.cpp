@@ -70,7 +70,10 @@ hvs::CircleSpec randomCircle(std::mt19937 &rng)
 }
 
 // Scale of the features for comparisons: 1 for the centre, n20 + n02 for the moments.
-double featureScale(const vpColVector &s, unsigned int i) { return i < 2 ? 1.0 : std::fabs(s[2]) + std::fabs(s[4]); }
+double featureScale(const vpColVector &s, unsigned int i)
+{
+  return i < 2 ? 1.0 : std::fabs(s[2]) + std::fabs(s[4]);
+}
 
 std::string errorOf(const std::function<void()> &f)
 {
@@ -218,9 +221,13 @@ TEST(EllipseFit, SmallestDepthIsThatOfTheCirclesPoints)
 
 TEST(EllipseFit, BadInputIsNamed)
 {
-  EXPECT_EQ(errorOf([] { hvs::fitEllipseFeatures({{0, 0}, {1, 0}, {0, 1}, {1, 1}}); }),
+  EXPECT_EQ(errorOf([] {
+              hvs::fitEllipseFeatures({{0, 0}, {1, 0}, {0, 1}, {1, 1}});
+            }),
             "hvs::fitEllipseFeatures: needs at least 5 contour points, got 4");
-  EXPECT_EQ(errorOf([] { hvs::fitEllipseFeatures({{0, 0}, {1, 0}, {0, 1}, {1, 1}, {NAN, 0.5}}); }),
+  EXPECT_EQ(errorOf([] {
+              hvs::fitEllipseFeatures({{0, 0}, {1, 0}, {0, 1}, {1, 1}, {NAN, 0.5}});
+            }),
             "hvs::fitEllipseFeatures: point 4 = (nan, 0.5) is not finite");
   const std::string same = errorOf([] { hvs::fitEllipseFeatures(XY(6, {0.1, 0.2})); });
   EXPECT_EQ(same.rfind("hvs::fitEllipseFeatures: the 6 contour points coincide (RMS radius ", 0), 0u) << same;

@@ -39,7 +39,10 @@ vpColVector pointFromImage(double x, double y, double Z)
 }
 
 // Translations scaled by Z so that every twist component moves the image by a comparable amount.
-std::array<double, 6> twistScale(double Z) { return {Z, Z, Z, 1.0, 1.0, 1.0}; }
+std::array<double, 6> twistScale(double Z)
+{
+  return {Z, Z, Z, 1.0, 1.0, 1.0};
+}
 
 // Largest entry-wise error, each entry relative to max(|H_ij|, natural scale D_i D_j), D = (1/Z x3, 1 x3).
 double relativeError(const vpMatrix &numeric, const vpMatrix &analytic, double Z)
@@ -94,8 +97,8 @@ TEST(Hessians, StepIsAtTheErrorMinimum)
   // Rounding regime: the smallest step is much worse than the best one.
   EXPECT_GT(err.back() / err[best], 10.0) << "err(2e-5) = " << err.back() << ", best = " << err[best];
   // The chosen step is within a factor 5 of the best one, and 10x under the tolerance.
-  EXPECT_LT(err[chosen], 5.0 * err[best]) << "err(kStep) = " << err[chosen] << ", best = " << err[best]
-                                          << " at h = " << steps[best];
+  EXPECT_LT(err[chosen], 5.0 * err[best])
+      << "err(kStep) = " << err[chosen] << ", best = " << err[best] << " at h = " << steps[best];
   EXPECT_LT(err[chosen], kTol / 10.0);
 }
 

@@ -531,8 +531,7 @@ TEST(AllLaws, AtZeroErrorReturnZeroAndTheInteractionMatrix)
         for (unsigned int j = 0; j < 6; ++j)
           A[j][j] *= 1.0 + hvs::LawParams().damping;
         EXPECT_LE(diff(r.control_matrix, A), 1e-14 * A.frobeniusNorm()) << name;
-      }
-      else if (name == "D" || name == "Ks")
+      } else if (name == "D" || name == "Ks")
         EXPECT_EQ(diff(r.control_matrix, sc.state.L_star), 0.0) << name; // K_s* = L*
       else
         EXPECT_EQ(diff(r.control_matrix, sc.state.L), 0.0) << name; // K_s = K_i = L (and L = L* here)
@@ -770,8 +769,8 @@ TEST(Errors, InconsistentOrNonFiniteStatesAreNamed)
       {"H* inf", [](hvs::ServoState &s) { s.H_star[5][0][5] = kInf; }, {"H_star[5](0,5) = inf"}},
   };
   const std::vector<std::pair<std::string, std::string>> classes = {
-      {"D", "hvs::LawD"},      {"C", "hvs::LawC"}, {"M", "hvs::LawM"},      {"G", "hvs::LawGradient"},
-      {"N", "hvs::LawNewton"}, {"K", "hvs::LawK"}, {"Ks", "hvs::LawKStar"}, {"Ki", "hvs::LawKi"},
+      {"D", "hvs::LawD"},      {"C", "hvs::LawC"},   {"M", "hvs::LawM"},       {"G", "hvs::LawGradient"},
+      {"N", "hvs::LawNewton"}, {"K", "hvs::LawK"},   {"Ks", "hvs::LawKStar"},  {"Ki", "hvs::LawKi"},
       {"DLS", "hvs::LawDLS"},  {"LM", "hvs::LawLM"}, {"KDLS", "hvs::LawKDLS"}, {"KiDLS", "hvs::LawKiDLS"}};
   for (const BadState &c : cases) {
     hvs::ServoState st = goodState();
@@ -820,9 +819,8 @@ TEST(Errors, BadGainsAreNamed)
 TEST(Errors, UnknownNameListsTheValidOnes)
 {
   for (const std::string &bad : {std::string("k"), std::string("Kstar"), std::string(""), std::string("KI ")})
-    expectThrowsWith([&] { hvs::makeLaw(bad); },
-                     {"unknown law name '" + bad + "'",
-                      "valid names are D, C, M, G, N, K, Ks, Ki, DLS, LM, KDLS, KiDLS"});
+    expectThrowsWith([&] { hvs::makeLaw(bad); }, {"unknown law name '" + bad + "'",
+                                                  "valid names are D, C, M, G, N, K, Ks, Ki, DLS, LM, KDLS, KiDLS"});
 }
 
 TEST(MakeLaw, BuildsEveryNamedLawWithItsGains)

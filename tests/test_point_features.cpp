@@ -176,9 +176,8 @@ TEST(SingularConfiguration, PaperDesiredPoseHasRank5)
   // Camera parallel to the target at 0.5 m, point 1 at the principal point.
   const vpHomogeneousMatrix cdMo(0, 0, 0.5, 0, 0, 0);
   EXPECT_LT(conditionRatio(cdMo), 1e-12);
-  EXPECT_EQ(rankOf(hvs::stackPointFeatures(std::vector<hvs::ImagePoint>{{0, 0, 0.5}, {0.12, 0, 0.5}, {0, 0.12, 0.5}})
-                .L),
-            5u);
+  EXPECT_EQ(
+      rankOf(hvs::stackPointFeatures(std::vector<hvs::ImagePoint>{{0, 0, 0.5}, {0.12, 0, 0.5}, {0, 0.12, 0.5}}).L), 5u);
 }
 
 // The three points lie on the circle of centre (0.03, 0.03) and radius 0.03 sqrt(2): any optical centre
@@ -258,9 +257,10 @@ TEST(SingularConfiguration, OffTheCylinderHasRank6)
   const vpHomogeneousMatrix cMo(vpTranslationVector(0.0022, 0.001, 0.501),
                                 vpThetaUVector(vpMath::rad(0.8), vpMath::rad(0.4), vpMath::rad(0.6)));
   EXPECT_GT(conditionRatio(cMo), 1e-6);
-  EXPECT_EQ(rankOf(hvs::stackPointFeatures(std::vector<hvs::ImagePoint>{{0.3, 0.1, 0.5}, {0.4, 0.1, 0.5}, {0.3, 0.2, 0.5}})
-                .L),
-            6u);
+  EXPECT_EQ(
+      rankOf(
+          hvs::stackPointFeatures(std::vector<hvs::ImagePoint>{{0.3, 0.1, 0.5}, {0.4, 0.1, 0.5}, {0.3, 0.2, 0.5}}).L),
+      6u);
 }
 
 } // namespace

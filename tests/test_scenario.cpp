@@ -24,7 +24,10 @@ template <class F> std::string errorOf(F f)
   return "";
 }
 
-std::string parseError(const std::string &json) { return errorOf([&] { hvs::parseScenario(json, "s.json"); }); }
+std::string parseError(const std::string &json)
+{
+  return errorOf([&] { hvs::parseScenario(json, "s.json"); });
+}
 
 void expectSame(const hvs::Scenario &a, const hvs::Scenario &b)
 {
@@ -85,7 +88,10 @@ TEST(Scenario, DefaultsAreThePapers)
   EXPECT_NO_THROW(hvs::validateScenario(s));
 }
 
-TEST(Scenario, EmptyFileGivesTheDefaults) { expectSame(hvs::parseScenario("{}"), hvs::Scenario{}); }
+TEST(Scenario, EmptyFileGivesTheDefaults)
+{
+  expectSame(hvs::parseScenario("{}"), hvs::Scenario{});
+}
 
 TEST(Scenario, PaperFileHasEveryKeyAndEqualsTheDefaults)
 {
@@ -224,11 +230,12 @@ TEST(Scenario, EachErrorNamesKeyAndValue)
        "target.points[2]: behind the camera at initial_pose (Z = -0.09808699208715976 m), got [0, 0.06, -0.6]"},
       {R"({"desired_pose": {"t": [0, 0, -0.5]}})",
        "target.points[0]: behind the camera at desired_pose (Z = -0.5 m), got [0, 0, 0]"},
-      {R"({"initial_pose": {"thetau_deg": [0, 0]}})", "initial_pose.thetau_deg: expected an array of 3 numbers, got [0,0]"},
+      {R"({"initial_pose": {"thetau_deg": [0, 0]}})",
+       "initial_pose.thetau_deg: expected an array of 3 numbers, got [0,0]"},
       {R"({"depth": "estimated"})", "depth: unknown depth mode 'estimated' (expected true, desired or pose)"},
       {R"({"depth": 1})", "depth: expected a string (true, desired or pose), got 1"},
-      {R"({"servo": {"lamda": 0.5}})",
-       "unknown key 'servo.lamda' (known keys of servo: lambda, lambda1, svd_threshold, damping, sampling_time, iterations)"},
+      {R"({"servo": {"lamda": 0.5}})", "unknown key 'servo.lamda' (known keys of servo: lambda, lambda1, "
+                                       "svd_threshold, damping, sampling_time, iterations)"},
       {R"({"nosie": {}})", "unknown key 'nosie' (known keys: description, target, desired_pose, initial_pose, camera, "
                            "servo, saturation, noise, depth)"},
       {R"([1, 2])", "expected a JSON object at the top, got [1,2]"},

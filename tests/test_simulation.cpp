@@ -284,7 +284,7 @@ TEST(Render, DotsAtTheProjections)
   for (unsigned int i = 0; i < I.getHeight(); ++i)
     for (unsigned int j = 0; j < I.getWidth(); ++j)
       sum += I[i][j] / 255.0;
-  const double r = 800.0 * 0.004 / 0.5; // 6.4 px
+  const double r = 800.0 * 0.004 / 0.5;                        // 6.4 px
   EXPECT_NEAR(sum, 3 * M_PI * r * r, 0.03 * 3 * M_PI * r * r); // area within the 4 x 4 supersampling error
 }
 

@@ -19,9 +19,10 @@ class Interrupted : public hvs::Exception
 {
 public:
   explicit Interrupted(int sig)
-    : hvs::Exception(vpException::fatalError, std::string("interrupted by ") + (sig == SIGINT ? "SIGINT" : "SIGTERM") +
-                                                  "; unfinished output files were discarded"),
-      sig_(sig)
+      : hvs::Exception(vpException::fatalError, std::string("interrupted by ") +
+                                                    (sig == SIGINT ? "SIGINT" : "SIGTERM") +
+                                                    "; unfinished output files were discarded"),
+        sig_(sig)
   {
   }
   int signal() const { return sig_; }
@@ -30,7 +31,10 @@ private:
   int sig_;
 };
 
-extern "C" inline void onSignal(int sig) { g_signal = sig; }
+extern "C" inline void onSignal(int sig)
+{
+  g_signal = sig;
+}
 
 /// Installs the handler for SIGINT and SIGTERM.
 inline void installInterruptHandler()

@@ -37,19 +37,19 @@ inline long long parseDecimalIn(const std::string &text, const std::string &opti
 }
 
 struct ScenarioOptions {
-  std::string scenario_file; // empty: the built-in defaults, which equal data/paper-fig2.json
+  std::string scenario_file;    // empty: the built-in defaults, which equal data/paper-fig2.json
   std::string iterations, seed; // integers, parsed by parseDecimal()
   double noise_px = 0.0, lambda = 0.0, lambda1 = 0.0, threshold = 0.0, damping = 0.0;
   std::string depth;
-  CLI::Option *o_iterations = nullptr, *o_noise = nullptr, *o_seed = nullptr, *o_depth = nullptr,
-              *o_lambda = nullptr, *o_lambda1 = nullptr, *o_threshold = nullptr, *o_damping = nullptr;
+  CLI::Option *o_iterations = nullptr, *o_noise = nullptr, *o_seed = nullptr, *o_depth = nullptr, *o_lambda = nullptr,
+              *o_lambda1 = nullptr, *o_threshold = nullptr, *o_damping = nullptr;
 
   void add(CLI::App &app)
   {
     app.add_option("--scenario", scenario_file,
                    "Scenario JSON file (default: the paper's Section V, built in; identical to data/paper-fig2.json)");
-    o_iterations = app.add_option("--iterations", iterations, "servo.iterations: number of iterations (>= 1)")
-                       ->type_name("INT");
+    o_iterations =
+        app.add_option("--iterations", iterations, "servo.iterations: number of iterations (>= 1)")->type_name("INT");
     o_noise = app.add_option("--noise-px", noise_px, "noise.sigma_px: image noise std on u and v (px, >= 0)");
     o_seed = app.add_option("--seed", seed, "noise.seed: seed of the image noise (0 .. 2^64 - 1)")->type_name("UINT");
     o_depth = app.add_option("--depth", depth, "depth: depth used in L and H: true | desired | pose");

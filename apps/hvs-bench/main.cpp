@@ -240,8 +240,9 @@ void loopIteration(benchmark::State &bs, const std::string &law_name, const std:
     const hvs::RunSummary sum = hvs::runServo(sc, *law, {}, tick);
     rows += sum.iterations;
     if (!have_last) {
-      bs.SkipWithError(("the run of " + law_name + " stopped after " + std::to_string(sum.iterations) +
-                        " iterations: " + sum.reason).c_str());
+      bs.SkipWithError(
+          ("the run of " + law_name + " stopped after " + std::to_string(sum.iterations) + " iterations: " + sum.reason)
+              .c_str());
       break;
     }
     cpu_sum += (last.cpu - first.cpu) / last_row;

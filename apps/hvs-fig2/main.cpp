@@ -63,8 +63,8 @@ void parallelFor(std::size_t count, unsigned int threads, const std::string &wha
     const auto now = std::chrono::steady_clock::now();
     if (now - last >= std::chrono::seconds(2)) {
       const double s = std::chrono::duration<double>(now - t0).count();
-      std::cerr << "hvs-fig2: " << what << ": " << done << " / " << count << " runs, " << static_cast<int>(s)
-                << " s" << std::endl;
+      std::cerr << "hvs-fig2: " << what << ": " << done << " / " << count << " runs, " << static_cast<int>(s) << " s"
+                << std::endl;
       last = now;
     }
   }
@@ -141,16 +141,18 @@ int main(int argc, char **argv)
   hvs_apps::installInterruptHandler();
   try {
     if (mkdir(out_dir.c_str(), 0777) != 0 && errno != EEXIST)
-      throw hvs::Exception(vpException::ioError, out_dir + ": cannot create the output folder (" +
-                                                     std::strerror(errno) + ")");
-    struct stat st {};
+      throw hvs::Exception(vpException::ioError,
+                           out_dir + ": cannot create the output folder (" + std::strerror(errno) + ")");
+    struct stat st {
+    };
     if (stat(out_dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
       throw hvs::Exception(vpException::ioError, out_dir + ": not a folder");
     const std::string dir = out_dir + "/";
-    std::cout << "scenario: target " << hvs::toString(sc.target) << ", depth " << hvs::toString(sc.depth)
-              << ", noise " << sc.noise.sigma_px << " px (seed " << sc.noise.seed << "), " << sc.servo.iterations << " iterations of " << sc.servo.sampling_time
-              << " s; saturation (vpSimulatorCamera, whole twist scaled): " << sc.saturation.max_translation
-              << " m/s, " << sc.saturation.max_rotation_deg << " deg/s per axis" << std::endl;
+    std::cout << "scenario: target " << hvs::toString(sc.target) << ", depth " << hvs::toString(sc.depth) << ", noise "
+              << sc.noise.sigma_px << " px (seed " << sc.noise.seed << "), " << sc.servo.iterations << " iterations of "
+              << sc.servo.sampling_time
+              << " s; saturation (vpSimulatorCamera, whole twist scaled): " << sc.saturation.max_translation << " m/s, "
+              << sc.saturation.max_rotation_deg << " deg/s per axis" << std::endl;
 
     // The scenario as run; for the plots, its exact features at the initial and desired poses and the pixel scale
     // of each feature error (hvs::featurePixelScales(), as in e_px); the camera images at those poses.
@@ -165,8 +167,8 @@ int main(int argc, char **argv)
         for (double x : values)
           f << ',' << hvs::formatNumber(x);
       };
-      for (const auto &[name, pose] : {std::pair{std::string("initial"), sc.initial_pose},
-                                       std::pair{std::string("desired"), sc.desired_pose}}) {
+      for (const auto &[name, pose] :
+           {std::pair{std::string("initial"), sc.initial_pose}, std::pair{std::string("desired"), sc.desired_pose}}) {
         const vpColVector s = hvs::targetFeatures(sc, pose.matrix());
         row(name, std::vector<double>(s.data, s.data + s.getRows()));
       }
@@ -174,8 +176,8 @@ int main(int argc, char **argv)
       f << '\n';
       hvs::writeFileAtomically(dir + "features.csv", f.str());
     }
-    for (const auto &[name, pose] : {std::pair{std::string("initial"), sc.initial_pose},
-                                     std::pair{std::string("desired"), sc.desired_pose}}) {
+    for (const auto &[name, pose] :
+         {std::pair{std::string("initial"), sc.initial_pose}, std::pair{std::string("desired"), sc.desired_pose}}) {
       hvs::AtomicFile png(dir + name + ".png");
       vpImageIo::write(hvs::renderDots(sc, pose.matrix()), png.tempPath());
       png.commit();
@@ -232,8 +234,8 @@ int main(int argc, char **argv)
       rows << "law,depth,sigma_px,seed," << hvs::summaryCsvHeader() << ",reason\n";
       std::vector<hvs_apps::SeedGroup> groups;
       for (const auto &j : jobs) {
-        rows << j.law << ',' << hvs::toString(j.depth) << ',' << hvs::formatNumber(sc.noise.sigma_px) << ','
-             << j.seed << ',' << hvs::summaryCsvFields(j.sum) << ',' << quote(j.sum.reason) << '\n';
+        rows << j.law << ',' << hvs::toString(j.depth) << ',' << hvs::formatNumber(sc.noise.sigma_px) << ',' << j.seed
+             << ',' << hvs::summaryCsvFields(j.sum) << ',' << quote(j.sum.reason) << '\n';
         if (groups.empty() || groups.back().law != j.law || groups.back().depth != hvs::toString(j.depth))
           groups.push_back({j.law, hvs::toString(j.depth), {}});
         groups.back().runs.push_back(j.sum);

@@ -55,7 +55,8 @@ int main(int argc, char **argv)
     std::unique_ptr<hvs::AtomicFile> file;
     std::ofstream csv;
     if (!output.empty()) {
-      struct stat st {}; // a folder under the final name would only fail at the rename, after the whole run
+      struct stat st {
+      }; // a folder under the final name would only fail at the rename, after the whole run
       if (::stat(output.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
         throw hvs::Exception(vpException::ioError, output + ": is a folder, not a file");
       file = std::make_unique<hvs::AtomicFile>(output);

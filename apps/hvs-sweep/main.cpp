@@ -146,8 +146,8 @@ int main(int argc, char **argv)
       ->capture_default_str();
   app.add_option("--poses", poses_text, "Initial poses per shell (>= 1)")->type_name("INT")->capture_default_str();
   app.add_option("--seeds", seeds_text, "Noise seeds per pose (>= 1)")->type_name("INT")->capture_default_str();
-  auto *o_max = app.add_option("--max-iterations", max_text, "Same as --iterations: iterations per run (>= 1)")
-                    ->type_name("INT");
+  auto *o_max =
+      app.add_option("--max-iterations", max_text, "Same as --iterations: iterations per run (>= 1)")->type_name("INT");
   app.add_option("--t-tol-mm", cfg.criteria.t_tol_mm, "Translation tolerance of 'converged' (mm)")
       ->capture_default_str();
   app.add_option("--r-tol-deg", cfg.criteria.r_tol_deg, "Rotation tolerance of 'converged' (deg)")
@@ -254,17 +254,16 @@ int main(int argc, char **argv)
               << " poses x " << cfg.seeds << " seeds x " << cfg.laws.size() << " laws), depth "
               << hvs::toString(sc.depth) << ", noise " << sc.noise.sigma_px << " px, at most " << sc.servo.iterations
               << " iterations" << (cfg.stop_early ? " (each stops once decided)" : " (full length)")
-              << "; converged: within " << cfg.criteria.t_tol_mm << " mm and " << cfg.criteria.r_tol_deg
-              << " deg for " << cfg.criteria.hold << " iterations";
+              << "; converged: within " << cfg.criteria.t_tol_mm << " mm and " << cfg.criteria.r_tol_deg << " deg for "
+              << cfg.criteria.hold << " iterations";
     if (shard.count > 1)
       std::cout << "; shard " << shard.index << "/" << shard.count;
     std::cout << "; " << threads << " threads" << std::endl;
     Progress progress;
     const auto t0 = std::chrono::steady_clock::now();
     const std::clock_t c0 = std::clock();
-    const std::vector<hvs::SweepRow> rows =
-        hvs::runSweep(sc, cfg, shard, static_cast<unsigned int>(threads),
-                      [&](std::size_t done, std::size_t n) { progress(done, n); });
+    const std::vector<hvs::SweepRow> rows = hvs::runSweep(sc, cfg, shard, static_cast<unsigned int>(threads),
+                                                          [&](std::size_t done, std::size_t n) { progress(done, n); });
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC; // all threads
     std::size_t iterations = 0;
@@ -284,8 +283,8 @@ int main(int argc, char **argv)
                   "%zu runs, %zu iterations in %.1f s on %d threads: %.2f runs/s (%.2f per thread); CPU %.1f s: "
                   "%.2f runs per CPU second, %.0f us per iteration",
                   rows.size(), iterations, seconds, static_cast<int>(threads), rows.size() / seconds,
-                  rows.size() / seconds / static_cast<double>(threads),
-                  cpu, rows.size() / cpu, iterations ? 1e6 * cpu / static_cast<double>(iterations) : 0.0);
+                  rows.size() / seconds / static_cast<double>(threads), cpu, rows.size() / cpu,
+                  iterations ? 1e6 * cpu / static_cast<double>(iterations) : 0.0);
     std::cout << timing << std::endl;
     if (shard.count > 1)
       std::cout << "wrote " << output << " (shard " << shard.index << "/" << shard.count

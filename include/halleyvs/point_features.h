@@ -57,9 +57,9 @@ struct ImagePoint {
 
 /// Features of N points stacked as s = (x1, y1, x2, y2, ...), with L and the Hessians in the same order.
 struct PointFeatures {
-  vpColVector s;              ///< 2N feature vector (x1, y1, ..., xN, yN), dimensionless
-  vpMatrix L;                 ///< 2N x 6 interaction matrix, rows L_x1, L_y1, ..., L_xN, L_yN
-  std::vector<vpMatrix> H;    ///< 2N Hessians (6 x 6): H_x1, H_y1, ..., H_xN, H_yN
+  vpColVector s;           ///< 2N feature vector (x1, y1, ..., xN, yN), dimensionless
+  vpMatrix L;              ///< 2N x 6 interaction matrix, rows L_x1, L_y1, ..., L_xN, L_yN
+  std::vector<vpMatrix> H; ///< 2N Hessians (6 x 6): H_x1, H_y1, ..., H_xN, H_yN
 };
 
 /**

@@ -63,7 +63,7 @@ std::string toString(TargetKind kind);
 struct PoseSpec {
   std::array<double, 3> t{0.0, 0.0, 0.0};          ///< translation (m)
   std::array<double, 3> thetau_deg{0.0, 0.0, 0.0}; ///< theta-u rotation vector (deg)
-  vpHomogeneousMatrix matrix() const;             ///< the homogeneous matrix (object frame to camera frame)
+  vpHomogeneousMatrix matrix() const;              ///< the homogeneous matrix (object frame to camera frame)
 };
 
 /// Pinhole camera without distortion: u = u0 + px x, v = v0 + py y.
@@ -117,8 +117,8 @@ struct Scenario {
   TargetKind target = TargetKind::Points; ///< which of target_points and circle is the target
   /// Target points in the target frame (m): the right isosceles triangle of legs 0.06 m. Empty for a circle.
   std::vector<std::array<double, 3>> target_points{{0.0, 0.0, 0.0}, {0.06, 0.0, 0.0}, {0.0, 0.06, 0.0}};
-  CircleSpec circle; ///< the target when target == TargetKind::Circle
-  PoseSpec desired_pose{{0.0, 0.0, 0.5}, {0.0, 0.0, 0.0}};      ///< cdMo: parallel at 0.5 m, point 1 on the axis
+  CircleSpec circle;                                              ///< the target when target == TargetKind::Circle
+  PoseSpec desired_pose{{0.0, 0.0, 0.5}, {0.0, 0.0, 0.0}};        ///< cdMo: parallel at 0.5 m, point 1 on the axis
   PoseSpec initial_pose{{0.0022, 0.001, 0.501}, {0.8, 0.4, 0.6}}; ///< cMo at the start: the paper's p_i
   CameraSpec camera;
   ServoSpec servo;
@@ -162,14 +162,14 @@ std::string scenarioToJson(const Scenario &scenario);
 
 /// Command-line overrides of a scenario; each set field replaces the scenario's value.
 struct ScenarioOverrides {
-  std::optional<long long> iterations;   ///< --iterations: servo.iterations
-  std::optional<double> noise_px;        ///< --noise-px: noise.sigma_px
-  std::optional<std::uint64_t> seed;     ///< --seed: noise.seed
-  std::optional<std::string> depth;      ///< --depth: depth
-  std::optional<double> lambda;          ///< --lambda: servo.lambda
-  std::optional<double> lambda1;         ///< --lambda1: servo.lambda1
-  std::optional<double> threshold;       ///< --threshold: servo.svd_threshold
-  std::optional<double> damping;         ///< --damping: servo.damping
+  std::optional<long long> iterations; ///< --iterations: servo.iterations
+  std::optional<double> noise_px;      ///< --noise-px: noise.sigma_px
+  std::optional<std::uint64_t> seed;   ///< --seed: noise.seed
+  std::optional<std::string> depth;    ///< --depth: depth
+  std::optional<double> lambda;        ///< --lambda: servo.lambda
+  std::optional<double> lambda1;       ///< --lambda1: servo.lambda1
+  std::optional<double> threshold;     ///< --threshold: servo.svd_threshold
+  std::optional<double> damping;       ///< --damping: servo.damping
 };
 
 /**

@@ -25,9 +25,9 @@
  * Noise stream: the generator of a run is std::mt19937_64 seeded with
  * splitmix64(splitmix64(noise.seed) ^ RunOptions::noise_stream). Each iteration draws, for each point
  * in order, two 53-bit uniforms (u1 in (0, 1], u2 in [0, 1)) and turns them by Box-Muller into
- * (n_u, n_v) = sqrt(-2 ln u1) (cos 2 pi u2, sin 2 pi u2). A circle draws a pair per contour point instead. std::normal_distribution is not used: its
- * algorithm is implementation-defined, this is not, so a seed gives the same CSV with any standard library.
- * The draws do not depend on the law, so all laws of one seed see the same noise.
+ * (n_u, n_v) = sqrt(-2 ln u1) (cos 2 pi u2, sin 2 pi u2). A circle draws a pair per contour point instead.
+ * std::normal_distribution is not used: its algorithm is implementation-defined, this is not, so a seed gives the same
+ * CSV with any standard library. The draws do not depend on the law, so all laws of one seed see the same noise.
  */
 #pragma once
 
@@ -48,11 +48,11 @@ namespace hvs {
 
 /// How a run ended (an expected outcome, never an exception).
 enum class RunStatus {
-  Converged,     ///< "converged": pose errors under the tolerances for the last hold iterations
-  LocalMinimum,  ///< "local-minimum": image error above its tolerance and no longer decreasing
-  WrongPose,     ///< "wrong-pose": image error at the noise level, pose error above tolerance and no longer decreasing
-  Diverged,      ///< "diverged": non-finite twist, a point behind the camera / out of the image, error blow-up
-  MaxIterations  ///< "max-iterations": none of the above when the iterations ran out (still moving)
+  Converged,    ///< "converged": pose errors under the tolerances for the last hold iterations
+  LocalMinimum, ///< "local-minimum": image error above its tolerance and no longer decreasing
+  WrongPose,    ///< "wrong-pose": image error at the noise level, pose error above tolerance and no longer decreasing
+  Diverged,     ///< "diverged": non-finite twist, a point behind the camera / out of the image, error blow-up
+  MaxIterations ///< "max-iterations": none of the above when the iterations ran out (still moving)
 };
 
 /// "converged", "local-minimum", "wrong-pose", "diverged" or "max-iterations".
@@ -74,15 +74,15 @@ std::string toString(RunStatus status);
  * `window` iterations (converged only `hold`).
  */
 struct StatusCriteria {
-  double t_tol_mm = 1.0;            ///< translation tolerance (mm): 1/8 of the paper's initial 8.1 mm
-  double r_tol_deg = 0.1;           ///< rotation tolerance (deg): 1/11 of the paper's initial 1.08 deg
-  unsigned int hold = 50;           ///< iterations the tolerances must hold (2 s at 0.04 s)
-  unsigned int window = 250;        ///< stagnation window (10 s at 0.04 s, 5 time constants at lambda = 0.5)
-  double stagnation_ratio = 0.95;   ///< "no longer decreasing": less than 5 % decrease over window/2
-  double image_tol_sigmas = 3.0;    ///< image tolerance, in noise standard deviations
-  double image_tol_floor_px = 0.1;  ///< image tolerance floor (px), for noise-free runs
-  double diverge_factor = 10.0;     ///< blow-up: image error this many times the initial one...
-  double diverge_floor_px = 50.0;   ///< ...and above this (px)
+  double t_tol_mm = 1.0;           ///< translation tolerance (mm): 1/8 of the paper's initial 8.1 mm
+  double r_tol_deg = 0.1;          ///< rotation tolerance (deg): 1/11 of the paper's initial 1.08 deg
+  unsigned int hold = 50;          ///< iterations the tolerances must hold (2 s at 0.04 s)
+  unsigned int window = 250;       ///< stagnation window (10 s at 0.04 s, 5 time constants at lambda = 0.5)
+  double stagnation_ratio = 0.95;  ///< "no longer decreasing": less than 5 % decrease over window/2
+  double image_tol_sigmas = 3.0;   ///< image tolerance, in noise standard deviations
+  double image_tol_floor_px = 0.1; ///< image tolerance floor (px), for noise-free runs
+  double diverge_factor = 10.0;    ///< blow-up: image error this many times the initial one...
+  double diverge_floor_px = 50.0;  ///< ...and above this (px)
 };
 
 /**
@@ -112,25 +112,25 @@ private:
 
 /// Options of one run that are not part of the scenario.
 struct RunOptions {
-  StatusCriteria criteria;         ///< thresholds of the classification
-  bool stop_early = false;         ///< stop as soon as the status is decided (divergence always stops)
-  std::uint64_t noise_stream = 0;  ///< stream index of the noise generator (see the file comment)
+  StatusCriteria criteria;        ///< thresholds of the classification
+  bool stop_early = false;        ///< stop as soon as the status is decided (divergence always stops)
+  std::uint64_t noise_stream = 0; ///< stream index of the noise generator (see the file comment)
 };
 
 /// One iteration, as the CSV row of hvs-servo.
 struct IterationRow {
-  unsigned int iter = 0;                  ///< iteration index, from 0 (time = iter * sampling_time)
-  std::array<double, 6> v{};              ///< twist computed by the law, before saturation (m/s, rad/s)
-  std::vector<double> e;                  ///< e = s - s*, k features (measured s, exact s*): 2N normalized
-                                          ///< coordinates of N points, or the 5 ellipse features of a circle
-  unsigned int rank = 0;                  ///< rank of the law's control matrix
-  std::array<double, 6> sv{};             ///< its singular values, largest first (0 where fewer)
-  double t_err_mm = 0.0;                  ///< |translation of cdMc| (mm), cdMc = cdMo * cMo^-1
-  double r_err_deg = 0.0;                 ///< |theta-u of cdMc| (deg)
-  std::vector<double> Z;                  ///< depth used for each point (m); circle: of its centre
-  std::vector<double> Z_err;              ///< depth used minus true depth, each point (m); circle: of its centre
-  bool saturated = false;                 ///< the simulator scaled this twist down
-  double e_norm = 0.0;                    ///< |e| (normalized units)
+  unsigned int iter = 0;      ///< iteration index, from 0 (time = iter * sampling_time)
+  std::array<double, 6> v{};  ///< twist computed by the law, before saturation (m/s, rad/s)
+  std::vector<double> e;      ///< e = s - s*, k features (measured s, exact s*): 2N normalized
+                              ///< coordinates of N points, or the 5 ellipse features of a circle
+  unsigned int rank = 0;      ///< rank of the law's control matrix
+  std::array<double, 6> sv{}; ///< its singular values, largest first (0 where fewer)
+  double t_err_mm = 0.0;      ///< |translation of cdMc| (mm), cdMc = cdMo * cMo^-1
+  double r_err_deg = 0.0;     ///< |theta-u of cdMc| (deg)
+  std::vector<double> Z;      ///< depth used for each point (m); circle: of its centre
+  std::vector<double> Z_err;  ///< depth used minus true depth, each point (m); circle: of its centre
+  bool saturated = false;     ///< the simulator scaled this twist down
+  double e_norm = 0.0;        ///< |e| (normalized units)
   /// RMS over the k features of e_i times featurePixelScales()[i]: in pixels, the image displacement each
   /// error stands for (points: x * px, y * py; ellipse: centre likewise, moments as contour displacement)
   double e_px = 0.0;
@@ -139,17 +139,17 @@ struct IterationRow {
 /// How a run went.
 struct RunSummary {
   RunStatus status = RunStatus::MaxIterations; ///< see StatusCriteria
-  std::string reason;                     ///< one line: why diverged / stopped (empty if max-iterations)
-  unsigned int iterations = 0;            ///< rows delivered
-  double t_err_mm = 0.0;                  ///< final translation error (mm), last row
-  double r_err_deg = 0.0;                 ///< final rotation error (deg), last row
-  double e_norm = 0.0;                    ///< final |e| (normalized units), last row
-  double e_px = 0.0;                      ///< final RMS image error (px), last row
-  unsigned int rank6_iterations = 0;      ///< rows whose control matrix had rank 6 (never for k = 5 ellipse features)
-  unsigned int saturated_iterations = 0;  ///< rows whose twist was saturated
-  double peak_v_mps = 0.0;                ///< max over rows of |(vx, vy, vz)| before saturation (m/s)
-  double peak_w_dps = 0.0;                ///< max over rows of |(wx, wy, wz)| before saturation (deg/s)
-  double max_depth_err_mm = 0.0;          ///< max over rows and points of |Z used - Z true| (mm)
+  std::string reason;                          ///< one line: why diverged / stopped (empty if max-iterations)
+  unsigned int iterations = 0;                 ///< rows delivered
+  double t_err_mm = 0.0;                       ///< final translation error (mm), last row
+  double r_err_deg = 0.0;                      ///< final rotation error (deg), last row
+  double e_norm = 0.0;                         ///< final |e| (normalized units), last row
+  double e_px = 0.0;                           ///< final RMS image error (px), last row
+  unsigned int rank6_iterations = 0;     ///< rows whose control matrix had rank 6 (never for k = 5 ellipse features)
+  unsigned int saturated_iterations = 0; ///< rows whose twist was saturated
+  double peak_v_mps = 0.0;               ///< max over rows of |(vx, vy, vz)| before saturation (m/s)
+  double peak_w_dps = 0.0;               ///< max over rows of |(wx, wy, wz)| before saturation (deg/s)
+  double max_depth_err_mm = 0.0;         ///< max over rows and points of |Z used - Z true| (mm)
 };
 
 /// Called with each row, in order; the run keeps no rows itself.
@@ -202,7 +202,8 @@ void poseErrors(const Scenario &scenario, const vpHomogeneousMatrix &cdMo, const
  *        radius dot_radius_m (metres, on the target), anti-aliased by 4 x 4 supersampling; a circle target is
  *        drawn as its white filled ellipse.
  */
-vpImage<unsigned char> renderDots(const Scenario &scenario, const vpHomogeneousMatrix &cMo, double dot_radius_m = 0.004);
+vpImage<unsigned char> renderDots(const Scenario &scenario, const vpHomogeneousMatrix &cMo,
+                                  double dot_radius_m = 0.004);
 
 // ---- Writing results (locale-independent, byte-identical for identical values) ----
 

@@ -59,13 +59,13 @@ Interval wilsonInterval(std::size_t successes, std::size_t trials, double z = 1.
 
 /// What to sweep. The scenario gives everything else (depth source, noise level, iterations, gains).
 struct SweepConfig {
-  std::vector<std::string> laws;         ///< law names (makeLaw()), in output order, >= 1, no repeats
-  std::vector<double> radii_mm{1.0};     ///< translation radii (mm), finite, >= 0, >= 1 of them
-  std::vector<double> angles_deg{0.5};   ///< rotation angles (deg), finite, in [0, 180), >= 1 of them
-  unsigned int poses = 4;                ///< initial poses per shell, >= 1
-  unsigned int seeds = 1;                ///< noise seeds per pose, >= 1
-  std::uint64_t seed = 1;                ///< seed of the poses (the noise uses the scenario's noise.seed)
-  StatusCriteria criteria;               ///< classification thresholds (the tolerances of `converged`)
+  std::vector<std::string> laws;       ///< law names (makeLaw()), in output order, >= 1, no repeats
+  std::vector<double> radii_mm{1.0};   ///< translation radii (mm), finite, >= 0, >= 1 of them
+  std::vector<double> angles_deg{0.5}; ///< rotation angles (deg), finite, in [0, 180), >= 1 of them
+  unsigned int poses = 4;              ///< initial poses per shell, >= 1
+  unsigned int seeds = 1;              ///< noise seeds per pose, >= 1
+  std::uint64_t seed = 1;              ///< seed of the poses (the noise uses the scenario's noise.seed)
+  StatusCriteria criteria;             ///< classification thresholds (the tolerances of `converged`)
   /// Stop each run once its status is decided (RunOptions::stop_early). Off (the default): every run goes to the
   /// scenario's iterations, and its status and errors are those at the end (slow drifts included). On is faster
   /// but biased wherever noise moves the camera in and out of the tolerance: on the paper's scenario (true depth,
@@ -106,22 +106,22 @@ SweepRun sweepRun(const SweepConfig &config, std::size_t index);
 
 /// One CSV row: a run and how it ended.
 struct SweepRow {
-  std::size_t run = 0;          ///< run index
-  std::size_t shell = 0;        ///< shell index
-  double radius_mm = 0.0;       ///< initial translation error (mm)
-  double angle_deg = 0.0;       ///< initial rotation error (deg)
-  unsigned int pose = 0;        ///< pose within the shell
-  unsigned int seed = 0;        ///< noise seed within the pose
-  std::string law;              ///< law name
+  std::size_t run = 0;                         ///< run index
+  std::size_t shell = 0;                       ///< shell index
+  double radius_mm = 0.0;                      ///< initial translation error (mm)
+  double angle_deg = 0.0;                      ///< initial rotation error (deg)
+  unsigned int pose = 0;                       ///< pose within the shell
+  unsigned int seed = 0;                       ///< noise seed within the pose
+  std::string law;                             ///< law name
   RunStatus status = RunStatus::MaxIterations; ///< classification (StatusCriteria of the config)
-  unsigned int iterations = 0;  ///< iterations run (fewer if it diverged or, with stop_early, was decided)
-  double t_err_mm = 0.0;        ///< final translation error (mm)
-  double r_err_deg = 0.0;       ///< final rotation error (deg)
-  double e_px = 0.0;            ///< final RMS image error (px)
-  double peak_v_mps = 0.0;      ///< peak |(vx, vy, vz)| (m/s), before saturation
-  double peak_w_dps = 0.0;      ///< peak |(wx, wy, wz)| (deg/s), before saturation
-  double rank6_s = 0.0;         ///< time the control matrix had rank 6 (s)
-  unsigned int saturated = 0;   ///< iterations whose twist was saturated
+  unsigned int iterations = 0; ///< iterations run (fewer if it diverged or, with stop_early, was decided)
+  double t_err_mm = 0.0;       ///< final translation error (mm)
+  double r_err_deg = 0.0;      ///< final rotation error (deg)
+  double e_px = 0.0;           ///< final RMS image error (px)
+  double peak_v_mps = 0.0;     ///< peak |(vx, vy, vz)| (m/s), before saturation
+  double peak_w_dps = 0.0;     ///< peak |(wx, wy, wz)| (deg/s), before saturation
+  double rank6_s = 0.0;        ///< time the control matrix had rank 6 (s)
+  unsigned int saturated = 0;  ///< iterations whose twist was saturated
 };
 
 /// Runs one run of the sweep (runServo() with the config's stop_early and criteria).
@@ -136,7 +136,10 @@ struct Shard {
 /// Parses "i/n" with 1 <= i <= n. Throws hvs::Exception "--shard: expected i/n with 1 <= i <= n, got '...'".
 Shard parseShard(const std::string &text);
 /// Whether run `index` belongs to the shard.
-inline bool inShard(std::size_t index, const Shard &shard) { return index % shard.count == shard.index - 1; }
+inline bool inShard(std::size_t index, const Shard &shard)
+{
+  return index % shard.count == shard.index - 1;
+}
 
 /// Called from the thread that called runSweep(), about 5 times a second and once at the end.
 using SweepProgress = std::function<void(std::size_t done, std::size_t total)>;
@@ -163,12 +166,12 @@ std::string sweepCsv(const std::string &metadata, const Shard &shard, const std:
 
 /// A sweep CSV file read back.
 struct SweepFile {
-  std::string metadata;          ///< line 1
-  std::size_t runs = 0;          ///< N of the metadata
-  Shard shard;                   ///< 1/1 when there is no shard line
-  bool has_shard_line = false;   ///< whether line 2 is "# shard i/n"
+  std::string metadata;           ///< line 1
+  std::size_t runs = 0;           ///< N of the metadata
+  Shard shard;                    ///< 1/1 when there is no shard line
+  bool has_shard_line = false;    ///< whether line 2 is "# shard i/n"
   std::vector<std::string> lines; ///< the rows, as text
-  std::vector<SweepRow> rows;    ///< the rows, parsed
+  std::vector<SweepRow> rows;     ///< the rows, parsed
 };
 
 /// Parses a sweep CSV (`name` prefixes the messages). Checks the metadata, shard line, header, and that
