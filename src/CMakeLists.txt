@@ -22,6 +22,16 @@ add_library(halleyvs
   numerical_features.cpp
   pose_estimator.cpp
   scenario.cpp
+  targets/target.cpp
+  targets/point_target.cpp
+  targets/circle_target.cpp
+  sensors/sensor.cpp
+  sensors/noisy_projection.cpp
+  sensors/gaussian_point_sensor.cpp
+  sensors/contour_ellipse_sensor.cpp
+  loop/depth_source.cpp
+  loop/robot.cpp
+  loop/run_recorder.cpp
   simulation.cpp
   sweep.cpp
 )

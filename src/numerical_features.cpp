@@ -10,6 +10,7 @@
 #include <visp3/visual_features/vpFeatureLine.h>
 #include <visp3/visual_features/vpFeaturePoint.h>
 
+#include <halleyvs/circle_target.h>
 #include <halleyvs/ellipse_fit.h>
 #include <halleyvs/exception.h>
 

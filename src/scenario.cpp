@@ -16,7 +16,7 @@
 #include <visp3/core/vpThetaUVector.h>
 #include <visp3/core/vpTranslationVector.h>
 
-#include <halleyvs/ellipse_fit.h>
+#include <halleyvs/circle_target.h>
 #include <halleyvs/exception.h>
 
 namespace hvs {
@@ -297,40 +297,6 @@ DepthMode depthModeFromString(const std::string &text, const std::string &who)
 std::string toString(TargetKind kind)
 {
   return kind == TargetKind::Circle ? "circle" : "points";
-}
-
-vpHomogeneousMatrix circleFrame(const CircleSpec &c)
-{
-  const vpColVector n = vpColVector({c.normal[0], c.normal[1], c.normal[2]}).normalize();
-  // e: the target axis least aligned with the normal, so that x = n x e is far from zero.
-  unsigned int least = 0;
-  for (unsigned int i = 1; i < 3; ++i)
-    if (std::fabs(n[i]) < std::fabs(n[least]))
-      least = i;
-  vpColVector e(3, 0.0);
-  e[least] = 1.0;
-  const vpColVector x = vpColVector::crossProd(n, e).normalize();
-  const vpColVector y = vpColVector::crossProd(n, x);
-  vpHomogeneousMatrix oMa;
-  for (unsigned int i = 0; i < 3; ++i) {
-    oMa[i][0] = x[i];
-    oMa[i][1] = y[i];
-    oMa[i][2] = n[i];
-    oMa[i][3] = c.center[i];
-  }
-  return oMa;
-}
-
-std::vector<std::array<double, 3>> circleContour(const CircleSpec &c)
-{
-  const vpHomogeneousMatrix oMa = circleFrame(c);
-  std::vector<std::array<double, 3>> out(c.contour_points);
-  for (unsigned int k = 0; k < c.contour_points; ++k) {
-    const double a = 2.0 * M_PI * k / c.contour_points, px = c.radius * std::cos(a), py = c.radius * std::sin(a);
-    for (unsigned int i = 0; i < 3; ++i)
-      out[k][i] = oMa[i][0] * px + oMa[i][1] * py + oMa[i][3];
-  }
-  return out;
 }
 
 vpHomogeneousMatrix PoseSpec::matrix() const

@@ -23,74 +23,14 @@
 #include <visp3/robot/vpRobot.h>
 #include <visp3/robot/vpSimulatorCamera.h>
 
-#include <halleyvs/ellipse_fit.h>
+#include <halleyvs/depth_source.h>
 #include <halleyvs/exception.h>
-#include <halleyvs/numerical_features.h>
-#include <halleyvs/point_features.h>
-#include <halleyvs/pose_estimator.h>
-
-#include "splitmix.h"
+#include <halleyvs/robot.h>
+#include <halleyvs/run_recorder.h>
+#include <halleyvs/sensor.h>
+#include <halleyvs/target.h>
 
 namespace hvs {
-namespace {
-
-using detail::splitmix64;
-
-// Pairs of standard normals by Box-Muller from the 53 high bits of mt19937_64 (fully specified).
-class GaussianPairs
-{
-public:
-  GaussianPairs(std::uint64_t seed, std::uint64_t stream) : rng_(splitmix64(splitmix64(seed) ^ stream)) {}
-  std::array<double, 2> next()
-  {
-    const double k = 1.0 / 9007199254740992.0;                       // 2^-53
-    const double u1 = (static_cast<double>(rng_() >> 11) + 1.0) * k; // (0, 1]
-    const double u2 = static_cast<double>(rng_() >> 11) * k;         // [0, 1)
-    const double r = std::sqrt(-2.0 * std::log(u1));
-    const double a = 2.0 * M_PI * u2;
-    return {r * std::cos(a), r * std::sin(a)};
-  }
-
-private:
-  std::mt19937_64 rng_;
-};
-
-void cdMcErrors(const vpHomogeneousMatrix &cdMc, double &t_mm, double &r_deg)
-{
-  const vpTranslationVector t = cdMc.getTranslationVector();
-  const vpThetaUVector tu = cdMc.getThetaUVector();
-  t_mm = 1000.0 * std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
-  r_deg = vpMath::deg(std::sqrt(tu[0] * tu[0] + tu[1] * tu[1] + tu[2] * tu[2]));
-}
-
-vpCircle circleObject(const CircleSpec &c)
-{
-  vpCircle circle;
-  circle.setWorldCoordinates(c.normal[0], c.normal[1], c.normal[2], c.center[0], c.center[1], c.center[2], c.radius);
-  return circle;
-}
-
-// The target's image points in the target frame: the points, or the circle's contour points.
-std::vector<vpPoint> imagePoints(const Scenario &sc)
-{
-  std::vector<vpPoint> out;
-  for (const auto &p : sc.target == TargetKind::Circle ? circleContour(sc.circle) : sc.target_points)
-    out.emplace_back(p[0], p[1], p[2]);
-  return out;
-}
-
-// Depth of the circle's centre at cMo.
-double centreDepth(const CircleSpec &c, const vpHomogeneousMatrix &cMo)
-{
-  return cMo[2][0] * c.center[0] + cMo[2][1] * c.center[1] + cMo[2][2] * c.center[2] + cMo[2][3];
-}
-
-std::string fmtReason(const std::string &what, unsigned int iter)
-{
-  return what + " at iteration " + std::to_string(iter);
-}
-
-} // namespace
 
 std::string toString(RunStatus status)
 {
@@ -105,6 +45,8 @@ std::string toString(RunStatus status)
     return "diverged";
   case RunStatus::MaxIterations:
     return "max-iterations";
+  case RunStatus::LostTracking:
+    return "lost-tracking";
   }
   return "?";
 }
@@ -184,66 +126,33 @@ LawParams lawParams(const Scenario &sc)
 
 std::size_t featureCount(const Scenario &sc)
 {
-  return sc.target == TargetKind::Circle ? 5 : 2 * sc.target_points.size();
+  return makeTarget(sc)->featureCount();
 }
 
 std::size_t depthCount(const Scenario &sc)
 {
-  return sc.target == TargetKind::Circle ? 1 : sc.target_points.size();
+  return makeTarget(sc)->depthCount();
 }
 
 vpColVector targetFeatures(const Scenario &sc, const vpHomogeneousMatrix &cMo)
 {
-  if (!targetInFront(sc, cMo))
-    throw Exception(vpException::badValue, "hvs::targetFeatures: a " +
-                                               std::string(sc.target == TargetKind::Circle ? "contour " : "") +
-                                               "point of the target is behind the camera at this pose");
-  if (sc.target == TargetKind::Circle)
-    return circleFeatures(circleObject(sc.circle))(cMo);
-  return pointFeatures(imagePoints(sc))(cMo);
+  return makeTarget(sc)->features(cMo);
 }
 
 std::vector<double> featurePixelScales(const Scenario &sc)
 {
-  const double sx = sc.camera.px, sy = sc.camera.py;
-  if (sc.target != TargetKind::Circle) {
-    std::vector<double> scales(featureCount(sc));
-    for (std::size_t k = 0; k < scales.size(); ++k)
-      scales[k] = k % 2 == 0 ? sx : sy;
-    return scales;
-  }
-  const vpColVector sd = targetFeatures(sc, sc.desired_pose.matrix());
-  const double f = std::sqrt(sx * sy), m = 0.5 * (sd[2] + sd[4]);
-  return {sx, sy, f / std::sqrt(sd[2]), f / std::sqrt(m), f / std::sqrt(sd[4])};
+  return makeTarget(sc)->pixelScales(sc.camera, sc.desired_pose.matrix());
 }
 
 bool targetInFront(const Scenario &sc, const vpHomogeneousMatrix &cMo)
 {
-  if (sc.target == TargetKind::Circle) // the whole circle, as validateScenario() checks it
-    return circleInCamera(cMo, sc.circle.center, sc.circle.normal, sc.circle.radius).smallestDepth() > 0.0;
-  for (const auto &p : sc.target_points)
-    if (!(cMo[2][0] * p[0] + cMo[2][1] * p[1] + cMo[2][2] * p[2] + cMo[2][3] > 0.0))
-      return false;
-  return true;
+  return makeTarget(sc)->inFront(cMo);
 }
 
 void poseErrors(const Scenario &sc, const vpHomogeneousMatrix &cdMo, const vpHomogeneousMatrix &cMo, double &t_mm,
                 double &r_deg)
 {
-  if (sc.target != TargetKind::Circle) {
-    cdMcErrors(cdMo * cMo.inverse(), t_mm, r_deg);
-    return;
-  }
-  // The image of the circle is that of cMo * oMa * Rz(phi) * aMo for every phi. With N = R_a^T R^T R_d R_a, the
-  // rotation error of cdMo (cMo oMa Rz(phi) aMo)^-1 is smallest where trace(N Rz(-phi)) is largest:
-  // -phi = atan2(N01 - N10, N00 + N11).
-  const vpHomogeneousMatrix oMa = circleFrame(sc.circle);
-  const vpRotationMatrix N =
-      oMa.getRotationMatrix().t() * cMo.getRotationMatrix().t() * cdMo.getRotationMatrix() * oMa.getRotationMatrix();
-  const double psi = std::atan2(N[0][1] - N[1][0], N[0][0] + N[1][1]);
-  const vpHomogeneousMatrix turn(vpTranslationVector(0, 0, 0), vpThetaUVector(0, 0, -psi)); // Rz(phi)
-  const vpHomogeneousMatrix cMo_closest = cMo * oMa * turn * oMa.inverse();
-  cdMcErrors(cdMo * cMo_closest.inverse(), t_mm, r_deg);
+  makeTarget(sc)->poseErrors(cdMo, cMo, t_mm, r_deg);
 }
 
 vpImage<unsigned char> renderDots(const Scenario &sc, const vpHomogeneousMatrix &cMo, double dot_radius_m)
@@ -297,264 +206,59 @@ vpImage<unsigned char> renderDots(const Scenario &sc, const vpHomogeneousMatrix 
 }
 
 // ---------------------------------------------------------------------------------------------------
-RunSummary runServo(const Scenario &sc, const ControlLaw &law, const RunOptions &options, const RowCallback &on_row)
+RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions &options, const RowCallback &on_row)
 {
   validateScenario(sc);
-  const bool circle = sc.target == TargetKind::Circle;
-  const std::size_t k = featureCount(sc), nz = depthCount(sc);
-  const double dt = sc.servo.sampling_time;
   const vpHomogeneousMatrix cdMo = sc.desired_pose.matrix();
+  const std::unique_ptr<Target> target = makeTarget(sc);
+  const std::unique_ptr<Sensor> sensor = makeSensor(sc, *target, options.noise_stream);
+  const std::unique_ptr<DepthSource> depth = makeDepthSource(sc, *target);
+  SimulatedRobot robot(sc);
+  RunRecorder recorder(sc, *target, options, on_row);
 
-  // What the camera measures: the target points, or the contour points of the circle.
-  const std::vector<vpPoint> target = imagePoints(sc);
-  const std::size_t n = target.size();
-  const char *what = circle ? "contour point " : "point ";
-
-  // Desired features, exact.
-  std::vector<ImagePoint> desired(circle ? 0 : n);
-  FeatureFunction ellipse;
-  DifferentiationOptions diff;
-  diff.hessians = law.usesHessians();
-  ServoState state; // the law's input; its desired part is the same at every iteration
-  double z_star_centre = 0.0;
-  if (circle) {
-    ellipse = circleFeatures(circleObject(sc.circle));
-    const FeatureDerivatives fd = differentiateFeatures(ellipse, cdMo);
-    state.s_star = fd.s;
-    state.L_star = fd.L;
-    state.H_star = fd.H;
-    z_star_centre = centreDepth(sc.circle, cdMo);
-  } else {
-    for (std::size_t i = 0; i < n; ++i) {
-      vpPoint P = target[i];
-      P.track(cdMo);
-      desired[i] = {P.get_x(), P.get_y(), P.get_Z()};
+  ServoState state; // the controller's input; its desired part is the same at every iteration
+  target->linearizeDesired(sensor->teach(cdMo), cdMo, state);
+  Measurement m;
+  DepthEstimate d;
+  vpColVector v_sent(6, 0.0);
+  for (unsigned int it = 0; it < sc.servo.iterations; ++it) {
+    // 1. The true pose: for the sensor, the "true" depths and the recorder's errors only.
+    const vpHomogeneousMatrix cMo = robot.cMo();
+    // 2.-4. Measure, depths, linearize.
+    std::optional<Stop> stop = sensor->measure(cMo, m);
+    if (!stop)
+      stop = depth->estimate(it, m, cMo, v_sent, d);
+    if (!stop) {
+      state.s = m.s; // assigned in place: same sizes at every iteration, no allocation
+      stop = target->linearize(m, d, controller.usesHessians(), state);
     }
-    const PointFeatures fd = stackPointFeatures(desired);
-    state.s_star = fd.s;
-    state.L_star = fd.L;
-    state.H_star = fd.H;
-  }
-  const std::vector<double> pixel_scale = featurePixelScales(sc);
-
-  vpSimulatorCamera robot;
-  robot.setSamplingTime(dt);
-  robot.setMaxTranslationVelocity(sc.saturation.max_translation);
-  robot.setMaxRotationVelocity(vpMath::rad(sc.saturation.max_rotation_deg));
-  robot.setPosition(sc.initial_pose.matrix().inverse()); // wMc with wMo = identity
-  vpColVector v_max(6);
-  for (unsigned int i = 0; i < 3; ++i) {
-    v_max[i] = robot.getMaxTranslationVelocity();
-    v_max[i + 3] = robot.getMaxRotationVelocity();
-  }
-
-  std::unique_ptr<ThreePointPoseEstimator> estimator;
-  if (sc.depth == DepthMode::Pose) { // points only (validateScenario())
-    PoseEstimatorParams ep;
-    // The filter needs sigma > 0: a noise-free run is given a 0.01 px measurement noise.
-    ep.sigma_image = std::max(sc.noise.sigma_px, 0.01) / std::sqrt(sc.camera.px * sc.camera.py);
-    estimator = std::make_unique<ThreePointPoseEstimator>(target, ep);
-  }
-
-  GaussianPairs noise(sc.noise.seed, options.noise_stream);
-  StatusTracker tracker(options.criteria, sc.noise.sigma_px);
-  const double sx = sc.camera.px, sy = sc.camera.py;
-
-  RunSummary sum;
-  IterationRow row;
-  row.e.resize(k);
-  row.Z.resize(nz);
-  row.Z_err.resize(nz);
-  std::vector<ImagePoint> current(circle ? 0 : n);
-  std::vector<std::array<double, 2>> xy(n);
-  std::vector<double> z_true(nz), z(nz);
-  // Depth "desired": the depths, and for a circle L and H, are the desired ones at every iteration: set once.
-  if (sc.depth == DepthMode::Desired) {
-    if (circle) {
-      state.L = state.L_star;
-      state.H = state.H_star;
-      z[0] = z_star_centre;
-    } else {
-      for (std::size_t i = 0; i < n; ++i)
-        z[i] = desired[i].Z;
-    }
-  }
-  vpColVector v_applied(6, 0.0);
-  double e_px_initial = -1.0;
-
-  auto stop = [&](RunStatus status, const std::string &reason) {
-    sum.status = status;
-    sum.reason = reason;
-  };
-
-  bool finished = false;
-  for (unsigned int it = 0; it < sc.servo.iterations && !finished; ++it) {
-    const vpHomogeneousMatrix cMo = robot.getPosition().inverse();
-
-    // Projection, visibility, noise.
-    bool visible = true;
-    for (std::size_t i = 0; i < n && visible; ++i) {
-      vpPoint P = target[i];
-      P.track(cMo);
-      if (!circle)
-        z_true[i] = P.get_Z();
-      const std::array<double, 2> g = noise.next();
-      if (!(P.get_Z() > 0.0)) {
-        stop(RunStatus::Diverged,
-             fmtReason(what + std::to_string(i + 1) + " is behind the camera (Z = " + formatNumber(P.get_Z()) + " m)",
-                       it));
-        visible = false;
-        break;
-      }
-      const double u = sc.camera.u0 + sx * P.get_x(), v = sc.camera.v0 + sy * P.get_y();
-      if (!(u >= 0.0 && u < sc.camera.width && v >= 0.0 && v < sc.camera.height)) {
-        stop(RunStatus::Diverged, fmtReason(what + std::to_string(i + 1) + " left the image (u = " + formatNumber(u) +
-                                                ", v = " + formatNumber(v) + " px)",
-                                            it));
-        visible = false;
-        break;
-      }
-      const double um = u + sc.noise.sigma_px * g[0], vm = v + sc.noise.sigma_px * g[1];
-      xy[i] = {(um - sc.camera.u0) / sx, (vm - sc.camera.v0) / sy};
-    }
-    if (!visible)
+    if (stop) {
+      recorder.stop(*stop, it);
       break;
-
-    if (circle) {
-      // s: the ellipse fitted to the noisy contour; L, H at the true pose (depth "desired": set before the loop).
-      try {
-        state.s = fitEllipseFeatures(xy);
-      } catch (const Exception &e) {
-        stop(RunStatus::Diverged, fmtReason("the ellipse fit failed (" + e.getStringMessage() + ")", it));
-        break;
-      }
-      z_true[0] = centreDepth(sc.circle, cMo);
-      if (sc.depth == DepthMode::True) {
-        try { // the stencils probe poses up to 2 h away, where the ellipse may already be degenerate
-          const FeatureDerivatives fc = differentiateFeatures(ellipse, cMo, diff);
-          state.L = fc.L;
-          state.H = fc.H;
-        } catch (const Exception &e) {
-          stop(RunStatus::Diverged, fmtReason("the numerical derivatives failed (" + e.getStringMessage() + ")", it));
-          break;
-        }
-        z[0] = z_true[0];
-      }
-    } else {
-      // Depths.
-      if (sc.depth == DepthMode::True) {
-        z = z_true;
-      } else if (sc.depth == DepthMode::Pose) {
-        if (it == 0)
-          estimator->initialize(xy, cdMo);
-        else
-          estimator->update(v_applied, dt, xy);
-        z = estimator->depths();
-      }
-      bool depth_ok = z.size() == n;
-      for (std::size_t i = 0; i < z.size() && depth_ok; ++i)
-        if (!std::isfinite(z[i]) || z[i] <= 0.0) {
-          stop(RunStatus::Diverged,
-               fmtReason("the depth estimate of point " + std::to_string(i + 1) + " is " +
-                             (std::isfinite(z[i]) ? formatNumber(z[i]) : std::string("not finite")),
-                         it));
-          depth_ok = false;
-        }
-      if (!depth_ok)
-        break;
-
-      for (std::size_t i = 0; i < n; ++i)
-        current[i] = {xy[i][0], xy[i][1], z[i]};
-      const PointFeatures fc = stackPointFeatures(current);
-      state.s = fc.s; // assigned in place: same sizes at every iteration, no allocation
-      state.L = fc.L;
-      state.H = fc.H;
     }
-
-    const LawResult res = law.compute(state);
+    // 5. Control.
+    const LawResult res = controller.step(state);
     bool finite = res.v.size() == 6;
     for (unsigned int k = 0; k < res.v.size() && finite; ++k)
       finite = std::isfinite(res.v[k]);
     if (!finite) {
-      stop(RunStatus::Diverged, fmtReason("the law returned a non-finite twist", it));
+      recorder.stop({RunStatus::Diverged, "the law returned a non-finite twist"}, it);
       break;
     }
-
-    // Row.
-    row.iter = it;
-    for (unsigned int k = 0; k < 6; ++k)
-      row.v[k] = res.v[k];
-    double e2 = 0.0, epx2 = 0.0;
-    for (std::size_t i = 0; i < k; ++i) {
-      row.e[i] = state.s[static_cast<unsigned int>(i)] - state.s_star[static_cast<unsigned int>(i)];
-      e2 += row.e[i] * row.e[i];
-      const double p = row.e[i] * pixel_scale[i];
-      epx2 += p * p;
-    }
-    row.e_norm = std::sqrt(e2);
-    row.e_px = std::sqrt(epx2 / static_cast<double>(k));
-    row.rank = res.rank;
-    row.sv.fill(0.0);
-    for (unsigned int k = 0; k < std::min(6u, res.singular_values.size()); ++k)
-      row.sv[k] = res.singular_values[k];
-    poseErrors(sc, cdMo, cMo, row.t_err_mm, row.r_err_deg);
-    for (std::size_t i = 0; i < nz; ++i) {
-      row.Z[i] = z[i];
-      row.Z_err[i] = z[i] - z_true[i];
-      sum.max_depth_err_mm = std::max(sum.max_depth_err_mm, 1000.0 * std::fabs(row.Z_err[i]));
-    }
-
-    // Saturation, exactly as vpSimulatorCamera::setVelocity(); any component a rounding above its limit
-    // is clamped so that the simulator's own saturation is the identity (and prints nothing).
-    vpColVector v_sat = vpRobot::saturateVelocities(res.v, v_max, false);
-    for (unsigned int k = 0; k < 6; ++k)
-      if (std::fabs(v_sat[k]) > v_max[k])
-        v_sat[k] = std::copysign(v_max[k], v_sat[k]);
-    row.saturated = false;
-    for (unsigned int k = 0; k < 6; ++k)
-      row.saturated = row.saturated || std::fabs(res.v[k]) > v_max[k];
-
-    // Summary.
-    sum.iterations = it + 1;
-    sum.t_err_mm = row.t_err_mm;
-    sum.r_err_deg = row.r_err_deg;
-    sum.e_norm = row.e_norm;
-    sum.e_px = row.e_px;
-    sum.rank6_iterations += row.rank == 6 ? 1 : 0;
-    sum.saturated_iterations += row.saturated ? 1 : 0;
-    sum.peak_v_mps =
-        std::max(sum.peak_v_mps, std::sqrt(row.v[0] * row.v[0] + row.v[1] * row.v[1] + row.v[2] * row.v[2]));
-    sum.peak_w_dps = std::max(sum.peak_w_dps,
-                              vpMath::deg(std::sqrt(row.v[3] * row.v[3] + row.v[4] * row.v[4] + row.v[5] * row.v[5])));
-    if (on_row)
-      on_row(row);
-
-    // Classification.
-    if (e_px_initial < 0.0)
-      e_px_initial = row.e_px;
-    const double blow_up = std::max(options.criteria.diverge_factor * e_px_initial, options.criteria.diverge_floor_px);
-    if (row.e_px > blow_up) {
-      stop(RunStatus::Diverged, fmtReason("the image error grew to " + formatNumber(row.e_px) + " px (bound " +
-                                              formatNumber(blow_up) + " px)",
-                                          it));
+    // 6. Record, classify, move.
+    const SaturatedTwist sent = robot.saturate(res.v);
+    if (recorder.record(it, res, state, cMo, d, sent.saturated))
       break;
-    }
-    tracker.push(row.t_err_mm, row.r_err_deg, row.e_px);
-    if (options.stop_early) {
-      const RunStatus s = tracker.decided();
-      if (s != RunStatus::MaxIterations) {
-        stop(s, fmtReason("stopped early: " + toString(s), it));
-        finished = true;
-        break;
-      }
-    }
-
-    robot.setVelocity(vpRobot::CAMERA_FRAME, v_sat);
-    v_applied = v_sat;
+    robot.apply(sent.v);
+    v_sent = sent.v;
   }
-  if (sum.status != RunStatus::Diverged && !finished)
-    sum.status = tracker.final();
-  return sum;
+  return recorder.summary();
+}
+
+RunSummary runServo(const Scenario &sc, const ControlLaw &law, const RunOptions &options, const RowCallback &on_row)
+{
+  LawController controller(law);
+  return runServo(sc, controller, options, on_row);
 }
 
 // ---------------------------------------------------------------------------------------------------

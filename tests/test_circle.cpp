@@ -13,6 +13,7 @@
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpThetaUVector.h>
 
+#include <halleyvs/circle_target.h>
 #include <halleyvs/control_law.h>
 #include <halleyvs/numerical_features.h>
 #include <halleyvs/scenario.h>

@@ -18,6 +18,7 @@
 #include <visp3/visual_features/vpFeatureBuilder.h>
 #include <visp3/visual_features/vpFeatureEllipse.h>
 
+#include <halleyvs/circle_target.h>
 #include <halleyvs/ellipse_fit.h>
 #include <halleyvs/exception.h>
 #include <halleyvs/numerical_features.h>

@@ -8,6 +8,7 @@
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpThetaUVector.h>
 
+#include <halleyvs/circle_target.h>
 #include <halleyvs/exception.h>
 #include <halleyvs/scenario.h>
 

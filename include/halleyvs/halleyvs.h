@@ -4,14 +4,25 @@
  */
 #pragma once
 
+#include <halleyvs/circle_target.h>
+#include <halleyvs/contour_ellipse_sensor.h>
 #include <halleyvs/control_law.h>
+#include <halleyvs/controller.h>
+#include <halleyvs/depth_source.h>
 #include <halleyvs/ellipse_fit.h>
 #include <halleyvs/exception.h>
+#include <halleyvs/gaussian_point_sensor.h>
 #include <halleyvs/laws.h>
 #include <halleyvs/numerical_features.h>
+#include <halleyvs/point_target.h>
 #include <halleyvs/point_features.h>
 #include <halleyvs/pose_estimator.h>
+#include <halleyvs/robot.h>
+#include <halleyvs/run_recorder.h>
+#include <halleyvs/run_status.h>
 #include <halleyvs/scenario.h>
+#include <halleyvs/sensor.h>
 #include <halleyvs/simulation.h>
 #include <halleyvs/sweep.h>
+#include <halleyvs/target.h>
 #include <halleyvs/version.h>

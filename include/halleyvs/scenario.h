@@ -128,15 +128,6 @@ struct Scenario {
 };
 
 /**
- * @brief The circle's frame in the target frame, oMa: origin at the centre, z along the normal, x along
- *        normal x e where e is the target axis least aligned with the normal. Precondition: valid circle.
- */
-vpHomogeneousMatrix circleFrame(const CircleSpec &circle);
-
-/// The contour_points points of the circle in the target frame: oMa * (r cos a, r sin a, 0), a = 2 pi k / n.
-std::vector<std::array<double, 3>> circleContour(const CircleSpec &circle);
-
-/**
  * @brief Checks every field (ranges, finiteness, >= 3 non-collinear target points or a valid circle, every
  *        point / contour point in front of the camera at the initial and at the desired pose, depth "pose" only
  *        with points).

@@ -3,21 +3,24 @@
  * @brief One closed-loop run of a control law on the simulated eye-in-hand camera of a Scenario, its
  *        per-iteration rows, the classification of how it ended, and the files the apps write.
  *
- * The loop (runServo()), at iteration n = 0, 1, ...:
- *   1. cMo = wMc^-1 from vpSimulatorCamera (wMo = identity; the run starts at wMc = initial cMo^-1);
- *   2. the image points are projected (vpPoint::track(cMo)): the target points, or the circle's contour
- *      points (circleContour()); one behind the camera or outside the image [0, width) x [0, height) ends the
- *      run as `diverged`;
- *   3. Gaussian noise of sigma_px is added to u and v of each image point, then x = (u - u0)/px, y = (v - v0)/py;
- *      a circle's features are the ellipse fitted to its noisy contour points (fitEllipseFeatures());
- *   4. depths by Scenario::depth: the simulator's Z, the constant Z*, or ThreePointPoseEstimator (initialised
- *      at n = 0 with the desired pose as prior, then updated with the twist applied at n - 1);
- *   5. s, L, H: for points from the measured x, y and those depths (point_features.h); for a circle s is the
- *      fit and L, H are the numerical derivatives (numerical_features.h) of the exact ellipse at the true pose
- *      ("true"; H left zero for a law that does not read it) or L*, H* ("desired"); s*, L*, H* exact at the
- *      desired pose;
- *   6. v = law.compute(state); the row of iteration n is delivered; v is saturated exactly as
- *      vpSimulatorCamera does (vpRobot::saturateVelocities, one scale for the whole twist) and applied.
+ * The loop (runServo()) is a pipeline of parts, one file each. Before the first iteration the sensor records s*
+ * (Sensor::teach()) and the target linearizes it (L*, H*). Then at iteration n = 0, 1, ...:
+ *   1. pose: the true cMo = wMc^-1 of vpSimulatorCamera (SimulatedRobot, robot.h; wMo = identity, the run starts
+ *      at the initial pose); only the sensor, the "true" depth source and the recorder read it;
+ *   2. measure: the sensor (sensor.h) gives s and the image points: exact projection plus Gaussian noise, a
+ *      circle's noisy contour and the ellipse fitted to it, or a rendered frame tracked by vpDot2;
+ *   3. depths: the depth source (depth_source.h): the simulator's Z, the constant Z*, or the pose filter
+ *      (ThreePointPoseEstimator, initialised at n = 0 with the desired pose as prior, then predicted with the
+ *      twist sent at n - 1);
+ *   4. linearize: the target (target.h) gives L and H at the measurement and those depths: analytic for points,
+ *      numerical for a circle (at the depth source's pose; L*, H* with "desired"; H left zero for a controller
+ *      that does not read it);
+ *   5. control: v = controller.step(state) (controller.h; a law through LawController);
+ *   6. record and move: the row of iteration n is delivered and classified (RunRecorder, run_recorder.h); v is
+ *      saturated exactly as vpSimulatorCamera does (vpRobot::saturateVelocities, one scale for the whole twist)
+ *      and applied.
+ * A part that cannot go on (a point out of the image, a lost dot, a failed fit, a non-finite depth or twist) ends
+ * the run with its Stop.
  *
  * The pose errors are those of cdMc = cdMo * cMo^-1; for a circle, whose image does not change when the camera
  * turns about the circle's axis, of the closest pose modulo that rotation (poseErrors()).
@@ -42,21 +45,11 @@
 #include <visp3/core/vpImage.h>
 
 #include <halleyvs/control_law.h>
+#include <halleyvs/controller.h>
+#include <halleyvs/run_status.h>
 #include <halleyvs/scenario.h>
 
 namespace hvs {
-
-/// How a run ended (an expected outcome, never an exception).
-enum class RunStatus {
-  Converged,    ///< "converged": pose errors under the tolerances for the last hold iterations
-  LocalMinimum, ///< "local-minimum": image error above its tolerance and no longer decreasing
-  WrongPose,    ///< "wrong-pose": image error at the noise level, pose error above tolerance and no longer decreasing
-  Diverged,     ///< "diverged": non-finite twist, a point behind the camera / out of the image, error blow-up
-  MaxIterations ///< "max-iterations": none of the above when the iterations ran out (still moving)
-};
-
-/// "converged", "local-minimum", "wrong-pose", "diverged" or "max-iterations".
-std::string toString(RunStatus status);
 
 /**
  * @brief Thresholds of the classification. With e_px the RMS image error in pixels (IterationRow::e_px),
@@ -156,11 +149,15 @@ struct RunSummary {
 using RowCallback = std::function<void(const IterationRow &)>;
 
 /**
- * @brief Runs `law` on `scenario` (see the file comment).
+ * @brief Runs `controller` on `scenario` (see the file comment): the loop of the parts sensor.h, depth_source.h,
+ *        target.h, controller.h, robot.h and run_recorder.h.
  *
  * Precondition: scenario valid (validateScenario() is called and throws hvs::Exception otherwise).
- * The law's gains are its own (build it from the scenario's servo gains with lawParams()).
  */
+RunSummary runServo(const Scenario &scenario, Controller &controller, const RunOptions &options = {},
+                    const RowCallback &on_row = {});
+
+/// runServo() of the stateless `law` (LawController). Its gains are its own (build it with lawParams()).
 RunSummary runServo(const Scenario &scenario, const ControlLaw &law, const RunOptions &options = {},
                     const RowCallback &on_row = {});
 

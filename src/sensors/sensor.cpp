@@ -1,0 +1,15 @@
+#include <halleyvs/sensor.h>
+
+#include <halleyvs/contour_ellipse_sensor.h>
+#include <halleyvs/gaussian_point_sensor.h>
+
+namespace hvs {
+
+std::unique_ptr<Sensor> makeSensor(const Scenario &sc, const Target &target, std::uint64_t noise_stream)
+{
+  if (sc.target == TargetKind::Circle)
+    return std::make_unique<ContourEllipseSensor>(sc, target, noise_stream);
+  return std::make_unique<GaussianPointSensor>(sc, target, noise_stream);
+}
+
+} // namespace hvs
