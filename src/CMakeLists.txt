@@ -29,6 +29,8 @@ add_library(halleyvs
   sensors/noisy_projection.cpp
   sensors/gaussian_point_sensor.cpp
   sensors/contour_ellipse_sensor.cpp
+  sensors/dot_renderer.cpp
+  sensors/image_dot_sensor.cpp
   loop/depth_source.cpp
   loop/robot.cpp
   loop/run_recorder.cpp

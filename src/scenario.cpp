@@ -155,6 +155,42 @@ void validateCircle(const CircleSpec &c)
          "must be an integer >= 5 (an ellipse fit needs 5 points), got " + std::to_string(c.contour_points));
 }
 
+// The image sensor: its values, a point target, and at the desired pose dots that do not overlap (their discs,
+// imaged with radius px * dot_radius / Z, at least 2 px apart) so that vpDot2 can tell them apart.
+void validateImage(const Scenario &sc)
+{
+  const ImageSpec &im = sc.image;
+  checkPositive("image.dot_radius", im.dot_radius);
+  checkNonNegative("image.intensity_sigma", im.intensity_sigma);
+  checkNonNegative("image.blur_sigma_px", im.blur_sigma_px);
+  if (im.desired_frames < 1)
+    fail("image.desired_frames", "must be an integer >= 1, got " + std::to_string(im.desired_frames));
+  if (sc.measurement != MeasurementMode::Image)
+    return;
+  if (sc.target != TargetKind::Points)
+    fail("measurement",
+         "'image' needs a point target (the frames show white dots); this target is a circle, got image");
+  const vpHomogeneousMatrix cdMo = sc.desired_pose.matrix();
+  const std::size_t n = sc.target_points.size();
+  std::vector<std::array<double, 3>> uvr(n); // u, v, imaged radius (px)
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto &p = sc.target_points[i];
+    double c[3];
+    for (int k = 0; k < 3; ++k)
+      c[k] = cdMo[k][0] * p[0] + cdMo[k][1] * p[1] + cdMo[k][2] * p[2] + cdMo[k][3];
+    uvr[i] = {sc.camera.u0 + sc.camera.px * c[0] / c[2], sc.camera.v0 + sc.camera.py * c[1] / c[2],
+              std::max(sc.camera.px, sc.camera.py) * im.dot_radius / c[2]};
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const double d = std::hypot(uvr[i][0] - uvr[j][0], uvr[i][1] - uvr[j][1]);
+      if (d < uvr[i][2] + uvr[j][2] + 2.0)
+        fail("image.dot_radius", "the dots of points " + std::to_string(i + 1) + " and " + std::to_string(j + 1) +
+                                     " overlap in the desired frame (centres " + num(d) + " px apart, radii " +
+                                     num(uvr[i][2]) + " and " + num(uvr[j][2]) + " px), got " + num(im.dot_radius));
+    }
+}
+
 // ---- JSON reading: every key known, every type checked, the message names the key and the value ----
 
 class Reader
@@ -294,6 +330,25 @@ DepthMode depthModeFromString(const std::string &text, const std::string &who)
   throw Exception(vpException::badValue, who + ": unknown depth mode '" + text + "' (expected true, desired or pose)");
 }
 
+std::string toString(MeasurementMode mode)
+{
+  return mode == MeasurementMode::Image ? "image" : "gaussian";
+}
+
+MeasurementMode measurementModeFromString(const std::string &text, const std::string &who)
+{
+  if (text == "gaussian")
+    return MeasurementMode::Gaussian;
+  if (text == "image")
+    return MeasurementMode::Image;
+  throw Exception(vpException::badValue, who + ": unknown measurement '" + text + "' (expected gaussian or image)");
+}
+
+std::string toString(DesiredSource source)
+{
+  return source == DesiredSource::Exact ? "exact" : "image";
+}
+
 std::string toString(TargetKind kind)
 {
   return kind == TargetKind::Circle ? "circle" : "points";
@@ -347,8 +402,11 @@ void validateScenario(const Scenario &sc)
     fail("depth", "'pose' needs a point target (the pose filter tracks three points); a circle target takes "
                   "true or desired, got pose");
 
+  if (sc.measurement != MeasurementMode::Gaussian && sc.measurement != MeasurementMode::Image)
+    fail("measurement", "unknown measurement " + std::to_string(static_cast<int>(sc.measurement)));
   checkInFront(sc, sc.initial_pose, "initial_pose");
   checkInFront(sc, sc.desired_pose, "desired_pose");
+  validateImage(sc);
 }
 
 Scenario parseScenario(const std::string &json_text, const std::string &source)
@@ -362,9 +420,9 @@ Scenario parseScenario(const std::string &json_text, const std::string &source)
   const Reader r(source);
   if (!root.is_object())
     throw Exception(vpException::badValue, source + ": expected a JSON object at the top, got " + root.dump());
-  r.onlyKeys(
-      root, "",
-      {"description", "target", "desired_pose", "initial_pose", "camera", "servo", "saturation", "noise", "depth"});
+  r.onlyKeys(root, "",
+             {"description", "target", "desired_pose", "initial_pose", "camera", "servo", "saturation", "noise",
+              "depth", "measurement", "image"});
 
   Scenario sc;
   if (root.contains("description") && !root.at("description").is_string())
@@ -435,6 +493,29 @@ Scenario parseScenario(const std::string &json_text, const std::string &source)
       throw Exception(vpException::badValue, source + ": " + e.getStringMessage());
     }
   }
+  if (root.contains("measurement")) {
+    const json &m = root.at("measurement");
+    if (!m.is_string())
+      r.error("measurement", "expected a string (gaussian or image), got " + m.dump());
+    try {
+      sc.measurement = measurementModeFromString(m.get<std::string>(), "measurement");
+    } catch (const Exception &e) {
+      throw Exception(vpException::badValue, source + ": " + e.getStringMessage());
+    }
+  }
+  if (const json *o = r.object(root, "image", "image")) {
+    r.onlyKeys(*o, "image.", {"dot_radius", "intensity_sigma", "blur_sigma_px", "desired_frames", "desired"});
+    r.read(*o, "dot_radius", "image.dot_radius", sc.image.dot_radius);
+    r.read(*o, "intensity_sigma", "image.intensity_sigma", sc.image.intensity_sigma);
+    r.read(*o, "blur_sigma_px", "image.blur_sigma_px", sc.image.blur_sigma_px);
+    r.readUnsigned(*o, "desired_frames", "image.desired_frames", sc.image.desired_frames, 0);
+    if (o->contains("desired")) {
+      const json &d = o->at("desired");
+      if (!d.is_string() || (d.get<std::string>() != "image" && d.get<std::string>() != "exact"))
+        r.error("image.desired", "expected \"image\" or \"exact\", got " + d.dump());
+      sc.image.desired = d.get<std::string>() == "exact" ? DesiredSource::Exact : DesiredSource::Image;
+    }
+  }
   try {
     validateScenario(sc);
   } catch (const Exception &e) {
@@ -492,6 +573,15 @@ std::string scenarioToJson(const Scenario &sc)
                         {"max_rotation_deg", sc.saturation.max_rotation_deg}};
   root["noise"] = {{"sigma_px", sc.noise.sigma_px}, {"seed", sc.noise.seed}};
   root["depth"] = toString(sc.depth);
+  // Written only when used, so that the text (and the sweep's scenario hash) of a Gaussian scenario is unchanged.
+  if (sc.measurement == MeasurementMode::Image) {
+    root["measurement"] = toString(sc.measurement);
+    root["image"] = {{"dot_radius", sc.image.dot_radius},
+                     {"intensity_sigma", sc.image.intensity_sigma},
+                     {"blur_sigma_px", sc.image.blur_sigma_px},
+                     {"desired_frames", sc.image.desired_frames},
+                     {"desired", toString(sc.image.desired)}};
+  }
   return root.dump(2) + "\n";
 }
 
@@ -512,6 +602,12 @@ void applyOverrides(Scenario &sc, const ScenarioOverrides &o)
     if (sc.target == TargetKind::Circle && sc.depth == DepthMode::Pose)
       fail("--depth", "'pose' needs a point target (the pose filter tracks three points); this scenario's "
                       "target is a circle: use true or desired, got pose");
+  }
+  if (o.measurement) {
+    sc.measurement = measurementModeFromString(*o.measurement, "--measurement");
+    if (sc.target == TargetKind::Circle && sc.measurement == MeasurementMode::Image)
+      fail("--measurement", "'image' needs a point target (the frames show white dots); this scenario's target is "
+                            "a circle: use gaussian, got image");
   }
   if (o.lambda) {
     checkPositive("--lambda", *o.lambda);

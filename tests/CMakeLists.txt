@@ -24,10 +24,16 @@ halleyvs_add_test(test_circle test_circle.cpp)
 target_compile_definitions(test_circle PRIVATE HVS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 halleyvs_add_test(test_sweep test_sweep.cpp)
 halleyvs_add_test(test_adversarial test_adversarial.cpp)
+halleyvs_add_test(test_pipeline test_pipeline.cpp)
+halleyvs_add_test(test_image_sensor test_image_sensor.cpp)
 
 # Closed-loop study of the pose estimators (a program, not a ctest); options in the header of pose_study.cpp.
 add_executable(pose_study pose_study.cpp)
 target_link_libraries(pose_study PRIVATE halleyvs::halleyvs Eigen3::Eigen halleyvs_warnings)
+
+# The image sensor's centroid noise and perspective bias (a program, not a ctest); see its header.
+add_executable(image_study image_study.cpp)
+target_link_libraries(image_study PRIVATE halleyvs::halleyvs halleyvs_warnings)
 
 # A project outside the repository links the installed halleyvs::halleyvs via find_package.
 add_test(NAME install.consumer
@@ -101,6 +107,7 @@ if(HALLEYVS_BUILD_APPS)
     "iterations|--iterations,0|--iterations: must be an integer >= 1, got 0"
     "noise|--noise-px,-0.1|--noise-px: must be a finite number >= 0, got -0.1"
     "depth|--depth,guess|--depth: unknown depth mode 'guess'"
+    "measurement|--measurement,video|--measurement: unknown measurement 'video' \\(expected gaussian or image\\)"
     "law|--law,X|^hvs-servo: --law: unknown law 'X' \\(expected D, C, M, G, N, K, Ks, Ki"
     "unknown_option|--lamda,1|lamda"
     "missing_file|--scenario,@WORK@/none.json|none.json: cannot read the scenario file"
@@ -139,7 +146,12 @@ if(HALLEYVS_BUILD_APPS)
     "damping_negative|{\"servo\": {\"damping\": -1}}|servo.damping: must be a finite number >= 0, got -1"
     "circle_radius|{\"target\": {\"circle\": {\"radius\": -0.05}}}|target.circle.radius: must be a finite number > 0, got -0.05"
     "circle_pose|{\"target\": {\"circle\": {}}, \"depth\": \"pose\"}|depth: 'pose' needs a point target"
-    "circle_and_points|{\"target\": {\"circle\": {}, \"points\": []}}|target: give either points or circle, not both")
+    "circle_and_points|{\"target\": {\"circle\": {}, \"points\": []}}|target: give either points or circle, not both"
+    "image_radius|{\"measurement\": \"image\", \"image\": {\"dot_radius\": 0}}|image.dot_radius: must be a finite number > 0, got 0"
+    "image_overlap|{\"measurement\": \"image\", \"image\": {\"dot_radius\": 0.03}}|image.dot_radius: the dots of points 1 and 2 overlap in the desired frame .*got 0.03"
+    "image_noise|{\"image\": {\"intensity_sigma\": -1}}|image.intensity_sigma: must be a finite number >= 0, got -1"
+    "measurement_unknown|{\"measurement\": \"camera\"}|measurement: unknown measurement 'camera' \\(expected gaussian or image\\)"
+    "image_circle|{\"target\": {\"circle\": {}}, \"depth\": \"true\", \"measurement\": \"image\"}|measurement: 'image' needs a point target")
   foreach(case IN LISTS hvs_bad_scenarios)
     string(REPLACE "|" ";" parts "${case}")
     list(GET parts 0 name)

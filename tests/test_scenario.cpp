@@ -238,7 +238,7 @@ TEST(Scenario, EachErrorNamesKeyAndValue)
       {R"({"servo": {"lamda": 0.5}})", "unknown key 'servo.lamda' (known keys of servo: lambda, lambda1, "
                                        "svd_threshold, damping, sampling_time, iterations)"},
       {R"({"nosie": {}})", "unknown key 'nosie' (known keys: description, target, desired_pose, initial_pose, camera, "
-                           "servo, saturation, noise, depth)"},
+                           "servo, saturation, noise, depth, measurement, image)"},
       {R"([1, 2])", "expected a JSON object at the top, got [1,2]"},
       {R"({"servo": {"damping": -0.003}})", "servo.damping: must be a finite number >= 0, got -0.003"},
       {R"({"target": {"points": [[0, 0, 0], [0.06, 0, 0], [0, 0.06, 0]], "circle": {}}})",

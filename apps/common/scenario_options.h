@@ -40,7 +40,8 @@ struct ScenarioOptions {
   std::string scenario_file;    // empty: the built-in defaults, which equal data/paper-fig2.json
   std::string iterations, seed; // integers, parsed by parseDecimal()
   double noise_px = 0.0, lambda = 0.0, lambda1 = 0.0, threshold = 0.0, damping = 0.0;
-  std::string depth;
+  std::string depth, measurement;
+  CLI::Option *o_measurement = nullptr;
   CLI::Option *o_iterations = nullptr, *o_noise = nullptr, *o_seed = nullptr, *o_depth = nullptr, *o_lambda = nullptr,
               *o_lambda1 = nullptr, *o_threshold = nullptr, *o_damping = nullptr;
 
@@ -53,6 +54,9 @@ struct ScenarioOptions {
     o_noise = app.add_option("--noise-px", noise_px, "noise.sigma_px: image noise std on u and v (px, >= 0)");
     o_seed = app.add_option("--seed", seed, "noise.seed: seed of the image noise (0 .. 2^64 - 1)")->type_name("UINT");
     o_depth = app.add_option("--depth", depth, "depth: depth used in L and H: true | desired | pose");
+    o_measurement =
+        app.add_option("--measurement", measurement,
+                       "measurement: gaussian (exact projection + noise) | image (rendered frames, vpDot2)");
     o_lambda = app.add_option("--lambda", lambda, "servo.lambda: gain of every law (> 0)");
     o_lambda1 = app.add_option("--lambda1", lambda1, "servo.lambda1: inner gain of K, Ks, Ki (> 0)");
     o_threshold = app.add_option("--threshold", threshold, "servo.svd_threshold: relative SVD threshold, in (0, 1)");
@@ -74,6 +78,8 @@ struct ScenarioOptions {
       o.seed = parseDecimal<std::uint64_t>(seed, "--seed", "an integer in [0, 2^64)");
     if (o_depth->count())
       o.depth = depth;
+    if (o_measurement->count())
+      o.measurement = measurement;
     if (o_lambda->count())
       o.lambda = lambda;
     if (o_lambda1->count())

@@ -24,6 +24,7 @@
 #include <CLI/CLI.hpp>
 #include <visp3/io/vpImageIo.h>
 
+#include <halleyvs/image_dot_sensor.h>
 #include <halleyvs/exception.h>
 #include <halleyvs/simulation.h>
 
@@ -179,7 +180,10 @@ int main(int argc, char **argv)
     for (const auto &[name, pose] :
          {std::pair{std::string("initial"), sc.initial_pose}, std::pair{std::string("desired"), sc.desired_pose}}) {
       hvs::AtomicFile png(dir + name + ".png");
-      vpImageIo::write(hvs::renderDots(sc, pose.matrix()), png.tempPath());
+      // Image measurement: the sensor's own first frame at that pose, the tracked centroids marked.
+      vpImageIo::write(sc.measurement == hvs::MeasurementMode::Image ? hvs::trackedFrame(sc, pose.matrix())
+                                                                     : hvs::renderDots(sc, pose.matrix()),
+                       png.tempPath());
       png.commit();
     }
 

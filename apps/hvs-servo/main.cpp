@@ -88,8 +88,16 @@ int main(int argc, char **argv)
     }
     std::cout << "law " << law_name << ", depth " << hvs::toString(sc.depth) << ", noise " << sc.noise.sigma_px
               << " px (seed " << sc.noise.seed << "), lambda " << sc.servo.lambda << ", lambda1 " << sc.servo.lambda1
-              << ", threshold " << sc.servo.svd_threshold << "\n"
-              << "saturation (vpSimulatorCamera, whole twist scaled): " << sc.saturation.max_translation << " m/s, "
+              << ", threshold " << sc.servo.svd_threshold << "\n";
+    if (sc.measurement == hvs::MeasurementMode::Image)
+      std::cout << "measurement image: rendered frames tracked by vpDot2, dot radius " << sc.image.dot_radius
+                << " m, intensity noise " << sc.image.intensity_sigma << " gray levels, blur " << sc.image.blur_sigma_px
+                << " px, s* "
+                << (sc.image.desired == hvs::DesiredSource::Exact
+                        ? std::string("exact")
+                        : "from " + std::to_string(sc.image.desired_frames) + " frames")
+                << " (noise.sigma_px is the filter's and the classification's nominal sigma)\n";
+    std::cout << "saturation (vpSimulatorCamera, whole twist scaled): " << sc.saturation.max_translation << " m/s, "
               << sc.saturation.max_rotation_deg << " deg/s per axis; saturated iterations: " << m.saturated_iterations
               << "\n"
               << "status " << hvs::toString(m.status) << (m.reason.empty() ? "" : " (" + m.reason + ")") << " after "

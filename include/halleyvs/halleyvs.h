@@ -12,6 +12,8 @@
 #include <halleyvs/ellipse_fit.h>
 #include <halleyvs/exception.h>
 #include <halleyvs/gaussian_point_sensor.h>
+#include <halleyvs/image_dot_sensor.h>
+#include <halleyvs/dot_renderer.h>
 #include <halleyvs/laws.h>
 #include <halleyvs/numerical_features.h>
 #include <halleyvs/point_target.h>

@@ -18,6 +18,10 @@
  *     saturation.{max_translation, max_rotation_deg}   m/s, deg/s (vpSimulatorCamera's defaults)
  *     noise.{sigma_px, seed}                       Gaussian image noise (px), seed of its generator
  *     depth                                        "true" | "desired" | "pose" ("pose": point targets only)
+ *     measurement                                  "gaussian" (exact projection + noise.sigma_px) | "image"
+ *                                                  (rendered frames tracked by vpDot2; point targets only)
+ *     image.{dot_radius, intensity_sigma, blur_sigma_px, desired_frames, desired}
+ *                                                  the image sensor (ImageSpec); desired: "image" | "exact"
  *
  * Validation happens before any work (validateScenario()); each error throws hvs::Exception whose
  * message starts with the key and ends with the bad value, e.g.
@@ -50,8 +54,30 @@ enum class TargetKind {
           ///< (numerical_features.h), measured by an ellipse fit to noisy contour points (ellipse_fit.h)
 };
 
+/// How the camera measures the target's features.
+enum class MeasurementMode {
+  Gaussian, ///< "gaussian": the exact projection plus Gaussian noise of noise.sigma_px (px) on u and v
+  Image     ///< "image": 8-bit frames of white dots rendered by vpImageSimulator and tracked by vpDot2
+            ///< (image_dot_sensor.h); point targets only
+};
+
+/// Where the image sensor's s* comes from.
+enum class DesiredSource {
+  Image, ///< "image": the mean of desired_frames rendered, tracked frames at the desired pose (teach-by-showing)
+  Exact  ///< "exact": the exact projection at the desired pose
+};
+
 /// "true", "desired" or "pose".
 std::string toString(DepthMode mode);
+
+/// "gaussian" or "image".
+std::string toString(MeasurementMode mode);
+
+/// Parses "gaussian" or "image". Throws hvs::Exception "<who>: unknown measurement '<text>' (...)".
+MeasurementMode measurementModeFromString(const std::string &text, const std::string &who = "measurement");
+
+/// "image" or "exact".
+std::string toString(DesiredSource source);
 
 /// Parses "true", "desired" or "pose". Throws hvs::Exception "<who>: unknown depth mode '<text>' (...)".
 DepthMode depthModeFromString(const std::string &text, const std::string &who = "depth");
@@ -112,6 +138,19 @@ struct NoiseSpec {
   std::uint64_t seed = 1; ///< seed of the noise generator (see simulation.h for the stream scheme)
 };
 
+/// The image sensor (measurement "image"): the frames of white disks on a black plane and how they are tracked.
+struct ImageSpec {
+  /// Radius of each white disk on the target (m), > 0. 3.75 mm is a dot 12 px across at the paper's desired pose
+  /// (0.5 m, px = 800): large enough for vpDot2 and for a centroid of some 0.1 px, far from the 96 px between dots.
+  double dot_radius = 0.00375;
+  /// Standard deviation of the Gaussian noise added to each gray level (0..255), >= 0. The default gives the
+  /// centroid a standard deviation of about 0.1 px at the desired pose, the Gaussian sensor's default (README).
+  double intensity_sigma = 35.0;
+  double blur_sigma_px = 0.0;       ///< std of the Gaussian blur of the frame (px), >= 0; 0: no blur
+  unsigned int desired_frames = 25; ///< frames averaged at the desired pose to record s* (desired "image"), >= 1
+  DesiredSource desired = DesiredSource::Image; ///< where s* comes from
+};
+
 /// One experiment. The defaults are the paper's (Section V; noise level and iterations chosen, see above).
 struct Scenario {
   TargetKind target = TargetKind::Points; ///< which of target_points and circle is the target
@@ -125,6 +164,10 @@ struct Scenario {
   SaturationSpec saturation;
   NoiseSpec noise;
   DepthMode depth = DepthMode::Pose; ///< the paper estimates the depths with a pose estimation
+  /// How the features are measured. With "image", noise.sigma_px adds no noise: it is the measurement's nominal
+  /// sigma that the pose filter and the classification (StatusCriteria) assume.
+  MeasurementMode measurement = MeasurementMode::Gaussian;
+  ImageSpec image; ///< the image sensor, when measurement is "image"
 };
 
 /**
@@ -153,14 +196,15 @@ std::string scenarioToJson(const Scenario &scenario);
 
 /// Command-line overrides of a scenario; each set field replaces the scenario's value.
 struct ScenarioOverrides {
-  std::optional<long long> iterations; ///< --iterations: servo.iterations
-  std::optional<double> noise_px;      ///< --noise-px: noise.sigma_px
-  std::optional<std::uint64_t> seed;   ///< --seed: noise.seed
-  std::optional<std::string> depth;    ///< --depth: depth
-  std::optional<double> lambda;        ///< --lambda: servo.lambda
-  std::optional<double> lambda1;       ///< --lambda1: servo.lambda1
-  std::optional<double> threshold;     ///< --threshold: servo.svd_threshold
-  std::optional<double> damping;       ///< --damping: servo.damping
+  std::optional<long long> iterations;    ///< --iterations: servo.iterations
+  std::optional<double> noise_px;         ///< --noise-px: noise.sigma_px
+  std::optional<std::uint64_t> seed;      ///< --seed: noise.seed
+  std::optional<std::string> depth;       ///< --depth: depth
+  std::optional<double> lambda;           ///< --lambda: servo.lambda
+  std::optional<double> lambda1;          ///< --lambda1: servo.lambda1
+  std::optional<double> threshold;        ///< --threshold: servo.svd_threshold
+  std::optional<double> damping;          ///< --damping: servo.damping
+  std::optional<std::string> measurement; ///< --measurement: measurement
 };
 
 /**

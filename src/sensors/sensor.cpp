@@ -2,6 +2,7 @@
 
 #include <halleyvs/contour_ellipse_sensor.h>
 #include <halleyvs/gaussian_point_sensor.h>
+#include <halleyvs/image_dot_sensor.h>
 
 namespace hvs {
 
@@ -9,6 +10,8 @@ std::unique_ptr<Sensor> makeSensor(const Scenario &sc, const Target &target, std
 {
   if (sc.target == TargetKind::Circle)
     return std::make_unique<ContourEllipseSensor>(sc, target, noise_stream);
+  if (sc.measurement == MeasurementMode::Image)
+    return std::make_unique<ImageDotSensor>(sc, target, noise_stream);
   return std::make_unique<GaussianPointSensor>(sc, target, noise_stream);
 }
 

@@ -1,0 +1,204 @@
+// The image sensor (dot_renderer.h, image_dot_sensor.h): the rendered, vpDot2-tracked centroids against the
+// closed-form image of each dot's circle, their noise against its confidence interval, lost dots, determinism.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include <visp3/core/vpMeterPixelConversion.h>
+
+#include <halleyvs/circle_target.h>
+#include <halleyvs/dot_renderer.h>
+#include <halleyvs/image_dot_sensor.h>
+#include <halleyvs/simulation.h>
+
+#include "property_count.h"
+
+namespace {
+
+hvs::Scenario imageScenario(double intensity_sigma)
+{
+  hvs::Scenario sc;
+  sc.measurement = hvs::MeasurementMode::Image;
+  sc.image.intensity_sigma = intensity_sigma;
+  return sc;
+}
+
+// Pixel coordinates of the centre of the ellipse that the disc of point i projects to at cMo (closed form).
+vpImagePoint ellipseCentre(const hvs::Scenario &sc, std::size_t i, const vpHomogeneousMatrix &cMo)
+{
+  const hvs::CameraCircle k = hvs::circleInCamera(cMo, sc.target_points[i], {0, 0, 1}, sc.image.dot_radius);
+  const vpColVector s = hvs::circleImageFeatures(k.centre, k.normal, k.radius);
+  return vpImagePoint(sc.camera.v0 + sc.camera.py * s[1], sc.camera.u0 + sc.camera.px * s[0]);
+}
+
+// A random pose within 20 mm and 5 deg of the desired one.
+vpHomogeneousMatrix nearGoal(std::mt19937_64 &rng)
+{
+  std::uniform_real_distribution<double> t(-0.02, 0.02), r(-vpMath::rad(5), vpMath::rad(5));
+  return vpHomogeneousMatrix(t(rng), t(rng), 0.5 + t(rng), r(rng), r(rng), r(rng));
+}
+
+} // namespace
+
+// vpDot2 segments each dot into a binary blob; its centre of gravity differs from the centre of the imaged ellipse
+// by a quantization error of the pixel grid. Measured over 100 random poses: about 0.08 px mean, 0.23 px worst
+// (printed below: 0.091 and 0.255 px here); bounded at 0.15 px mean and 0.4 px worst, a fraction of the pixel it comes
+// from.
+TEST(ImageSensor, NoiseFreeCentroidsAreTheClosedFormEllipseCentresToPixelQuantization)
+{
+  const hvs::Scenario sc = imageScenario(0.0);
+  const auto target = hvs::makeTarget(sc);
+  std::mt19937_64 rng(12);
+  double sum = 0.0, worst = 0.0;
+  int n = 0;
+  const int poses = hvs_test::propertyCount(100);
+  for (int k = 0; k < poses; ++k) {
+    const vpHomogeneousMatrix cMo = nearGoal(rng);
+    hvs::ImageDotSensor sensor(sc, *target, 0);
+    hvs::Measurement m;
+    ASSERT_FALSE(sensor.measure(cMo, m)) << "pose " << k;
+    for (std::size_t i = 0; i < 3; ++i) {
+      double u = 0, v = 0;
+      vpMeterPixelConversion::convertPoint(vpCameraParameters(800, 800, 320, 240), m.xy[i][0], m.xy[i][1], u, v);
+      const double err = vpImagePoint::distance(vpImagePoint(v, u), ellipseCentre(sc, i, cMo));
+      sum += err;
+      worst = std::max(worst, err);
+      ++n;
+    }
+  }
+  std::cout << "centroid - ellipse centre over " << poses << " poses: mean " << sum / n << " px, worst " << worst
+            << " px\n";
+  EXPECT_LT(sum / n, 0.15);
+  EXPECT_LT(worst, 0.4);
+}
+
+// The centroid's standard deviation at the desired pose with the default intensity noise, over 1000 frames and
+// the 6 coordinates, with its 95 % confidence interval (chi-square, normal approximation): the README's 0.100 px
+// lies inside it.
+TEST(ImageSensor, CentroidSigmaAtTheDefaultIntensityNoiseIsTheREADMEValue)
+{
+  const hvs::Scenario sc = imageScenario(hvs::ImageSpec{}.intensity_sigma);
+  const auto target = hvs::makeTarget(sc);
+  const vpHomogeneousMatrix cdMo = sc.desired_pose.matrix();
+  const vpColVector s0 = target->features(cdMo);
+  hvs::ImageDotSensor sensor(sc, *target, 7);
+  hvs::Measurement m;
+  const int frames = 1000;
+  double ss = 0.0, mean_abs = 0.0;
+  for (int f = 0; f < frames; ++f) {
+    ASSERT_FALSE(sensor.measure(cdMo, m)) << "frame " << f;
+    for (unsigned int k = 0; k < 6; ++k) {
+      const double d = (m.s[k] - s0[k]) * 800.0;
+      ss += d * d;
+      mean_abs += d;
+    }
+  }
+  const double n = 6.0 * frames, sd = std::sqrt(ss / n), half = 1.96 / std::sqrt(2.0 * n);
+  std::cout << "centroid sigma " << sd << " px, 95 % CI [" << sd * (1 - half) << ", " << sd * (1 + half) << "], mean "
+            << mean_abs / n << " px\n";
+  EXPECT_LE(sd * (1 - half), 0.100);
+  EXPECT_GE(sd * (1 + half), 0.100);
+}
+
+// The noise is a function of the pixel: adding it to every pixel instead of the windows about the dots changes
+// nothing that vpDot2 reads.
+TEST(ImageSensor, NoiseInTheWindowsTracksAsNoiseEverywhere)
+{
+  const hvs::Scenario sc = imageScenario(35.0);
+  const auto target = hvs::makeTarget(sc);
+  const hvs::DotRenderer renderer(sc, 3);
+  std::mt19937_64 rng(5);
+  for (int k = 0; k < 10; ++k) {
+    const vpHomogeneousMatrix cMo = nearGoal(rng);
+    vpImage<unsigned char> Iw, Ie;
+    renderer.render(cMo, k, Iw, false);
+    renderer.render(cMo, k, Ie, true);
+    std::vector<vpDot2> dw(3), de(3);
+    for (std::size_t i = 0; i < 3; ++i) {
+      const vpImagePoint c = ellipseCentre(sc, i, cMo);
+      const vpImagePoint seed(std::round(c.get_i()), std::round(c.get_j()));
+      dw[i].setGraphics(false);
+      de[i].setGraphics(false);
+      dw[i].initTracking(Iw, seed, 128, 255);
+      de[i].initTracking(Ie, seed, 128, 255);
+      EXPECT_EQ(dw[i].getCog().get_u(), de[i].getCog().get_u()) << "pose " << k << " dot " << i;
+      EXPECT_EQ(dw[i].getCog().get_v(), de[i].getCog().get_v()) << "pose " << k << " dot " << i;
+    }
+  }
+}
+
+// Teach-by-showing: s* is the mean of the desired frames, within 4 sigma / sqrt(N) of the exact projection at
+// N = 100; "exact" is the projection itself.
+TEST(ImageSensor, TaughtDesiredFeaturesAverageTheFrames)
+{
+  hvs::Scenario sc = imageScenario(hvs::ImageSpec{}.intensity_sigma);
+  sc.image.desired_frames = 100;
+  const auto target = hvs::makeTarget(sc);
+  const vpHomogeneousMatrix cdMo = sc.desired_pose.matrix();
+  const vpColVector exact = target->features(cdMo);
+  hvs::ImageDotSensor taught(sc, *target, 0);
+  const vpColVector s = taught.teach(cdMo);
+  for (unsigned int k = 0; k < 6; ++k)
+    EXPECT_LT(std::fabs(s[k] - exact[k]) * 800.0, 4 * 0.1 / std::sqrt(100.0)) << "coordinate " << k;
+  sc.image.desired = hvs::DesiredSource::Exact;
+  hvs::ImageDotSensor exact_sensor(sc, *target, 0);
+  const vpColVector se = exact_sensor.teach(cdMo);
+  for (unsigned int k = 0; k < 6; ++k)
+    EXPECT_EQ(se[k], exact[k]);
+}
+
+namespace {
+// Moves the camera sideways at a constant 0.1 m/s, whatever it sees.
+class Sideways : public hvs::Controller
+{
+public:
+  hvs::LawResult step(const hvs::ServoState &) override
+  {
+    hvs::LawResult r;
+    r.v = vpColVector({0.1, 0, 0, 0, 0, 0});
+    return r;
+  }
+  bool usesHessians() const override { return false; }
+  std::string name() const override { return "sideways"; }
+};
+} // namespace
+
+TEST(ImageSensor, ADotPushedOutOfTheImageIsLostTracking)
+{
+  hvs::Scenario sc = imageScenario(hvs::ImageSpec{}.intensity_sigma);
+  sc.image.desired = hvs::DesiredSource::Exact;
+  sc.servo.iterations = 200;
+  Sideways away;
+  unsigned int rows = 0;
+  hvs::RunOptions opt;
+  opt.criteria.diverge_floor_px = 1e9; // no blow-up stop: the dot must leave the image first
+  const hvs::RunSummary m = hvs::runServo(sc, away, opt, [&](const hvs::IterationRow &) { ++rows; });
+  EXPECT_EQ(m.status, hvs::RunStatus::LostTracking) << m.reason;
+  EXPECT_EQ(hvs::toString(m.status), "lost-tracking");
+  EXPECT_NE(m.reason.find("dot "), std::string::npos) << m.reason;
+  EXPECT_NE(m.reason.find("at iteration " + std::to_string(rows)), std::string::npos) << m.reason;
+  // Moving at 0.1 m/s at 0.5 m, the image moves by 6.4 px per frame: dot 1, at u = 320, leaves the 640 px image
+  // after some 50 frames; the run must not go on much longer nor stop at once.
+  EXPECT_GT(rows, 30u);
+  EXPECT_LT(rows, 80u);
+}
+
+TEST(ImageSensor, ASeedGivesTheSameRunByteForByte)
+{
+  hvs::Scenario sc = imageScenario(hvs::ImageSpec{}.intensity_sigma);
+  sc.servo.iterations = 60;
+  sc.depth = hvs::DepthMode::Pose;
+  const auto law = hvs::makeLaw("Ki", hvs::lawParams(sc));
+  auto run = [&](std::uint64_t seed) {
+    hvs::Scenario s = sc;
+    s.noise.seed = seed;
+    std::string text;
+    hvs::runServo(s, *law, {}, [&](const hvs::IterationRow &row) { text += hvs::csvRow(row) + "\n"; });
+    return text;
+  };
+  const std::string a = run(4), b = run(4), c = run(5);
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+}

@@ -1,0 +1,200 @@
+// The parts of the loop (target.h, sensor.h, depth_source.h, controller.h, robot.h), each against an independent
+// reference: ViSP's own projection, interaction matrix and saturation, and the laws themselves.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include <visp3/core/vpPoint.h>
+#include <visp3/robot/vpRobot.h>
+#include <visp3/robot/vpSimulatorCamera.h>
+#include <visp3/visual_features/vpFeatureBuilder.h>
+#include <visp3/visual_features/vpFeaturePoint.h>
+
+#include <halleyvs/circle_target.h>
+#include <halleyvs/controller.h>
+#include <halleyvs/depth_source.h>
+#include <halleyvs/gaussian_point_sensor.h>
+#include <halleyvs/laws.h>
+#include <halleyvs/point_target.h>
+#include <halleyvs/robot.h>
+#include <halleyvs/sensor.h>
+#include <halleyvs/simulation.h>
+
+namespace {
+
+vpHomogeneousMatrix randomPose(std::mt19937_64 &rng)
+{
+  std::uniform_real_distribution<double> t(-0.03, 0.03), r(-0.15, 0.15);
+  return vpHomogeneousMatrix(t(rng), t(rng), 0.5 + t(rng), r(rng), r(rng), r(rng));
+}
+
+} // namespace
+
+// PointTarget: features and depths as vpPoint::track, L as vpFeaturePoint::interaction().
+TEST(Pipeline, PointTargetIsViSPsProjectionAndInteractionMatrix)
+{
+  const hvs::Scenario sc;
+  const hvs::PointTarget target(sc.target_points);
+  std::mt19937_64 rng(3);
+  for (int k = 0; k < 50; ++k) {
+    const vpHomogeneousMatrix cMo = randomPose(rng);
+    hvs::Measurement m;
+    m.s = target.features(cMo);
+    hvs::DepthEstimate d;
+    target.depths(cMo, d.Z);
+    hvs::ServoState state;
+    ASSERT_FALSE(target.linearize(m, d, true, state));
+    for (std::size_t i = 0; i < 3; ++i) {
+      vpPoint P(sc.target_points[i][0], sc.target_points[i][1], sc.target_points[i][2]);
+      P.track(cMo);
+      EXPECT_EQ(m.s[2 * i], P.get_x());
+      EXPECT_EQ(m.s[2 * i + 1], P.get_y());
+      EXPECT_EQ(d.Z[i], P.get_Z());
+      vpFeaturePoint p;
+      vpFeatureBuilder::create(p, P);
+      const vpMatrix L = p.interaction();
+      for (unsigned int r = 0; r < 2; ++r)
+        for (unsigned int c = 0; c < 6; ++c)
+          EXPECT_NEAR(state.L[2 * i + r][c], L[r][c], 1e-12 * (1 + std::fabs(L[r][c])));
+    }
+  }
+}
+
+// GaussianPointSensor without noise is the projection; with noise its errors have the scenario's sigma (in px).
+TEST(Pipeline, GaussianSensorAddsItsSigmaToTheProjection)
+{
+  hvs::Scenario sc;
+  sc.noise.sigma_px = 0.0;
+  const hvs::PointTarget target(sc.target_points);
+  const vpHomogeneousMatrix cMo = sc.initial_pose.matrix();
+  hvs::GaussianPointSensor exact(sc, target, 0);
+  hvs::Measurement m;
+  ASSERT_FALSE(exact.measure(cMo, m));
+  const vpColVector s = target.features(cMo);
+  for (unsigned int k = 0; k < 6; ++k) // through u = u0 + px x and back: equal to rounding
+    EXPECT_NEAR(m.s[k], s[k], 1e-15);
+  sc.noise.sigma_px = 0.5;
+  hvs::GaussianPointSensor noisy(sc, target, 0);
+  double ss = 0.0;
+  const int frames = 2000;
+  for (int f = 0; f < frames; ++f) {
+    ASSERT_FALSE(noisy.measure(cMo, m));
+    for (unsigned int k = 0; k < 6; ++k)
+      ss += std::pow((m.s[k] - s[k]) * 800.0, 2);
+  }
+  const double sd = std::sqrt(ss / (6.0 * frames)), half = 1.96 / std::sqrt(2.0 * 6.0 * frames);
+  EXPECT_NEAR(sd, 0.5, 0.5 * 2 * half); // within twice the half-width of its 95 % interval
+}
+
+// A point out of the image stops the run as diverged, naming the point and its pixel coordinates.
+TEST(Pipeline, GaussianSensorStopsWhenAPointLeavesTheImage)
+{
+  const hvs::Scenario sc;
+  const hvs::PointTarget target(sc.target_points);
+  hvs::GaussianPointSensor sensor(sc, target, 0);
+  hvs::Measurement m;
+  const auto stop = sensor.measure(vpHomogeneousMatrix(0.3, 0, 0.5, 0, 0, 0), m);
+  ASSERT_TRUE(stop);
+  EXPECT_EQ(stop->status, hvs::RunStatus::Diverged);
+  EXPECT_NE(stop->reason.find("point 1 left the image (u = 800"), std::string::npos) << stop->reason;
+}
+
+// Depth sources: "true" is the truth, "desired" the desired depths at every call, "pose" never reads the truth.
+TEST(Pipeline, DepthSourcesGiveTheirDepths)
+{
+  hvs::Scenario sc;
+  const hvs::PointTarget target(sc.target_points);
+  const vpHomogeneousMatrix cMo = sc.initial_pose.matrix(), cdMo = sc.desired_pose.matrix();
+  hvs::Measurement m;
+  m.s = target.features(cMo);
+  for (unsigned int i = 0; i < 3; ++i)
+    m.xy.push_back({m.s[2 * i], m.s[2 * i + 1]});
+  const vpColVector v0(6, 0.0);
+  std::vector<double> z_true, z_star;
+  target.depths(cMo, z_true);
+  target.depths(cdMo, z_star);
+  hvs::DepthEstimate d;
+  hvs::TrueDepth truth(target);
+  ASSERT_FALSE(truth.estimate(0, m, cMo, v0, d));
+  EXPECT_EQ(d.Z, z_true);
+  hvs::DesiredDepth desired(target, cdMo);
+  ASSERT_FALSE(desired.estimate(5, m, cMo, v0, d));
+  EXPECT_EQ(d.Z, z_star);
+  EXPECT_TRUE(d.at_desired);
+  // The filter, given a wrong "true" pose, gives the same depths: it does not read it.
+  hvs::PoseFilterDepth f1(sc, target), f2(sc, target);
+  hvs::DepthEstimate d1, d2;
+  ASSERT_FALSE(f1.estimate(0, m, cMo, v0, d1));
+  ASSERT_FALSE(f2.estimate(0, m, vpHomogeneousMatrix(1, 2, 3, 0, 0, 0), v0, d2));
+  EXPECT_EQ(d1.Z, d2.Z);
+  for (std::size_t i = 0; i < 3; ++i)
+    EXPECT_NEAR(d1.Z[i], z_true[i], 2e-3); // noise-free first frame: P3P on the exact points
+}
+
+// LawController is the law.
+TEST(Pipeline, LawControllerIsItsLaw)
+{
+  const hvs::Scenario sc;
+  const hvs::PointTarget target(sc.target_points);
+  hvs::ServoState state;
+  target.linearizeDesired(target.features(sc.desired_pose.matrix()), sc.desired_pose.matrix(), state);
+  hvs::Measurement m;
+  m.s = target.features(sc.initial_pose.matrix());
+  hvs::DepthEstimate d;
+  target.depths(sc.initial_pose.matrix(), d.Z);
+  state.s = m.s;
+  ASSERT_FALSE(target.linearize(m, d, true, state));
+  for (const auto &name : hvs::lawNames()) {
+    const auto law = hvs::makeLaw(name);
+    hvs::LawController controller(*law);
+    const vpColVector a = controller.step(state).v, b = law->compute(state).v;
+    for (unsigned int k = 0; k < 6; ++k)
+      EXPECT_EQ(a[k], b[k]) << name;
+    EXPECT_EQ(controller.usesHessians(), law->usesHessians());
+  }
+}
+
+// SimulatedRobot saturates as vpRobot::saturateVelocities and moves as vpSimulatorCamera.
+TEST(Pipeline, RobotIsTheSimulatorBehindItsSaturation)
+{
+  const hvs::Scenario sc;
+  hvs::SimulatedRobot robot(sc);
+  vpSimulatorCamera ref;
+  ref.setSamplingTime(sc.servo.sampling_time);
+  ref.setPosition(sc.initial_pose.matrix().inverse());
+  const vpColVector v({2.0, -0.5, 0.1, 0.2, 3.0, -0.1}); // over the 1 m/s and 90 deg/s limits
+  const hvs::SaturatedTwist s = robot.saturate(v);
+  EXPECT_TRUE(s.saturated);
+  vpColVector v_max(6);
+  for (unsigned int i = 0; i < 3; ++i) {
+    v_max[i] = 1.0;
+    v_max[i + 3] = vpMath::rad(90);
+  }
+  const vpColVector expected = vpRobot::saturateVelocities(v, v_max, false);
+  for (unsigned int k = 0; k < 6; ++k)
+    EXPECT_NEAR(s.v[k], expected[k], 1e-15);
+  EXPECT_FALSE(robot.saturate(vpColVector(6, 0.01)).saturated);
+  robot.apply(s.v);
+  ref.setVelocity(vpRobot::CAMERA_FRAME, expected);
+  const vpHomogeneousMatrix a = robot.cMo(), b = ref.getPosition().inverse();
+  for (unsigned int i = 0; i < 4; ++i)
+    for (unsigned int j = 0; j < 4; ++j)
+      EXPECT_NEAR(a[i][j], b[i][j], 1e-14);
+}
+
+// CircleTarget: the image does not change with a turn about the axis, and its pose errors ignore that turn.
+TEST(Pipeline, CircleTargetPoseErrorsIgnoreTheTurnAboutItsAxis)
+{
+  hvs::CircleSpec c;
+  const hvs::CircleTarget target(c);
+  const vpHomogeneousMatrix cdMo(0.01, 0, 0.5, 0, 0, 0);
+  const vpHomogeneousMatrix turned = cdMo * vpHomogeneousMatrix(0, 0, 0, 0, 0, 0.7); // about the circle's z axis
+  const vpColVector a = target.features(cdMo), b = target.features(turned);
+  for (unsigned int k = 0; k < 5; ++k)
+    EXPECT_NEAR(a[k], b[k], 1e-15);
+  double t = 0, r = 0;
+  target.poseErrors(cdMo, turned, t, r);
+  EXPECT_LT(t, 1e-9);
+  EXPECT_LT(r, 1e-9);
+}
