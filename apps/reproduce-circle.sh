@@ -3,7 +3,7 @@
 # 20 seeds per law and depth mode (true, desired), at the paper's SVD threshold 1e-4, at 1e-6, with the damping
 # scaled to the circle's weak singular values (mu = 1e-5), and a noise study at 1e-6. Called by
 # ./apps/reproduce-paper.sh after the three-point experiment (which builds build/); about 4.5 minutes on 2 cores.
-#   ./apps/reproduce-circle.sh
+#   ./apps/reproduce-circle.sh [--refresh-docs]   (also copies the figures into docs/circle/)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -35,6 +35,7 @@ done
 echo "== centered circle, threshold 1e-6: final translation error (mm), median [p10, p90] (converged of 20)"
 /usr/bin/python3 apps/hvs-fig2/tables.py noise results/circle-noise/noise-summary.csv
 
+if [[ ${HVS_REFRESH_DOCS:-0} == 1 || ${1:-} == --refresh-docs ]]; then
 mkdir -p docs/circle
 cp results/circle/fig2.png docs/circle/fig2-threshold-1e-4.png
 cp results/circle/fig2-damped.png docs/circle/fig2-damped-threshold-1e-4.png
@@ -43,5 +44,6 @@ cp results/circle-threshold-1e-6/fig2-extra.png docs/circle/fig2-extra-threshold
 cp results/circle-damping-1e-5/fig2-damped.png docs/circle/fig2-damped-1e-5.png
 cp results/circle/initial.png docs/circle/initial.png
 cp results/circle-noise/noise.png docs/circle/noise.png
+fi
 echo
-echo "figures: results/circle*/ (copied to docs/circle/)"
+echo "figures: results/circle*/ (copied to docs/circle/ with --refresh-docs)"

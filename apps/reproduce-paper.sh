@@ -2,10 +2,18 @@
 # Reproduces the paper's Fig. 2 in simulation: installs the Debian dependencies, builds (Release, in build/),
 # runs hvs-fig2 on data/paper-fig2.json with 20 seeds per law and depth mode into results/fig2/, and prints
 # the summary tables, the noise study (results/noise/), then the centered circle (./apps/reproduce-circle.sh,
-# results/circle*/). About 10 minutes on 2 cores once built.
-#   ./apps/reproduce-paper.sh [extra hvs-fig2 options, e.g. --noise-px 0.5]
+# results/circle*/), then the paper's measurement chain (rendered frames tracked by vpDot2, results/fig2-image/).
+# About 25 minutes on 2 cores once built. It writes only under results/; --refresh-docs also copies the figures
+# into docs/ (the tracked figures the README and docs/ pages show).
+#   ./apps/reproduce-paper.sh [--refresh-docs] [extra hvs-fig2 options, e.g. --noise-px 0.5]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+refresh_docs=0
+if [[ ${1:-} == --refresh-docs ]]; then
+  refresh_docs=1
+  shift
+fi
+export HVS_REFRESH_DOCS=$refresh_docs
 
 ./cmake/install-deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
@@ -40,12 +48,25 @@ done
 echo "== final translation error (mm), median [p10, p90] (converged runs of 20), against the noise"
 /usr/bin/python3 apps/hvs-fig2/tables.py noise results/noise/noise-summary.csv
 
-# The README shows the figures from docs/: keep them in step with the last reproduction.
-mkdir -p docs
-cp results/fig2/fig2.png results/fig2/fig2-extra.png results/fig2/fig2-damped.png results/fig2/initial.png results/fig2/desired.png \
-   results/noise/noise.png docs/
+# The README shows the figures from docs/: refreshed only on request, so that a run leaves the clone unchanged.
+if [[ $refresh_docs == 1 ]]; then
+  mkdir -p docs
+  cp results/fig2/fig2.png results/fig2/fig2-extra.png results/fig2/fig2-damped.png results/fig2/initial.png \
+     results/fig2/desired.png results/noise/noise.png docs/
+fi
 echo
-echo "figures: results/fig2/fig2.png, fig2-extra.png, fig2-damped.png (copied to docs/); per-law CSVs and seeds.csv in results/fig2/"
+echo "figures: results/fig2/fig2.png, fig2-extra.png, fig2-damped.png; per-law CSVs and seeds.csv in results/fig2/"
 echo
 # The paper's second open question: the centered circle.
 ./apps/reproduce-circle.sh
+
+# The paper's own measurement chain: the same 20 seeds with rendered frames tracked by vpDot2 (about 12 minutes).
+echo "== measurement image: 20 seeds per law and depth mode, frames rendered and tracked by vpDot2 (results/fig2-image/)"
+./build/apps/hvs-fig2/hvs-fig2 --scenario data/paper-fig2.json --measurement image --output-dir results/fig2-image \
+  --seeds 20 "$@" >/dev/null
+/usr/bin/python3 apps/hvs-fig2/tables.py seeds results/fig2-image/seeds-summary.csv
+if [[ $refresh_docs == 1 ]]; then
+  mkdir -p docs/image
+  cp results/fig2-image/fig2.png results/fig2-image/fig2-damped.png results/fig2-image/initial.png \
+     results/fig2-image/desired.png docs/image/
+fi

@@ -16,6 +16,8 @@
 //   BM_LoopIteration/<name>/<depth>  one iteration of hvs::runServo() (projection, noise, depth, law, row,
 //                              saturation, simulator step; no file output), depth "true" (the simulator's Z) or
 //                              "pose" (the pose filter); see loopIteration() for how it is timed.
+//   BM_LoopIteration/<name>/image  the same with measurement "image" (depth true): each frame rendered by
+//                              vpImageSimulator, noised, and its three dots tracked by vpDot2 (image_dot_sensor.h).
 //   BM_LoopIteration/<name>/circle  the same on the centered circle (data/centered-circle.json: the paper's poses,
 //                              a circle target, depth true): 36 contour points, the ellipse fit, and numerical L
 //                              (and H for the laws that use them, ControlLaw::usesHessians()) at every iteration.
@@ -211,6 +213,8 @@ hvs::Scenario loopScenario(const std::string &variant)
 {
   hvs::Scenario sc;
   sc.depth = variant == "pose" ? hvs::DepthMode::Pose : hvs::DepthMode::True;
+  if (variant == "image")
+    sc.measurement = hvs::MeasurementMode::Image;
   if (variant == "circle") {
     sc.target = hvs::TargetKind::Circle;
     sc.target_points.clear();
@@ -267,7 +271,7 @@ void registerAll()
                                    c.second, st);
   benchmark::RegisterBenchmark("BM_PointHessians", pointHessians);
   benchmark::RegisterBenchmark("BM_Pose", poseUpdate);
-  for (const std::string variant : {"true", "pose", "circle"})
+  for (const std::string variant : {"true", "pose", "circle", "image"})
     for (const std::string &name : hvs::lawNames())
       benchmark::RegisterBenchmark(("BM_LoopIteration/" + name + "/" + variant).c_str(), loopIteration, name, variant)
           ->Unit(benchmark::kMillisecond);

@@ -82,11 +82,12 @@ def main(argv):
               f"{fmt_us(cpu(f'BM_vpServo/{law}/desired'))} |")
     print(f"| BM_PointHessians | {fmt_us(cpu('BM_PointHessians'))} | |")
     print(f"| BM_Pose | {fmt_us(cpu('BM_Pose'))} | |")
-    print("\n| loop iteration (per_iteration) | depth true | depth pose | centered circle (true) |")
-    print("|---|---|---|---|")
+    print("\n| loop iteration (per_iteration) | depth true | depth pose | centered circle (true) | image (true) |")
+    print("|---|---|---|---|---|")
     for law in laws:
         print(f"| BM_LoopIteration/{law} | {fmt_us(loop(f'BM_LoopIteration/{law}/true'))} | "
-              f"{fmt_us(loop(f'BM_LoopIteration/{law}/pose'))} | {fmt_us(loop(f'BM_LoopIteration/{law}/circle'))} |")
+              f"{fmt_us(loop(f'BM_LoopIteration/{law}/pose'))} | {fmt_us(loop(f'BM_LoopIteration/{law}/circle'))} | "
+              f"{fmt_us(loop(f'BM_LoopIteration/{law}/image'))} |")
 
     # Ratios: (label, numerator per state, denominator per state, target).
     rows = []
@@ -99,6 +100,11 @@ def main(argv):
         for law in ("D", "C", "M", "G", "N", "K", "Ks", "Ki"):
             rows.append((f"loop {law} ({depth} depth) / {law}", lambda s, l=law, d=depth: loop(f"BM_LoopIteration/{l}/{d}"),
                          lambda s, l=law: cpu(f"BM_Law/{l}/{s}"), target))
+    # The image sensor (render, track) against the Gaussian one, same law, same run (issue: at most 120 times).
+    for law in ("C", "Ki"):
+        rows.append((f"loop {law} (image) / loop {law} (gaussian, true depth)",
+                     lambda s, l=law: loop(f"BM_LoopIteration/{l}/image"),
+                     lambda s, l=law: loop(f"BM_LoopIteration/{l}/true"), 120.0))
     print("\n| ratio of medians | target | initial | desired | met |")
     print("|---|---|---|---|---|")
     missed = 0

@@ -13,7 +13,8 @@ if(NOT rc EQUAL 0)
 endif()
 file(READ ${WORK}/bench.json json)
 foreach(name BM_Law/C/initial BM_Law/Ki/desired BM_vpServo/C/desired BM_PointHessians BM_Pose
-             BM_LoopIteration/Ki/true BM_LoopIteration/Ki/pose BM_LoopIteration/Ki/circle)
+             BM_LoopIteration/Ki/true BM_LoopIteration/Ki/pose BM_LoopIteration/Ki/circle
+             BM_LoopIteration/Ki/image)
   string(FIND "${json}" "\"name\": \"${name}\"" pos)
   if(pos LESS 0)
     message(FATAL_ERROR "${name} is missing from the JSON output:\n${json}")

@@ -245,7 +245,8 @@ int main(int argc, char **argv)
         groups.back().runs.push_back(j.sum);
       }
       hvs::writeFileAtomically(dir + "seeds.csv", rows.str());
-      const std::string table = hvs_apps::seedSummaryCsv(groups, sc.noise.sigma_px);
+      const std::string table =
+          hvs_apps::seedSummaryCsv(groups, sc.noise.sigma_px, sc.measurement == hvs::MeasurementMode::Image);
       hvs::writeFileAtomically(dir + "seeds-summary.csv", table);
       std::cout << "\n" << table << std::flush;
     }
