@@ -69,7 +69,7 @@ std::uint64_t fnv1a(const std::string &text)
 RunStatus statusFromString(const std::string &s, const std::string &where)
 {
   for (auto st : {RunStatus::Converged, RunStatus::LocalMinimum, RunStatus::WrongPose, RunStatus::Diverged,
-                  RunStatus::MaxIterations})
+                  RunStatus::MaxIterations, RunStatus::LostTracking})
     if (toString(st) == s)
       return st;
   throw Exception(where + ": unknown status '" + s + "'");
