@@ -144,8 +144,12 @@ def plot(out_dir, sc, laws, name):
     for r, label in enumerate(ROWS):
         axes[r][0].set_ylabel(label, fontsize=11)
     target = "circle r = %g m" % sc["target"]["circle"]["radius"] if circle else "%d points" % npts
-    fig.suptitle("%s, depth: %s, noise %g px (seed %d), lambda %g, lambda1 %g, SVD threshold %g" % (
-        target, sc["depth"], sc["noise"]["sigma_px"], sc["noise"]["seed"], sc["servo"]["lambda"], sc["servo"]["lambda1"],
+    if sc.get("measurement") == "image":  # rendered frames tracked by vpDot2
+        noise = "image measurement (vpDot2, gray-level noise %g)" % sc["image"]["intensity_sigma"]
+    else:
+        noise = "noise %g px" % sc["noise"]["sigma_px"]
+    fig.suptitle("%s, depth: %s, %s (seed %d), lambda %g, lambda1 %g, SVD threshold %g" % (
+        target, sc["depth"], noise, sc["noise"]["seed"], sc["servo"]["lambda"], sc["servo"]["lambda1"],
         sc["servo"]["svd_threshold"]), fontsize=12)
     fig.tight_layout(rect=(0, 0, 1, 0.98))
     final = os.path.join(out_dir, name)
