@@ -8,6 +8,7 @@
 #include <exception>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -218,7 +219,7 @@ SweepRun sweepRun(const SweepConfig &c, std::size_t index)
   return r;
 }
 
-SweepRow runSweepRun(const Scenario &scenario, const SweepConfig &c, std::size_t index)
+SweepRow runSweepRun(const Scenario &scenario, const SweepConfig &c, std::size_t index, const SweepCheck &check)
 {
   const SweepRun run = sweepRun(c, index);
   const Shell shell = sweepShells(c)[run.shell];
@@ -251,7 +252,10 @@ SweepRow runSweepRun(const Scenario &scenario, const SweepConfig &c, std::size_t
   opt.stop_early = c.stop_early;
   opt.noise_stream = 1 + (static_cast<std::uint64_t>(run.shell) * c.poses + run.pose) * c.seeds + run.seed;
   const auto law = makeLaw(row.law, lawParams(sc));
-  const RunSummary m = runServo(sc, *law, opt);
+  RowCallback on_row;
+  if (check)
+    on_row = [&check](const IterationRow &) { check(); };
+  const RunSummary m = runServo(sc, *law, opt, on_row);
   row.status = m.status;
   row.iterations = m.iterations;
   row.t_err_mm = m.t_err_mm;
@@ -290,7 +294,7 @@ Shard parseShard(const std::string &text)
 }
 
 std::vector<SweepRow> runSweep(const Scenario &scenario, const SweepConfig &config, const Shard &shard,
-                               unsigned int threads, const SweepProgress &progress)
+                               unsigned int threads, const SweepProgress &progress, const SweepCheck &check)
 {
   validateScenario(scenario);
   validateSweepConfig(config);
@@ -299,14 +303,31 @@ std::vector<SweepRow> runSweep(const Scenario &scenario, const SweepConfig &conf
     if (inShard(i, shard))
       indices.push_back(i);
   std::vector<SweepRow> rows(indices.size());
-  std::vector<std::exception_ptr> errors(indices.size());
   std::atomic<std::size_t> next{0}, done{0};
+  std::atomic<bool> stop{false};
+  std::exception_ptr first; // the first exception, in time
+  std::mutex first_mutex;
+  auto fail = [&](std::exception_ptr e) {
+    std::lock_guard<std::mutex> lock(first_mutex);
+    if (!first)
+      first = e;
+    stop = true;
+  };
+  struct Stopped { // thrown into the runs of the other workers once the sweep stops
+  };
+  const SweepCheck checked = [&]() {
+    if (stop)
+      throw Stopped{};
+    if (check)
+      check();
+  };
   auto worker = [&]() {
-    for (std::size_t k = next++; k < indices.size(); k = next++) {
+    for (std::size_t k = next++; k < indices.size() && !stop; k = next++) {
       try {
-        rows[k] = runSweepRun(scenario, config, indices[k]);
+        rows[k] = runSweepRun(scenario, config, indices[k], checked);
+      } catch (const Stopped &) {
       } catch (...) {
-        errors[k] = std::current_exception();
+        fail(std::current_exception());
       }
       ++done;
     }
@@ -317,21 +338,24 @@ std::vector<SweepRow> runSweep(const Scenario &scenario, const SweepConfig &conf
   for (unsigned int t = 0; t < n_threads; ++t)
     pool.emplace_back(worker);
   auto last = std::chrono::steady_clock::now();
-  while (done < indices.size()) {
+  while (done < indices.size() && !stop) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
     const auto now = std::chrono::steady_clock::now();
     if (progress && done < indices.size() && now - last >= std::chrono::milliseconds(200)) {
-      progress(done, indices.size());
+      try {
+        progress(done, indices.size());
+      } catch (...) {
+        fail(std::current_exception());
+      }
       last = now;
     }
   }
   for (auto &t : pool)
     t.join();
+  if (first)
+    std::rethrow_exception(first);
   if (progress)
     progress(indices.size(), indices.size());
-  for (const auto &e : errors)
-    if (e)
-      std::rethrow_exception(e);
   return rows;
 }
 
@@ -449,7 +473,7 @@ SweepFile parseSweepCsv(const std::string &text, const std::string &name)
   return f;
 }
 
-std::string mergeSweepCsvs(const std::vector<std::pair<std::string, std::string>> &files)
+std::string mergeSweepCsvs(const std::vector<std::pair<std::string, std::string>> &files, unsigned int shards)
 {
   if (files.empty())
     throw Exception("merge: no input files");
@@ -460,6 +484,9 @@ std::string mergeSweepCsvs(const std::vector<std::pair<std::string, std::string>
       throw Exception(name + ": not a shard file (no '# shard i/n' line): it is already a whole sweep");
   }
   const unsigned int n = parts[0].shard.count;
+  if (shards > 0 && n != shards)
+    throw Exception(files[0].first + ": shard " + std::to_string(parts[0].shard.index) + "/" + std::to_string(n) +
+                    ", but --shards is " + std::to_string(shards) + " (the size of the job array)");
   std::vector<int> owner(n + 1, -1);
   for (std::size_t k = 0; k < parts.size(); ++k) {
     const auto &p = parts[k];

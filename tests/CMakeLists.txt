@@ -210,6 +210,16 @@ if(TARGET hvs-sweep)
     COMMAND ${CMAKE_COMMAND} -DSWEEP=$<TARGET_FILE:hvs-sweep> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/apps_sweep -DPLOT=ON
             -DDATA=${PROJECT_SOURCE_DIR}/data -P ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_app.cmake)
   set_tests_properties(apps.sweep PROPERTIES LABELS apps TIMEOUT 300)
+  # A part killed by SIGTERM / SIGINT writes nothing and leaves no temporary file; running it again completes the merge.
+  add_test(NAME apps.sweep_signal COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_signal.sh
+                                          $<TARGET_FILE:hvs-sweep> ${CMAKE_CURRENT_BINARY_DIR}/apps_sweep_signal)
+  set_tests_properties(apps.sweep_signal PROPERTIES LABELS apps TIMEOUT 300)
+  # Progress of hvs-sweep and hvs-fig2 on a terminal (script(1)), redirected and --quiet; the same files.
+  if(TARGET hvs-fig2)
+    add_test(NAME apps.progress COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_progress.sh $<TARGET_FILE:hvs-sweep>
+                                        $<TARGET_FILE:hvs-fig2> ${CMAKE_CURRENT_BINARY_DIR}/apps_progress)
+    set_tests_properties(apps.progress PROPERTIES LABELS apps TIMEOUT 300)
+  endif()
   set(hvs_bad_sweep
     "radii|--radii-mm,1,--radii-mm,-1|^hvs-sweep: --radii-mm: each radius must be a finite number >= 0, got -1$"
     "radii_text|--radii-mm,abc|--radii-mm"

@@ -2,6 +2,7 @@
 // errors, run order, determinism across threads and shards, merge refusals, and the status of constructed
 // runs (diverged, D's local minimum, converged).
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <set>
 #include <string>
@@ -370,4 +371,49 @@ TEST(Sweep, SummaryCountsAndRates)
                             ",2.5,3.7,0.25,0.37\n";
   EXPECT_NE(sum.find("\n" + c_row), std::string::npos) << sum;
   EXPECT_NE(sum.find("\nD,0,2,1,1,1,0,0,0,0,1,"), std::string::npos) << sum;
+}
+
+TEST(Sweep, MergeChecksTheNumberOfPartsGiven)
+{
+  hvs::Scenario s = smallScenario();
+  hvs::SweepConfig c = smallConfig();
+  c.laws = {"D"};
+  c.radii_mm = {1.0};
+  c.seeds = 1;
+  c.poses = 3;
+  s.servo.iterations = 5;
+  const std::string meta = hvs::sweepMetadata(s, c);
+  std::vector<std::pair<std::string, std::string>> parts;
+  for (unsigned int i : {1u, 2u})
+    parts.emplace_back("p" + std::to_string(i), hvs::sweepCsv(meta, {i, 2}, hvs::runSweep(s, c, {i, 2}, 1)));
+  EXPECT_EQ(hvs::mergeSweepCsvs(parts, 2), hvs::mergeSweepCsvs(parts));
+  try {
+    hvs::mergeSweepCsvs(parts, 3);
+    ADD_FAILURE() << "merged parts of 2 as parts of 3";
+  } catch (const hvs::Exception &e) {
+    EXPECT_EQ(e.getStringMessage(), "p1: shard 1/2, but --shards is 3 (the size of the job array)");
+  }
+}
+
+TEST(Sweep, WhatTheCheckThrowsStopsTheSweepAndComesOut)
+{
+  // Runs far longer than the test: only the check can end them. It throws on the 5000th call (any thread).
+  hvs::Scenario s = smallScenario();
+  s.servo.iterations = 2000000000;
+  const hvs::SweepConfig c = smallConfig();
+  std::atomic<long> calls{0};
+  const auto check = [&]() {
+    if (++calls == 5000)
+      throw hvs::Exception("stop here");
+  };
+  bool progress_at_end = false;
+  try {
+    hvs::runSweep(
+        s, c, {}, 2, [&](std::size_t done, std::size_t total) { progress_at_end = done == total; }, check);
+    ADD_FAILURE() << "runSweep returned";
+  } catch (const hvs::Exception &e) {
+    EXPECT_EQ(e.getStringMessage(), "stop here");
+  }
+  // That runSweep returned at all shows that the other worker abandoned its run (2e9 iterations) too.
+  EXPECT_FALSE(progress_at_end); // no "all done" report for a stopped sweep
 }

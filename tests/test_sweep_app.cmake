@@ -1,6 +1,7 @@
 # ctest driver of hvs-sweep: a small sweep gives the same CSV with 1 and 2 threads and as 3 merged shards
 # (byte for byte), the summary and plots are written, progress goes to stderr, and merge refuses a missing
-# part and an overlap (exit 2, one line, nothing written); a small sweep of the centered circle runs and
+# part, an overlap, parts of another --shards, a truncated part and a part of another sweep (exit 2, one line,
+# nothing written); a small sweep of the centered circle runs and
 # gives the same CSV with 1 and 2 threads. Arguments: -DSWEEP= -DWORK= -DDATA= (the data folder) [-DPLOT=ON]
 cmake_minimum_required(VERSION 3.16)
 file(REMOVE_RECURSE ${WORK})
@@ -68,6 +69,24 @@ refuse("overlap: .*part2.csv and .*part2.csv are both shard 2/3" ${WORK}/part1.c
        ${WORK}/part2.csv ${WORK}/part3.csv)
 refuse("one.csv: not a shard file" ${WORK}/one.csv)
 refuse("none.csv: cannot read the file" ${WORK}/none.csv)
+# --shards: the parts must be parts of the job array's size; a corrupt (truncated) part; a part of another sweep.
+refuse("part1.csv: shard 1/3, but --shards is 4 \\(the size of the job array\\)" ${WORK}/part1.csv ${WORK}/part2.csv
+       ${WORK}/part3.csv --shards 4)
+refuse("--shards: must be an integer in .1, 1000000., got 0" ${WORK}/part1.csv --shards 0)
+file(READ ${WORK}/part2.csv text)
+string(LENGTH "${text}" n)
+math(EXPR n "${n} - 40")
+string(SUBSTRING "${text}" 0 ${n} text)
+file(WRITE ${WORK}/cut2.csv "${text}")
+refuse("cut2.csv: the last line has no newline \\(a truncated file\\?\\)" ${WORK}/part1.csv ${WORK}/cut2.csv
+       ${WORK}/part3.csv)
+string(REGEX REPLACE "\n[^\n]*$" "\n" text "${text}")
+file(WRITE ${WORK}/short2.csv "${text}")
+refuse("short2.csv: [0-9]+ rows, the shard has [0-9]+ \\(a truncated file\\?\\)" ${WORK}/part1.csv
+       ${WORK}/short2.csv ${WORK}/part3.csv)
+set(other --laws D,Ki --radii-mm 1,5 --angles-deg 0.5 --poses 2 --seeds 2 --max-iterations 260 --seed 6 --no-plot)
+run(${SWEEP} ${other} --threads 2 --shard 2/3 --output ${WORK}/other2.csv)
+refuse("other2.csv: a different sweep from .*part1.csv" ${WORK}/part1.csv ${WORK}/other2.csv ${WORK}/part3.csv)
 
 # The circle target (numerical L and H at every iteration): a small sweep, deterministic across threads.
 set(circle --scenario ${DATA}/centered-circle.json --laws C,Ki,KiDLS --radii-mm 2 --angles-deg 0.5 --poses 2

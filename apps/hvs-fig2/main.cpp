@@ -2,6 +2,7 @@
 // writes one CSV per law, summary.csv, the initial and desired camera images, and plots with matplotlib.
 // With --seeds N, also N seeds x 12 laws x 3 depth modes (2 for a circle target, which has no pose filter):
 // seeds.csv and seeds-summary.csv. --damping (servo.damping) sets mu of the damped laws DLS, LM, KDLS, KiDLS.
+// Progress on stderr (a line redrawn on a terminal, a plain line every 5 s otherwise; --quiet: none).
 // Exit status: 0 done, 1 output or plotting error, 2 bad option or scenario value, 130 / 143 interrupted by
 // SIGINT / SIGTERM (files not yet complete are not written; earlier ones under the same names are kept).
 #include <algorithm>
@@ -29,6 +30,7 @@
 
 #include "../common/interrupt.h"
 #include "../common/plot_script.h"
+#include "../common/progress.h"
 #include "../common/scenario_options.h"
 #include "seed_stats.h"
 
@@ -37,8 +39,8 @@ namespace {
 // The paper's laws, then the damped ones (DLS, LM, KDLS, KiDLS: the paper's future work), which take --damping.
 const std::vector<std::string> kFigureLaws{"D", "C", "M", "K", "Ki", "G", "N", "Ks", "DLS", "LM", "KDLS", "KiDLS"};
 
-// Runs job(i) for i in [0, count) on `threads` threads; prints progress on stderr after the first second.
-void parallelFor(std::size_t count, unsigned int threads, const std::string &what,
+// Runs job(i) for i in [0, count) on `threads` threads, with progress on stderr (hvs_apps::Progress).
+void parallelFor(std::size_t count, unsigned int threads, const std::string &what, bool quiet,
                  const std::function<void(std::size_t)> &job)
 {
   std::atomic<std::size_t> next{0}, done{0};
@@ -56,20 +58,15 @@ void parallelFor(std::size_t count, unsigned int threads, const std::string &wha
   std::vector<std::thread> pool;
   for (unsigned int t = 0; t < std::max(1u, threads); ++t)
     pool.emplace_back(worker);
-  const auto t0 = std::chrono::steady_clock::now();
-  auto last = t0;
+  hvs_apps::Progress progress("hvs-fig2: " + what, quiet);
   while (done < count) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last >= std::chrono::seconds(2)) {
-      const double s = std::chrono::duration<double>(now - t0).count();
-      std::cerr << "hvs-fig2: " << what << ": " << done << " / " << count << " runs, " << static_cast<int>(s) << " s"
-                << std::endl;
-      last = now;
-    }
+    progress(done, count);
   }
   for (auto &t : pool)
     t.join();
+  if (hvs_apps::g_signal == 0)
+    progress(count, count);
   for (const auto &e : errors)
     if (!e.empty())
       throw hvs::Exception(vpException::fatalError, e);
@@ -117,6 +114,8 @@ int main(int argc, char **argv)
   app.add_option("--python", python, "Interpreter with matplotlib (Debian's own)")->capture_default_str();
   app.add_option("--plot-script", script, "plot_fig2.py (default: installed share/halleyvs, else the source tree)");
   app.add_flag("--no-plot", no_plot, "Write the CSVs and images only");
+  bool quiet = false;
+  app.add_flag("--quiet", quiet, "No progress on stderr");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp &e) {
@@ -185,7 +184,7 @@ int main(int argc, char **argv)
 
     // Figure runs: the full length (no early stop), one CSV per law.
     std::vector<hvs::RunSummary> sums(kFigureLaws.size());
-    parallelFor(kFigureLaws.size(), static_cast<unsigned int>(threads), "figure", [&](std::size_t i) {
+    parallelFor(kFigureLaws.size(), static_cast<unsigned int>(threads), "figure", quiet, [&](std::size_t i) {
       const auto law = hvs::makeLaw(kFigureLaws[i], hvs::lawParams(sc));
       hvs::AtomicFile file(dir + kFigureLaws[i] + ".csv");
       std::ofstream csv(file.tempPath(), std::ios::binary | std::ios::trunc);
@@ -223,7 +222,7 @@ int main(int argc, char **argv)
         for (auto mode : modes)
           for (int k = 0; k < seeds; ++k)
             jobs.push_back({law, mode, sc.noise.seed + static_cast<std::uint64_t>(k), {}});
-      parallelFor(jobs.size(), static_cast<unsigned int>(threads), "seeds", [&](std::size_t i) {
+      parallelFor(jobs.size(), static_cast<unsigned int>(threads), "seeds", quiet, [&](std::size_t i) {
         hvs::Scenario s = sc;
         s.depth = jobs[i].depth;
         s.noise.seed = jobs[i].seed;

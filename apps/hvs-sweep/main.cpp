@@ -2,7 +2,10 @@
 //   hvs-sweep --radii-mm 1,2,5 --angles-deg 0.5,1 --poses 4 --output sweep.csv
 //   hvs-sweep --shard 2/3 ... --output part2.csv;  hvs-sweep merge part1.csv part2.csv part3.csv --output sweep.csv
 // Writes FILE.csv (one row per run), and for a whole sweep FILE-summary.csv, FILE-rate.png, FILE-errors.png.
-// Exit status: 0 done, 1 output or plotting error, 2 bad option, scenario value or merge input (before any work).
+// Progress on stderr (a line redrawn on a terminal, a plain line every 5 s otherwise; --quiet: none).
+// Exit status: 0 done, 1 output or plotting error, 2 bad option, scenario value or merge input (before any work),
+// 130 / 143 interrupted by SIGINT / SIGTERM (e.g. a scheduler's time limit): the output file is not written, an
+// earlier file under its name is kept, and no temporary file is left.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -22,7 +25,9 @@
 #include <halleyvs/exception.h>
 #include <halleyvs/sweep.h>
 
+#include "../common/interrupt.h"
 #include "../common/plot_script.h"
+#include "../common/progress.h"
 #include "../common/scenario_options.h"
 
 namespace {
@@ -82,43 +87,6 @@ void writeSummaryAndPlots(const std::string &csv_path, const std::string &csv_te
   std::cout << "wrote " << stem << "-rate.png and " << stem << "-errors.png" << std::endl;
 }
 
-// Progress on stderr: a bar on a terminal, a plain line every 10 s otherwise.
-class Progress
-{
-public:
-  Progress() : tty_(isatty(STDERR_FILENO) != 0), t0_(std::chrono::steady_clock::now()), last_(t0_) {}
-  void operator()(std::size_t done, std::size_t total)
-  {
-    const auto now = std::chrono::steady_clock::now();
-    const double s = std::chrono::duration<double>(now - t0_).count();
-    const double rate = s > 0.0 ? static_cast<double>(done) / s : 0.0;
-    const double left = rate > 0.0 ? static_cast<double>(total - done) / rate : 0.0;
-    char line[160];
-    if (tty_) {
-      const int width = 30, full = total ? static_cast<int>(width * done / total) : width;
-      std::snprintf(line, sizeof(line), "\r[%s%s] %zu/%zu runs, %.1f runs/s, %s left ", std::string(full, '#').c_str(),
-                    std::string(width - full, '.').c_str(), done, total, rate, clock(left).c_str());
-      std::cerr << line << (done == total ? "\n" : "") << std::flush;
-    } else if (now - last_ >= std::chrono::seconds(10) || done == total) {
-      std::snprintf(line, sizeof(line), "hvs-sweep: %zu / %zu runs, %.1f runs/s, %s left", done, total, rate,
-                    clock(left).c_str());
-      std::cerr << line << std::endl;
-      last_ = now;
-    }
-  }
-
-private:
-  static std::string clock(double s)
-  {
-    const long t = std::lround(s);
-    char b[32];
-    std::snprintf(b, sizeof(b), "%ld:%02ld", t / 60, t % 60);
-    return b;
-  }
-  bool tty_;
-  std::chrono::steady_clock::time_point t0_, last_;
-};
-
 } // namespace
 
 int main(int argc, char **argv)
@@ -162,6 +130,10 @@ int main(int argc, char **argv)
       ->capture_default_str();
   app.add_option("--output", output, "Runs CSV (written to a temporary file, renamed when complete)");
   app.add_option("--shard", shard_text, "Run only part i of n (i/n, 1 <= i <= n); join the parts with 'merge'");
+  bool quiet = false, check_only = false;
+  app.add_flag("--quiet", quiet, "No progress on stderr");
+  app.add_flag("--check", check_only,
+               "Check the options, print the sweep's size and its metadata line (line 1 of its CSV), run nothing");
   po.add(app);
 
   std::vector<std::string> inputs;
@@ -171,6 +143,9 @@ int main(int argc, char **argv)
                                                 "(byte for byte), with its summary and plots");
   merge->add_option("files", inputs, "Shard files (each part 1..n exactly once)")->required();
   merge->add_option("--output", merge_output, "Merged CSV")->required();
+  std::string shards_text;
+  merge->add_option("--shards", shards_text, "Number of parts the files must be parts of (the job array's size)")
+      ->type_name("INT");
   merge_po.add(*merge);
 
   try {
@@ -183,8 +158,11 @@ int main(int argc, char **argv)
   }
 
   if (*merge) {
+    unsigned int shards = 0;
     try {
       merge_po.check();
+      if (!shards_text.empty())
+        shards = static_cast<unsigned int>(hvs_apps::parseDecimalIn(shards_text, "--shards", 1, 1000000));
     } catch (const vpException &e) {
       std::cerr << "hvs-sweep: " << e.getStringMessage() << std::endl;
       return 2;
@@ -194,7 +172,7 @@ int main(int argc, char **argv)
       std::vector<std::pair<std::string, std::string>> files;
       for (const auto &p : inputs)
         files.emplace_back(p, readFile(p));
-      text = hvs::mergeSweepCsvs(files);
+      text = hvs::mergeSweepCsvs(files, shards);
     } catch (const vpException &e) {
       std::cerr << "hvs-sweep: merge: " << e.getStringMessage() << std::endl;
       return 2;
@@ -236,7 +214,7 @@ int main(int argc, char **argv)
       throw hvs::Exception("--stop-early and --full-length exclude each other, got both");
     cfg.stop_early = stop_early;
     hvs::validateSweepConfig(cfg);
-    if (output.empty())
+    if (output.empty() && !check_only)
       throw hvs::Exception("--output: required (the runs CSV)");
     if (!shard_text.empty())
       shard = hvs::parseShard(shard_text);
@@ -247,8 +225,8 @@ int main(int argc, char **argv)
     return 2;
   }
 
+  hvs_apps::installInterruptHandler();
   try {
-    hvs::AtomicFile file(output); // fails now, before the work, if the folder is not writable
     const std::size_t total = hvs::sweepRunCount(cfg);
     std::cout << "sweep: " << total << " runs (" << hvs::sweepShells(cfg).size() << " shells x " << cfg.poses
               << " poses x " << cfg.seeds << " seeds x " << cfg.laws.size() << " laws), depth "
@@ -259,11 +237,17 @@ int main(int argc, char **argv)
     if (shard.count > 1)
       std::cout << "; shard " << shard.index << "/" << shard.count;
     std::cout << "; " << threads << " threads" << std::endl;
-    Progress progress;
+    if (check_only) {
+      std::cout << "metadata: " << hvs::sweepMetadata(sc, cfg) << std::endl;
+      return 0;
+    }
+    hvs::AtomicFile file(output); // fails now, before the work, if the folder is not writable
+    hvs_apps::Progress progress("hvs-sweep", quiet);
     const auto t0 = std::chrono::steady_clock::now();
     const std::clock_t c0 = std::clock();
-    const std::vector<hvs::SweepRow> rows = hvs::runSweep(sc, cfg, shard, static_cast<unsigned int>(threads),
-                                                          [&](std::size_t done, std::size_t n) { progress(done, n); });
+    const std::vector<hvs::SweepRow> rows = hvs::runSweep(
+        sc, cfg, shard, static_cast<unsigned int>(threads), [&](std::size_t done, std::size_t n) { progress(done, n); },
+        hvs_apps::throwIfInterrupted);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC; // all threads
     std::size_t iterations = 0;
@@ -291,6 +275,9 @@ int main(int argc, char **argv)
                 << "; join the parts with hvs-sweep merge)" << std::endl;
     else
       writeSummaryAndPlots(output, text, po);
+  } catch (const hvs_apps::Interrupted &e) {
+    std::cerr << "hvs-sweep: " << e.getStringMessage() << std::endl;
+    return 128 + e.signal();
   } catch (const vpException &e) {
     std::cerr << "hvs-sweep: " << e.getStringMessage() << std::endl;
     return 1;

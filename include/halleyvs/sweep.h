@@ -124,8 +124,13 @@ struct SweepRow {
   unsigned int saturated = 0;  ///< iterations whose twist was saturated
 };
 
-/// Runs one run of the sweep (runServo() with the config's stop_early and criteria).
-SweepRow runSweepRun(const Scenario &scenario, const SweepConfig &config, std::size_t index);
+/// Called at every iteration of every run, on the thread running it; what it throws stops the run (and the sweep).
+/// The apps pass their interrupt check (SIGINT, SIGTERM) here.
+using SweepCheck = std::function<void()>;
+
+/// Runs one run of the sweep (runServo() with the config's stop_early and criteria; `check` at every iteration).
+SweepRow runSweepRun(const Scenario &scenario, const SweepConfig &config, std::size_t index,
+                     const SweepCheck &check = {});
 
 /// Part i of n of a sweep (1 <= index <= count); 1/1 is the whole sweep.
 struct Shard {
@@ -146,10 +151,14 @@ using SweepProgress = std::function<void(std::size_t done, std::size_t total)>;
 
 /**
  * @brief Runs the shard's runs on `threads` std::thread workers (>= 1) that pull run indices; returns the
- *        rows in index order. The rows do not depend on `threads`. Exceptions of a run are rethrown.
+ *        rows in index order. The rows do not depend on `threads`.
+ *
+ * The first exception (of a run, of `check` or of `progress`) stops the sweep: the other workers abandon their
+ * runs at their next iteration, all are joined, and that exception is rethrown; no rows are returned.
  */
 std::vector<SweepRow> runSweep(const Scenario &scenario, const SweepConfig &config, const Shard &shard = {},
-                               unsigned int threads = 1, const SweepProgress &progress = {});
+                               unsigned int threads = 1, const SweepProgress &progress = {},
+                               const SweepCheck &check = {});
 
 /// The metadata line (without "\n"): "# hvs-sweep 1; runs N; laws ...; ...; scenario fnv1a64 <hex>".
 std::string sweepMetadata(const Scenario &scenario, const SweepConfig &config);
@@ -180,10 +189,11 @@ SweepFile parseSweepCsv(const std::string &text, const std::string &name);
 
 /**
  * @brief Joins the shard files (name, text) into the file of the unsharded sweep. Every input must be a
- *        shard file of the same sweep (same metadata, same n), each part 1..n exactly once. Throws
- *        hvs::Exception naming the file and the problem (not a shard, different sweep, overlap, missing part).
+ *        shard file of the same sweep (same metadata, same n), each part 1..n exactly once; with shards > 0,
+ *        n must also equal `shards` (the size of the job array that wrote them). Throws hvs::Exception naming
+ *        the file and the problem (not a shard, corrupt, different sweep, other n, overlap, missing part).
  */
-std::string mergeSweepCsvs(const std::vector<std::pair<std::string, std::string>> &files);
+std::string mergeSweepCsvs(const std::vector<std::pair<std::string, std::string>> &files, unsigned int shards = 0);
 
 /**
  * @brief Summary per law and shell (laws in the order they first appear, shells in index order): runs,
