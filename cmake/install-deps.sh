@@ -14,6 +14,8 @@ packages=(
   nlohmann-json3-dev   # scenario files
   libcli11-dev         # app options
   python3-matplotlib   # figures, run with Debian's /usr/bin/python3
+  slurm-wlm munge      # tests/test_slurm_cluster.sh: a one-node Slurm cluster runs apps/hvs-sweep/slurm/
+  parallel             # tests/test_sweep_parallel.sh: the README's GNU parallel line
 )
 
 missing=()

@@ -214,6 +214,14 @@ if(TARGET hvs-sweep)
   add_test(NAME apps.sweep_signal COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_signal.sh
                                           $<TARGET_FILE:hvs-sweep> ${CMAKE_CURRENT_BINARY_DIR}/apps_sweep_signal)
   set_tests_properties(apps.sweep_signal PROPERTIES LABELS apps TIMEOUT 300)
+  # The README's GNU parallel line on a small sweep, merged: the unsharded CSV byte for byte.
+  add_test(NAME apps.sweep_parallel COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_parallel.sh
+                                            $<TARGET_FILE:hvs-sweep> ${CMAKE_CURRENT_BINARY_DIR}/apps_sweep_parallel)
+  set_tests_properties(apps.sweep_parallel PROPERTIES LABELS apps TIMEOUT 300 SKIP_RETURN_CODE 77)
+  # A one-node Slurm cluster (munged, slurmctld, slurmd of its own) runs apps/hvs-sweep/slurm/ on a 4-task sweep.
+  add_test(NAME cluster.slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_slurm_cluster.sh $<TARGET_FILE:hvs-sweep>
+                                      ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cluster_slurm)
+  set_tests_properties(cluster.slurm PROPERTIES LABELS cluster TIMEOUT 900 SKIP_RETURN_CODE 77)
   # Progress of hvs-sweep and hvs-fig2 on a terminal (script(1)), redirected and --quiet; the same files.
   if(TARGET hvs-fig2)
     add_test(NAME apps.progress COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_progress.sh $<TARGET_FILE:hvs-sweep>

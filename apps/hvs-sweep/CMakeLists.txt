@@ -7,3 +7,6 @@ target_compile_definitions(hvs-sweep PRIVATE HVS_SOURCE_PLOT_SCRIPT="${CMAKE_CUR
                                              HVS_INSTALL_DATADIR="${CMAKE_INSTALL_DATADIR}")
 install(TARGETS hvs-sweep RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES plot_sweep.py DESTINATION ${CMAKE_INSTALL_DATADIR}/halleyvs)
+# The Slurm workflow (submit.sh, the array and merge batch scripts), installed as they are.
+install(PROGRAMS slurm/submit.sh slurm/sweep-array.sbatch slurm/sweep-merge.sbatch
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/halleyvs/slurm)
