@@ -5,7 +5,9 @@
 # HVS_BUILD_DIR=<folder> overrides the build folder. The sanitized run sets HVS_PROPERTY_COUNT=200 (the
 # seeded property tests draw 200 states each instead of their default) unless HVS_PROPERTY_COUNT is set, and
 # skips install.consumer: that outside project is built without sanitizers and cannot load the instrumented
-# library (it segfaults before main); the normal run covers it.
+# library (it segfaults before main); the normal run covers it. It also skips cluster.slurm (a Slurm cluster
+# running the sweep workflow: minutes under ASan on 2 cores; the normal run covers it, apps.sweep_signal covers
+# the sanitized hvs-sweep's SIGTERM path).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -15,7 +17,7 @@ flags=()
 for arg in "$@"; do
   case "$arg" in
     --sanitize) sanitize=1; build=build-sanitize; flags+=(-DHALLEYVS_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo) ;;
-    -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
     *) echo "tests/run.sh: unknown option '$arg' (expected --sanitize or --help)" >&2; exit 2 ;;
   esac
 done
@@ -31,6 +33,6 @@ if [[ $sanitize == 1 ]]; then
   export HVS_PROPERTY_COUNT=${HVS_PROPERTY_COUNT:-200}
 fi
 exclude=()
-[[ $sanitize == 1 ]] && exclude=(-E '^install\.consumer$')
+[[ $sanitize == 1 ]] && exclude=(-E '^(install\.consumer|cluster\.slurm)$')
 cd "$build"
 ctest --output-on-failure -j "$jobs" "${exclude[@]}"
