@@ -24,6 +24,7 @@ add_library(halleyvs
   scenario.cpp
   simulation.cpp
   sweep.cpp
+  servo.cpp
 )
 add_library(halleyvs::halleyvs ALIAS halleyvs)
 

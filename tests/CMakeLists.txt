@@ -24,6 +24,7 @@ halleyvs_add_test(test_circle test_circle.cpp)
 target_compile_definitions(test_circle PRIVATE HVS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 halleyvs_add_test(test_sweep test_sweep.cpp)
 halleyvs_add_test(test_adversarial test_adversarial.cpp)
+halleyvs_add_test(test_servo test_servo.cpp)
 
 # Closed-loop study of the pose estimators (a program, not a ctest); options in the header of pose_study.cpp.
 add_executable(pose_study pose_study.cpp)

@@ -12,6 +12,7 @@
 #include <halleyvs/point_features.h>
 #include <halleyvs/pose_estimator.h>
 #include <halleyvs/scenario.h>
+#include <halleyvs/servo.h>
 #include <halleyvs/simulation.h>
 #include <halleyvs/sweep.h>
 #include <halleyvs/version.h>
