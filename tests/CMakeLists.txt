@@ -36,10 +36,11 @@ add_test(NAME install.consumer
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
 set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 600)
 
-# The example of a user's own servo loop with hvs::makeLaw("Ki"): a short smoke run.
+# ViSP's tutorial-ibvs-4pts loop with hvs::Servo and setLaw("Ki"): a short smoke run.
 if(TARGET hvs-servo-loop-example)
   add_test(NAME app.servo-loop-example COMMAND hvs-servo-loop-example --iterations 100)
-  set_tests_properties(app.servo-loop-example PROPERTIES LABELS app TIMEOUT 60)
+  set_tests_properties(app.servo-loop-example PROPERTIES LABELS app TIMEOUT 60
+                       PASS_REGULAR_EXPRESSION "^law Ki after 100 iterations: last [|]e[|] = ")
 endif()
 
 # The apps: smoke runs (help, short runs, same seed same CSV) and bad input (exit 2, one line, nothing lost).

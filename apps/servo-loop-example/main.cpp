@@ -1,87 +1,72 @@
-// A user's own ViSP servo loop calling a halleyvs law: a simulated free-flying camera, three points,
-// vpFeaturePoints for the current and desired images, and hvs::makeLaw("Ki") in place of vpServo.
-// Starts from the paper's initial pose, near its singular desired pose.
+// ViSP's tutorial-ibvs-4pts loop (four points, simulated free-flying camera) with vpServo replaced by hvs::Servo
+// and one setLaw("Ki") line: the second-order law of Marey & Chaumette in a loop written for vpServo.
+// Option: --iterations N (default 150, the tutorial's). Prints the final error and pose error.
 #include <iostream>
-#include <memory>
-#include <string>
-#include <vector>
 
 #include <CLI/CLI.hpp>
 
-#include <visp3/core/vpHomogeneousMatrix.h>
-#include <visp3/core/vpMath.h>
-#include <visp3/core/vpPoint.h>
-#include <visp3/core/vpThetaUVector.h>
 #include <visp3/robot/vpSimulatorCamera.h>
 #include <visp3/visual_features/vpFeatureBuilder.h>
-#include <visp3/visual_features/vpFeaturePoint.h>
+#include <visp3/vs/vpServo.h>
 
-#include <halleyvs/halleyvs.h>
-
-namespace {
-
-// Projects the object points seen from cMo into feature points (x, y and the depth Z).
-std::vector<vpFeaturePoint> project(std::vector<vpPoint> &points, const vpHomogeneousMatrix &cMo)
-{
-  std::vector<vpFeaturePoint> features(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    points[i].track(cMo);
-    vpFeatureBuilder::create(features[i], points[i]);
-  }
-  return features;
-}
-
-} // namespace
+#include <halleyvs/servo.h>
 
 int main(int argc, char **argv)
 {
-  int iterations = 1500;
-  std::string law_name = "Ki";
-  CLI::App app{"Servo loop with a halleyvs control law on ViSP's simulated camera"};
+  unsigned int iterations = 150;
+  CLI::App app{"ViSP's tutorial-ibvs-4pts loop with hvs::Servo and law Ki"};
   app.add_option("--iterations", iterations, "number of iterations (0.04 s each)")->check(CLI::PositiveNumber);
-  app.add_option("--law", law_name, "control law: D, C, M, G, N, K, Ks or Ki");
   CLI11_PARSE(app, argc, argv);
 
   try {
-    // The paper's target: a right isosceles triangle of side 0.06 m.
-    std::vector<vpPoint> points = {vpPoint(0, 0, 0), vpPoint(0.06, 0, 0), vpPoint(0, 0.06, 0)};
-    // Desired pose: parallel at 0.5 m, point 1 on the optical axis (singular). Initial pose: the paper's.
-    const vpHomogeneousMatrix cdMo(vpTranslationVector(0, 0, 0.5), vpThetaUVector(0, 0, 0));
-    const vpHomogeneousMatrix cMo0(vpTranslationVector(0.0022, 0.001, 0.501),
-                                   vpThetaUVector(vpMath::rad(0.8), vpMath::rad(0.4), vpMath::rad(0.6)));
+    vpHomogeneousMatrix cdMo(0, 0, 0.75, 0, 0, 0);
+    vpHomogeneousMatrix cMo(0.15, -0.1, 1., vpMath::rad(10), vpMath::rad(-10), vpMath::rad(50));
 
-    vpSimulatorCamera robot;
-    robot.setSamplingTime(0.04);
-    const vpHomogeneousMatrix wMo = robot.getPosition() * cMo0;
+    vpPoint point[4];
+    point[0].setWorldCoordinates(-0.1, -0.1, 0);
+    point[1].setWorldCoordinates(0.1, -0.1, 0);
+    point[2].setWorldCoordinates(0.1, 0.1, 0);
+    point[3].setWorldCoordinates(-0.1, 0.1, 0);
 
-    // Desired features, their interaction matrix and Hessians: computed once.
-    const hvs::PointFeatures desired = hvs::stackPointFeatures(project(points, cdMo));
+    hvs::Servo task;
+    task.setServo(vpServo::EYEINHAND_CAMERA);
+    task.setInteractionMatrixType(vpServo::CURRENT);
+    task.setLambda(0.5);
+    task.setLaw("Ki"); // lambda 0.5, lambda1 1, threshold 1e-4: the paper's gains
 
-    hvs::LawParams params; // the paper's gains: lambda = 0.5, lambda1 = 1, threshold 1e-4
-    const std::unique_ptr<hvs::ControlLaw> law = hvs::makeLaw(law_name, params);
-
-    hvs::ServoState state;
-    state.s_star = desired.s;
-    state.L_star = desired.L;
-    state.H_star = desired.H;
-    double error = 0;
-    for (int it = 0; it < iterations; ++it) {
-      const vpHomogeneousMatrix cMo = robot.getPosition().inverse() * wMo;
-      const hvs::PointFeatures current = hvs::stackPointFeatures(project(points, cMo));
-      state.s = current.s;
-      state.L = current.L;
-      state.H = current.H;
-
-      const hvs::LawResult result = law->compute(state);
-      robot.setVelocity(vpRobot::CAMERA_FRAME, result.v);
-
-      error = (state.s - state.s_star).frobeniusNorm();
-      if (it % (iterations / 10 > 0 ? iterations / 10 : 1) == 0)
-        std::cout << "iteration " << it << "  |e| = " << error << "  rank = " << result.rank << std::endl;
+    vpFeaturePoint p[4], pd[4];
+    for (unsigned int i = 0; i < 4; i++) {
+      point[i].track(cdMo);
+      vpFeatureBuilder::create(pd[i], point[i]);
+      point[i].track(cMo);
+      vpFeatureBuilder::create(p[i], point[i]);
+      task.addFeature(p[i], pd[i]);
     }
-    const vpHomogeneousMatrix cMo = robot.getPosition().inverse() * wMo;
+
+    vpHomogeneousMatrix wMc, wMo;
+    vpSimulatorCamera robot;
+    robot.setSamplingTime(0.040);
+    robot.getPosition(wMc);
+    wMo = wMc * cMo;
+
+    for (unsigned int iter = 0; iter < iterations; iter++) {
+      robot.getPosition(wMc);
+      cMo = wMc.inverse() * wMo;
+      for (unsigned int i = 0; i < 4; i++) {
+        point[i].track(cMo);
+        vpFeatureBuilder::create(p[i], point[i]);
+      }
+      vpColVector v = task.computeControlLaw();
+      robot.setVelocity(vpRobot::CAMERA_FRAME, v);
+    }
+
+    task.kill();
+
+    robot.getPosition(wMc);
+    cMo = wMc.inverse() * wMo;
     const vpHomogeneousMatrix cdMc = cdMo * cMo.inverse();
-    std::cout << "law " << law->name() << " after " << iterations << " iterations: |e| = " << error
+    std::cout << "law " << task.getLaw() << " after " << iterations
+              << " iterations: last |e| = " << task.getError().frobeniusNorm() << ", rank " << task.getTaskRank()
               << ", translation error = " << cdMc.getTranslationVector().frobeniusNorm() * 1000 << " mm"
               << ", rotation error = " << vpMath::deg(vpThetaUVector(cdMc.getRotationMatrix()).getTheta()) << " deg"
               << std::endl;
