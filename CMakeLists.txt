@@ -48,3 +48,4 @@ if(HALLEYVS_BUILD_TESTS)
 endif()
 
 include(cmake/packaging.cmake)
+include(cmake/doc.cmake)

@@ -14,6 +14,7 @@ packages=(
   nlohmann-json3-dev   # scenario files
   libcli11-dev         # app options
   python3-matplotlib   # figures, run with Debian's /usr/bin/python3
+  doxygen              # the API reference (cmake --build build --target doc)
 )
 
 missing=()

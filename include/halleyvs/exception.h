@@ -22,6 +22,7 @@ class Exception : public vpException
 public:
   /// `code` is one of vpException's generalExceptionEnum values (dimensionError, badValue, ...).
   Exception(int code, const std::string &message) : vpException(code, message) {}
+  /// An exception with code vpException::badValue.
   explicit Exception(const std::string &message) : vpException(vpException::badValue, message) {}
 };
 

@@ -8,7 +8,7 @@
  * the singular values <= svd_threshold * (largest) count as zero, as in ViSP's vpMatrix::pseudoInverse().
  * Every law returns v = -lambda A^+ b for its control matrix A (LawResult::control_matrix), except the
  * gradient, which does not invert anything, and the damped laws at the end (DLS, KDLS, KiDLS: damped inverse
- * A^#_mu in place of A^+; LM).
+ * `A^#_mu` in place of A^+; LM).
  *
  * Gains come from LawParams in the constructor, which throws hvs::Exception if lambda or lambda1 is not
  * finite and > 0, svd_threshold is not finite and in (0, 1), or damping is not finite and >= 0. compute() throws
@@ -33,7 +33,7 @@ public:
 protected:
   /// Precondition: params valid (validateLawParams()); `who` names the class in the exception message.
   ParametrizedLaw(const LawParams &params, const char *who);
-  LawParams params_;
+  LawParams params_; ///< the validated gains
 };
 
 /**
@@ -42,6 +42,7 @@ protected:
 class LawD final : public ParametrizedLaw
 {
 public:
+  /// Throws hvs::Exception on invalid params (validateLawParams()).
   explicit LawD(const LawParams &params = {});
   LawResult compute(const ServoState &state) const override;
   std::string name() const override { return "D"; }
@@ -54,6 +55,7 @@ public:
 class LawC final : public ParametrizedLaw
 {
 public:
+  /// Throws hvs::Exception on invalid params (validateLawParams()).
   explicit LawC(const LawParams &params = {});
   LawResult compute(const ServoState &state) const override;
   std::string name() const override { return "C"; }
@@ -67,6 +69,7 @@ public:
 class LawM final : public ParametrizedLaw
 {
 public:
+  /// Throws hvs::Exception on invalid params (validateLawParams()).
   explicit LawM(const LawParams &params = {});
   LawResult compute(const ServoState &state) const override;
   std::string name() const override { return "M"; }
@@ -80,6 +83,7 @@ public:
 class LawGradient final : public ParametrizedLaw
 {
 public:
+  /// Throws hvs::Exception on invalid params (validateLawParams()).
   explicit LawGradient(const LawParams &params = {});
   LawResult compute(const ServoState &state) const override;
   std::string name() const override { return "G"; }
@@ -93,6 +97,7 @@ public:
 class LawNewton final : public ParametrizedLaw
 {
 public:
+  /// Throws hvs::Exception on invalid params (validateLawParams()).
   explicit LawNewton(const LawParams &params = {});
   LawResult compute(const ServoState &state) const override;
   std::string name() const override { return "N"; }
@@ -109,6 +114,7 @@ public:
 class LawK final : public ParametrizedLaw
 {
 public:
+  /// Throws hvs::Exception on invalid params (validateLawParams()).
   explicit LawK(const LawParams &params = {});
   LawResult compute(const ServoState &state) const override;
   std::string name() const override { return "K"; }
@@ -124,6 +130,7 @@ public:
 class LawKStar final : public ParametrizedLaw
 {
 public:
+  /// Throws hvs::Exception on invalid params (validateLawParams()).
   explicit LawKStar(const LawParams &params = {});
   LawResult compute(const ServoState &state) const override;
   std::string name() const override { return "Ks"; }
@@ -141,6 +148,7 @@ public:
 class LawKi final : public ParametrizedLaw
 {
 public:
+  /// Throws hvs::Exception on invalid params (validateLawParams()).
   explicit LawKi(const LawParams &params = {});
   LawResult compute(const ServoState &state) const override;
   std::string name() const override { return "Ki"; }
@@ -163,6 +171,7 @@ public:
 class LawDLS final : public ParametrizedLaw
 {
 public:
+  /// Throws hvs::Exception on invalid params (validateLawParams()).
   explicit LawDLS(const LawParams &params = {});
   LawResult compute(const ServoState &state) const override;
   std::string name() const override { return "DLS"; }
@@ -182,6 +191,7 @@ public:
 class LawLM final : public ParametrizedLaw
 {
 public:
+  /// Throws hvs::Exception on invalid params (validateLawParams()).
   explicit LawLM(const LawParams &params = {});
   LawResult compute(const ServoState &state) const override;
   std::string name() const override { return "LM"; }
@@ -200,6 +210,7 @@ public:
 class LawKDLS final : public ParametrizedLaw
 {
 public:
+  /// Throws hvs::Exception on invalid params (validateLawParams()).
   explicit LawKDLS(const LawParams &params = {});
   LawResult compute(const ServoState &state) const override;
   std::string name() const override { return "KDLS"; }
@@ -217,6 +228,7 @@ public:
 class LawKiDLS final : public ParametrizedLaw
 {
 public:
+  /// Throws hvs::Exception on invalid params (validateLawParams()).
   explicit LawKiDLS(const LawParams &params = {});
   LawResult compute(const ServoState &state) const override;
   std::string name() const override { return "KiDLS"; }

@@ -37,8 +37,8 @@ using FeatureFunction = std::function<vpColVector(const vpHomogeneousMatrix &cMo
 /// Default time steps of the stencils, in s along a unit twist component, chosen by the test of the error
 /// against the step (test_numerical_features.cpp, NumericalFeatures.StepIsAtTheErrorMinimum): each at the bottom
 /// of its V between the h^4 truncation and the rounding, which grows as 1/h for L and as 1/h^2 for H.
-constexpr double kJacobianStep = 2e-4;
-constexpr double kHessianStep = 5e-4;
+constexpr double kJacobianStep = 2e-4; ///< for L
+constexpr double kHessianStep = 5e-4;  ///< for H
 
 /// Options of differentiateFeatures().
 struct DifferentiationOptions {

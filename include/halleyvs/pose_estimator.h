@@ -110,6 +110,7 @@ class ThreePointPoseEstimator
 public:
   /**
    * @param target the target points, object-frame coordinates oX, oY, oZ (m), in measurement order.
+   * @param p the filter's noises, iterations and initialisation.
    * Precondition: at least 3 finite points, not all collinear; parameters finite, sigma_image > 0,
    * process noises >= 0, iterations >= 1. Throws hvs::Exception naming the bad value otherwise.
    */

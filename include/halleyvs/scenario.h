@@ -120,10 +120,10 @@ struct Scenario {
   CircleSpec circle;                                              ///< the target when target == TargetKind::Circle
   PoseSpec desired_pose{{0.0, 0.0, 0.5}, {0.0, 0.0, 0.0}};        ///< cdMo: parallel at 0.5 m, point 1 on the axis
   PoseSpec initial_pose{{0.0022, 0.001, 0.501}, {0.8, 0.4, 0.6}}; ///< cMo at the start: the paper's p_i
-  CameraSpec camera;
-  ServoSpec servo;
-  SaturationSpec saturation;
-  NoiseSpec noise;
+  CameraSpec camera;                                              ///< the camera's intrinsics and image size
+  ServoSpec servo;                                                ///< the law, its gains and the iterations
+  SaturationSpec saturation;                                      ///< the simulator's velocity limits
+  NoiseSpec noise;                                                ///< the image noise and its seed
   DepthMode depth = DepthMode::Pose; ///< the paper estimates the depths with a pose estimation
 };
 

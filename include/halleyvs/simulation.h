@@ -92,6 +92,7 @@ struct StatusCriteria {
 class StatusTracker
 {
 public:
+  /// Classifies with `criteria` for an image noise of sigma_px (px) per coordinate.
   StatusTracker(const StatusCriteria &criteria, double sigma_px);
   /// One iteration's errors: translation (mm), rotation (deg), RMS image error (px).
   void push(double t_err_mm, double r_err_deg, double e_px);
