@@ -14,6 +14,7 @@ endif()
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON) # build/compile_commands.json, for clang-tidy (.ci/lint)
 
 include(GNUInstallDirs)
 # Installed apps find the installed library.

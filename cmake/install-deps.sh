@@ -15,6 +15,8 @@ packages=(
   libcli11-dev         # app options
   python3-matplotlib   # figures, run with Debian's /usr/bin/python3
   doxygen              # the API reference (cmake --build build --target doc)
+  clang-format-14      # .ci/lint: formatting (.clang-format)
+  clang-tidy-14        # .ci/lint: static analysis (.clang-tidy), run-clang-tidy-14
 )
 
 missing=()

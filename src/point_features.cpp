@@ -130,7 +130,7 @@ PointFeatures stackPointFeatures(const std::vector<ImagePoint> &points)
   PointFeatures f;
   f.s.resize(2 * n);
   f.L.resize(2 * n, 6);
-  f.H.reserve(2 * n);
+  f.H.reserve(2 * static_cast<std::size_t>(n));
   for (unsigned int i = 0; i < n; ++i) {
     const ImagePoint &p = points[i];
     checkPoint(p.x, p.y, p.Z, "hvs::stackPointFeatures", "point " + std::to_string(i) + ": ");

@@ -279,6 +279,7 @@ Choice choosePose(const std::vector<Eigen::Vector3d> &oP, const VecX &z, const P
 std::vector<Eigen::Vector3d> objectPoints(const std::vector<vpPoint> &target)
 {
   std::vector<Eigen::Vector3d> oP;
+  oP.reserve(target.size());
   for (const vpPoint &pt : target)
     oP.emplace_back(pt.get_oX(), pt.get_oY(), pt.get_oZ());
   return oP;

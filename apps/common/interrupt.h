@@ -6,7 +6,7 @@
 #include <csignal>
 #include <string>
 
-#include <signal.h>
+#include <signal.h> // NOLINT(modernize-deprecated-headers): sigaction() is POSIX, declared here only
 
 #include <halleyvs/exception.h>
 

@@ -20,7 +20,7 @@ inline std::string findPlotScript(const std::string &given, const std::string &n
   if (n > 0) {
     std::string dir(exe, static_cast<std::size_t>(n));
     dir = dir.substr(0, dir.find_last_of('/'));
-    const std::string installed = dir + "/../" HVS_INSTALL_DATADIR "/halleyvs/" + name;
+    std::string installed = dir + "/../" HVS_INSTALL_DATADIR "/halleyvs/" + name;
     if (access(installed.c_str(), R_OK) == 0)
       return installed;
   }

@@ -32,7 +32,7 @@
 #include <string>
 #include <vector>
 
-#include <time.h>
+#include <time.h> // NOLINT(modernize-deprecated-headers): clock_gettime() is POSIX, declared here only
 
 #include <benchmark/benchmark.h>
 

@@ -192,6 +192,7 @@ int main(int argc, char **argv)
     std::string text;
     try { // reading and checking the inputs: nothing is written if they are wrong (exit 2)
       std::vector<std::pair<std::string, std::string>> files;
+      files.reserve(inputs.size());
       for (const auto &p : inputs)
         files.emplace_back(p, readFile(p));
       text = hvs::mergeSweepCsvs(files);
@@ -279,11 +280,12 @@ int main(int argc, char **argv)
     }
     file.commit();
     char timing[256];
+    const auto runs = static_cast<double>(rows.size());
     std::snprintf(timing, sizeof(timing),
                   "%zu runs, %zu iterations in %.1f s on %d threads: %.2f runs/s (%.2f per thread); CPU %.1f s: "
                   "%.2f runs per CPU second, %.0f us per iteration",
-                  rows.size(), iterations, seconds, static_cast<int>(threads), rows.size() / seconds,
-                  rows.size() / seconds / static_cast<double>(threads), cpu, rows.size() / cpu,
+                  rows.size(), iterations, seconds, static_cast<int>(threads), runs / seconds,
+                  runs / seconds / static_cast<double>(threads), cpu, runs / cpu,
                   iterations ? 1e6 * cpu / static_cast<double>(iterations) : 0.0);
     std::cout << timing << std::endl;
     if (shard.count > 1)
