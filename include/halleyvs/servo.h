@@ -67,7 +67,8 @@ public:
   void setServo(const vpServo::vpServoType &servo_type);
 
   /// CURRENT, DESIRED, MEAN select law C, D, M (PSEUDO_INVERSE); CURRENT with TRANSPOSE selects G
-  /// (v = -lambda L^T e). Throws hvs::Exception for USER_DEFINED and for DESIRED or MEAN with TRANSPOSE.
+  /// (v = -lambda L^T e; its rank and singular values are L's at each call, where vpServo's TRANSPOSE stops updating
+  /// them once the rank is full). Throws hvs::Exception for USER_DEFINED and for DESIRED or MEAN with TRANSPOSE.
   void setInteractionMatrixType(const vpServo::vpServoIteractionMatrixType &interaction_matrix_type,
                                 const vpServo::vpServoInversionType &inversion = vpServo::PSEUDO_INVERSE);
 
