@@ -271,17 +271,18 @@ vpColVector Servo::compute(double t, bool sequencing)
     fail("computeControlLaw: the gain lambda(|e1|_inf) must be finite and > 0, got " + number(g) +
          " at |e1|_inf = " + number(e1.getRows() > 0 ? e1.infinityNorm() : 0.0));
   vpColVector v;
-  vpColVector e1_initial = e1_initial_;
+  const bool refresh = sequencing && (first_call_ || std::fabs(t) < std::numeric_limits<double>::epsilon() ||
+                                      e1_initial_.getRows() != e1.getRows());
   if (sequencing) {
-    if (first_call_ || std::fabs(t) < std::numeric_limits<double>::epsilon() || e1_initial.getRows() != e1.getRows())
-      e1_initial = e1;
+    const vpColVector &e1_initial = refresh ? e1 : e1_initial_;
     v = -g * e1 + g * e1_initial * std::exp(-mu_ * t);
   } else {
     v = -g * e1;
   }
 
   // Nothing changed until here.
-  e1_initial_ = e1_initial;
+  if (refresh)
+    e1_initial_ = e1;
   first_call_ = false;
   error_ = error;
   result.v = v;
