@@ -14,6 +14,7 @@ endif()
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON) # build/compile_commands.json, for clang-tidy (.ci/lint)
 
 include(GNUInstallDirs)
 # Installed apps find the installed library.
@@ -48,3 +49,4 @@ if(HALLEYVS_BUILD_TESTS)
 endif()
 
 include(cmake/packaging.cmake)
+include(cmake/doc.cmake)

@@ -16,6 +16,9 @@ packages=(
   python3-matplotlib   # figures, run with Debian's /usr/bin/python3
   slurm-wlm munge      # tests/test_slurm_cluster.sh: a one-node Slurm cluster runs apps/hvs-sweep/slurm/
   parallel             # tests/test_sweep_parallel.sh: the README's GNU parallel line
+  doxygen              # the API reference (cmake --build build --target doc)
+  clang-format-14      # .ci/lint: formatting (.clang-format)
+  clang-tidy-14        # .ci/lint: static analysis (.clang-tidy), run-clang-tidy-14
 )
 
 missing=()

@@ -36,6 +36,7 @@ add_library(halleyvs
   loop/run_recorder.cpp
   simulation.cpp
   sweep.cpp
+  servo.cpp
 )
 add_library(halleyvs::halleyvs ALIAS halleyvs)
 

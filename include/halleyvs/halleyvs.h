@@ -24,6 +24,7 @@
 #include <halleyvs/run_status.h>
 #include <halleyvs/scenario.h>
 #include <halleyvs/sensor.h>
+#include <halleyvs/servo.h>
 #include <halleyvs/simulation.h>
 #include <halleyvs/sweep.h>
 #include <halleyvs/target.h>
