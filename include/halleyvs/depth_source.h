@@ -29,9 +29,11 @@ public:
   virtual ~DepthSource() = default;
   /**
    * @brief The depths of iteration `it` into `d`.
+   * @param it the iteration, from 0
    * @param m this iteration's measurement
    * @param cMo_true the true pose: read by TrueDepth only
    * @param v_sent the twist sent to the robot at iteration it - 1 (zeros at it = 0), m/s and rad/s
+   * @param d the depths and the pose they belong to (out)
    * @return a Stop (`diverged`) when an estimated depth is not finite or not > 0
    */
   virtual std::optional<Stop> estimate(unsigned int it, const Measurement &m, const vpHomogeneousMatrix &cMo_true,
@@ -42,6 +44,7 @@ public:
 class TrueDepth final : public DepthSource
 {
 public:
+  /// `target` outlives the source.
   explicit TrueDepth(const Target &target) : target_(target) {}
   std::optional<Stop> estimate(unsigned int it, const Measurement &m, const vpHomogeneousMatrix &cMo_true,
                                const vpColVector &v_sent, DepthEstimate &d) override;
@@ -54,6 +57,7 @@ private:
 class DesiredDepth final : public DepthSource
 {
 public:
+  /// The target's depths at the desired pose cdMo, computed once.
   DesiredDepth(const Target &target, const vpHomogeneousMatrix &cdMo);
   std::optional<Stop> estimate(unsigned int it, const Measurement &m, const vpHomogeneousMatrix &cMo_true,
                                const vpColVector &v_sent, DepthEstimate &d) override;

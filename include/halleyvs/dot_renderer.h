@@ -42,6 +42,9 @@ public:
   DotRenderer &operator=(const DotRenderer &) = delete;
   /**
    * @brief Frame number `frame` at cMo into I (height x width). A disc behind the camera is not drawn.
+   * @param cMo the true pose of the camera
+   * @param frame the frame's number in the noise stream
+   * @param I the frame (out, resized)
    * @param everywhere add the noise to every pixel instead of the windows about the dots
    */
   void render(const vpHomogeneousMatrix &cMo, std::uint64_t frame, vpImage<unsigned char> &I,
