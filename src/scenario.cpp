@@ -13,6 +13,7 @@
 
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpMath.h>
+#include <visp3/core/vpPoint.h>
 #include <visp3/core/vpThetaUVector.h>
 #include <visp3/core/vpTranslationVector.h>
 
@@ -23,6 +24,8 @@ namespace hvs {
 namespace {
 
 using json = nlohmann::json;
+
+constexpr unsigned int kMaxImageSide = 8192; // camera.width, camera.height (px)
 
 // Shortest text that reads back to the same double ("-1", "0.0022", "nan", "inf").
 std::string num(double value)
@@ -102,11 +105,28 @@ void checkCircleSeen(const CircleSpec &circle, const vpHomogeneousMatrix &cMo, c
   }
 }
 
+// The point (target frame) seen at pixel (u, v) inside the image, [0, width) x [0, height), as the servo loop
+// requires at every iteration (simulation.cpp). `key` names the point, `p` its coordinates.
+void checkInImage(const Scenario &sc, const vpHomogeneousMatrix &cMo, const std::array<double, 3> &p,
+                  const std::string &key, const char *which)
+{
+  vpPoint P(p[0], p[1], p[2]);
+  P.track(cMo);
+  const double u = sc.camera.u0 + sc.camera.px * P.get_x(), v = sc.camera.v0 + sc.camera.py * P.get_y();
+  if (!(u >= 0.0 && u < sc.camera.width && v >= 0.0 && v < sc.camera.height))
+    fail(key, std::string("outside the image at ") + which + " (u = " + num(u) + ", v = " + num(v) +
+                  " px; the image is " + std::to_string(sc.camera.width) + " x " + std::to_string(sc.camera.height) +
+                  "), got " + text3(p));
+}
+
 void checkInFront(const Scenario &sc, const PoseSpec &pose, const char *which)
 {
   const vpHomogeneousMatrix cMo = pose.matrix();
   if (sc.target == TargetKind::Circle) {
     checkCircleSeen(sc.circle, cMo, which);
+    const auto contour = circleContour(sc.circle);
+    for (std::size_t k = 0; k < contour.size(); ++k)
+      checkInImage(sc, cMo, contour[k], "target.circle (contour point " + std::to_string(k) + ")", which);
     return;
   }
   for (std::size_t i = 0; i < sc.target_points.size(); ++i) {
@@ -115,6 +135,7 @@ void checkInFront(const Scenario &sc, const PoseSpec &pose, const char *which)
     if (!(Z > 0.0))
       fail("target.points[" + std::to_string(i) + "]",
            std::string("behind the camera at ") + which + " (Z = " + num(Z) + " m), got " + text3(p));
+    checkInImage(sc, cMo, p, "target.points[" + std::to_string(i) + "]", which);
   }
 }
 
@@ -354,10 +375,11 @@ void validateScenario(const Scenario &sc)
   checkVector("initial_pose.t", sc.initial_pose.t);
   checkVector("initial_pose.thetau_deg", sc.initial_pose.thetau_deg);
 
-  if (sc.camera.width < 1)
-    fail("camera.width", "must be an integer >= 1, got " + std::to_string(sc.camera.width));
-  if (sc.camera.height < 1)
-    fail("camera.height", "must be an integer >= 1, got " + std::to_string(sc.camera.height));
+  // At most 8192 px a side (an 8K sensor is 7680 x 4320): hvs-fig2 renders the camera images.
+  if (sc.camera.width < 1 || sc.camera.width > kMaxImageSide)
+    fail("camera.width", "must be an integer in [1, 8192], got " + std::to_string(sc.camera.width));
+  if (sc.camera.height < 1 || sc.camera.height > kMaxImageSide)
+    fail("camera.height", "must be an integer in [1, 8192], got " + std::to_string(sc.camera.height));
   checkPositive("camera.px", sc.camera.px);
   checkPositive("camera.py", sc.camera.py);
   checkFinite("camera.u0", sc.camera.u0);

@@ -257,8 +257,14 @@ vpImage<unsigned char> renderDots(const Scenario &sc, const vpHomogeneousMatrix 
     const double uc = sc.camera.u0 + sc.camera.px * s[0], vc = sc.camera.v0 + sc.camera.py * s[1];
     const double qa = 4 * s[2] * sc.camera.px * sc.camera.px, qb = 4 * s[3] * sc.camera.px * sc.camera.py,
                  qc = 4 * s[4] * sc.camera.py * sc.camera.py, det = qa * qc - qb * qb;
-    for (unsigned int i = 0; i < sc.camera.height; ++i)
-      for (unsigned int j = 0; j < sc.camera.width; ++j) {
+    // Only the ellipse's bounding box, |du| <= sqrt(qa), |dv| <= sqrt(qc) (every other pixel stays 0): the cost is
+    // the target's area, not the image's.
+    const double hu = std::sqrt(std::max(0.0, qa)) + 1.0, hv = std::sqrt(std::max(0.0, qc)) + 1.0;
+    const auto lo = [](double x) { return !(x > 0.0) ? 0u : static_cast<unsigned int>(std::min(x, 4.0e9)); };
+    const unsigned int i0 = lo(vc - hv), i1 = std::min(sc.camera.height, lo(vc + hv + 1.0));
+    const unsigned int j0 = lo(uc - hu), j1 = std::min(sc.camera.width, lo(uc + hu + 1.0));
+    for (unsigned int i = i0; i < i1; ++i)
+      for (unsigned int j = j0; j < j1; ++j) {
         int inside = 0;
         for (int a = 0; a < 4; ++a)
           for (int b = 0; b < 4; ++b) {

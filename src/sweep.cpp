@@ -460,7 +460,8 @@ std::string mergeSweepCsvs(const std::vector<std::pair<std::string, std::string>
       throw Exception(name + ": not a shard file (no '# shard i/n' line): it is already a whole sweep");
   }
   const unsigned int n = parts[0].shard.count;
-  std::vector<int> owner(n + 1, -1);
+  // Shard index -> part. A map, not a table of n entries: n comes from the files (up to 999999999).
+  std::map<unsigned int, std::size_t> owner;
   for (std::size_t k = 0; k < parts.size(); ++k) {
     const auto &p = parts[k];
     if (p.metadata != parts[0].metadata)
@@ -468,21 +469,26 @@ std::string mergeSweepCsvs(const std::vector<std::pair<std::string, std::string>
     if (p.shard.count != n)
       throw Exception(files[k].first + ": shard " + std::to_string(p.shard.index) + "/" +
                       std::to_string(p.shard.count) + ", but " + files[0].first + " is a part of " + std::to_string(n));
-    if (owner[p.shard.index] >= 0)
-      throw Exception("merge: overlap: " + files[static_cast<std::size_t>(owner[p.shard.index])].first + " and " +
-                      files[k].first + " are both shard " + std::to_string(p.shard.index) + "/" + std::to_string(n));
-    owner[p.shard.index] = static_cast<int>(k);
+    if (const auto it = owner.find(p.shard.index); it != owner.end())
+      throw Exception("merge: overlap: " + files[it->second].first + " and " + files[k].first + " are both shard " +
+                      std::to_string(p.shard.index) + "/" + std::to_string(n));
+    owner[p.shard.index] = k;
   }
-  std::string missing;
-  for (unsigned int i = 1; i <= n; ++i)
-    if (owner[i] < 0)
-      missing += (missing.empty() ? "" : ", ") + std::to_string(i) + "/" + std::to_string(n);
-  if (!missing.empty())
-    throw Exception("merge: missing shard " + missing);
+  if (owner.size() < n) { // the first 10 missing parts, then how many more
+    std::string missing;
+    std::size_t listed = 0;
+    for (unsigned int i = 1; i <= n && listed < 10; ++i)
+      if (owner.count(i) == 0) {
+        missing += (missing.empty() ? "" : ", ") + std::to_string(i) + "/" + std::to_string(n);
+        ++listed;
+      }
+    const std::size_t more = n - owner.size() - listed;
+    throw Exception("merge: missing shard " + missing + (more ? " and " + std::to_string(more) + " more" : ""));
+  }
   std::string out = parts[0].metadata + "\n" + sweepCsvHeader() + "\n";
   const std::size_t runs = parts[0].runs;
   for (std::size_t i = 0; i < runs; ++i) {
-    const auto &p = parts[static_cast<std::size_t>(owner[i % n + 1])];
+    const auto &p = parts[owner.at(static_cast<unsigned int>(i % n + 1))];
     out += p.lines[i / n] + "\n";
   }
   return out;

@@ -217,6 +217,8 @@ TEST(Scenario, EachErrorNamesKeyAndValue)
       {R"({"noise": {"seed": -1}})", "noise.seed: must be an integer >= 0, got -1"},
       {R"({"noise": {"seed": "a"}})", "noise.seed: expected an integer, got \"a\""},
       {R"({"camera": {"width": 0}})", "camera.width: must be an integer >= 1, got 0"},
+      {R"({"camera": {"width": 8193}})", "camera.width: must be an integer in [1, 8192], got 8193"},
+      {R"({"camera": {"height": 4294967295}})", "camera.height: must be an integer in [1, 8192], got 4294967295"},
       {R"({"camera": {"px": -800}})", "camera.px: must be a finite number > 0, got -800"},
       {R"({"saturation": {"max_translation": 0}})", "saturation.max_translation: must be a finite number > 0, got 0"},
       {R"({"saturation": {"max_rotation_deg": -90}})",
@@ -262,6 +264,16 @@ TEST(Scenario, EachErrorNamesKeyAndValue)
       {R"({"target": {"circle": {"normal": [1, 0, 0]}}, "depth": "true"})",
        "target.circle: its image at desired_pose is not an ellipse (hvs::circleImageFeatures: the conic is not an "
        "ellipse (b^2 - 4ac = 0 >= 0)), got center [0, 0, 0], normal [1, 0, 0], radius 0.05"},
+      // A scenario that cannot start: point 1 at x = 0.5 / 0.5 = 1, u = 320 + 800 * 1 (the issue's example).
+      {R"({"initial_pose": {"t": [0.5, 0, 0.5]}})",
+       "target.points[0]: outside the image at initial_pose (u = 1120, v = 240 px; the image is 640 x 480), got "
+       "[0, 0, 0]"},
+      {R"({"desired_pose": {"t": [0, 0.3, 0.5]}})",
+       "target.points[0]: outside the image at desired_pose (u = 320, v = 720 px; the image is 640 x 480), got "
+       "[0, 0, 0]"},
+      {R"({"initial_pose": {"t": [0, 0, 0.5]}, "camera": {"u0": -0.5}})",
+       "target.points[0]: outside the image at initial_pose (u = -0.5, v = 240 px; the image is 640 x 480), got "
+       "[0, 0, 0]"},
   };
   for (const auto &c : cases) {
     const std::string msg = parseError(c.json);
@@ -271,6 +283,28 @@ TEST(Scenario, EachErrorNamesKeyAndValue)
     }
   }
   EXPECT_EQ(parseError("{\"servo\": {").rfind("s.json: invalid JSON: ", 0), 0u) << parseError("{\"servo\": {");
+}
+
+// The image is [0, width) x [0, height) px, as the servo loop's visibility test: at the desired pose point 2
+// (0.06, 0, 0) is seen at u = 320 + 800 * 0.06 / 0.5 = 416 px.
+TEST(Scenario, EveryPointInsideTheImageAtBothPoses)
+{
+  hvs::Scenario s;
+  s.initial_pose = s.desired_pose;
+  s.camera.width = 417;
+  EXPECT_NO_THROW(hvs::validateScenario(s));
+  s.camera.width = 416;
+  const std::string msg = errorOf([&] { hvs::validateScenario(s); });
+  EXPECT_EQ(msg.rfind("target.points[1]: outside the image at initial_pose (u = 416", 0), 0u) << msg;
+  s = hvs::Scenario{};
+  s.target = hvs::TargetKind::Circle;
+  s.target_points.clear();
+  s.depth = hvs::DepthMode::True;
+  s.initial_pose = s.desired_pose;
+  s.camera.height = 321; // the contour reaches v = 240 + 800 * 0.05 / 0.5 = 320 px
+  EXPECT_NO_THROW(hvs::validateScenario(s));
+  s.camera.height = 320;
+  EXPECT_NE(errorOf([&] { hvs::validateScenario(s); }).find("target.circle (contour point "), std::string::npos);
 }
 
 TEST(Scenario, NonFiniteValuesAreRefused)

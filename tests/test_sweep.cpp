@@ -254,10 +254,25 @@ TEST(SweepStatus, APointLeavingTheImageOrAHugeGainDiverges)
   hvs::RunOptions opt;
   opt.stop_early = true;
   const auto c = hvs::makeLaw("C", hvs::lawParams(s));
-  const hvs::RunSummary out = hvs::runServo(s, *c, opt);
+  // A run that cannot start is bad input (validateScenario()), not a run that diverged at iteration 0.
+  try {
+    hvs::runServo(s, *c, opt);
+    ADD_FAILURE() << "a scenario starting with a point outside the image ran";
+  } catch (const hvs::Exception &e) {
+    EXPECT_EQ(e.getStringMessage().rfind("target.points[0]: outside the image at initial_pose (u = 720, v = 240", 0),
+              0u)
+        << e.getStringMessage();
+  }
+  // A point that leaves the image during the run: start and goal inside, a gain that overshoots 2 times per step.
+  s.initial_pose = {{0.12, 0.0, 0.5}, {0.0, 0.0, 0.0}}; // point 2 at u = 320 + 800 * 0.18 / 0.5 = 608 px
+  s.desired_pose = {{0.13, 0.0, 0.5}, {0.0, 0.0, 0.0}}; // u = 624 px; lambda dt = 3: the next u is about 656
+  s.servo.lambda = 75.0;
+  s.saturation = {1000.0, 1e6};
+  const auto c2 = hvs::makeLaw("C", hvs::lawParams(s));
+  const hvs::RunSummary out = hvs::runServo(s, *c2, opt);
   EXPECT_EQ(out.status, hvs::RunStatus::Diverged);
-  EXPECT_EQ(out.iterations, 0u);
-  EXPECT_NE(out.reason.find("point 1 left the image"), std::string::npos) << out.reason;
+  EXPECT_GE(out.iterations, 1u);
+  EXPECT_NE(out.reason.find("left the image"), std::string::npos) << out.reason;
 
   // Through the sweep: a gain of 500 / s at 25 Hz overshoots 20 times per step, the saturation lifted.
   s = hvs::Scenario{};

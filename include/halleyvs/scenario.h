@@ -68,8 +68,8 @@ struct PoseSpec {
 
 /// Pinhole camera without distortion: u = u0 + px x, v = v0 + py y.
 struct CameraSpec {
-  unsigned int width = 640;  ///< image width (px), >= 1
-  unsigned int height = 480; ///< image height (px), >= 1
+  unsigned int width = 640;  ///< image width (px), in [1, 8192]
+  unsigned int height = 480; ///< image height (px), in [1, 8192]
   double px = 800.0;         ///< focal length over pixel width (px), > 0
   double py = 800.0;         ///< focal length over pixel height (px), > 0
   double u0 = 320.0;         ///< principal point, column (px)
@@ -138,8 +138,8 @@ std::vector<std::array<double, 3>> circleContour(const CircleSpec &circle);
 
 /**
  * @brief Checks every field (ranges, finiteness, >= 3 non-collinear target points or a valid circle, every
- *        point / contour point in front of the camera at the initial and at the desired pose, depth "pose" only
- *        with points).
+ *        point / contour point in front of the camera and inside the image, [0, width) x [0, height) px, at the
+ *        initial and at the desired pose (a scenario that cannot start), depth "pose" only with points).
  *
  * Throws hvs::Exception whose message names the key and the bad value.
  */
