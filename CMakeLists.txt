@@ -5,6 +5,7 @@ option(HALLEYVS_BUILD_TESTS "Build the ctest suite" ON)
 option(HALLEYVS_BUILD_APPS "Build the experiment apps" ON)
 option(HALLEYVS_BUILD_BENCHMARKS "Build hvs-bench (Google Benchmark; needs HALLEYVS_BUILD_APPS, not installed)" ON)
 option(HALLEYVS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HALLEYVS_FUZZ "Build the library and the libFuzzer targets of tests/fuzz (clang; ASan + UBSan) only" OFF)
 option(BUILD_SHARED_LIBS "Build halleyvs as a shared library" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -23,7 +24,7 @@ find_package(VISP REQUIRED visp_core visp_vs visp_robot visp_vision visp_visual_
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core calib3d)   # cv::solveP3P (private to the library)
 find_package(nlohmann_json 3 REQUIRED)                  # scenario files (private to the library)
-if(HALLEYVS_BUILD_APPS)
+if(HALLEYVS_BUILD_APPS OR HALLEYVS_FUZZ)
   find_package(CLI11 REQUIRED)                          # app options
 endif()
 
@@ -35,8 +36,17 @@ if(HALLEYVS_SANITIZE)
                                                      -fno-sanitize-recover=undefined)
   target_link_options(halleyvs_warnings INTERFACE -fsanitize=address,undefined)
 endif()
+if(HALLEYVS_FUZZ) # the library instrumented for libFuzzer's coverage; tests/fuzz links the fuzzer itself
+  target_compile_options(halleyvs_warnings INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                                                     -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(halleyvs_warnings INTERFACE -fsanitize=address,undefined)
+endif()
 
 add_subdirectory(src)
+
+if(HALLEYVS_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(HALLEYVS_BUILD_APPS)
   add_subdirectory(apps)

@@ -14,6 +14,7 @@ packages=(
   nlohmann-json3-dev   # scenario files
   libcli11-dev         # app options
   python3-matplotlib   # figures, run with Debian's /usr/bin/python3
+  clang libclang-rt-14-dev   # fuzz targets (tests/run.sh --fuzz): clang 14 with libFuzzer, ASan, UBSan
 )
 
 missing=()

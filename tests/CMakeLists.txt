@@ -139,7 +139,10 @@ if(HALLEYVS_BUILD_APPS)
     "damping_negative|{\"servo\": {\"damping\": -1}}|servo.damping: must be a finite number >= 0, got -1"
     "circle_radius|{\"target\": {\"circle\": {\"radius\": -0.05}}}|target.circle.radius: must be a finite number > 0, got -0.05"
     "circle_pose|{\"target\": {\"circle\": {}}, \"depth\": \"pose\"}|depth: 'pose' needs a point target"
-    "circle_and_points|{\"target\": {\"circle\": {}, \"points\": []}}|target: give either points or circle, not both")
+    "circle_and_points|{\"target\": {\"circle\": {}, \"points\": []}}|target: give either points or circle, not both"
+    "outside_initial|{\"initial_pose\": {\"t\": [0.5, 0, 0.5]}}|target.points\\[0\\]: outside the image at initial_pose \\(u = 1120, v = 240 px. the image is 640 x 480\\), got \\[0, 0, 0\\]$"
+    "outside_desired|{\"desired_pose\": {\"t\": [0, 0.3, 0.5]}}|target.points\\[0\\]: outside the image at desired_pose \\(u = 320, v = 720 px"
+    "circle_outside|{\"target\": {\"circle\": {}}, \"depth\": \"true\", \"initial_pose\": {\"t\": [0.15, 0, 0.5]}}|target.circle \\(contour point [0-9]+\\): outside the image at initial_pose \\(u = 640.2")
   foreach(case IN LISTS hvs_bad_scenarios)
     string(REPLACE "|" ";" parts "${case}")
     list(GET parts 0 name)
@@ -228,3 +231,6 @@ if(TARGET hvs-sweep)
     "tolerance|--t-tol-mm,0|--t-tol-mm: must be a finite number > 0, got 0")
   hvs_bad_option_cases(sweep hvs-sweep ${hvs_bad_sweep})
 endif()
+
+# The fuzz targets' corpora replayed (fuzz.replay.*); the fuzzing itself is tests/run.sh --fuzz SECONDS.
+add_subdirectory(fuzz)

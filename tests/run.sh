@@ -2,6 +2,10 @@
 # Sets up, builds and runs the whole ctest suite.
 #   ./tests/run.sh             normal build in build/
 #   ./tests/run.sh --sanitize  AddressSanitizer + UndefinedBehaviorSanitizer build in build-sanitize/
+#   ./tests/run.sh --fuzz S    builds the library and the fuzz targets of tests/fuzz with clang (libFuzzer, ASan,
+#                              UBSan) in build-fuzz/ and runs each target S seconds (nproc at a time); prints
+#                              each target's libFuzzer "Done N runs" line and coverage; fails on any finding
+#                              (kept in build-fuzz/findings/; new inputs go to build-fuzz/corpus/, never tests/)
 # HVS_BUILD_DIR=<folder> overrides the build folder. The sanitized run sets HVS_PROPERTY_COUNT=200 (the
 # seeded property tests draw 200 states each instead of their default) unless HVS_PROPERTY_COUNT is set, and
 # skips install.consumer: that outside project is built without sanitizers and cannot load the instrumented
@@ -11,15 +15,27 @@ cd "$(dirname "$0")/.."
 
 build=build
 sanitize=0
+fuzz=
 flags=()
-for arg in "$@"; do
-  case "$arg" in
+while [[ $# -gt 0 ]]; do
+  case "$1" in
     --sanitize) sanitize=1; build=build-sanitize; flags+=(-DHALLEYVS_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo) ;;
-    -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
-    *) echo "tests/run.sh: unknown option '$arg' (expected --sanitize or --help)" >&2; exit 2 ;;
+    --fuzz)
+      fuzz=${2:-}
+      if ! [[ $fuzz =~ ^[1-9][0-9]*$ ]]; then
+        echo "tests/run.sh: --fuzz needs a number of seconds >= 1, got '${2:-}'" >&2; exit 2
+      fi
+      shift ;;
+    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
+    *) echo "tests/run.sh: unknown option '$1' (expected --sanitize, --fuzz SECONDS or --help)" >&2; exit 2 ;;
   esac
+  shift
 done
 build=${HVS_BUILD_DIR:-$build}
+
+if [[ -n $fuzz ]]; then
+  exec ./tests/fuzz/run-fuzz.sh "$fuzz" "${HVS_BUILD_DIR:-build-fuzz}"
+fi
 
 ./cmake/install-deps.sh
 jobs=$(nproc)

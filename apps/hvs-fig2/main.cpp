@@ -21,7 +21,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
 #include <visp3/io/vpImageIo.h>
 
 #include <halleyvs/exception.h>
@@ -29,7 +28,7 @@
 
 #include "../common/interrupt.h"
 #include "../common/plot_script.h"
-#include "../common/scenario_options.h"
+#include "options.h"
 #include "seed_stats.h"
 
 namespace {
@@ -101,42 +100,13 @@ std::string quote(const std::string &s)
 
 int main(int argc, char **argv)
 {
-  CLI::App app{"hvs-fig2: the paper's Fig. 2 (D, C, M, K, Ki; and G, N, Ks in fig2-extra.png) on a simulated "
-               "eye-in-hand camera, with CSVs, a summary and, with --seeds, a many-seed comparison."};
-  hvs_apps::ScenarioOptions so;
-  so.add(app);
-  std::string out_dir, python = "/usr/bin/python3", script;
-  // Integers as text, parsed as decimal by hvs_apps::parseDecimalIn() (CLI11 would read "010" as 8).
-  std::string seeds_text = "0", threads_text = std::to_string(std::max(1u, std::thread::hardware_concurrency()));
-  long long seeds = 0, threads = 1;
-  bool no_plot = false;
-  app.add_option("--output-dir", out_dir, "Folder of the results (created if missing)")->required();
-  app.add_option("--seeds", seeds_text, "Also run this many seeds (seed, seed+1, ...) per law and depth mode (>= 0)")
-      ->type_name("INT");
-  app.add_option("--threads", threads_text, "Runs in parallel (>= 1)")->type_name("INT")->capture_default_str();
-  app.add_option("--python", python, "Interpreter with matplotlib (Debian's own)")->capture_default_str();
-  app.add_option("--plot-script", script, "plot_fig2.py (default: installed share/halleyvs, else the source tree)");
-  app.add_flag("--no-plot", no_plot, "Write the CSVs and images only");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp &e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError &e) {
-    std::cerr << "hvs-fig2: " << e.what() << std::endl;
-    return 2;
-  }
-
-  hvs::Scenario sc;
-  try {
-    sc = so.load();
-    seeds = hvs_apps::parseDecimalIn(seeds_text, "--seeds", 0, 1000000);
-    threads = hvs_apps::parseDecimalIn(threads_text, "--threads", 1, 1024);
-    if (!no_plot && access(python.c_str(), X_OK) != 0)
-      throw hvs::Exception("--python: not an executable file, got " + python);
-  } catch (const vpException &e) {
-    std::cerr << "hvs-fig2: " << e.getStringMessage() << std::endl;
-    return 2;
-  }
+  hvs_apps::Fig2Run run;
+  if (const auto status = hvs_apps::parseFig2Args(argc, argv, run, std::cout, std::cerr))
+    return *status;
+  const hvs::Scenario &sc = run.sc;
+  const std::string &out_dir = run.out_dir, &python = run.python, &script = run.script;
+  const long long seeds = run.seeds, threads = run.threads;
+  const bool no_plot = run.no_plot;
 
   hvs_apps::installInterruptHandler();
   try {

@@ -9,46 +9,20 @@
 
 #include <sys/stat.h>
 
-#include <CLI/CLI.hpp>
-
 #include <halleyvs/exception.h>
 #include <halleyvs/simulation.h>
 
 #include "../common/interrupt.h"
-#include "../common/scenario_options.h"
+#include "options.h"
 
 int main(int argc, char **argv)
 {
-  CLI::App app{"hvs-servo: one visual-servoing run of a control law of Marey & Chaumette on a simulated "
-               "eye-in-hand camera (vpSimulatorCamera) looking at a three-point target."};
-  hvs_apps::ScenarioOptions so;
-  so.add(app);
-  std::string law_name = "Ki", output;
-  bool stop_early = false;
-  app.add_option("--law", law_name, "Control law: D, C, M, G, N, K, Ks, Ki, DLS, LM, KDLS or KiDLS (hvs::lawNames())")
-      ->capture_default_str();
-  app.add_option("--output", output, "Per-iteration CSV (written to a temporary file, renamed when complete)");
-  app.add_flag("--stop-early", stop_early, "Stop as soon as the status is decided (divergence always stops)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp &e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError &e) {
-    std::cerr << "hvs-servo: " << e.what() << std::endl;
-    return 2;
-  }
-
-  hvs::Scenario sc;
-  std::unique_ptr<hvs::ControlLaw> law;
-  try {
-    sc = so.load();
-    if (const std::string bad = hvs_apps::checkLawName(law_name, "--law"); !bad.empty())
-      throw hvs::Exception(bad);
-    law = hvs::makeLaw(law_name, hvs::lawParams(sc));
-  } catch (const vpException &e) {
-    std::cerr << "hvs-servo: " << e.getStringMessage() << std::endl;
-    return 2;
-  }
+  hvs_apps::ServoRun run;
+  if (const auto status = hvs_apps::parseServoArgs(argc, argv, run, std::cout, std::cerr))
+    return *status;
+  const hvs::Scenario &sc = run.sc;
+  const std::string &law_name = run.law_name, &output = run.output;
+  hvs::ControlLaw *law = run.law.get();
 
   hvs_apps::installInterruptHandler();
   try {
@@ -66,7 +40,7 @@ int main(int argc, char **argv)
     const auto t0 = std::chrono::steady_clock::now();
     auto last = t0;
     hvs::RunOptions opt;
-    opt.stop_early = stop_early;
+    opt.stop_early = run.stop_early;
     const hvs::RunSummary m = hvs::runServo(sc, *law, opt, [&](const hvs::IterationRow &row) {
       hvs_apps::throwIfInterrupted();
       if (csv.is_open())
@@ -93,10 +67,13 @@ int main(int argc, char **argv)
               << sc.saturation.max_rotation_deg << " deg/s per axis; saturated iterations: " << m.saturated_iterations
               << "\n"
               << "status " << hvs::toString(m.status) << (m.reason.empty() ? "" : " (" + m.reason + ")") << " after "
-              << m.iterations << " iterations\n"
-              << "final: t_err " << m.t_err_mm << " mm, r_err " << m.r_err_deg << " deg, |e| " << m.e_norm << " ("
-              << m.e_px << " px RMS); rank 6 at " << m.rank6_iterations << " iterations; peak |v| " << m.peak_v_mps
-              << " m/s, |w| " << m.peak_w_dps << " deg/s; max depth error " << m.max_depth_err_mm << " mm\n";
+              << m.iterations << " iterations\n";
+    if (m.iterations == 0) // nothing was measured: no errors to report (never "t_err 0 mm")
+      std::cout << "final: not measured (the run stopped before its first iteration)\n";
+    else
+      std::cout << "final: t_err " << m.t_err_mm << " mm, r_err " << m.r_err_deg << " deg, |e| " << m.e_norm << " ("
+                << m.e_px << " px RMS); rank 6 at " << m.rank6_iterations << " iterations; peak |v| " << m.peak_v_mps
+                << " m/s, |w| " << m.peak_w_dps << " deg/s; max depth error " << m.max_depth_err_mm << " mm\n";
     if (!output.empty())
       std::cout << "wrote " << output << "\n";
   } catch (const hvs_apps::Interrupted &e) {

@@ -16,32 +16,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
-
-#include <halleyvs/control_law.h>
 #include <halleyvs/exception.h>
 #include <halleyvs/sweep.h>
 
 #include "../common/plot_script.h"
-#include "../common/scenario_options.h"
+#include "options.h"
 
 namespace {
-
-struct PlotOptions {
-  std::string python = "/usr/bin/python3", script;
-  bool no_plot = false;
-  void add(CLI::App &app)
-  {
-    app.add_option("--python", python, "Interpreter with matplotlib (Debian's own)")->capture_default_str();
-    app.add_option("--plot-script", script, "plot_sweep.py (default: installed share/halleyvs, else the source tree)");
-    app.add_flag("--no-plot", no_plot, "Write the CSVs only");
-  }
-  void check() const
-  {
-    if (!no_plot && access(python.c_str(), X_OK) != 0)
-      throw hvs::Exception("--python: not an executable file, got " + python);
-  }
-};
 
 std::string readFile(const std::string &path)
 {
@@ -59,7 +40,7 @@ std::string stemOf(const std::string &csv)
 }
 
 // Writes STEM-summary.csv from the CSV text as written (so a merged sweep gives the same summary), then the plots.
-void writeSummaryAndPlots(const std::string &csv_path, const std::string &csv_text, const PlotOptions &po)
+void writeSummaryAndPlots(const std::string &csv_path, const std::string &csv_text, const hvs_apps::PlotOptions &po)
 {
   const std::string stem = stemOf(csv_path);
   const hvs::SweepFile f = hvs::parseSweepCsv(csv_text, csv_path);
@@ -123,76 +104,15 @@ private:
 
 int main(int argc, char **argv)
 {
-  CLI::App app{"hvs-sweep: Monte Carlo sweep of the convergence domain of the control laws: initial poses in shells "
-               "(translation radius x rotation angle) around the desired pose, every law from each, one CSV row per "
-               "run, a summary (convergence rate with 95 % Wilson intervals, final errors) and plots. --seed S seeds "
-               "both the initial poses and the image noise."};
-  hvs_apps::ScenarioOptions so;
-  so.add(app);
-  hvs::SweepConfig cfg;
-  cfg.laws = hvs::lawNames();
-  // Integers as text, parsed as decimal by hvs_apps::parseDecimalIn() (CLI11 would read "010" as 8).
-  std::string poses_text = std::to_string(cfg.poses), seeds_text = std::to_string(cfg.seeds), max_text,
-              threads_text = std::to_string(std::max(1u, std::thread::hardware_concurrency()));
-  long long poses = 0, seeds = 0, threads = 1;
-  std::string output, shard_text;
-  PlotOptions po;
-  app.add_option("--laws", cfg.laws, "Laws, comma-separated (default: all of hvs::lawNames())")->delimiter(',');
-  app.add_option("--radii-mm", cfg.radii_mm, "Translation radii of the shells (mm), comma-separated")
-      ->delimiter(',')
-      ->capture_default_str();
-  app.add_option("--angles-deg", cfg.angles_deg, "Rotation angles of the shells (deg), comma-separated")
-      ->delimiter(',')
-      ->capture_default_str();
-  app.add_option("--poses", poses_text, "Initial poses per shell (>= 1)")->type_name("INT")->capture_default_str();
-  app.add_option("--seeds", seeds_text, "Noise seeds per pose (>= 1)")->type_name("INT")->capture_default_str();
-  auto *o_max =
-      app.add_option("--max-iterations", max_text, "Same as --iterations: iterations per run (>= 1)")->type_name("INT");
-  app.add_option("--t-tol-mm", cfg.criteria.t_tol_mm, "Translation tolerance of 'converged' (mm)")
-      ->capture_default_str();
-  app.add_option("--r-tol-deg", cfg.criteria.r_tol_deg, "Rotation tolerance of 'converged' (deg)")
-      ->capture_default_str();
-  bool full_length = false, stop_early = false;
-  app.add_flag("--stop-early", stop_early,
-               "Stop each run once its status is decided: faster, but biased where noise moves the camera in and "
-               "out of the tolerance (see docs/sweep/README.md)");
-  app.add_flag("--full-length", full_length, "Run every run to the last iteration (the default)");
-  app.add_option("--threads", threads_text, "Worker threads (>= 1; default: all cores)")
-      ->type_name("INT")
-      ->capture_default_str();
-  app.add_option("--output", output, "Runs CSV (written to a temporary file, renamed when complete)");
-  app.add_option("--shard", shard_text, "Run only part i of n (i/n, 1 <= i <= n); join the parts with 'merge'");
-  po.add(app);
+  hvs_apps::SweepRun run;
+  if (const auto status = hvs_apps::parseSweepArgs(argc, argv, run, std::cout, std::cerr))
+    return *status;
 
-  std::vector<std::string> inputs;
-  std::string merge_output;
-  PlotOptions merge_po;
-  CLI::App *merge = app.add_subcommand("merge", "Join the shard files of one sweep into the file of the whole sweep "
-                                                "(byte for byte), with its summary and plots");
-  merge->add_option("files", inputs, "Shard files (each part 1..n exactly once)")->required();
-  merge->add_option("--output", merge_output, "Merged CSV")->required();
-  merge_po.add(*merge);
-
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp &e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError &e) {
-    std::cerr << "hvs-sweep: " << e.what() << std::endl;
-    return 2;
-  }
-
-  if (*merge) {
-    try {
-      merge_po.check();
-    } catch (const vpException &e) {
-      std::cerr << "hvs-sweep: " << e.getStringMessage() << std::endl;
-      return 2;
-    }
+  if (run.merge) {
     std::string text;
     try { // reading and checking the inputs: nothing is written if they are wrong (exit 2)
       std::vector<std::pair<std::string, std::string>> files;
-      for (const auto &p : inputs)
+      for (const auto &p : run.inputs)
         files.emplace_back(p, readFile(p));
       text = hvs::mergeSweepCsvs(files);
     } catch (const vpException &e) {
@@ -200,8 +120,8 @@ int main(int argc, char **argv)
       return 2;
     }
     try {
-      hvs::writeFileAtomically(merge_output, text);
-      writeSummaryAndPlots(merge_output, text, merge_po);
+      hvs::writeFileAtomically(run.merge_output, text);
+      writeSummaryAndPlots(run.merge_output, text, run.merge_po);
     } catch (const vpException &e) {
       std::cerr << "hvs-sweep: merge: " << e.getStringMessage() << std::endl;
       return 1;
@@ -209,44 +129,11 @@ int main(int argc, char **argv)
     return 0;
   }
 
-  hvs::Scenario sc;
-  hvs::Shard shard;
-  try {
-    sc = so.load();
-    if (o_max->count()) {
-      hvs::ScenarioOverrides o;
-      o.iterations = hvs_apps::parseDecimal<long long>(max_text, "--max-iterations", "an integer >= 1");
-      try {
-        hvs::applyOverrides(sc, o);
-      } catch (const vpException &e) {
-        std::string m = e.getStringMessage();
-        const std::string from = "--iterations";
-        if (m.compare(0, from.size(), from) == 0)
-          m = "--max-iterations" + m.substr(from.size());
-        throw hvs::Exception(m);
-      }
-    }
-    poses = hvs_apps::parseDecimalIn(poses_text, "--poses", 1, 1000000);
-    seeds = hvs_apps::parseDecimalIn(seeds_text, "--seeds", 1, 1000000);
-    threads = hvs_apps::parseDecimalIn(threads_text, "--threads", 1, 1024);
-    cfg.poses = static_cast<unsigned int>(poses);
-    cfg.seeds = static_cast<unsigned int>(seeds);
-    cfg.seed = sc.noise.seed;
-    if (stop_early && full_length)
-      throw hvs::Exception("--stop-early and --full-length exclude each other, got both");
-    cfg.stop_early = stop_early;
-    hvs::validateSweepConfig(cfg);
-    if (output.empty())
-      throw hvs::Exception("--output: required (the runs CSV)");
-    if (!shard_text.empty())
-      shard = hvs::parseShard(shard_text);
-    if (shard.count == 1)
-      po.check();
-  } catch (const vpException &e) {
-    std::cerr << "hvs-sweep: " << e.getStringMessage() << std::endl;
-    return 2;
-  }
-
+  const hvs::Scenario &sc = run.sc;
+  const hvs::SweepConfig &cfg = run.cfg;
+  const hvs::Shard &shard = run.shard;
+  const long long threads = run.threads;
+  const std::string &output = run.output;
   try {
     hvs::AtomicFile file(output); // fails now, before the work, if the folder is not writable
     const std::size_t total = hvs::sweepRunCount(cfg);
@@ -290,7 +177,7 @@ int main(int argc, char **argv)
       std::cout << "wrote " << output << " (shard " << shard.index << "/" << shard.count
                 << "; join the parts with hvs-sweep merge)" << std::endl;
     else
-      writeSummaryAndPlots(output, text, po);
+      writeSummaryAndPlots(output, text, run.po);
   } catch (const vpException &e) {
     std::cerr << "hvs-sweep: " << e.getStringMessage() << std::endl;
     return 1;
