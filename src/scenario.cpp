@@ -25,7 +25,7 @@ namespace {
 
 using json = nlohmann::json;
 
-constexpr unsigned int kMaxImageSide = 8192; // camera.width, camera.height (px)
+constexpr unsigned int kMaxImageSide = 4096; // camera.width, camera.height (px)
 
 // Shortest text that reads back to the same double ("-1", "0.0022", "nan", "inf").
 std::string num(double value)
@@ -375,11 +375,11 @@ void validateScenario(const Scenario &sc)
   checkVector("initial_pose.t", sc.initial_pose.t);
   checkVector("initial_pose.thetau_deg", sc.initial_pose.thetau_deg);
 
-  // At most 8192 px a side (an 8K sensor is 7680 x 4320): hvs-fig2 renders the camera images.
+  // At most 4096 px a side (4K UHD is 3840 x 2160): hvs-fig2 renders the camera images.
   if (sc.camera.width < 1 || sc.camera.width > kMaxImageSide)
-    fail("camera.width", "must be an integer in [1, 8192], got " + std::to_string(sc.camera.width));
+    fail("camera.width", "must be an integer in [1, 4096], got " + std::to_string(sc.camera.width));
   if (sc.camera.height < 1 || sc.camera.height > kMaxImageSide)
-    fail("camera.height", "must be an integer in [1, 8192], got " + std::to_string(sc.camera.height));
+    fail("camera.height", "must be an integer in [1, 4096], got " + std::to_string(sc.camera.height));
   checkPositive("camera.px", sc.camera.px);
   checkPositive("camera.py", sc.camera.py);
   checkFinite("camera.u0", sc.camera.u0);

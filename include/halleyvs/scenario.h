@@ -68,8 +68,8 @@ struct PoseSpec {
 
 /// Pinhole camera without distortion: u = u0 + px x, v = v0 + py y.
 struct CameraSpec {
-  unsigned int width = 640;  ///< image width (px), in [1, 8192]
-  unsigned int height = 480; ///< image height (px), in [1, 8192]
+  unsigned int width = 640;  ///< image width (px), in [1, 4096]
+  unsigned int height = 480; ///< image height (px), in [1, 4096]
   double px = 800.0;         ///< focal length over pixel width (px), > 0
   double py = 800.0;         ///< focal length over pixel height (px), > 0
   double u0 = 320.0;         ///< principal point, column (px)
