@@ -19,6 +19,7 @@ packages=(
   doxygen              # the API reference (cmake --build build --target doc)
   clang-format-14      # .ci/lint: formatting (.clang-format)
   clang-tidy-14        # .ci/lint: static analysis (.clang-tidy), run-clang-tidy-14
+  clang libclang-rt-14-dev   # fuzz targets (tests/run.sh --fuzz): clang 14 with libFuzzer, ASan, UBSan
 )
 
 missing=()

@@ -153,7 +153,10 @@ if(HALLEYVS_BUILD_APPS)
     "image_overlap|{\"measurement\": \"image\", \"image\": {\"dot_radius\": 0.03}}|image.dot_radius: the dots of points 1 and 2 overlap in the desired frame .*got 0.03"
     "image_noise|{\"image\": {\"intensity_sigma\": -1}}|image.intensity_sigma: must be a finite number >= 0, got -1"
     "measurement_unknown|{\"measurement\": \"camera\"}|measurement: unknown measurement 'camera' \\(expected gaussian or image\\)"
-    "image_circle|{\"target\": {\"circle\": {}}, \"depth\": \"true\", \"measurement\": \"image\"}|measurement: 'image' needs a point target")
+    "image_circle|{\"target\": {\"circle\": {}}, \"depth\": \"true\", \"measurement\": \"image\"}|measurement: 'image' needs a point target"
+    "outside_initial|{\"initial_pose\": {\"t\": [0.5, 0, 0.5]}}|target.points\\[0\\]: outside the image at initial_pose \\(u = 1120, v = 240 px. the image is 640 x 480\\), got \\[0, 0, 0\\]$"
+    "outside_desired|{\"desired_pose\": {\"t\": [0, 0.3, 0.5]}}|target.points\\[0\\]: outside the image at desired_pose \\(u = 320, v = 720 px"
+    "circle_outside|{\"target\": {\"circle\": {}}, \"depth\": \"true\", \"initial_pose\": {\"t\": [0.15, 0, 0.5]}}|target.circle \\(contour point [0-9]+\\): outside the image at initial_pose \\(u = 640.2")
   foreach(case IN LISTS hvs_bad_scenarios)
     string(REPLACE "|" ";" parts "${case}")
     list(GET parts 0 name)
@@ -260,3 +263,6 @@ if(TARGET hvs-sweep)
     "tolerance|--t-tol-mm,0|--t-tol-mm: must be a finite number > 0, got 0")
   hvs_bad_option_cases(sweep hvs-sweep ${hvs_bad_sweep})
 endif()
+
+# The fuzz targets' corpora replayed (fuzz.replay.*); the fuzzing itself is tests/run.sh --fuzz SECONDS.
+add_subdirectory(fuzz)
