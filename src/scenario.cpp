@@ -60,6 +60,12 @@ void checkThreshold(const std::string &key, double value)
     fail(key, "must be a finite number in (0, 1), got " + num(value));
 }
 
+void checkHandEye(const std::string &key, double value)
+{
+  if (!std::isfinite(value) || value < 0.0 || value > 180.0)
+    fail(key, "must be a finite number in [0, 180] (deg), got " + num(value));
+}
+
 void checkFinite(const std::string &key, double value)
 {
   if (!std::isfinite(value))
@@ -390,6 +396,8 @@ void validateScenario(const Scenario &sc)
   checkNonNegative("servo.damping", sc.servo.damping);
   checkPositive("servo.sampling_time", sc.servo.sampling_time);
   checkIterations("servo.iterations", sc.servo.iterations);
+  if (sc.servo.rest_frames < 1 || sc.servo.rest_frames > 100000)
+    fail("servo.rest_frames", "must be an integer in [1, 100000], got " + std::to_string(sc.servo.rest_frames));
 
   checkPositive("saturation.max_translation", sc.saturation.max_translation);
   checkPositive("saturation.max_rotation_deg", sc.saturation.max_rotation_deg);
@@ -404,6 +412,8 @@ void validateScenario(const Scenario &sc)
 
   if (sc.measurement != MeasurementMode::Gaussian && sc.measurement != MeasurementMode::Image)
     fail("measurement", "unknown measurement " + std::to_string(static_cast<int>(sc.measurement)));
+  checkNonNegative("robot.odometry.scale_error", sc.robot.odometry.scale_error);
+  checkHandEye("robot.odometry.hand_eye_deg", sc.robot.odometry.hand_eye_deg);
   checkInFront(sc, sc.initial_pose, "initial_pose");
   checkInFront(sc, sc.desired_pose, "desired_pose");
   validateImage(sc);
@@ -422,7 +432,7 @@ Scenario parseScenario(const std::string &json_text, const std::string &source)
     throw Exception(vpException::badValue, source + ": expected a JSON object at the top, got " + root.dump());
   r.onlyKeys(root, "",
              {"description", "target", "desired_pose", "initial_pose", "camera", "servo", "saturation", "noise",
-              "depth", "measurement", "image"});
+              "depth", "measurement", "image", "robot"});
 
   Scenario sc;
   if (root.contains("description") && !root.at("description").is_string())
@@ -465,13 +475,15 @@ Scenario parseScenario(const std::string &json_text, const std::string &source)
     r.read(*o, "v0", "camera.v0", sc.camera.v0);
   }
   if (const json *o = r.object(root, "servo", "servo")) {
-    r.onlyKeys(*o, "servo.", {"lambda", "lambda1", "svd_threshold", "damping", "sampling_time", "iterations"});
+    r.onlyKeys(*o, "servo.",
+               {"lambda", "lambda1", "svd_threshold", "damping", "sampling_time", "iterations", "rest_frames"});
     r.read(*o, "lambda", "servo.lambda", sc.servo.lambda);
     r.read(*o, "lambda1", "servo.lambda1", sc.servo.lambda1);
     r.read(*o, "svd_threshold", "servo.svd_threshold", sc.servo.svd_threshold);
     r.read(*o, "damping", "servo.damping", sc.servo.damping);
     r.read(*o, "sampling_time", "servo.sampling_time", sc.servo.sampling_time);
     r.readUnsigned(*o, "iterations", "servo.iterations", sc.servo.iterations, 1);
+    r.readUnsigned(*o, "rest_frames", "servo.rest_frames", sc.servo.rest_frames, 1);
   }
   if (const json *o = r.object(root, "saturation", "saturation")) {
     r.onlyKeys(*o, "saturation.", {"max_translation", "max_rotation_deg"});
@@ -514,6 +526,14 @@ Scenario parseScenario(const std::string &json_text, const std::string &source)
       if (!d.is_string() || (d.get<std::string>() != "image" && d.get<std::string>() != "exact"))
         r.error("image.desired", "expected \"image\" or \"exact\", got " + d.dump());
       sc.image.desired = d.get<std::string>() == "exact" ? DesiredSource::Exact : DesiredSource::Image;
+    }
+  }
+  if (const json *o = r.object(root, "robot", "robot")) {
+    r.onlyKeys(*o, "robot.", {"odometry"});
+    if (const json *od = r.object(*o, "odometry", "robot.odometry")) {
+      r.onlyKeys(*od, "robot.odometry.", {"scale_error", "hand_eye_deg"});
+      r.read(*od, "scale_error", "robot.odometry.scale_error", sc.robot.odometry.scale_error);
+      r.read(*od, "hand_eye_deg", "robot.odometry.hand_eye_deg", sc.robot.odometry.hand_eye_deg);
     }
   }
   try {
@@ -569,6 +589,8 @@ std::string scenarioToJson(const Scenario &sc)
                    {"damping", sc.servo.damping},
                    {"sampling_time", sc.servo.sampling_time},
                    {"iterations", sc.servo.iterations}};
+  if (sc.servo.rest_frames != 1) // written only when set, so that the text (and the sweep's hash) is unchanged
+    root["servo"]["rest_frames"] = sc.servo.rest_frames;
   root["saturation"] = {{"max_translation", sc.saturation.max_translation},
                         {"max_rotation_deg", sc.saturation.max_rotation_deg}};
   root["noise"] = {{"sigma_px", sc.noise.sigma_px}, {"seed", sc.noise.seed}};
@@ -582,6 +604,10 @@ std::string scenarioToJson(const Scenario &sc)
                      {"desired_frames", sc.image.desired_frames},
                      {"desired", toString(sc.image.desired)}};
   }
+  // Written only when not perfect, for the same reason.
+  if (sc.robot.odometry.scale_error != 0.0 || sc.robot.odometry.hand_eye_deg != 0.0)
+    root["robot"]["odometry"] = {{"scale_error", sc.robot.odometry.scale_error},
+                                 {"hand_eye_deg", sc.robot.odometry.hand_eye_deg}};
   return root.dump(2) + "\n";
 }
 
@@ -608,6 +634,15 @@ void applyOverrides(Scenario &sc, const ScenarioOverrides &o)
     if (sc.target == TargetKind::Circle && sc.measurement == MeasurementMode::Image)
       fail("--measurement", "'image' needs a point target (the frames show white dots); this scenario's target is "
                             "a circle: use gaussian, got image");
+  }
+  if (o.rest_frames) {
+    if (*o.rest_frames < 1 || *o.rest_frames > 100000)
+      fail("--rest-frames", "must be an integer in [1, 100000], got " + std::to_string(*o.rest_frames));
+    sc.servo.rest_frames = static_cast<unsigned int>(*o.rest_frames);
+  }
+  if (o.odometry_error) {
+    checkNonNegative("--odometry-error", *o.odometry_error);
+    sc.robot.odometry.scale_error = *o.odometry_error;
   }
   if (o.lambda) {
     checkPositive("--lambda", *o.lambda);

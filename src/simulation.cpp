@@ -213,7 +213,7 @@ RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions
   const std::unique_ptr<Target> target = makeTarget(sc);
   const std::unique_ptr<Sensor> sensor = makeSensor(sc, *target, options.noise_stream);
   const std::unique_ptr<DepthSource> depth = makeDepthSource(sc, *target);
-  SimulatedRobot robot(sc);
+  SimulatedRobot robot(sc, options.noise_stream);
   RunRecorder recorder(sc, *target, options, on_row);
 
   ServoState state; // the controller's input; its desired part is the same at every iteration
@@ -221,6 +221,14 @@ RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions
   Measurement m;
   DepthEstimate d;
   vpColVector v_sent(6, 0.0);
+  // The frames at rest before the servo (servo.rest_frames - 1; iteration 0's frame is the last of them).
+  for (unsigned int k = 1; k < sc.servo.rest_frames; ++k) {
+    if (const std::optional<Stop> stop = sensor->measure(robot.cMo(), m)) {
+      recorder.stop(*stop, 0);
+      return recorder.summary();
+    }
+    depth->atRest(m);
+  }
   for (unsigned int it = 0; it < sc.servo.iterations; ++it) {
     // 1. The true pose: for the sensor, the "true" depths and the recorder's errors only.
     const vpHomogeneousMatrix cMo = robot.cMo();

@@ -113,6 +113,21 @@ if(HALLEYVS_BUILD_APPS)
     "missing_file|--scenario,@WORK@/none.json|none.json: cannot read the scenario file"
     "bad_json|--scenario,@WORK@/out.csv|out.csv: invalid JSON")
   hvs_bad_option_cases(servo hvs-servo ${hvs_bad_servo})
+  # --odometry-error (robot.odometry.scale_error) in every app that reads a scenario.
+  hvs_bad_input(servo.odometry hvs-servo "^hvs-servo: --odometry-error: must be a finite number >= 0, got -0.01$"
+                "--odometry-error,-0.01")
+  hvs_bad_input(servo.odometry_nan hvs-servo "--odometry-error: must be a finite number >= 0, got nan$"
+                "--odometry-error,nan")
+  hvs_bad_input(fig2.odometry hvs-fig2 "^hvs-fig2: --odometry-error: must be a finite number >= 0, got -1$"
+                "--odometry-error,-1")
+  hvs_bad_input(servo.rest_frames hvs-servo "^hvs-servo: --rest-frames: must be an integer in .1, 100000., got 0$"
+                "--rest-frames,0")
+  hvs_bad_input(servo.rest_frames_text hvs-servo "--rest-frames: must be an integer in .1, 100000., got 2.5$"
+                "--rest-frames,2.5")
+  if(TARGET hvs-sweep)
+    hvs_bad_input(sweep.odometry hvs-sweep "^hvs-sweep: --odometry-error: must be a finite number >= 0, got inf$"
+                  "--odometry-error,inf")
+  endif()
   # A scenario file with an unknown key and one with a wrong type, through the app.
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/apps_bad_unknown_key.json "{\"servo\": {\"lamda\": 0.5}}")
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/apps_bad_type.json "{\"noise\": {\"sigma_px\": \"0.1\"}}")
@@ -150,6 +165,8 @@ if(HALLEYVS_BUILD_APPS)
     "image_radius|{\"measurement\": \"image\", \"image\": {\"dot_radius\": 0}}|image.dot_radius: must be a finite number > 0, got 0"
     "image_overlap|{\"measurement\": \"image\", \"image\": {\"dot_radius\": 0.03}}|image.dot_radius: the dots of points 1 and 2 overlap in the desired frame .*got 0.03"
     "image_noise|{\"image\": {\"intensity_sigma\": -1}}|image.intensity_sigma: must be a finite number >= 0, got -1"
+    "odometry_scale|{\"robot\": {\"odometry\": {\"scale_error\": -0.5}}}|robot.odometry.scale_error: must be a finite number >= 0, got -0.5"
+    "odometry_hand_eye|{\"robot\": {\"odometry\": {\"hand_eye_deg\": -1}}}|robot.odometry.hand_eye_deg: must be a finite number in \\[0, 180\\] \\(deg\\), got -1"
     "measurement_unknown|{\"measurement\": \"camera\"}|measurement: unknown measurement 'camera' \\(expected gaussian or image\\)"
     "image_circle|{\"target\": {\"circle\": {}}, \"depth\": \"true\", \"measurement\": \"image\"}|measurement: 'image' needs a point target")
   foreach(case IN LISTS hvs_bad_scenarios)

@@ -17,6 +17,7 @@
 #include <halleyvs/gaussian_point_sensor.h>
 #include <halleyvs/laws.h>
 #include <halleyvs/point_target.h>
+#include <halleyvs/pose_estimator.h>
 #include <halleyvs/robot.h>
 #include <halleyvs/sensor.h>
 #include <halleyvs/simulation.h>
@@ -132,6 +133,48 @@ TEST(Pipeline, DepthSourcesGiveTheirDepths)
     EXPECT_NEAR(d1.Z[i], z_true[i], 2e-3); // noise-free first frame: P3P on the exact points
 }
 
+// servo.rest_frames: the filter is initialised from the frames at rest and iteration 0's frame, as
+// ThreePointPoseEstimator::initialize(frames) of the same frames (its mean-frame initialisation).
+TEST(Pipeline, PoseFilterStartsFromTheFramesAtRest)
+{
+  hvs::Scenario sc;
+  sc.servo.rest_frames = 4;
+  const hvs::PointTarget target(sc.target_points);
+  const vpHomogeneousMatrix cMo = sc.initial_pose.matrix();
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n(0.0, 0.1 / 800);
+  std::vector<hvs::Measurement> frames(4);
+  std::vector<std::vector<std::array<double, 2>>> xy;
+  const vpColVector s = target.features(cMo);
+  for (auto &m : frames) {
+    m.s = s;
+    for (unsigned int i = 0; i < 3; ++i)
+      m.xy.push_back({s[2 * i] + n(rng), s[2 * i + 1] + n(rng)});
+    xy.push_back(m.xy);
+  }
+  hvs::PoseFilterDepth f(sc, target);
+  for (std::size_t k = 0; k + 1 < frames.size(); ++k)
+    f.atRest(frames[k]);
+  hvs::DepthEstimate d;
+  ASSERT_FALSE(f.estimate(0, frames.back(), cMo, vpColVector(6, 0.0), d));
+  hvs::PoseEstimatorParams ep;
+  ep.sigma_image = 0.1 / 800;
+  hvs::ThreePointPoseEstimator ref(target.imagedPoints(), ep);
+  const vpHomogeneousMatrix r = ref.initialize(xy, sc.desired_pose.matrix());
+  for (unsigned int i = 0; i < 4; ++i)
+    for (unsigned int j = 0; j < 4; ++j)
+      EXPECT_EQ(d.cMo[i][j], r[i][j]);
+  // And the loop measures them: 25 frames at rest start the servo from another image noise draw than 1.
+  hvs::Scenario a;
+  a.servo.iterations = 1;
+  hvs::Scenario b = a;
+  b.servo.rest_frames = 25;
+  std::vector<double> ea, eb;
+  hvs::runServo(a, *hvs::makeLaw("C"), {}, [&](const hvs::IterationRow &row) { ea = row.e; });
+  hvs::runServo(b, *hvs::makeLaw("C"), {}, [&](const hvs::IterationRow &row) { eb = row.e; });
+  EXPECT_NE(ea, eb);
+}
+
 // LawController is the law.
 TEST(Pipeline, LawControllerIsItsLaw)
 {
@@ -181,6 +224,56 @@ TEST(Pipeline, RobotIsTheSimulatorBehindItsSaturation)
   for (unsigned int i = 0; i < 4; ++i)
     for (unsigned int j = 0; j < 4; ++j)
       EXPECT_NEAR(a[i][j], b[i][j], 1e-14);
+}
+
+// The odometry error: perfect odometry applies the commanded twist itself; with errors, the applied twist is
+// blockdiag(R, R) diag(1 + eps) v with |eps| of the order of scale_error and R a rotation of hand_eye_deg, the same
+// for a seed, another for another stream, and independent of the image noise's stream.
+TEST(Pipeline, RobotAppliesItsOdometryError)
+{
+  hvs::Scenario sc;
+  const vpColVector v({0.01, -0.02, 0.005, 0.03, -0.01, 0.02});
+  EXPECT_EQ(hvs::SimulatedRobot(sc).distort(v), v);
+  sc.robot.odometry.scale_error = 0.02;
+  const vpColVector a = hvs::SimulatedRobot(sc, 0).distort(v), b = hvs::SimulatedRobot(sc, 0).distort(v),
+                    c = hvs::SimulatedRobot(sc, 1).distort(v);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  for (unsigned int k = 0; k < 6; ++k) {
+    EXPECT_NE(a[k], v[k]);
+    EXPECT_LT(std::fabs(a[k] / v[k] - 1.0), 6 * 0.02) << k; // a 6-sigma bound on each eps_j
+  }
+  // Scale only: each component scaled by its own factor, the same for every twist.
+  const vpColVector ones(6, 1.0), a1 = hvs::SimulatedRobot(sc, 0).distort(ones);
+  for (unsigned int k = 0; k < 6; ++k)
+    EXPECT_NEAR(a[k], a1[k] * v[k], 1e-17);
+  // Hand-eye only: the norms of the translation and rotation parts kept, their angle to the commanded 0.5 deg at most.
+  sc.robot.odometry.scale_error = 0.0;
+  sc.robot.odometry.hand_eye_deg = 0.5;
+  const vpColVector h = hvs::SimulatedRobot(sc, 3).distort(v);
+  for (unsigned int part = 0; part < 2; ++part) {
+    vpColVector p(3), q(3);
+    for (unsigned int k = 0; k < 3; ++k) {
+      p[k] = v[3 * part + k];
+      q[k] = h[3 * part + k];
+    }
+    EXPECT_NEAR(q.frobeniusNorm(), p.frobeniusNorm(), 1e-15);
+    const double angle = std::acos(std::min(1.0, vpColVector::dotProd(p, q) / (p.frobeniusNorm() * q.frobeniusNorm())));
+    EXPECT_LE(vpMath::deg(angle), 0.5 + 1e-9);
+    EXPECT_GT(vpMath::deg(angle), 0.0);
+  }
+  // The robot moves by the distorted twist.
+  sc.robot.odometry.scale_error = 0.02;
+  hvs::SimulatedRobot robot(sc, 5);
+  vpSimulatorCamera ref;
+  ref.setSamplingTime(sc.servo.sampling_time);
+  ref.setPosition(sc.initial_pose.matrix().inverse());
+  ref.setVelocity(vpRobot::CAMERA_FRAME, robot.distort(v));
+  robot.apply(v);
+  const vpHomogeneousMatrix m1 = robot.cMo(), m2 = ref.getPosition().inverse();
+  for (unsigned int i = 0; i < 4; ++i)
+    for (unsigned int j = 0; j < 4; ++j)
+      EXPECT_NEAR(m1[i][j], m2[i][j], 1e-15);
 }
 
 // CircleTarget: the image does not change with a turn about the axis, and its pose errors ignore that turn.

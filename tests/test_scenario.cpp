@@ -202,6 +202,12 @@ TEST(Scenario, EachErrorNamesKeyAndValue)
 {
   const BadCase cases[] = {
       {R"({"servo": {"lambda": -1}})", "servo.lambda: must be a finite number > 0, got -1"},
+      {R"({"servo": {"rest_frames": 0}})", "servo.rest_frames: must be an integer >= 1, got 0"},
+      {R"({"robot": {"odometry": {"scale_error": -0.01}}})",
+       "robot.odometry.scale_error: must be a finite number >= 0, got -0.01"},
+      {R"({"robot": {"odometry": {"hand_eye_deg": 181}}})",
+       "robot.odometry.hand_eye_deg: must be a finite number in [0, 180] (deg), got 181"},
+      {R"({"robot": {"odometry": {"scale_error": "1"}}})", "robot.odometry.scale_error: expected a number, got \"1\""},
       {R"({"servo": {"lambda": 0}})", "servo.lambda: must be a finite number > 0, got 0"},
       {R"({"servo": {"lambda1": -0.5}})", "servo.lambda1: must be a finite number > 0, got -0.5"},
       {R"({"servo": {"svd_threshold": 1}})", "servo.svd_threshold: must be a finite number in (0, 1), got 1"},
@@ -236,9 +242,9 @@ TEST(Scenario, EachErrorNamesKeyAndValue)
       {R"({"depth": "estimated"})", "depth: unknown depth mode 'estimated' (expected true, desired or pose)"},
       {R"({"depth": 1})", "depth: expected a string (true, desired or pose), got 1"},
       {R"({"servo": {"lamda": 0.5}})", "unknown key 'servo.lamda' (known keys of servo: lambda, lambda1, "
-                                       "svd_threshold, damping, sampling_time, iterations)"},
+                                       "svd_threshold, damping, sampling_time, iterations, rest_frames)"},
       {R"({"nosie": {}})", "unknown key 'nosie' (known keys: description, target, desired_pose, initial_pose, camera, "
-                           "servo, saturation, noise, depth, measurement, image)"},
+                           "servo, saturation, noise, depth, measurement, image, robot)"},
       {R"([1, 2])", "expected a JSON object at the top, got [1,2]"},
       {R"({"servo": {"damping": -0.003}})", "servo.damping: must be a finite number >= 0, got -0.003"},
       {R"({"target": {"points": [[0, 0, 0], [0.06, 0, 0], [0, 0.06, 0]], "circle": {}}})",
@@ -305,6 +311,8 @@ TEST(Scenario, OverridesNameTheOption)
   EXPECT_EQ(bad([](auto &o) { o.noise_px = -1; }), "--noise-px: must be a finite number >= 0, got -1");
   EXPECT_EQ(bad([](auto &o) { o.depth = "x"; }), "--depth: unknown depth mode 'x' (expected true, desired or pose)");
   EXPECT_EQ(bad([](auto &o) { o.damping = -1; }), "--damping: must be a finite number >= 0, got -1");
+  EXPECT_EQ(bad([](auto &o) { o.rest_frames = 0; }), "--rest-frames: must be an integer in [1, 100000], got 0");
+  EXPECT_EQ(bad([](auto &o) { o.odometry_error = -0.5; }), "--odometry-error: must be a finite number >= 0, got -0.5");
   {
     hvs::Scenario c = hvs::loadScenario(HVS_DATA_DIR "/centered-circle.json");
     hvs::ScenarioOverrides o;
@@ -336,3 +344,36 @@ TEST(Scenario, OverridesNameTheOption)
 }
 
 } // namespace
+
+// robot.odometry: read, written back only when set, overridden by --odometry-error.
+TEST(Scenario, OdometryKeys)
+{
+  const hvs::Scenario def;
+  EXPECT_EQ(def.robot.odometry.scale_error, 0.0);
+  EXPECT_EQ(def.robot.odometry.hand_eye_deg, 0.0);
+  EXPECT_EQ(hvs::scenarioToJson(def).find("robot"), std::string::npos); // the text of a perfect robot is unchanged
+  const hvs::Scenario s = hvs::parseScenario(R"({"robot": {"odometry": {"scale_error": 0.02, "hand_eye_deg": 0.5}}})");
+  EXPECT_EQ(s.robot.odometry.scale_error, 0.02);
+  EXPECT_EQ(s.robot.odometry.hand_eye_deg, 0.5);
+  const hvs::Scenario back = hvs::parseScenario(hvs::scenarioToJson(s));
+  EXPECT_EQ(back.robot.odometry.scale_error, 0.02);
+  EXPECT_EQ(back.robot.odometry.hand_eye_deg, 0.5);
+  EXPECT_EQ(errorOf([] { hvs::parseScenario(R"({"robot": {"odometry": {"scale": 1}}})"); }),
+            "scenario: unknown key 'robot.odometry.scale' (known keys of robot.odometry: scale_error, hand_eye_deg)");
+  hvs::Scenario o = def;
+  hvs::ScenarioOverrides ov;
+  ov.odometry_error = 0.005;
+  hvs::applyOverrides(o, ov);
+  EXPECT_EQ(o.robot.odometry.scale_error, 0.005);
+}
+
+// servo.rest_frames: 1 by default (the first frame alone), read, written back only when set.
+TEST(Scenario, RestFramesKey)
+{
+  const hvs::Scenario def;
+  EXPECT_EQ(def.servo.rest_frames, 1u);
+  EXPECT_EQ(hvs::scenarioToJson(def).find("rest_frames"), std::string::npos);
+  const hvs::Scenario s = hvs::parseScenario(R"({"servo": {"rest_frames": 25}})");
+  EXPECT_EQ(s.servo.rest_frames, 25u);
+  EXPECT_EQ(hvs::parseScenario(hvs::scenarioToJson(s)).servo.rest_frames, 25u);
+}

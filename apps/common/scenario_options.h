@@ -37,11 +37,11 @@ inline long long parseDecimalIn(const std::string &text, const std::string &opti
 }
 
 struct ScenarioOptions {
-  std::string scenario_file;    // empty: the built-in defaults, which equal data/paper-fig2.json
-  std::string iterations, seed; // integers, parsed by parseDecimal()
-  double noise_px = 0.0, lambda = 0.0, lambda1 = 0.0, threshold = 0.0, damping = 0.0;
+  std::string scenario_file;                 // empty: the built-in defaults, which equal data/paper-fig2.json
+  std::string iterations, seed, rest_frames; // integers, parsed by parseDecimal()
+  double noise_px = 0.0, odometry_error = 0.0, lambda = 0.0, lambda1 = 0.0, threshold = 0.0, damping = 0.0;
   std::string depth, measurement;
-  CLI::Option *o_measurement = nullptr;
+  CLI::Option *o_measurement = nullptr, *o_odometry = nullptr, *o_rest = nullptr;
   CLI::Option *o_iterations = nullptr, *o_noise = nullptr, *o_seed = nullptr, *o_depth = nullptr, *o_lambda = nullptr,
               *o_lambda1 = nullptr, *o_threshold = nullptr, *o_damping = nullptr;
 
@@ -57,6 +57,13 @@ struct ScenarioOptions {
     o_measurement =
         app.add_option("--measurement", measurement,
                        "measurement: gaussian (exact projection + noise) | image (rendered frames, vpDot2)");
+    o_odometry = app.add_option("--odometry-error", odometry_error,
+                                "robot.odometry.scale_error: std of the relative error of each applied twist "
+                                "component (fraction, >= 0; 0.005 = 0.5 %)");
+    o_rest = app.add_option("--rest-frames", rest_frames,
+                            "servo.rest_frames: frames at rest before the servo, the pose filter initialised from "
+                            "their mean (>= 1; 1: the first frame alone)")
+                 ->type_name("INT");
     o_lambda = app.add_option("--lambda", lambda, "servo.lambda: gain of every law (> 0)");
     o_lambda1 = app.add_option("--lambda1", lambda1, "servo.lambda1: inner gain of K, Ks, Ki (> 0)");
     o_threshold = app.add_option("--threshold", threshold, "servo.svd_threshold: relative SVD threshold, in (0, 1)");
@@ -80,6 +87,10 @@ struct ScenarioOptions {
       o.depth = depth;
     if (o_measurement->count())
       o.measurement = measurement;
+    if (o_rest->count())
+      o.rest_frames = parseDecimal<long long>(rest_frames, "--rest-frames", "an integer in [1, 100000]");
+    if (o_odometry->count())
+      o.odometry_error = odometry_error;
     if (o_lambda->count())
       o.lambda = lambda;
     if (o_lambda1->count())

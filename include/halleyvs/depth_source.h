@@ -4,13 +4,16 @@
  *   - TrueDepth ("true"): the simulator's depths at the true pose (an oracle, for study);
  *   - DesiredDepth ("desired"): the constant depths of the desired pose;
  *   - PoseFilterDepth ("pose", the paper's choice): ThreePointPoseEstimator (pose_estimator.h), initialised at the
- *     first frame with the desired pose as prior, then predicted with the twist the loop sent at the previous
- *     iteration and corrected with the measured image points.
+ *     first frame (with servo.rest_frames > 1: the mean of the frames at rest and the first frame) with the desired
+ *     pose as prior, then predicted with the twist the loop sent at the previous iteration and corrected with the
+ *     measured image points.
  */
 #pragma once
 
+#include <array>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
@@ -36,6 +39,8 @@ public:
    */
   virtual std::optional<Stop> estimate(unsigned int it, const Measurement &m, const vpHomogeneousMatrix &cMo_true,
                                        const vpColVector &v_sent, DepthEstimate &d) = 0;
+  /// A frame measured at rest before iteration 0 (servo.rest_frames - 1 of them, in order); ignored by default.
+  virtual void atRest(const Measurement &) {}
 };
 
 /// "true": d.Z = the target's depths at the true pose, d.cMo = the true pose.
@@ -71,9 +76,11 @@ public:
   ~PoseFilterDepth() override;
   std::optional<Stop> estimate(unsigned int it, const Measurement &m, const vpHomogeneousMatrix &cMo_true,
                                const vpColVector &v_sent, DepthEstimate &d) override;
+  void atRest(const Measurement &m) override { rest_.push_back(m.xy); }
 
 private:
   std::unique_ptr<ThreePointPoseEstimator> filter_;
+  std::vector<std::vector<std::array<double, 2>>> rest_; // the frames at rest
   vpHomogeneousMatrix cdMo_;
   double dt_;
 };

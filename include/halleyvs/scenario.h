@@ -14,7 +14,7 @@
  *     desired_pose.t, desired_pose.thetau_deg      cdMo: translation (m), theta-u rotation (deg)
  *     initial_pose.t, initial_pose.thetau_deg      cMo at the start
  *     camera.{width, height, px, py, u0, v0}       pixels; no distortion
- *     servo.{lambda, lambda1, svd_threshold, damping, sampling_time, iterations}
+ *     servo.{lambda, lambda1, svd_threshold, damping, sampling_time, iterations, rest_frames}
  *     saturation.{max_translation, max_rotation_deg}   m/s, deg/s (vpSimulatorCamera's defaults)
  *     noise.{sigma_px, seed}                       Gaussian image noise (px), seed of its generator
  *     depth                                        "true" | "desired" | "pose" ("pose": point targets only)
@@ -22,6 +22,7 @@
  *                                                  (rendered frames tracked by vpDot2; point targets only)
  *     image.{dot_radius, intensity_sigma, blur_sigma_px, desired_frames, desired}
  *                                                  the image sensor (ImageSpec); desired: "image" | "exact"
+ *     robot.odometry.{scale_error, hand_eye_deg}   the robot's execution error (OdometrySpec); 0: perfect
  *
  * Validation happens before any work (validateScenario()); each error throws hvs::Exception whose
  * message starts with the key and ends with the bad value, e.g.
@@ -122,6 +123,11 @@ struct ServoSpec {
   /// Number of iterations (>= 1). 1500 x 0.04 s = 60 s = 30 time constants 1/lambda: the exponential
   /// part of every law is over (e^-30), so what remains at the end is the behaviour at the singularity.
   unsigned int iterations = 1500;
+  /// Frames measured with the camera at rest at the initial pose before the servo starts, the first frame of
+  /// iteration 0 included, >= 1. The pose filter (depth "pose") is initialised from their mean
+  /// (ThreePointPoseEstimator::initialize(frames, ...)); 1: from iteration 0's frame alone. The other depth sources
+  /// ignore them, but the image noise they draw shifts the stream of the servo's frames.
+  unsigned int rest_frames = 1;
 };
 
 /// Velocity saturation of vpSimulatorCamera (vpRobot::saturateVelocities scales the whole twist).
@@ -151,6 +157,22 @@ struct ImageSpec {
   DesiredSource desired = DesiredSource::Image; ///< where s* comes from
 };
 
+/**
+ * @brief The robot's odometry error: the twist the robot executes is not the one commanded. Drawn once per run:
+ *        eps_j ~ N(0, scale_error) (j = 1..6) and a unit axis a (uniform on the sphere); the robot applies
+ *        v_applied = blockdiag(R, R) diag(1 + eps) v_commanded, R the rotation of hand_eye_deg about a (a hand-eye
+ *        calibration error). The pose filter and every controller only get v_commanded. 0, 0: perfect odometry.
+ */
+struct OdometrySpec {
+  double scale_error = 0.0;  ///< std of the relative scale error of each twist component (fraction), finite, >= 0
+  double hand_eye_deg = 0.0; ///< angle of the hand-eye rotation error (deg), finite, in [0, 180]
+};
+
+/// The robot (vpSimulatorCamera) beyond its saturation.
+struct RobotSpec {
+  OdometrySpec odometry; ///< its odometry error
+};
+
 /// One experiment. The defaults are the paper's (Section V; noise level and iterations chosen, see above).
 struct Scenario {
   TargetKind target = TargetKind::Points; ///< which of target_points and circle is the target
@@ -168,6 +190,7 @@ struct Scenario {
   /// sigma that the pose filter and the classification (StatusCriteria) assume.
   MeasurementMode measurement = MeasurementMode::Gaussian;
   ImageSpec image; ///< the image sensor, when measurement is "image"
+  RobotSpec robot; ///< the robot's odometry error (perfect by default)
 };
 
 /**
@@ -205,6 +228,8 @@ struct ScenarioOverrides {
   std::optional<double> threshold;        ///< --threshold: servo.svd_threshold
   std::optional<double> damping;          ///< --damping: servo.damping
   std::optional<std::string> measurement; ///< --measurement: measurement
+  std::optional<double> odometry_error;   ///< --odometry-error: robot.odometry.scale_error
+  std::optional<long long> rest_frames;   ///< --rest-frames: servo.rest_frames
 };
 
 /**

@@ -18,7 +18,8 @@
  *   5. control: v = controller.step(state) (controller.h; a law through LawController);
  *   6. record and move: the row of iteration n is delivered and classified (RunRecorder, run_recorder.h); v is
  *      saturated exactly as vpSimulatorCamera does (vpRobot::saturateVelocities, one scale for the whole twist)
- *      and applied.
+ *      and applied, with the robot's odometry error (robot.odometry, robot.h); the depth source gets the
+ *      commanded, saturated twist, never the applied one.
  * A part that cannot go on (a point out of the image, a lost dot, a failed fit, a non-finite depth or twist) ends
  * the run with its Stop.
  *

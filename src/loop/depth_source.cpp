@@ -45,9 +45,12 @@ PoseFilterDepth::~PoseFilterDepth() = default;
 std::optional<Stop> PoseFilterDepth::estimate(unsigned int it, const Measurement &m, const vpHomogeneousMatrix &,
                                               const vpColVector &v_sent, DepthEstimate &d)
 {
-  if (it == 0)
+  if (it == 0 && rest_.empty())
     filter_->initialize(m.xy, cdMo_);
-  else
+  else if (it == 0) {
+    rest_.push_back(m.xy);
+    filter_->initialize(rest_, cdMo_);
+  } else
     filter_->update(v_sent, dt_, m.xy);
   d.Z = filter_->depths();
   d.cMo = filter_->cMo();
