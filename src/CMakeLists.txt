@@ -21,6 +21,7 @@ add_library(halleyvs
   ellipse_fit.cpp
   numerical_features.cpp
   pose_estimator.cpp
+  information_bound.cpp
   scenario.cpp
   targets/target.cpp
   targets/point_target.cpp

@@ -13,6 +13,7 @@
 #include <halleyvs/exception.h>
 #include <halleyvs/gaussian_point_sensor.h>
 #include <halleyvs/image_dot_sensor.h>
+#include <halleyvs/information_bound.h>
 #include <halleyvs/dot_renderer.h>
 #include <halleyvs/laws.h>
 #include <halleyvs/numerical_features.h>
