@@ -21,6 +21,8 @@ add_library(halleyvs
   ellipse_fit.cpp
   numerical_features.cpp
   pose_estimator.cpp
+  controllers/reach.cpp
+  controllers/controllers.cpp
   information_bound.cpp
   scenario.cpp
   targets/target.cpp

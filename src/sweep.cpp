@@ -17,6 +17,7 @@
 #include <visp3/core/vpThetaUVector.h>
 
 #include <halleyvs/control_law.h>
+#include <halleyvs/controllers.h>
 #include <halleyvs/exception.h>
 
 #include "splitmix.h"
@@ -144,7 +145,7 @@ void validateSweepConfig(const SweepConfig &c)
 {
   if (c.laws.empty())
     throw Exception("--laws: needs at least one law, got none");
-  const auto names = lawNames();
+  const auto names = controllerNames();
   std::string list;
   for (const auto &n : names)
     list += (list.empty() ? "" : ", ") + n;
@@ -250,7 +251,7 @@ SweepRow runSweepRun(const Scenario &scenario, const SweepConfig &c, std::size_t
   opt.criteria = c.criteria;
   opt.stop_early = c.stop_early;
   opt.noise_stream = 1 + (static_cast<std::uint64_t>(run.shell) * c.poses + run.pose) * c.seeds + run.seed;
-  const auto law = makeLaw(row.law, lawParams(sc));
+  const auto law = makeController(row.law, sc);
   const RunSummary m = runServo(sc, *law, opt);
   row.status = m.status;
   row.iterations = m.iterations;

@@ -26,6 +26,7 @@ halleyvs_add_test(test_sweep test_sweep.cpp)
 halleyvs_add_test(test_adversarial test_adversarial.cpp)
 halleyvs_add_test(test_pipeline test_pipeline.cpp)
 halleyvs_add_test(test_information_bound test_information_bound.cpp)
+halleyvs_add_test(test_reach test_reach.cpp)
 halleyvs_add_test(test_image_sensor test_image_sensor.cpp)
 
 # The Cramer-Rao bound at the goal, for docs/reach.md (a study, not a test).

@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include <halleyvs/control_law.h>
+#include <halleyvs/controllers.h>
 #include <halleyvs/exception.h>
 #include <halleyvs/scenario.h>
 
@@ -104,12 +105,12 @@ struct ScenarioOptions {
   }
 };
 
-// "--law: unknown law 'X' (expected D, C, M, G, N, K, Ks, Ki, DLS, LM, KDLS, KiDLS)" unless name is one of
-// hvs::lawNames().
+// "--law: unknown law 'X' (expected D, C, M, G, N, K, Ks, Ki, DLS, LM, KDLS, KiDLS, Reach, PBVS)" unless name is
+// one of hvs::controllerNames().
 inline std::string checkLawName(const std::string &name, const std::string &option)
 {
   std::string list;
-  for (const auto &n : hvs::lawNames()) {
+  for (const auto &n : hvs::controllerNames()) {
     if (n == name)
       return "";
     list += (list.empty() ? "" : ", ") + n;

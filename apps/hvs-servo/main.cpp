@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 
 #include <halleyvs/exception.h>
+#include <halleyvs/controllers.h>
 #include <halleyvs/simulation.h>
 
 #include "../common/interrupt.h"
@@ -25,7 +26,8 @@ int main(int argc, char **argv)
   so.add(app);
   std::string law_name = "Ki", output;
   bool stop_early = false;
-  app.add_option("--law", law_name, "Control law: D, C, M, G, N, K, Ks, Ki, DLS, LM, KDLS or KiDLS (hvs::lawNames())")
+  app.add_option("--law", law_name,
+                 "Control law: D, C, M, G, N, K, Ks, Ki, DLS, LM, KDLS, KiDLS, Reach or PBVS (hvs::controllerNames())")
       ->capture_default_str();
   app.add_option("--output", output, "Per-iteration CSV (written to a temporary file, renamed when complete)");
   app.add_flag("--stop-early", stop_early, "Stop as soon as the status is decided (divergence always stops)");
@@ -39,12 +41,12 @@ int main(int argc, char **argv)
   }
 
   hvs::Scenario sc;
-  std::unique_ptr<hvs::ControlLaw> law;
+  std::unique_ptr<hvs::Controller> law;
   try {
     sc = so.load();
     if (const std::string bad = hvs_apps::checkLawName(law_name, "--law"); !bad.empty())
       throw hvs::Exception(bad);
-    law = hvs::makeLaw(law_name, hvs::lawParams(sc));
+    law = hvs::makeController(law_name, sc);
   } catch (const vpException &e) {
     std::cerr << "hvs-servo: " << e.getStringMessage() << std::endl;
     return 2;

@@ -8,6 +8,7 @@
 #include <halleyvs/contour_ellipse_sensor.h>
 #include <halleyvs/control_law.h>
 #include <halleyvs/controller.h>
+#include <halleyvs/controllers.h>
 #include <halleyvs/depth_source.h>
 #include <halleyvs/ellipse_fit.h>
 #include <halleyvs/exception.h>
@@ -20,6 +21,7 @@
 #include <halleyvs/point_target.h>
 #include <halleyvs/point_features.h>
 #include <halleyvs/pose_estimator.h>
+#include <halleyvs/reach.h>
 #include <halleyvs/robot.h>
 #include <halleyvs/run_recorder.h>
 #include <halleyvs/run_status.h>

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# The 20-seed table of docs/reach.md: hvs-servo over seeds 1..N for one law, every other option passed through;
+# prints one line per seed and the summary (converged count, median final errors, peak speeds, efficiency
+# against the Cramer-Rao bound of hvs-info-bound when given with --bound T_MM,R_DEG).
+#   apps/reach-seeds.sh BUILD_DIR LAW SEEDS [--bound T_MM,R_DEG] [hvs-servo options...]
+# Writes nothing (hvs-servo runs without --output).
+set -euo pipefail
+build=$1 law=$2 seeds=$3
+shift 3
+bound=""
+if [[ ${1:-} == --bound ]]; then bound=$2; shift 2; fi
+for ((k = 1; k <= seeds; ++k)); do
+  "$build/apps/hvs-servo/hvs-servo" --law "$law" --seed "$k" "$@" |
+    awk -v k="$k" '/^status/ {st=$2} /^final:/ {t=$3; r=$6; for (i=1;i<=NF;++i) {if ($i=="|v|") v=$(i+1); if ($i=="|w|") w=$(i+1)}}
+                   END {print k, st, t, r, v, w}'
+done | awk -v law="$law" -v bound="$bound" '
+  {print; n++; if ($2=="converged") c++; t[n]=$3; r[n]=$4; if ($5>pv) pv=$5; if ($6>pw) pw=$6}
+  function median(a, n,   i, j, x) {for (i=2;i<=n;++i) {x=a[i]; for (j=i-1;j>=1 && a[j]>x;--j) a[j+1]=a[j]; a[j+1]=x}
+                                    return n%2 ? a[(n+1)/2] : (a[n/2]+a[n/2+1])/2}
+  END {mt=median(t, n); mr=median(r, n);
+       printf "%s: converged %d/%d, median t_err %.4g mm, r_err %.4g deg, peak |v| %.4g m/s, |w| %.4g deg/s", law, c, n, mt, mr, pv, pw
+       if (bound != "") {split(bound, b, ","); printf ", efficiency %.3g (t), %.3g (r)", mt/b[1], mr/b[2]}
+       printf "\n"}'

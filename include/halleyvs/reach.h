@@ -1,0 +1,83 @@
+/**
+ * @file reach.h
+ * @brief Reach: a controller that reaches the paper's singular goal by making the pose observable first.
+ *
+ * At the goal the image sees one twist only at second order (the null twist of L*), so no law driven by the image
+ * error can tell the goal from a pose a small tilt away along it. Reach therefore drives the pose estimate of its own
+ * pose filter (ThreePointPoseEstimator, pose_estimator.h), fed only with the measured image points (ServoState::s)
+ * and the twists it commanded, and it goes through a waypoint where the image sees every direction:
+ *
+ *   1. to the waypoint: the desired pose cdMo moved parallel to the target plane by `waypoint_fraction` of the way
+ *      from its optical centre to the point above the circumcentre of the first three target points (the axis of
+ *      the danger cylinder, the farthest from its surface);
+ *   2. dwell there `dwell` iterations once the estimate is within `arrive_mm` of it: the filter collects frames
+ *      where every direction is observable at first order;
+ *   3. to the goal cdMo, where the filter keeps along the null direction what it learnt at the waypoint, carried
+ *      by the commanded twists, and the image corrects the other five.
+ *
+ * Each stage is pose-based: v = lambda log(cMo_est cgMo^-1) (the camera twist that moves the estimated camera onto
+ * the goal cgMo of the stage along the geodesic), scaled as a whole so that |v| <= max_speed and |w| <= max_rot,
+ * then saturated by the scenario's limits as the robot will (vpRobot::saturateVelocities). The filter is predicted
+ * with that twist (the commanded one; the robot's odometry error is unknown to it). waypoint_fraction = 0 gives the
+ * plain candidate "pose-based control driven by the filter" (no waypoint).
+ *
+ * What it reads: s (measured), the target model, the desired pose (as the pose that produces s*), the scenario's
+ * image noise, sampling time and saturation. Never the true pose, nor the applied twist.
+ */
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <visp3/core/vpColVector.h>
+#include <visp3/core/vpHomogeneousMatrix.h>
+
+#include <halleyvs/controller.h>
+#include <halleyvs/scenario.h>
+
+namespace hvs {
+
+class ThreePointPoseEstimator;
+
+/// Parameters of ReachController.
+struct ReachParams {
+  double lambda = 0.5;            ///< gain of each pose-based stage (1/s), > 0
+  double waypoint_fraction = 1.0; ///< 0: no waypoint; 1: the optical centre over the circumcentre (see file comment)
+  unsigned int dwell = 500;       ///< iterations at the waypoint once reached
+  double arrive_mm = 0.5;         ///< the waypoint is reached when the estimate is within this (mm, and deg / 10)
+  double max_speed = 0.01;        ///< largest translation speed commanded (m/s), > 0
+  double max_rot_deg = 1.0;       ///< largest rotation speed commanded (deg/s), > 0
+};
+
+/// The Reach controller (see the file comment). One object per run.
+class ReachController final : public Controller
+{
+public:
+  /// Precondition: a valid scenario with a point target. `name` is what name() returns.
+  ReachController(const Scenario &scenario, const ReachParams &params = {}, std::string name = "Reach");
+  ~ReachController() override;
+  LawResult step(const ServoState &state) override;
+  bool usesHessians() const override { return false; }
+  std::string name() const override { return name_; }
+  /// The waypoint pose cMo (the desired pose when waypoint_fraction is 0).
+  const vpHomogeneousMatrix &waypoint() const { return cwMo_; }
+  /// The stage: 1 to the waypoint, 2 dwelling, 3 to the goal.
+  int stage() const { return stage_; }
+  /// The filter's estimate of cMo after the last step.
+  vpHomogeneousMatrix estimate() const;
+
+private:
+  ReachParams p_;
+  std::string name_;
+  std::unique_ptr<ThreePointPoseEstimator> filter_;
+  vpHomogeneousMatrix cdMo_, cwMo_;
+  vpColVector v_max_, v_prev_;
+  double dt_;
+  unsigned int steps_ = 0, dwelt_ = 0;
+  int stage_ = 1;
+  std::vector<std::array<double, 2>> xy_;
+};
+
+} // namespace hvs

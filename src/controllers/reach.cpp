@@ -1,0 +1,132 @@
+#include <halleyvs/reach.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include <visp3/core/vpExponentialMap.h>
+#include <visp3/core/vpMath.h>
+#include <visp3/robot/vpRobot.h>
+
+#include <halleyvs/exception.h>
+#include <halleyvs/pose_estimator.h>
+#include <halleyvs/simulation.h>
+
+namespace hvs {
+
+namespace {
+
+// The desired pose moved parallel to the plane of the first three points, its optical centre a `fraction` of the
+// way to the line through their circumcentre along the plane's normal.
+vpHomogeneousMatrix waypointOf(const Scenario &sc, double fraction)
+{
+  const vpHomogeneousMatrix cdMo = sc.desired_pose.matrix();
+  const vpRotationMatrix R = cdMo.getRotationMatrix();
+  const vpTranslationVector t = cdMo.getTranslationVector();
+  const vpColVector c = -1.0 * (R.t() * vpColVector(t)); // optical centre in the object frame
+  vpColVector a(3), b(3), q(3);
+  for (unsigned int k = 0; k < 3; ++k) {
+    a[k] = sc.target_points[1][k] - sc.target_points[0][k];
+    b[k] = sc.target_points[2][k] - sc.target_points[0][k];
+  }
+  const vpColVector n = vpColVector::crossProd(a, b);
+  const double n2 = n.sumSquare();
+  // Circumcentre of P0, P0 + a, P0 + b: P0 + (|a|^2 (b x n) + |b|^2 (n x a)) / (2 |n|^2).
+  const vpColVector cc = (a.sumSquare() * vpColVector::crossProd(b, n) + b.sumSquare() * vpColVector::crossProd(n, a)) *
+                         (1.0 / (2.0 * n2));
+  for (unsigned int k = 0; k < 3; ++k)
+    q[k] = sc.target_points[0][k] + cc[k];
+  vpColVector d = q - c;
+  d -= (vpColVector::dotProd(d, n) / n2) * n; // parallel to the plane
+  const vpColVector cw = c + fraction * d;
+  const vpColVector tw = -1.0 * (vpMatrix(R) * cw);
+  return vpHomogeneousMatrix(vpTranslationVector(tw[0], tw[1], tw[2]), R);
+}
+
+} // namespace
+
+ReachController::ReachController(const Scenario &sc, const ReachParams &p, std::string name)
+    : p_(p), name_(std::move(name)), cdMo_(sc.desired_pose.matrix()), v_max_(6), v_prev_(6, 0.0),
+      dt_(sc.servo.sampling_time)
+{
+  if (sc.target != TargetKind::Points)
+    throw Exception(vpException::badValue, "hvs::ReachController: needs a point target, got circle");
+  if (!(p.lambda > 0.0) || !(p.max_speed > 0.0) || !(p.max_rot_deg > 0.0) || !std::isfinite(p.waypoint_fraction))
+    throw Exception(vpException::badValue, "hvs::ReachController: lambda, max_speed and max_rot_deg must be > 0, got " +
+                                               formatNumber(p.lambda) + ", " + formatNumber(p.max_speed) + ", " +
+                                               formatNumber(p.max_rot_deg));
+  std::vector<vpPoint> target;
+  for (const auto &q : sc.target_points)
+    target.emplace_back(q[0], q[1], q[2]);
+  PoseEstimatorParams ep; // as the loop's PoseFilterDepth
+  ep.sigma_image = std::max(sc.noise.sigma_px, 0.01) / std::sqrt(sc.camera.px * sc.camera.py);
+  filter_ = std::make_unique<ThreePointPoseEstimator>(target, ep);
+  cwMo_ = waypointOf(sc, p.waypoint_fraction);
+  stage_ = p.waypoint_fraction == 0.0 ? 3 : 1;
+  for (unsigned int i = 0; i < 3; ++i) {
+    v_max_[i] = sc.saturation.max_translation;
+    v_max_[i + 3] = vpMath::rad(sc.saturation.max_rotation_deg);
+  }
+  xy_.resize(target.size());
+}
+
+ReachController::~ReachController() = default;
+
+vpHomogeneousMatrix ReachController::estimate() const
+{
+  return filter_->cMo();
+}
+
+LawResult ReachController::step(const ServoState &state)
+{
+  if (state.s.size() != 2 * xy_.size())
+    throw Exception(vpException::dimensionError, "hvs::ReachController: expected " + std::to_string(2 * xy_.size()) +
+                                                     " features, got " + std::to_string(state.s.size()));
+  for (std::size_t i = 0; i < xy_.size(); ++i)
+    xy_[i] = {state.s[static_cast<unsigned int>(2 * i)], state.s[static_cast<unsigned int>(2 * i + 1)]};
+  if (steps_ == 0)
+    filter_->initialize(xy_, cdMo_);
+  else
+    filter_->update(v_prev_, dt_, xy_);
+  ++steps_;
+  const vpHomogeneousMatrix &cMo = filter_->cMo();
+
+  // The stage's goal, and the switch from one stage to the next.
+  if (stage_ == 1) {
+    const vpColVector e = vpExponentialMap::inverse(cMo * cwMo_.inverse(), 1.0);
+    double t2 = 0.0, r2 = 0.0;
+    for (unsigned int k = 0; k < 3; ++k) {
+      t2 += e[k] * e[k];
+      r2 += e[k + 3] * e[k + 3];
+    }
+    if (1e3 * std::sqrt(t2) <= p_.arrive_mm && vpMath::deg(std::sqrt(r2)) <= p_.arrive_mm / 10.0)
+      stage_ = 2;
+  }
+  if (stage_ == 2 && ++dwelt_ > p_.dwell)
+    stage_ = 3;
+  const vpHomogeneousMatrix &cgMo = stage_ == 3 ? cdMo_ : cwMo_;
+
+  LawResult res;
+  res.v = p_.lambda * vpExponentialMap::inverse(cMo * cgMo.inverse(), 1.0);
+  double vn = 0.0, wn = 0.0;
+  for (unsigned int k = 0; k < 3; ++k) {
+    vn += res.v[k] * res.v[k];
+    wn += res.v[k + 3] * res.v[k + 3];
+  }
+  const double scale = std::min({1.0, p_.max_speed / std::max(std::sqrt(vn), 1e-300),
+                                 vpMath::rad(p_.max_rot_deg) / std::max(std::sqrt(wn), 1e-300)});
+  res.v *= scale;
+  // The twist the loop will send: saturated as the robot does (its limits are far above max_speed).
+  v_prev_ = vpRobot::saturateVelocities(res.v, v_max_, false);
+  // Diagnostics: the loop's L at the current depths.
+  res.control_matrix = state.L;
+  vpMatrix U = state.L;
+  vpMatrix V;
+  U.svd(res.singular_values, V);
+  std::sort(res.singular_values.data, res.singular_values.data + res.singular_values.size(), std::greater<double>());
+  const double s_max = res.singular_values.size() ? res.singular_values[0] : 0.0;
+  for (unsigned int i = 0; i < res.singular_values.size(); ++i)
+    res.rank += res.singular_values[i] > 1e-4 * s_max ? 1 : 0;
+  return res;
+}
+
+} // namespace hvs

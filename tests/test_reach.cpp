@@ -1,0 +1,128 @@
+// The Reach controller (reach.h): exact convergence without noise, its blindness to the truth (the true pose and
+// the applied twist), repeatability; and makeController() (controllers.h).
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include <halleyvs/controllers.h>
+#include <halleyvs/exception.h>
+#include <halleyvs/reach.h>
+#include <halleyvs/simulation.h>
+
+namespace {
+
+// Records the states the loop gives a controller and the twists it returns.
+class Recording final : public hvs::Controller
+{
+public:
+  explicit Recording(hvs::Controller &c) : c_(c) {}
+  hvs::LawResult step(const hvs::ServoState &s) override
+  {
+    states.push_back(s);
+    hvs::LawResult r = c_.step(s);
+    twists.push_back(r.v);
+    return r;
+  }
+  bool usesHessians() const override { return c_.usesHessians(); }
+  std::string name() const override { return c_.name(); }
+  std::vector<hvs::ServoState> states;
+  std::vector<vpColVector> twists;
+
+private:
+  hvs::Controller &c_;
+};
+
+hvs::Scenario noiseFree()
+{
+  hvs::Scenario sc;
+  sc.noise.sigma_px = 0.0;
+  sc.depth = hvs::DepthMode::Pose;
+  return sc;
+}
+
+} // namespace
+
+// Noise-free, perfect odometry: Reach goes through its waypoint and ends at the singular goal within 1e-3 mm.
+TEST(Reach, NoiseFreeEndsAtTheGoal)
+{
+  const hvs::Scenario sc = noiseFree();
+  hvs::ReachController reach(sc);
+  const hvs::RunSummary m = hvs::runServo(sc, reach);
+  EXPECT_EQ(m.status, hvs::RunStatus::Converged) << m.reason;
+  EXPECT_EQ(m.iterations, sc.servo.iterations);
+  EXPECT_LT(m.t_err_mm, 1e-3);
+  EXPECT_LT(m.r_err_deg, 1e-4);
+  EXPECT_EQ(reach.stage(), 3);
+}
+
+// Reach never reads the true pose nor the applied twist: the twists it returns are a function of the states the
+// loop gives it. A run against a robot with a 2 % odometry scale error and a 0.5 deg hand-eye error (which moves
+// the camera elsewhere than commanded), replayed to a fresh controller built from a scenario whose initial pose,
+// odometry and seed are different, gives the same twists bit for bit; and the run still converges.
+TEST(Reach, NeverReadsTheTruth)
+{
+  hvs::Scenario sc = noiseFree();
+  sc.robot.odometry.scale_error = 0.02;
+  sc.robot.odometry.hand_eye_deg = 0.5;
+  sc.noise.seed = 7;
+  hvs::ReachController reach(sc);
+  Recording rec(reach);
+  const hvs::RunSummary m = hvs::runServo(sc, rec);
+  EXPECT_EQ(m.status, hvs::RunStatus::Converged) << m.reason;
+
+  hvs::Scenario other = sc;
+  other.initial_pose.t = {0.01, -0.01, 0.49};
+  other.initial_pose.thetau_deg = {-2.0, 1.0, 0.0};
+  other.robot.odometry = {};
+  other.noise.seed = 99;
+  hvs::ReachController replay(other);
+  ASSERT_EQ(rec.states.size(), rec.twists.size());
+  for (std::size_t i = 0; i < rec.states.size(); ++i)
+    ASSERT_EQ(replay.step(rec.states[i]).v, rec.twists[i]) << "iteration " << i;
+  // The applied twists differ from the commanded ones: the same controller with perfect odometry ends elsewhere.
+  hvs::Scenario perfect = sc;
+  perfect.robot.odometry = {};
+  hvs::ReachController reach2(perfect);
+  Recording rec2(reach2);
+  hvs::runServo(perfect, rec2);
+  EXPECT_NE(rec2.twists[100], rec.twists[100]);
+}
+
+// A seed gives the same CSV byte for byte (noise, odometry error and all).
+TEST(Reach, RepeatableCsv)
+{
+  hvs::Scenario sc;
+  sc.servo.iterations = 400;
+  sc.robot.odometry.scale_error = 0.005;
+  auto csv = [&] {
+    std::string out;
+    auto c = hvs::makeController("Reach", sc);
+    hvs::runServo(sc, *c, {}, [&](const hvs::IterationRow &r) { out += hvs::csvRow(r) + "\n"; });
+    return out;
+  };
+  const std::string a = csv(), b = csv();
+  EXPECT_EQ(a.size() > 1000, true);
+  EXPECT_EQ(a, b);
+}
+
+// makeController: the laws by their names, the same runs as the law itself; unknown names listed.
+TEST(Reach, MakeControllerBuildsLawsAndReach)
+{
+  hvs::Scenario sc;
+  sc.servo.iterations = 60;
+  const auto names = hvs::controllerNames();
+  EXPECT_EQ(names.back(), "PBVS");
+  auto c = hvs::makeController("C", sc);
+  EXPECT_EQ(c->name(), "C");
+  const auto law = hvs::makeLaw("C", hvs::lawParams(sc));
+  const hvs::RunSummary a = hvs::runServo(sc, *c), b = hvs::runServo(sc, *law);
+  EXPECT_EQ(a.t_err_mm, b.t_err_mm);
+  EXPECT_EQ(hvs::makeController("Reach", sc)->name(), "Reach");
+  try {
+    hvs::makeController("X", sc);
+    FAIL();
+  } catch (const hvs::Exception &e) {
+    EXPECT_NE(e.getStringMessage().find("unknown controller 'X' (expected D, C,"), std::string::npos);
+  }
+}
