@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
 # The 20-seed table of docs/reach.md: hvs-servo over seeds 1..N for one law, every other option passed through;
 # prints one line per seed and the summary (converged count, median final errors, peak speeds, efficiency
-# against the Cramer-Rao bound of hvs-info-bound when given with --bound T_MM,R_DEG).
-#   apps/reach-seeds.sh BUILD_DIR LAW SEEDS [--bound T_MM,R_DEG] [hvs-servo options...]
+# against the Cramer-Rao bound of tests/bound_study when given with --bound T_MM,R_DEG).
+#   [FIRST_SEED=1] apps/reach-seeds.sh BUILD_DIR LAW SEEDS [--bound T_MM,R_DEG] [hvs-servo options...]
 # Writes nothing (hvs-servo runs without --output).
 set -euo pipefail
 build=$1 law=$2 seeds=$3
 shift 3
 bound=""
 if [[ ${1:-} == --bound ]]; then bound=$2; shift 2; fi
-for ((k = 1; k <= seeds; ++k)); do
+first=${FIRST_SEED:-1}
+for ((k = first; k < first + seeds; ++k)); do
   "$build/apps/hvs-servo/hvs-servo" --law "$law" --seed "$k" "$@" |
     awk -v k="$k" '/^status/ {st=$2} /^final:/ {t=$3; r=$6; for (i=1;i<=NF;++i) {if ($i=="|v|") v=$(i+1); if ($i=="|w|") w=$(i+1)}}
                    END {print k, st, t, r, v, w}'
