@@ -10,6 +10,7 @@
 #include <sys/stat.h>
 
 #include <halleyvs/exception.h>
+#include <halleyvs/controllers.h>
 #include <halleyvs/simulation.h>
 
 #include "../common/interrupt.h"
@@ -22,7 +23,7 @@ int main(int argc, char **argv)
     return *status;
   const hvs::Scenario &sc = run.sc;
   const std::string &law_name = run.law_name, &output = run.output;
-  hvs::ControlLaw *law = run.law.get();
+  hvs::Controller *law = run.law.get();
 
   hvs_apps::installInterruptHandler();
   try {

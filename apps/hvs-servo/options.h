@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include <halleyvs/control_law.h>
+#include <halleyvs/controllers.h>
 #include <halleyvs/exception.h>
 #include <halleyvs/scenario.h>
 #include <halleyvs/simulation.h>
@@ -22,7 +23,7 @@ namespace hvs_apps {
 struct ServoRun {
   hvs::Scenario sc;                     ///< the scenario with the options applied, validated
   std::string law_name = "Ki";          ///< --law
-  std::unique_ptr<hvs::ControlLaw> law; ///< hvs::makeLaw(law_name, hvs::lawParams(sc))
+  std::unique_ptr<hvs::Controller> law; ///< hvs::makeController(law_name, sc)
   std::string output;                   ///< --output (empty: no CSV)
   bool stop_early = false;              ///< --stop-early
 };
@@ -37,7 +38,7 @@ inline std::optional<int> parseServoArgs(int argc, const char *const *argv, Serv
   ScenarioOptions so;
   so.add(app);
   app.add_option("--law", run.law_name,
-                 "Control law: D, C, M, G, N, K, Ks, Ki, DLS, LM, KDLS or KiDLS (hvs::lawNames())")
+                 "Control law: D, C, M, G, N, K, Ks, Ki, DLS, LM, KDLS, KiDLS, Reach or PBVS (hvs::controllerNames())")
       ->capture_default_str();
   app.add_option("--output", run.output, "Per-iteration CSV (written to a temporary file, renamed when complete)");
   app.add_flag("--stop-early", run.stop_early, "Stop as soon as the status is decided (divergence always stops)");
@@ -53,7 +54,7 @@ inline std::optional<int> parseServoArgs(int argc, const char *const *argv, Serv
     run.sc = so.load();
     if (const std::string bad = checkLawName(run.law_name, "--law"); !bad.empty())
       throw hvs::Exception(bad);
-    run.law = hvs::makeLaw(run.law_name, hvs::lawParams(run.sc));
+    run.law = hvs::makeController(run.law_name, run.sc);
   } catch (const vpException &e) {
     err << "hvs-servo: " << e.getStringMessage() << std::endl;
     return 2;
