@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpPoint.h>
@@ -311,7 +312,7 @@ std::vector<SweepRow> runSweep(const Scenario &scenario, const SweepConfig &conf
   auto fail = [&](std::exception_ptr e) {
     std::lock_guard<std::mutex> lock(first_mutex);
     if (!first)
-      first = e;
+      first = std::move(e);
     stop = true;
   };
   struct Stopped { // thrown into the runs of the other workers once the sweep stops

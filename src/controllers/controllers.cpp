@@ -27,8 +27,8 @@ private:
 std::vector<std::string> controllerNames()
 {
   std::vector<std::string> names = lawNames();
-  names.push_back("Reach");
-  names.push_back("PBVS");
+  names.emplace_back("Reach");
+  names.emplace_back("PBVS");
   return names;
 }
 
