@@ -230,7 +230,7 @@ RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions
   // The frames at rest before the servo (servo.rest_frames - 1; iteration 0's frame is the last of them).
   for (unsigned int k = 1; k < sc.servo.rest_frames; ++k) {
     if (const std::optional<Stop> stop = sensor->measure(robot.cMo(), m)) {
-      recorder.stop(*stop, 0);
+      recorder.stop(*stop, 0, robot.cMo());
       return recorder.summary();
     }
     depth->atRest(m);
@@ -247,7 +247,7 @@ RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions
       stop = target->linearize(m, d, controller.usesHessians(), state);
     }
     if (stop) {
-      recorder.stop(*stop, it);
+      recorder.stop(*stop, it, cMo);
       break;
     }
     // 5. Control.
@@ -256,7 +256,7 @@ RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions
     for (unsigned int k = 0; k < res.v.size() && finite; ++k)
       finite = std::isfinite(res.v[k]);
     if (!finite) {
-      recorder.stop({RunStatus::Diverged, "the law returned a non-finite twist"}, it);
+      recorder.stop({RunStatus::Diverged, "the law returned a non-finite twist"}, it, cMo);
       break;
     }
     // 6. Record, classify, move.

@@ -176,6 +176,15 @@ void validateSweepConfig(const SweepConfig &c)
     throw Exception("--t-tol-mm: must be a finite number > 0, got " + formatNumber(c.criteria.t_tol_mm));
   if (!(c.criteria.r_tol_deg > 0.0) || !std::isfinite(c.criteria.r_tol_deg))
     throw Exception("--r-tol-deg: must be a finite number > 0, got " + formatNumber(c.criteria.r_tol_deg));
+  // Each factor is bounded, their product too (a product of bounded factors could still be 1e13 runs: days of
+  // enumerating indices before the first run). In double: no overflow.
+  const double runs = static_cast<double>(c.radii_mm.size()) * static_cast<double>(c.angles_deg.size()) *
+                      static_cast<double>(c.poses) * static_cast<double>(c.seeds) * static_cast<double>(c.laws.size());
+  if (runs > kMaxSweepRuns)
+    throw Exception("--poses, --seeds: the sweep would have " + formatNumber(runs) + " runs (" +
+                    std::to_string(c.radii_mm.size() * c.angles_deg.size()) + " shells x " + std::to_string(c.poses) +
+                    " poses x " + std::to_string(c.seeds) + " seeds x " + std::to_string(c.laws.size()) +
+                    " laws), more than " + formatNumber(kMaxSweepRuns) + ": split it into several sweeps");
 }
 
 std::vector<Shell> sweepShells(const SweepConfig &c)

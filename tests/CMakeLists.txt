@@ -274,6 +274,7 @@ if(TARGET hvs-sweep)
     "angles|--angles-deg,180|--angles-deg: each angle must be a finite number in .0, 180., got 180"
     "laws|--laws,D,--laws,X|--laws: unknown law 'X'"
     "poses|--poses,0|--poses: must be an integer in .1, 1000000., got 0"
+    "too_many_runs|--poses,1000000,--seeds,1000000|--poses, --seeds: the sweep would have 1.2e.13 runs .1 shells x 1000000 poses x 1000000 seeds x 12 laws., more than 100000000"
     "seeds|--seeds,0|--seeds: must be an integer in .1, 1000000., got 0"
     "threads|--threads,0|--threads: must be an integer in .1, 1024., got 0"
     "threads_text|--threads,two|--threads: must be an integer in .1, 1024., got two"

@@ -24,8 +24,9 @@ public:
    */
   bool record(unsigned int it, const LawResult &result, const ServoState &state, const vpHomogeneousMatrix &cMo,
               const DepthEstimate &depths, bool saturated);
-  /// Ends the run at iteration `it` with `stop` (its reason gets " at iteration it").
-  void stop(const Stop &stop, unsigned int it);
+  /// Ends the run at iteration `it`, the camera at cMo, with `stop` (its reason gets " at iteration it"). When no
+  /// row was recorded, the summary's pose errors are those of cMo (the simulator's truth), never a 0 nobody measured.
+  void stop(const Stop &stop, unsigned int it, const vpHomogeneousMatrix &cMo);
   /// The summary: when no stop ended the run, its status is the classification at the last row.
   RunSummary summary() const;
 

@@ -74,6 +74,9 @@ struct SweepConfig {
   bool stop_early = false;
 };
 
+/// The most runs one sweep may hold (validateSweepConfig()): 1e8 runs are some 18 CPU-days at 16 ms a run.
+constexpr double kMaxSweepRuns = 1e8;
+
 /// Checks a configuration; throws hvs::Exception naming the field (as the app's option) and the value.
 void validateSweepConfig(const SweepConfig &config);
 

@@ -16,8 +16,10 @@ RunRecorder::RunRecorder(const Scenario &sc, const Target &target, const RunOpti
   row_.Z_err.resize(target.depthCount());
 }
 
-void RunRecorder::stop(const Stop &stop, unsigned int it)
+void RunRecorder::stop(const Stop &stop, unsigned int it, const vpHomogeneousMatrix &cMo)
 {
+  if (sum_.iterations == 0)
+    target_.poseErrors(cdMo_, cMo, sum_.t_err_mm, sum_.r_err_deg);
   sum_.status = stop.status;
   sum_.reason = stop.reason + " at iteration " + std::to_string(it);
   stopped_ = true;
@@ -74,14 +76,14 @@ bool RunRecorder::record(unsigned int it, const LawResult &res, const ServoState
   if (row.e_px > blow_up) {
     stop({RunStatus::Diverged,
           "the image error grew to " + formatNumber(row.e_px) + " px (bound " + formatNumber(blow_up) + " px)"},
-         it);
+         it, cMo);
     return true;
   }
   tracker_.push(row.t_err_mm, row.r_err_deg, row.e_px);
   if (options_.stop_early) {
     const RunStatus s = tracker_.decided();
     if (s != RunStatus::MaxIterations) {
-      stop({s, "stopped early: " + toString(s)}, it);
+      stop({s, "stopped early: " + toString(s)}, it, cMo);
       return true;
     }
   }
