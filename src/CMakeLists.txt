@@ -3,6 +3,7 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/version.h.in ${PROJECT_BINARY_DIR}/in
 # Keep one source per line; each part of the library adds its own lines.
 add_library(halleyvs
   point_features.cpp
+  feature_stack.cpp
   linalg.cpp
   control_law.cpp
   laws/law_common.cpp

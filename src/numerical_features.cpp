@@ -209,14 +209,4 @@ DifferentiationOptions lineOptions()
   return o;
 }
 
-ServoState servoState(const FeatureDerivatives &current, const FeatureDerivatives &desired)
-{
-  // Precondition: the same features at both poses.
-  if (current.s.getRows() != desired.s.getRows())
-    throw Exception(vpException::dimensionError,
-                    "hvs::servoState: current has k = " + std::to_string(current.s.getRows()) +
-                        " features, desired k = " + std::to_string(desired.s.getRows()));
-  return {current.s, desired.s, current.L, desired.L, current.H, desired.H};
-}
-
 } // namespace hvs

@@ -334,8 +334,8 @@ TEST(NumericalFeatures, EveryLawGivesTheSameTwistOnNumericalAndAnalyticPointFeat
     }
     return hvs::stackPointFeatures(fp);
   };
-  const hvs::PointFeatures c = analytic(cMo), d = analytic(cdMo);
-  const hvs::ServoState ana{c.s, d.s, c.L, d.L, c.H, d.H};
+  // One stack type for both routes: servoState() takes the analytic stacks as it takes the numerical ones.
+  const hvs::ServoState ana = hvs::servoState(analytic(cMo), analytic(cdMo));
   for (const std::string &name : hvs::lawNames()) {
     const hvs::LawResult a = hvs::makeLaw(name)->compute(ana), n = hvs::makeLaw(name)->compute(num);
     EXPECT_EQ(a.rank, n.rank) << name;

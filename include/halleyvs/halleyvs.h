@@ -12,6 +12,7 @@
 #include <halleyvs/depth_source.h>
 #include <halleyvs/ellipse_fit.h>
 #include <halleyvs/exception.h>
+#include <halleyvs/feature_stack.h>
 #include <halleyvs/gaussian_point_sensor.h>
 #include <halleyvs/image_dot_sensor.h>
 #include <halleyvs/information_bound.h>

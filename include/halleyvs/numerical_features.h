@@ -28,6 +28,7 @@
 #include <visp3/core/vpPoint.h>
 
 #include <halleyvs/control_law.h>
+#include <halleyvs/feature_stack.h>
 
 namespace hvs {
 
@@ -51,12 +52,8 @@ struct DifferentiationOptions {
   bool hessians = true;
 };
 
-/// Features, interaction matrix and Hessians at one pose.
-struct FeatureDerivatives {
-  vpColVector s;           ///< features at cMo (k)
-  vpMatrix L;              ///< k x 6 interaction matrix: s' = L v
-  std::vector<vpMatrix> H; ///< k Hessians (6 x 6, symmetric): s_i'' = v^T H_i v for a constant twist v
-};
+/// Features, interaction matrix and Hessians at one pose (s_i'' = v^T H_i v for a constant twist v): a FeatureStack.
+using FeatureDerivatives = FeatureStack;
 
 /// The pose after moving the camera for t seconds with the constant twist v (camera frame):
 /// vpExponentialMap::direct(v, t).inverse() * cMo. Precondition: v has 6 rows.
@@ -90,9 +87,5 @@ FeatureFunction lineFeatures(const vpLine &line);
 
 /// Options for lineFeatures(): the default step and angles = {1} (theta).
 DifferentiationOptions lineOptions();
-
-/// A ServoState from numerical derivatives at the current and desired poses (same feature function).
-/// Precondition: both have the same k. Throws hvs::Exception otherwise.
-ServoState servoState(const FeatureDerivatives &current, const FeatureDerivatives &desired);
 
 } // namespace hvs

@@ -16,6 +16,8 @@
 #include <visp3/core/vpMatrix.h>
 #include <visp3/visual_features/vpFeaturePoint.h>
 
+#include <halleyvs/feature_stack.h>
+
 namespace hvs {
 
 /**
@@ -55,12 +57,9 @@ struct ImagePoint {
   double Z = 1.0; ///< depth of the point in the camera frame (m), > 0
 };
 
-/// Features of N points stacked as s = (x1, y1, x2, y2, ...), with L and the Hessians in the same order.
-struct PointFeatures {
-  vpColVector s;           ///< 2N feature vector (x1, y1, ..., xN, yN), dimensionless
-  vpMatrix L;              ///< 2N x 6 interaction matrix, rows L_x1, L_y1, ..., L_xN, L_yN
-  std::vector<vpMatrix> H; ///< 2N Hessians (6 x 6): H_x1, H_y1, ..., H_xN, H_yN
-};
+/// Features of N points stacked as s = (x1, y1, x2, y2, ...) (2N, dimensionless), with L (rows L_x1, L_y1, ...)
+/// and the Hessians (H_x1, H_y1, ...) in the same order: a FeatureStack.
+using PointFeatures = FeatureStack;
 
 /**
  * @brief Stacks the features of N points, in the order given.
