@@ -31,6 +31,7 @@ add_library(halleyvs
   targets/circle_target.cpp
   sensors/sensor.cpp
   sensors/noisy_projection.cpp
+  sensors/noisy_projection_sensor.cpp
   sensors/gaussian_point_sensor.cpp
   sensors/contour_ellipse_sensor.cpp
   sensors/dot_renderer.cpp

@@ -1,37 +1,27 @@
 /**
  * @file gaussian_point_sensor.h
- * @brief The model sensor of the point target: each point projected exactly, plus Gaussian noise of sigma_px on
- *        u and v (scenario measurement "gaussian", the default).
- *
- * Noise stream: std::mt19937_64 seeded with splitmix64(splitmix64(noise.seed) ^ noise_stream); one Box-Muller pair
- * per point per frame, in order (simulation.h gives the scheme). s* is the exact projection at the desired pose.
+ * @brief The model sensor of the point target (scenario measurement "gaussian", the default): each point projected
+ *        exactly plus Gaussian noise of sigma_px on u and v (NoisyProjectionSensor), s = (x1, y1, ..., xN, yN).
  */
 #pragma once
 
-#include <memory>
-
-#include <halleyvs/sensor.h>
+#include <halleyvs/noisy_projection_sensor.h>
 
 namespace hvs {
 
 /// See the file comment.
-class GaussianPointSensor final : public Sensor
+class GaussianPointSensor final : public NoisyProjectionSensor
 {
 public:
   /// Precondition: a valid scenario; `target` outlives the sensor.
-  GaussianPointSensor(const Scenario &scenario, const Target &target, std::uint64_t noise_stream);
-  ~GaussianPointSensor() override;
-  /// The exact s* = target.features(cdMo).
-  vpColVector teach(const vpHomogeneousMatrix &cdMo) override;
-  /// m.xy: the noisy points; m.s = (x1, y1, ..., xN, yN) of them.
-  std::optional<Stop> measure(const vpHomogeneousMatrix &cMo, Measurement &m) override;
+  GaussianPointSensor(const Scenario &scenario, const Target &target, std::uint64_t noise_stream)
+      : NoisyProjectionSensor(scenario, target, noise_stream)
+  {
+  }
 
 private:
-  struct Noise;
-  const Target &target_;
-  CameraSpec camera_;
-  double sigma_px_;
-  std::unique_ptr<Noise> noise_;
+  /// m.s = the stacked points (stackImagePoints()); never stops.
+  std::optional<Stop> features(Measurement &m) const override;
 };
 
 } // namespace hvs

@@ -18,6 +18,7 @@
 #include <halleyvs/information_bound.h>
 #include <halleyvs/dot_renderer.h>
 #include <halleyvs/laws.h>
+#include <halleyvs/noisy_projection_sensor.h>
 #include <halleyvs/numerical_features.h>
 #include <halleyvs/point_target.h>
 #include <halleyvs/point_features.h>

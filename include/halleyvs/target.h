@@ -33,6 +33,9 @@ struct Measurement {
                                          ///< the circle's contour points, or the tracked dots' centroids
 };
 
+/// s = (x1, y1, ..., xN, yN) of the image points xy (resized in place: no allocation at a constant N).
+void stackImagePoints(const std::vector<std::array<double, 2>> &xy, vpColVector &s);
+
 /// The depths the loop uses in L and H at one iteration, and the pose they come from.
 struct DepthEstimate {
   std::vector<double> Z;   ///< depth of each of Target::depthCount() entries (m)

@@ -112,11 +112,7 @@ std::optional<Stop> ImageDotSensor::measure(const vpHomogeneousMatrix &cMo, Meas
   ++frame_;
   if (auto stop = track(I_, cMo, start, dots_, m.xy))
     return stop;
-  m.s.resize(static_cast<unsigned int>(2 * m.xy.size()), false);
-  for (std::size_t i = 0; i < m.xy.size(); ++i) {
-    m.s[2 * static_cast<unsigned int>(i)] = m.xy[i][0];
-    m.s[2 * static_cast<unsigned int>(i) + 1] = m.xy[i][1];
-  }
+  stackImagePoints(m.xy, m.s);
   return std::nullopt;
 }
 

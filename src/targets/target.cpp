@@ -17,6 +17,15 @@ std::unique_ptr<Target> makeTarget(const Scenario &sc)
   return std::make_unique<PointTarget>(sc.target_points);
 }
 
+void stackImagePoints(const std::vector<std::array<double, 2>> &xy, vpColVector &s)
+{
+  s.resize(static_cast<unsigned int>(2 * xy.size()), false);
+  for (std::size_t i = 0; i < xy.size(); ++i) {
+    s[2 * static_cast<unsigned int>(i)] = xy[i][0];
+    s[2 * static_cast<unsigned int>(i) + 1] = xy[i][1];
+  }
+}
+
 void transformErrors(const vpHomogeneousMatrix &cdMc, double &t_mm, double &r_deg)
 {
   const vpTranslationVector t = cdMc.getTranslationVector();
