@@ -30,7 +30,6 @@ add_library(halleyvs
   targets/point_target.cpp
   targets/circle_target.cpp
   sensors/sensor.cpp
-  sensors/noisy_projection.cpp
   sensors/noisy_projection_sensor.cpp
   sensors/gaussian_point_sensor.cpp
   sensors/contour_ellipse_sensor.cpp

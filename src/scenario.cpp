@@ -111,14 +111,22 @@ void checkCircleSeen(const CircleSpec &circle, const vpHomogeneousMatrix &cMo, c
   }
 }
 
+// The pixel (u, v) and the depth Z (m) at which the camera at cMo sees the point p (target frame), as the servo loop
+// projects it (vpPoint::track).
+std::array<double, 3> pixelOf(const Scenario &sc, const vpHomogeneousMatrix &cMo, const std::array<double, 3> &p)
+{
+  vpPoint P(p[0], p[1], p[2]);
+  P.track(cMo);
+  return {sc.camera.u0 + sc.camera.px * P.get_x(), sc.camera.v0 + sc.camera.py * P.get_y(), P.get_Z()};
+}
+
 // The point (target frame) seen at pixel (u, v) inside the image, [0, width) x [0, height), as the servo loop
 // requires at every iteration (simulation.cpp). `key` names the point, `p` its coordinates.
 void checkInImage(const Scenario &sc, const vpHomogeneousMatrix &cMo, const std::array<double, 3> &p,
                   const std::string &key, const char *which)
 {
-  vpPoint P(p[0], p[1], p[2]);
-  P.track(cMo);
-  const double u = sc.camera.u0 + sc.camera.px * P.get_x(), v = sc.camera.v0 + sc.camera.py * P.get_y();
+  const std::array<double, 3> px = pixelOf(sc, cMo, p);
+  const double u = px[0], v = px[1];
   if (!(u >= 0.0 && u < sc.camera.width && v >= 0.0 && v < sc.camera.height))
     fail(key, std::string("outside the image at ") + which + " (u = " + num(u) + ", v = " + num(v) +
                   " px; the image is " + std::to_string(sc.camera.width) + " x " + std::to_string(sc.camera.height) +
@@ -201,12 +209,8 @@ void validateImage(const Scenario &sc)
   const std::size_t n = sc.target_points.size();
   std::vector<std::array<double, 3>> uvr(n); // u, v, imaged radius (px)
   for (std::size_t i = 0; i < n; ++i) {
-    const auto &p = sc.target_points[i];
-    double c[3];
-    for (int k = 0; k < 3; ++k)
-      c[k] = cdMo[k][0] * p[0] + cdMo[k][1] * p[1] + cdMo[k][2] * p[2] + cdMo[k][3];
-    uvr[i] = {sc.camera.u0 + sc.camera.px * c[0] / c[2], sc.camera.v0 + sc.camera.py * c[1] / c[2],
-              std::max(sc.camera.px, sc.camera.py) * im.dot_radius / c[2]};
+    uvr[i] = pixelOf(sc, cdMo, sc.target_points[i]);
+    uvr[i][2] = std::max(sc.camera.px, sc.camera.py) * im.dot_radius / uvr[i][2];
   }
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 1; j < n; ++j) {

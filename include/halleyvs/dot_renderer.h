@@ -47,8 +47,7 @@ public:
    * @param I the frame (out, resized)
    * @param everywhere add the noise to every pixel instead of the windows about the dots
    */
-  void render(const vpHomogeneousMatrix &cMo, std::uint64_t frame, vpImage<unsigned char> &I,
-              bool everywhere = false) const;
+  void render(const vpHomogeneousMatrix &cMo, std::uint64_t frame, vpImage<unsigned char> &I, bool everywhere = false);
 
 private:
   Scenario sc_;

@@ -8,7 +8,7 @@
  *            eps_j = scale_error n_j,   R = the rotation of hand_eye_deg about a,
  *
  *        with n_1..n_6 and the axis a = m / |m| (m = (m_1, m_2, m_3)) standard normals drawn once per run, in that
- *        order, from GaussianPairs(noise.seed, noise_stream ^ kOdometryStream) (src/sensors/noisy_projection.h):
+ *        order, from GaussianPairs(noise.seed, noise_stream ^ kOdometryStream) (src/gaussian_pairs.h):
  *        a stream of the run's seed independent of the image noise's. Perfect odometry (both 0) applies
  *        v_commanded itself. Only the robot knows v_applied: the loop gives the depth source and the controller
  *        the commanded twist.

@@ -6,7 +6,7 @@
 #include <visp3/core/vpThetaUVector.h>
 #include <visp3/robot/vpRobot.h>
 
-#include "../sensors/noisy_projection.h"
+#include "../gaussian_pairs.h"
 
 namespace hvs {
 

@@ -9,11 +9,12 @@
 #include <visp3/core/vpPoint.h>
 #include <visp3/robot/vpImageSimulator.h>
 
-#include "../splitmix.h"
+#include "../gaussian_pairs.h"
 
 namespace hvs {
 namespace {
 
+using detail::boxMuller;
 using detail::splitmix64;
 
 // The disc's texture: texels x texels, the disc of radius 1/4 of the side centred, 8 x 8 coverage per texel.
@@ -33,13 +34,11 @@ vpImage<unsigned char> discTexture(unsigned int texels)
   return T;
 }
 
-// A standard normal that depends only on the key (Box-Muller of two 53-bit uniforms from splitmix64).
+// A standard normal that depends only on the key: boxMuller() of two splitmix64 hashes.
 double normalOf(std::uint64_t key)
 {
-  const double k = 1.0 / 9007199254740992.0; // 2^-53
   const std::uint64_t h1 = splitmix64(key), h2 = splitmix64(h1);
-  const double u1 = (static_cast<double>(h1 >> 11) + 1.0) * k, u2 = static_cast<double>(h2 >> 11) * k;
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+  return boxMuller(h1, h2)[0];
 }
 
 } // namespace
@@ -93,7 +92,7 @@ DotRenderer::DotRenderer(const Scenario &sc, std::uint64_t stream) : sc_(sc), st
 DotRenderer::~DotRenderer() = default;
 
 void DotRenderer::render(const vpHomogeneousMatrix &cMo, std::uint64_t frame, vpImage<unsigned char> &I,
-                         bool everywhere) const
+                         bool everywhere)
 {
   const unsigned int W = sc_.camera.width, H = sc_.camera.height;
   I.resize(H, W, 0);
@@ -107,9 +106,8 @@ void DotRenderer::render(const vpHomogeneousMatrix &cMo, std::uint64_t frame, vp
     P.track(cMo);
     if (!(P.get_Z() > h))
       continue;
-    vpImageSimulator sim = discs_[d];
-    sim.setCameraPosition(cMo);
-    sim.getImage(I, cam);
+    discs_[d].setCameraPosition(cMo);
+    discs_[d].getImage(I, cam);
     // Window: the disc's square (its bounding circle, radius h sqrt 2 at depth Z) grown by the margin.
     double u = 0, v = 0;
     vpMeterPixelConversion::convertPoint(cam, P.get_x(), P.get_y(), u, v);

@@ -87,7 +87,7 @@ vpColVector ImageDotSensor::teach(const vpHomogeneousMatrix &cdMo)
 {
   if (sc_.image.desired == DesiredSource::Exact)
     return target_.features(cdMo);
-  const DotRenderer teacher(sc_, stream_ ^ kTeachStream);
+  DotRenderer teacher(sc_, stream_ ^ kTeachStream);
   vpColVector s(static_cast<unsigned int>(target_.featureCount()), 0.0);
   vpImage<unsigned char> I;
   std::vector<vpDot2> dots;

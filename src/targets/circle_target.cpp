@@ -91,8 +91,7 @@ vpColVector CircleTarget::features(const vpHomogeneousMatrix &cMo) const
   if (!inFront(cMo))
     throw Exception(vpException::badValue,
                     "hvs::CircleTarget::features: a contour point of the circle is behind the camera at this pose");
-  const CameraCircle k = circleInCamera(cMo, circle_.center, circle_.normal, circle_.radius);
-  return circleImageFeatures(k.centre, k.normal, k.radius);
+  return featureFunction()(cMo);
 }
 
 FeatureFunction CircleTarget::featureFunction() const
