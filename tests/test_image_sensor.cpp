@@ -6,6 +6,7 @@
 #include <random>
 
 #include <visp3/core/vpMeterPixelConversion.h>
+#include <visp3/core/vpPoint.h>
 
 #include <halleyvs/circle_target.h>
 #include <halleyvs/dot_renderer.h>
@@ -107,7 +108,7 @@ TEST(ImageSensor, NoiseInTheWindowsTracksAsNoiseEverywhere)
 {
   const hvs::Scenario sc = imageScenario(35.0);
   const auto target = hvs::makeTarget(sc);
-  const hvs::DotRenderer renderer(sc, 3);
+  hvs::DotRenderer renderer(sc, 3);
   std::mt19937_64 rng(5);
   for (int k = 0; k < 10; ++k) {
     const vpHomogeneousMatrix cMo = nearGoal(rng);
@@ -136,7 +137,13 @@ TEST(ImageSensor, TaughtDesiredFeaturesAverageTheFrames)
   sc.image.desired_frames = 100;
   const auto target = hvs::makeTarget(sc);
   const vpHomogeneousMatrix cdMo = sc.desired_pose.matrix();
-  const vpColVector exact = target->features(cdMo);
+  vpColVector exact(6); // ViSP's projection of the points at the goal
+  for (unsigned int i = 0; i < 3; ++i) {
+    vpPoint P(sc.target_points[i][0], sc.target_points[i][1], sc.target_points[i][2]);
+    P.track(cdMo);
+    exact[2 * i] = P.get_x();
+    exact[2 * i + 1] = P.get_y();
+  }
   hvs::ImageDotSensor taught(sc, *target, 0);
   const vpColVector s = taught.teach(cdMo);
   for (unsigned int k = 0; k < 6; ++k)

@@ -30,6 +30,24 @@ vpHomogeneousMatrix randomPose(std::mt19937_64 &rng)
   return vpHomogeneousMatrix(t(rng), t(rng), 0.5 + t(rng), r(rng), r(rng), r(rng));
 }
 
+// ViSP's own projection of the points at cMo, the reference of the parts below: (x_i, y_i) and Z_i by vpPoint::track.
+struct ViSPProjection {
+  vpColVector s;
+  std::vector<double> Z;
+};
+ViSPProjection vispProjection(const std::vector<std::array<double, 3>> &points, const vpHomogeneousMatrix &cMo)
+{
+  ViSPProjection out{vpColVector(static_cast<unsigned int>(2 * points.size())), {}};
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    vpPoint P(points[i][0], points[i][1], points[i][2]);
+    P.track(cMo);
+    out.s[static_cast<unsigned int>(2 * i)] = P.get_x();
+    out.s[static_cast<unsigned int>(2 * i + 1)] = P.get_y();
+    out.Z.push_back(P.get_Z());
+  }
+  return out;
+}
+
 } // namespace
 
 // PointTarget: features and depths as vpPoint::track, L as vpFeaturePoint::interaction().
@@ -72,7 +90,7 @@ TEST(Pipeline, GaussianSensorAddsItsSigmaToTheProjection)
   hvs::GaussianPointSensor exact(sc, target, 0);
   hvs::Measurement m;
   ASSERT_FALSE(exact.measure(cMo, m));
-  const vpColVector s = target.features(cMo);
+  const vpColVector s = vispProjection(sc.target_points, cMo).s;
   for (unsigned int k = 0; k < 6; ++k) // through u = u0 + px x and back: equal to rounding
     EXPECT_NEAR(m.s[k], s[k], 1e-15);
   sc.noise.sigma_px = 0.5;
@@ -112,9 +130,8 @@ TEST(Pipeline, DepthSourcesGiveTheirDepths)
   for (unsigned int i = 0; i < 3; ++i)
     m.xy.push_back({m.s[2 * i], m.s[2 * i + 1]});
   const vpColVector v0(6, 0.0);
-  std::vector<double> z_true, z_star;
-  target.depths(cMo, z_true);
-  target.depths(cdMo, z_star);
+  const std::vector<double> z_true = vispProjection(sc.target_points, cMo).Z,
+                            z_star = vispProjection(sc.target_points, cdMo).Z;
   hvs::DepthEstimate d;
   hvs::TrueDepth truth(target);
   ASSERT_FALSE(truth.estimate(0, m, cMo, v0, d));
