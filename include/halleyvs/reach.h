@@ -7,13 +7,19 @@
  * pose filter (ThreePointPoseEstimator, pose_estimator.h), fed only with the measured image points (ServoState::s)
  * and the twists it commanded, and it goes through a waypoint where the image sees every direction:
  *
- *   1. to the waypoint: the desired pose cdMo moved parallel to the target plane by `waypoint_fraction` of the way
- *      from its optical centre to the point above the circumcentre of the first three target points (the axis of
- *      the danger cylinder, the farthest from its surface);
+ *   1. to the waypoint: the desired pose cdMo, its optical centre moved parallel to the target plane by
+ *      `waypoint_fraction` of the way to the point above the circumcentre of the first three target points (the
+ *      axis of the danger cylinder), then along the plane's normal to `waypoint_depth` from the plane;
  *   2. dwell there `dwell` iterations once the estimate is within `arrive_mm` of it: the filter collects frames
  *      where every direction is observable at first order;
  *   3. to the goal cdMo, where the filter keeps along the null direction what it learnt at the waypoint, carried
  *      by the commanded twists, and the image corrects the other five.
+ *
+ * The default waypoint (2/3 of the way, 0.3 m from the plane: 28 mm aside and 0.2 m nearer than the goal) is the
+ * pose that minimises the predicted error along the goal's null twist, sqrt(CRB at the waypoint over 500 frames,
+ * transported to the goal + (0.5 % odometry error of the trip back)^2), over a 2.5 cm grid of translations whose
+ * image error stays below 45 px RMS (the loop calls a run whose image error exceeds 50 px and 10 times the initial
+ * one diverged): 0.034 deg, against 0.063 deg over the circumcentre at the goal's depth (docs/reach.md).
  *
  * Each stage is pose-based: v = lambda log(cMo_est cgMo^-1) (the camera twist that moves the estimated camera onto
  * the goal cgMo of the stage along the geodesic), scaled as a whole so that |v| <= max_speed and |w| <= max_rot,
@@ -43,12 +49,19 @@ class ThreePointPoseEstimator;
 
 /// Parameters of ReachController.
 struct ReachParams {
-  double lambda = 0.5;            ///< gain of each pose-based stage (1/s), > 0
-  double waypoint_fraction = 1.0; ///< 0: no waypoint; 1: the optical centre over the circumcentre (see file comment)
-  unsigned int dwell = 500;       ///< iterations at the waypoint once reached
-  double arrive_mm = 0.5;         ///< the waypoint is reached when the estimate is within this (mm, and deg / 10)
-  double max_speed = 0.01;        ///< largest translation speed commanded (m/s), > 0
-  double max_rot_deg = 1.0;       ///< largest rotation speed commanded (deg/s), > 0
+  double lambda = 1.0;                  ///< gain of each pose-based stage (1/s), > 0
+  double waypoint_fraction = 2.0 / 3.0; ///< 0: no waypoint; 1: the optical centre over the circumcentre
+  double waypoint_depth = 0.3; ///< distance of the waypoint's optical centre to the target plane (m); 0: the goal's
+  unsigned int dwell = 500;    ///< iterations at the waypoint once reached
+  double arrive_mm = 0.5;      ///< the waypoint is reached when the estimate is within this (mm, and deg / 10)
+  double max_speed = 0.03;     ///< largest translation speed commanded (m/s), > 0
+  double max_rot_deg = 2.0;    ///< largest rotation speed commanded (deg/s), > 0
+  /// The filter's random walk per step (m, rad; see pose_estimator.h). The robot does not move when it is not
+  /// commanded to, so these are far below the loop's PoseFilterDepth (1e-5 m, 5e-5 rad): at rest the filter keeps
+  /// averaging frames instead of forgetting them.
+  double process_noise_t = 1e-7;
+  double process_noise_r = 1e-7;
+  double process_noise_rel = 0.01; ///< the filter's execution error per step, relative to the commanded motion
 };
 
 /// The Reach controller (see the file comment). One object per run.

@@ -35,8 +35,7 @@ std::vector<std::string> controllerNames()
 std::unique_ptr<Controller> makeController(const std::string &name, const Scenario &sc)
 {
   if (name == "Reach" || name == "PBVS") {
-    ReachParams p;
-    p.lambda = sc.servo.lambda;
+    ReachParams p; // its own gains (reach.h): the scenario's lambda is the image-based laws'
     if (name == "PBVS")
       p.waypoint_fraction = 0.0;
     return std::make_unique<ReachController>(sc, p, name);

@@ -17,7 +17,7 @@ namespace {
 
 // The desired pose moved parallel to the plane of the first three points, its optical centre a `fraction` of the
 // way to the line through their circumcentre along the plane's normal.
-vpHomogeneousMatrix waypointOf(const Scenario &sc, double fraction)
+vpHomogeneousMatrix waypointOf(const Scenario &sc, double fraction, double depth)
 {
   const vpHomogeneousMatrix cdMo = sc.desired_pose.matrix();
   const vpRotationMatrix R = cdMo.getRotationMatrix();
@@ -37,7 +37,11 @@ vpHomogeneousMatrix waypointOf(const Scenario &sc, double fraction)
     q[k] = sc.target_points[0][k] + cc[k];
   vpColVector d = q - c;
   d -= (vpColVector::dotProd(d, n) / n2) * n; // parallel to the plane
-  const vpColVector cw = c + fraction * d;
+  vpColVector cw = c + fraction * d;
+  if (depth > 0.0) { // along the normal, to `depth` from the plane, on the side of the camera
+    const double h = vpColVector::dotProd(cw - q, n) / std::sqrt(n2);
+    cw += ((h > 0.0 ? depth : -depth) - h) / std::sqrt(n2) * n;
+  }
   const vpColVector tw = -1.0 * (vpMatrix(R) * cw);
   return vpHomogeneousMatrix(vpTranslationVector(tw[0], tw[1], tw[2]), R);
 }
@@ -50,17 +54,25 @@ ReachController::ReachController(const Scenario &sc, const ReachParams &p, std::
 {
   if (sc.target != TargetKind::Points)
     throw Exception(vpException::badValue, "hvs::ReachController: needs a point target, got circle");
-  if (!(p.lambda > 0.0) || !(p.max_speed > 0.0) || !(p.max_rot_deg > 0.0) || !std::isfinite(p.waypoint_fraction))
+  const auto positive = [](double x) { return std::isfinite(x) && x > 0.0; };
+  if (!positive(p.lambda) || !positive(p.max_speed) || !positive(p.max_rot_deg))
     throw Exception(vpException::badValue, "hvs::ReachController: lambda, max_speed and max_rot_deg must be > 0, got " +
                                                formatNumber(p.lambda) + ", " + formatNumber(p.max_speed) + ", " +
                                                formatNumber(p.max_rot_deg));
+  if (!std::isfinite(p.waypoint_fraction) || !std::isfinite(p.waypoint_depth) || p.waypoint_depth < 0.0)
+    throw Exception(vpException::badValue,
+                    "hvs::ReachController: waypoint_fraction must be finite and waypoint_depth finite and >= 0, got " +
+                        formatNumber(p.waypoint_fraction) + ", " + formatNumber(p.waypoint_depth));
   std::vector<vpPoint> target;
   for (const auto &q : sc.target_points)
     target.emplace_back(q[0], q[1], q[2]);
-  PoseEstimatorParams ep; // as the loop's PoseFilterDepth
+  PoseEstimatorParams ep; // as the loop's PoseFilterDepth, with the process noises of p
+  ep.process_noise_t = p.process_noise_t;
+  ep.process_noise_r = p.process_noise_r;
+  ep.process_noise_rel = p.process_noise_rel;
   ep.sigma_image = std::max(sc.noise.sigma_px, 0.01) / std::sqrt(sc.camera.px * sc.camera.py);
   filter_ = std::make_unique<ThreePointPoseEstimator>(target, ep);
-  cwMo_ = waypointOf(sc, p.waypoint_fraction);
+  cwMo_ = waypointOf(sc, p.waypoint_fraction, p.waypoint_depth);
   stage_ = p.waypoint_fraction == 0.0 ? 3 : 1;
   for (unsigned int i = 0; i < 3; ++i) {
     v_max_[i] = sc.saturation.max_translation;
