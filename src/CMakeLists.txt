@@ -38,6 +38,7 @@ add_library(halleyvs
   loop/depth_source.cpp
   loop/robot.cpp
   loop/run_recorder.cpp
+  loop/trajectory_metrics.cpp
   simulation.cpp
   sweep.cpp
   servo.cpp

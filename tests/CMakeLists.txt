@@ -27,12 +27,17 @@ halleyvs_add_test(test_adversarial test_adversarial.cpp)
 halleyvs_add_test(test_pipeline test_pipeline.cpp)
 halleyvs_add_test(test_information_bound test_information_bound.cpp)
 halleyvs_add_test(test_reach test_reach.cpp)
+halleyvs_add_test(test_trajectory_metrics test_trajectory_metrics.cpp)
 halleyvs_add_test(test_image_sensor test_image_sensor.cpp)
 halleyvs_add_test(test_servo test_servo.cpp)
 
 # The Cramer-Rao bound at the goal, for docs/reach.md (a study, not a test).
 add_executable(bound_study bound_study.cpp)
 target_link_libraries(bound_study PRIVATE halleyvs::halleyvs halleyvs_warnings)
+
+# Reach against the paper's laws over seeds and conditions, for docs/reach.md (a study, not a test).
+add_executable(reach_study reach_study.cpp)
+target_link_libraries(reach_study PRIVATE halleyvs::halleyvs halleyvs_warnings)
 
 # Closed-loop study of the pose estimators (a program, not a ctest); options in the header of pose_study.cpp.
 add_executable(pose_study pose_study.cpp)

@@ -2,6 +2,7 @@
 // the applied twist), repeatability; and makeController() (controllers.h).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,33 @@ TEST(Reach, NoiseFreeEndsAtTheGoal)
   EXPECT_LT(m.t_err_mm, 1e-3);
   EXPECT_LT(m.r_err_deg, 1e-4);
   EXPECT_EQ(reach.stage(), 3);
+}
+
+// Reach starts at rest: for its first rest_frames iterations it commands exactly zero, so the camera does not move,
+// and its filter starts from the mean of those frames.
+TEST(Reach, RestsForItsFirstFrames)
+{
+  hvs::Scenario sc;
+  sc.noise.sigma_px = 0.1;
+  hvs::ReachParams p;
+  hvs::ReachController reach(sc, p);
+  sc.servo.iterations = p.rest_frames + 5;
+  std::vector<hvs::IterationRow> rows;
+  hvs::runServo(sc, reach, {}, [&](const hvs::IterationRow &r) { rows.push_back(r); });
+  ASSERT_EQ(rows.size(), p.rest_frames + 5u);
+  const vpHomogeneousMatrix start = sc.initial_pose.matrix();
+  for (unsigned int k = 0; k < p.rest_frames; ++k) {
+    for (unsigned int j = 0; j < 6; ++j)
+      EXPECT_EQ(rows[k].v[j], 0.0) << "iteration " << k << ", component " << j;
+    for (unsigned int i = 0; i < 3; ++i)
+      for (unsigned int j = 0; j < 4; ++j)
+        EXPECT_NEAR(rows[k].cMo[i][j], start[i][j], 1e-15) << "iteration " << k;
+  }
+  double moved = 0.0;
+  for (unsigned int j = 0; j < 6; ++j)
+    moved += std::fabs(rows[p.rest_frames].v[j]);
+  EXPECT_GT(moved, 0.0); // then it goes
+  EXPECT_EQ(reach.stage(), 1);
 }
 
 // Reach never reads the true pose nor the applied twist: the twists it returns are a function of the states the

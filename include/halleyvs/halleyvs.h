@@ -33,4 +33,5 @@
 #include <halleyvs/simulation.h>
 #include <halleyvs/sweep.h>
 #include <halleyvs/target.h>
+#include <halleyvs/trajectory_metrics.h>
 #include <halleyvs/version.h>

@@ -7,6 +7,9 @@
  * pose filter (ThreePointPoseEstimator, pose_estimator.h), fed only with the measured image points (ServoState::s)
  * and the twists it commanded, and it goes through a waypoint where the image sees every direction:
  *
+ *   0. at rest for `rest_frames` iterations: the filter starts from the mean of these frames (from a single frame
+ *      at 0.25 px the first pose picked the wrong one of the two nearly equal P3P roots, 75 mm and 8.6 deg away, in
+ *      3 of 50 runs; docs/reach.md);
  *   1. to the waypoint: the desired pose cdMo, its optical centre moved parallel to the target plane by
  *      `waypoint_fraction` of the way to the point above the circumcentre of the first three target points (the
  *      axis of the danger cylinder), then along the plane's normal to `waypoint_depth` from the plane;
@@ -51,11 +54,12 @@ class ThreePointPoseEstimator;
 struct ReachParams {
   double lambda = 1.0;                  ///< gain of each pose-based stage (1/s), > 0
   double waypoint_fraction = 2.0 / 3.0; ///< 0: no waypoint; 1: the optical centre over the circumcentre
-  double waypoint_depth = 0.3; ///< distance of the waypoint's optical centre to the target plane (m); 0: the goal's
-  unsigned int dwell = 500;    ///< iterations at the waypoint once reached
-  double arrive_mm = 0.5;      ///< the waypoint is reached when the estimate is within this (mm, and deg / 10)
-  double max_speed = 0.03;     ///< largest translation speed commanded (m/s), > 0
-  double max_rot_deg = 2.0;    ///< largest rotation speed commanded (deg/s), > 0
+  double waypoint_depth = 0.3;   ///< distance of the waypoint's optical centre to the target plane (m); 0: the goal's
+  unsigned int rest_frames = 25; ///< iterations at rest at the start (>= 1): the filter starts from their mean
+  unsigned int dwell = 500;      ///< iterations at the waypoint once reached
+  double arrive_mm = 0.5;        ///< the waypoint is reached when the estimate is within this (mm, and deg / 10)
+  double max_speed = 0.03;       ///< largest translation speed commanded (m/s), > 0
+  double max_rot_deg = 2.0;      ///< largest rotation speed commanded (deg/s), > 0
   /// The filter's random walk per step (m, rad; see pose_estimator.h). The robot does not move when it is not
   /// commanded to, so these are far below the loop's PoseFilterDepth (1e-5 m, 5e-5 rad): at rest the filter keeps
   /// averaging frames instead of forgetting them.
@@ -76,12 +80,14 @@ public:
   std::string name() const override { return name_; }
   /// The waypoint pose cMo (the desired pose when waypoint_fraction is 0).
   const vpHomogeneousMatrix &waypoint() const { return cwMo_; }
-  /// The stage: 1 to the waypoint, 2 dwelling, 3 to the goal.
+  /// The stage: 0 at rest, 1 to the waypoint, 2 dwelling, 3 to the goal.
   int stage() const { return stage_; }
   /// The filter's estimate of cMo after the last step.
   vpHomogeneousMatrix estimate() const;
 
 private:
+  LawResult &diagnostics(LawResult &res, const ServoState &state) const;
+
   ReachParams p_;
   std::string name_;
   std::unique_ptr<ThreePointPoseEstimator> filter_;
@@ -89,8 +95,9 @@ private:
   vpColVector v_max_, v_prev_;
   double dt_;
   unsigned int steps_ = 0, dwelt_ = 0;
-  int stage_ = 1;
+  int stage_ = 0, stage_after_rest_ = 1;
   std::vector<std::array<double, 2>> xy_;
+  std::vector<std::vector<std::array<double, 2>>> rest_;
 };
 
 } // namespace hvs

@@ -59,6 +59,8 @@ ReachController::ReachController(const Scenario &sc, const ReachParams &p, std::
     throw Exception(vpException::badValue, "hvs::ReachController: lambda, max_speed and max_rot_deg must be > 0, got " +
                                                formatNumber(p.lambda) + ", " + formatNumber(p.max_speed) + ", " +
                                                formatNumber(p.max_rot_deg));
+  if (p.rest_frames == 0)
+    throw Exception(vpException::badValue, "hvs::ReachController: rest_frames must be >= 1, got 0");
   if (!std::isfinite(p.waypoint_fraction) || !std::isfinite(p.waypoint_depth) || p.waypoint_depth < 0.0)
     throw Exception(vpException::badValue,
                     "hvs::ReachController: waypoint_fraction must be finite and waypoint_depth finite and >= 0, got " +
@@ -73,7 +75,7 @@ ReachController::ReachController(const Scenario &sc, const ReachParams &p, std::
   ep.sigma_image = std::max(sc.noise.sigma_px, 0.01) / std::sqrt(sc.camera.px * sc.camera.py);
   filter_ = std::make_unique<ThreePointPoseEstimator>(target, ep);
   cwMo_ = waypointOf(sc, p.waypoint_fraction, p.waypoint_depth);
-  stage_ = p.waypoint_fraction == 0.0 ? 3 : 1;
+  stage_after_rest_ = p.waypoint_fraction == 0.0 ? 3 : 1;
   for (unsigned int i = 0; i < 3; ++i) {
     v_max_[i] = sc.saturation.max_translation;
     v_max_[i + 3] = vpMath::rad(sc.saturation.max_rotation_deg);
@@ -95,10 +97,19 @@ LawResult ReachController::step(const ServoState &state)
                                                      " features, got " + std::to_string(state.s.size()));
   for (std::size_t i = 0; i < xy_.size(); ++i)
     xy_[i] = {state.s[static_cast<unsigned int>(2 * i)], state.s[static_cast<unsigned int>(2 * i + 1)]};
-  if (steps_ == 0)
-    filter_->initialize(xy_, cdMo_);
-  else
-    filter_->update(v_prev_, dt_, xy_);
+  LawResult res;
+  res.v = vpColVector(6, 0.0);   // (vpColVector::resize(6, 0.0) would not nullify: its second argument is a bool)
+  if (steps_ < p_.rest_frames) { // at rest: collect the first frames, start the filter from their mean
+    rest_.push_back(xy_);
+    if (++steps_ == p_.rest_frames) {
+      filter_->initialize(rest_, cdMo_);
+      rest_.clear();
+      stage_ = stage_after_rest_;
+    }
+    v_prev_ = 0.0;
+    return diagnostics(res, state);
+  }
+  filter_->update(v_prev_, dt_, xy_);
   ++steps_;
   const vpHomogeneousMatrix &cMo = filter_->cMo();
 
@@ -117,7 +128,6 @@ LawResult ReachController::step(const ServoState &state)
     stage_ = 3;
   const vpHomogeneousMatrix &cgMo = stage_ == 3 ? cdMo_ : cwMo_;
 
-  LawResult res;
   res.v = p_.lambda * vpExponentialMap::inverse(cMo * cgMo.inverse(), 1.0);
   double vn = 0.0, wn = 0.0;
   for (unsigned int k = 0; k < 3; ++k) {
@@ -129,7 +139,12 @@ LawResult ReachController::step(const ServoState &state)
   res.v *= scale;
   // The twist the loop will send: saturated as the robot does (its limits are far above max_speed).
   v_prev_ = vpRobot::saturateVelocities(res.v, v_max_, false);
-  // Diagnostics: the loop's L at the current depths.
+  return diagnostics(res, state);
+}
+
+LawResult &ReachController::diagnostics(LawResult &res, const ServoState &state) const
+{
+  // The loop's L at the current depths.
   res.control_matrix = state.L;
   vpMatrix U = state.L;
   vpMatrix V;

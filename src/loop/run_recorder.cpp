@@ -54,6 +54,7 @@ bool RunRecorder::record(unsigned int it, const LawResult &res, const ServoState
     sum_.max_depth_err_mm = std::max(sum_.max_depth_err_mm, 1000.0 * std::fabs(row.Z_err[i]));
   }
   row.saturated = saturated;
+  row.cMo = cMo;
 
   sum_.iterations = it + 1;
   sum_.t_err_mm = row.t_err_mm;
