@@ -208,6 +208,13 @@ if(HALLEYVS_BUILD_APPS)
   hvs_bad_input(fig2.seeds_text hvs-fig2 "--seeds: must be an integer in .0, 1000000., got abc$" "--seeds,abc")
   hvs_bad_input(fig2.iterations_text hvs-fig2 "--iterations: must be an integer >= 1, got 1e3$" "--iterations,1e3")
   hvs_bad_input(fig2.depth hvs-fig2 "--depth: unknown depth mode 'Pose'" "--depth,Pose")
+  # --laws (any of hvs::controllerNames(), each once; Reach and PBVS need a point target).
+  hvs_bad_input(fig2.laws hvs-fig2 "^hvs-fig2: --laws: unknown law 'Rech' \\(expected D, C, M, .*, Reach, PBVS\\)$"
+                "--laws,C,--laws,Rech")
+  hvs_bad_input(fig2.laws_twice hvs-fig2 "^hvs-fig2: --laws: law 'Reach' given twice$"
+                "--laws,Reach,--laws,C,--laws,Reach")
+  hvs_bad_input(fig2.laws_circle hvs-fig2 "^hvs-fig2: --laws: law 'PBVS': .*needs a point target, got circle$"
+                "--scenario,${PROJECT_SOURCE_DIR}/data/centered-circle.json,--laws,PBVS")
   # An output folder that cannot be created or written: exit 1, one line, nothing else touched.
   hvs_bad_input(servo.output_under_a_file hvs-servo
                 "^hvs-servo: .*/out.csv/run.csv: cannot create a temporary file in its folder \\(Not a directory"

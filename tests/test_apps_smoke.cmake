@@ -78,3 +78,33 @@ if(PLOT AND NOT EXISTS ${WORK}/circle/fig2.png)
   message(FATAL_ERROR "hvs-fig2 did not plot circle/fig2.png")
 endif()
 expect_lines(${WORK}/circle/seeds.csv 25) # header + 12 laws x 2 depth modes x 1 seed
+
+# --laws: the stateful Reach (hvs::makeController(), one object per run) beside C, in the figure and in the seeds
+# table. Its figure CSV is hvs-servo's for the same options byte for byte, and the seeds table's run of the same
+# depth and seed has the figure run's summary row.
+set(opts --depth pose --noise-px 0.1 --iterations 40)
+run(${FIG2} --laws C,Reach ${opts} --output-dir ${WORK}/laws --seeds 1 --threads 2 ${extra})
+foreach(f C.csv Reach.csv summary.csv seeds.csv seeds-summary.csv)
+  if(NOT EXISTS ${WORK}/laws/${f})
+    message(FATAL_ERROR "hvs-fig2 --laws C,Reach did not write ${f}")
+  endif()
+endforeach()
+if(EXISTS ${WORK}/laws/D.csv OR EXISTS ${WORK}/laws/fig2-extra.png)
+  message(FATAL_ERROR "hvs-fig2 --laws C,Reach ran or plotted more than C and Reach")
+endif()
+if(PLOT AND NOT EXISTS ${WORK}/laws/fig2.png)
+  message(FATAL_ERROR "hvs-fig2 --laws C,Reach did not plot fig2.png")
+endif()
+expect_lines(${WORK}/laws/summary.csv 3) # header + C, Reach
+expect_lines(${WORK}/laws/seeds.csv 7) # header + 2 laws x 3 depth modes x 1 seed
+run(${SERVO} --law Reach ${opts} --seed 1 --output ${WORK}/laws-reach.csv)
+file(READ ${WORK}/laws-reach.csv a)
+file(READ ${WORK}/laws/Reach.csv b)
+if(NOT a STREQUAL b)
+  message(FATAL_ERROR "hvs-fig2 --laws Reach and hvs-servo --law Reach wrote different CSVs")
+endif()
+file(STRINGS ${WORK}/laws/summary.csv figure_row REGEX "^Reach,pose,0.1,1,")
+file(STRINGS ${WORK}/laws/seeds.csv seeds_row REGEX "^Reach,pose,0.1,1,")
+if(NOT figure_row OR NOT figure_row STREQUAL seeds_row)
+  message(FATAL_ERROR "Reach, pose depth, seed 1: figure row '${figure_row}', seeds row '${seeds_row}'")
+endif()

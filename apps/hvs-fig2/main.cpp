@@ -2,6 +2,8 @@
 // writes one CSV per law, summary.csv, the initial and desired camera images, and plots with matplotlib.
 // With --seeds N, also N seeds x 12 laws x 3 depth modes (2 for a circle target, which has no pose filter):
 // seeds.csv and seeds-summary.csv. --damping (servo.damping) sets mu of the damped laws DLS, LM, KDLS, KiDLS.
+// --laws L1,L2,... runs those controllers (hvs::makeController(), one object per run: Reach and PBVS keep state)
+// instead, in the figure (one figure, fig2.png, one column per law in that order) and in the seeds table.
 // Progress on stderr (a line redrawn on a terminal, a plain line every 5 s otherwise; --quiet: none).
 // Exit status: 0 done, 1 output or plotting error, 2 bad option or scenario value, 130 / 143 interrupted by
 // SIGINT / SIGTERM (files not yet complete are not written; earlier ones under the same names are kept).
@@ -24,8 +26,9 @@
 
 #include <visp3/io/vpImageIo.h>
 
-#include <halleyvs/image_dot_sensor.h>
+#include <halleyvs/controllers.h>
 #include <halleyvs/exception.h>
+#include <halleyvs/image_dot_sensor.h>
 #include <halleyvs/simulation.h>
 
 #include "../common/interrupt.h"
@@ -35,9 +38,6 @@
 #include "seed_stats.h"
 
 namespace {
-
-// The paper's laws, then the damped ones (DLS, LM, KDLS, KiDLS: the paper's future work), which take --damping.
-const std::vector<std::string> kFigureLaws{"D", "C", "M", "K", "Ki", "G", "N", "Ks", "DLS", "LM", "KDLS", "KiDLS"};
 
 // Runs job(i) for i in [0, count) on `threads` threads, with progress on stderr (hvs_apps::Progress).
 void parallelFor(std::size_t count, unsigned int threads, const std::string &what, bool quiet,
@@ -103,6 +103,7 @@ int main(int argc, char **argv)
     return *status;
   const hvs::Scenario &sc = run.sc;
   const std::string &out_dir = run.out_dir, &python = run.python, &script = run.script;
+  const std::vector<std::string> &laws = run.laws;
   const long long seeds = run.seeds, threads = run.threads;
   const bool no_plot = run.no_plot, quiet = run.quiet;
 
@@ -155,30 +156,30 @@ int main(int argc, char **argv)
     }
 
     // Figure runs: the full length (no early stop), one CSV per law.
-    std::vector<hvs::RunSummary> sums(kFigureLaws.size());
-    parallelFor(kFigureLaws.size(), static_cast<unsigned int>(threads), "figure", quiet, [&](std::size_t i) {
-      const auto law = hvs::makeLaw(kFigureLaws[i], hvs::lawParams(sc));
-      hvs::AtomicFile file(dir + kFigureLaws[i] + ".csv");
+    std::vector<hvs::RunSummary> sums(laws.size());
+    parallelFor(laws.size(), static_cast<unsigned int>(threads), "figure", quiet, [&](std::size_t i) {
+      const auto controller = hvs::makeController(laws[i], sc);
+      hvs::AtomicFile file(dir + laws[i] + ".csv");
       std::ofstream csv(file.tempPath(), std::ios::binary | std::ios::trunc);
       csv << hvs::csvHeader(sc) << '\n';
-      sums[i] = hvs::runServo(sc, *law, {}, [&](const hvs::IterationRow &row) {
+      sums[i] = hvs::runServo(sc, *controller, {}, [&](const hvs::IterationRow &row) {
         hvs_apps::throwIfInterrupted();
         csv << hvs::csvRow(row) << '\n';
       });
       csv.close();
       if (!csv)
-        throw hvs::Exception(vpException::ioError, dir + kFigureLaws[i] + ".csv: write failed");
+        throw hvs::Exception(vpException::ioError, dir + laws[i] + ".csv: write failed");
       file.commit();
     });
     std::ostringstream summary;
     summary << "law,depth,sigma_px,seed," << hvs::summaryCsvHeader() << ",reason\n";
-    for (std::size_t i = 0; i < kFigureLaws.size(); ++i)
-      summary << kFigureLaws[i] << ',' << hvs::toString(sc.depth) << ',' << hvs::formatNumber(sc.noise.sigma_px) << ','
+    for (std::size_t i = 0; i < laws.size(); ++i)
+      summary << laws[i] << ',' << hvs::toString(sc.depth) << ',' << hvs::formatNumber(sc.noise.sigma_px) << ','
               << sc.noise.seed << ',' << hvs::summaryCsvFields(sums[i]) << ',' << quote(sums[i].reason) << '\n';
     hvs::writeFileAtomically(dir + "summary.csv", summary.str());
     std::cout << summary.str() << std::flush;
 
-    // Many seeds: every law, every depth mode, seeds seed .. seed + N - 1 (the same noise for every law).
+    // Many seeds: every law of the figure, every depth mode, seeds seed .. seed + N - 1 (the same noise for every law).
     if (seeds > 0) {
       std::vector<hvs::DepthMode> modes{hvs::DepthMode::True, hvs::DepthMode::Desired, hvs::DepthMode::Pose};
       if (sc.target == hvs::TargetKind::Circle)
@@ -190,7 +191,7 @@ int main(int argc, char **argv)
         hvs::RunSummary sum;
       };
       std::vector<Job> jobs;
-      for (const auto &law : kFigureLaws)
+      for (const auto &law : laws)
         for (auto mode : modes)
           for (int k = 0; k < seeds; ++k)
             jobs.push_back({law, mode, sc.noise.seed + static_cast<std::uint64_t>(k), {}});
@@ -198,8 +199,9 @@ int main(int argc, char **argv)
         hvs::Scenario s = sc;
         s.depth = jobs[i].depth;
         s.noise.seed = jobs[i].seed;
-        const auto law = hvs::makeLaw(jobs[i].law, hvs::lawParams(s));
-        jobs[i].sum = hvs::runServo(s, *law, {}, [](const hvs::IterationRow &) { hvs_apps::throwIfInterrupted(); });
+        const auto controller = hvs::makeController(jobs[i].law, s);
+        jobs[i].sum =
+            hvs::runServo(s, *controller, {}, [](const hvs::IterationRow &) { hvs_apps::throwIfInterrupted(); });
       });
       std::ostringstream rows;
       rows << "law,depth,sigma_px,seed," << hvs::summaryCsvHeader() << ",reason\n";
@@ -225,8 +227,11 @@ int main(int argc, char **argv)
       if (rc != 0)
         throw hvs::Exception(vpException::ioError, "plotting failed: " + python + " " + path + " " + out_dir +
                                                        " exited with status " + std::to_string(rc));
-      std::cout << "wrote " << dir << "fig2.png, " << dir << "fig2-extra.png and " << dir << "fig2-damped.png"
-                << std::endl;
+      if (laws == hvs_apps::defaultFig2Laws())
+        std::cout << "wrote " << dir << "fig2.png, " << dir << "fig2-extra.png and " << dir << "fig2-damped.png"
+                  << std::endl;
+      else
+        std::cout << "wrote " << dir << "fig2.png" << std::endl;
     }
   } catch (const vpException &e) {
     if (hvs_apps::g_signal != 0) { // the workers' Interrupted arrive here rewrapped

@@ -7,11 +7,13 @@
 #include <ostream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
+#include <halleyvs/controllers.h>
 #include <halleyvs/exception.h>
 #include <halleyvs/scenario.h>
 
@@ -19,9 +21,18 @@
 
 namespace hvs_apps {
 
+/// The laws of a default run: the paper's, then G, N, Ks, then the damped ones (DLS, LM, KDLS, KiDLS: the paper's
+/// future work), which take --damping. plot_fig2.py draws fig2.png, fig2-extra.png and fig2-damped.png from them.
+inline const std::vector<std::string> &defaultFig2Laws()
+{
+  static const std::vector<std::string> laws{"D", "C", "M", "K", "Ki", "G", "N", "Ks", "DLS", "LM", "KDLS", "KiDLS"};
+  return laws;
+}
+
 /// What one hvs-fig2 run does.
 struct Fig2Run {
   hvs::Scenario sc;                        ///< the scenario with the options applied, validated
+  std::vector<std::string> laws;           ///< --laws: names of hvs::controllerNames(), each once, in order
   std::string out_dir;                     ///< --output-dir
   std::string python = "/usr/bin/python3"; ///< --python
   std::string script;                      ///< --plot-script (empty: found by findPlotScript())
@@ -37,12 +48,18 @@ inline std::optional<int> parseFig2Args(int argc, const char *const *argv, Fig2R
                                         std::ostream &err)
 {
   CLI::App app{"hvs-fig2: the paper's Fig. 2 (D, C, M, K, Ki; and G, N, Ks in fig2-extra.png) on a simulated "
-               "eye-in-hand camera, with CSVs, a summary and, with --seeds, a many-seed comparison."};
+               "eye-in-hand camera, with CSVs, a summary and, with --seeds, a many-seed comparison. With --laws, "
+               "the laws given (any of hvs::controllerNames(), e.g. C,Ki,Reach) in one figure, fig2.png."};
   ScenarioOptions so;
   so.add(app);
   // Integers as text, parsed as decimal by parseDecimalIn() (CLI11 would read "010" as 8).
   std::string seeds_text = "0", threads_text = std::to_string(std::max(1u, std::thread::hardware_concurrency()));
   app.add_option("--output-dir", run.out_dir, "Folder of the results (created if missing)")->required();
+  run.laws = defaultFig2Laws();
+  app.add_option("--laws", run.laws,
+                 "Laws of the figure and of the seeds table, comma-separated: D, C, M, G, N, K, Ks, Ki, DLS, LM, "
+                 "KDLS, KiDLS, Reach, PBVS (hvs::controllerNames()); default: D,C,M,K,Ki,G,N,Ks,DLS,LM,KDLS,KiDLS")
+      ->delimiter(',');
   app.add_option("--seeds", seeds_text, "Also run this many seeds (seed, seed+1, ...) per law and depth mode (>= 0)")
       ->type_name("INT");
   app.add_option("--threads", threads_text, "Runs in parallel (>= 1)")->type_name("INT")->capture_default_str();
@@ -62,6 +79,19 @@ inline std::optional<int> parseFig2Args(int argc, const char *const *argv, Fig2R
     run.sc = so.load();
     run.seeds = parseDecimalIn(seeds_text, "--seeds", 0, 1000000);
     run.threads = parseDecimalIn(threads_text, "--threads", 1, 1024);
+    if (run.laws.empty())
+      throw hvs::Exception("--laws: needs at least one law, got none");
+    for (auto l = run.laws.begin(); l != run.laws.end(); ++l) {
+      if (const std::string bad = checkLawName(*l, "--laws"); !bad.empty())
+        throw hvs::Exception(bad);
+      if (std::find(run.laws.begin(), l, *l) != l)
+        throw hvs::Exception("--laws: law '" + *l + "' given twice");
+      try {
+        (void)hvs::makeController(*l, run.sc); // Reach and PBVS need a point target
+      } catch (const vpException &e) {
+        throw hvs::Exception("--laws: law '" + *l + "': " + e.getStringMessage());
+      }
+    }
     if (!run.no_plot && access(run.python.c_str(), X_OK) != 0)
       throw hvs::Exception("--python: not an executable file, got " + run.python);
   } catch (const vpException &e) {

@@ -3,9 +3,11 @@
 
     /usr/bin/python3 plot_fig2.py DIR
 
-reads DIR/scenario.json, DIR/features.csv and DIR/<law>.csv, writes DIR/fig2.png (D, C, M, K, Ki), DIR/fig2-damped.png (C, Ki, DLS, LM, KDLS, KiDLS) and DIR/fig2-extra.png
-(G, N, Ks): one column per law; rows: initial and desired image points (with the image trajectory),
-translational velocity (cm/s), rotational velocity (deg/s), feature errors (px), rank of the control
+reads DIR/scenario.json, DIR/features.csv, DIR/summary.csv and DIR/<law>.csv. When the run had the default laws
+(summary.csv's law column is DEFAULT_LAWS), writes DIR/fig2.png (D, C, M, K, Ki), DIR/fig2-damped.png (C, Ki, DLS,
+LM, KDLS, KiDLS) and DIR/fig2-extra.png (G, N, Ks); otherwise (hvs-fig2 --laws) one figure, DIR/fig2.png, of the
+laws of summary.csv in their order. One column per law; rows: initial and desired image points (with the image
+trajectory), translational velocity (cm/s), rotational velocity (deg/s), feature errors (px), rank of the control
 matrix, translation error (mm), rotation error (deg). For a circle target the image row shows the
 trajectory of the ellipse's centre (zoomed; the initial and desired ellipses where they fall in view) and the
 feature errors are in pixels of contour motion (features.csv, row pixel_scale). Files are written under a
@@ -23,6 +25,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 ROWS = ["image", "v (cm/s)", "w (deg/s)", "e (px)", "rank", "t err (mm)", "r err (deg)"]
+# hvs-fig2's laws without --laws (hvs_apps::defaultFig2Laws()).
+DEFAULT_LAWS = ["D", "C", "M", "K", "Ki", "G", "N", "Ks", "DLS", "LM", "KDLS", "KiDLS"]
 COLORS = ["tab:red", "tab:green", "tab:blue", "tab:orange", "tab:purple", "tab:brown"]
 
 
@@ -79,7 +83,18 @@ def image_panel_circle(ax, cam, d, it, feats):
     ax.set_aspect("equal")
 
 
-def plot(out_dir, sc, laws, name):
+def read_summary(out_dir):
+    """summary.csv of hvs-fig2: one row per law of the run, in order."""
+    with open(os.path.join(out_dir, "summary.csv"), newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def plot(out_dir, sc, laws, name, summary=None):
+    """One column per law. With `summary` (rows of summary.csv by law), each column's title also gives the run's
+    status, and the speed and error panels their peak and final values above them (the --laws figure, whose
+    columns may differ by a factor 10 in scale). An image panel holds the initial and desired points with a margin
+    of a quarter of their extent; where the trajectory leaves that box, the box of all of them with a margin of a
+    tenth."""
     circle = "circle" in sc["target"]
     feats = read_features(out_dir)
     scales = feats["pixel_scale"]
@@ -93,22 +108,33 @@ def plot(out_dir, sc, laws, name):
         d = read(os.path.join(out_dir, law + ".csv"))
         it = d.get("iter", [])
         ax = axes[0][j]
-        ax.set_title(law, fontsize=14, fontweight="bold")
+        ax.set_title(law + (": " + summary[law]["status"] if summary else ""), fontsize=14, fontweight="bold")
         if circle:
             image_panel_circle(ax, cam, d, it, feats)
+        track_u, track_v = [], []
         for i in range(npts):
             if it:
                 u = [desired[i][0] + cam["px"] * e for e in d["e%d" % (2 * i + 1)]]
                 v = [desired[i][1] + cam["py"] * e for e in d["e%d" % (2 * i + 2)]]
                 ax.plot(u, v, color="0.6", lw=0.6)
+                track_u += u
+                track_v += v
             ax.plot(*initial[i], "o", mfc="none", mec="tab:blue", mew=1.5, ms=9, label="initial" if i == 0 else None)
             ax.plot(*desired[i], "+", color="tab:red", ms=12, mew=2, label="desired" if i == 0 else None)
         if not circle:
             us = [p[0] for p in desired + initial]
             vs = [p[1] for p in desired + initial]
             m = 0.25 * max(max(us) - min(us), max(vs) - min(vs))
-            ax.set_xlim(min(us) - m, max(us) + m)
-            ax.set_ylim(max(vs) + m, min(vs) - m)  # image rows grow downwards
+            lo_u, hi_u, lo_v, hi_v = min(us) - m, max(us) + m, min(vs) - m, max(vs) + m
+            # A trajectory that leaves the box: the box grows to hold it, with a margin.
+            if track_u and (min(track_u) < lo_u or max(track_u) > hi_u or min(track_v) < lo_v or
+                            max(track_v) > hi_v):
+                us += track_u
+                vs += track_v
+                m = 0.1 * max(max(us) - min(us), max(vs) - min(vs))
+                lo_u, hi_u, lo_v, hi_v = min(us) - m, max(us) + m, min(vs) - m, max(vs) + m
+            ax.set_xlim(lo_u, hi_u)
+            ax.set_ylim(hi_v, lo_v)  # image rows grow downwards
             ax.set_aspect("equal")
         ax.set_xlabel("u (px)", fontsize=8)
         if j == 0:
@@ -141,6 +167,13 @@ def plot(out_dir, sc, laws, name):
                 ax.legend(fontsize=7, loc="upper right", ncol=3)
         for r, c in ((5, "t_err_mm"), (6, "r_err_deg")):  # from 0, the top above a constant error
             axes[r][j].set_ylim(0, 1.08 * max(d[c]) + 1e-12)
+        if summary:
+            row = summary[law]
+            for r, text in ((1, "peak |v| %.3g cm/s" % (100.0 * float(row["peak_v_mps"]))),
+                            (2, "peak |w| %.3g deg/s" % float(row["peak_w_dps"])),
+                            (5, "final %.3g mm" % float(row["t_err_mm"])),
+                            (6, "final %.3g deg" % float(row["r_err_deg"]))):
+                axes[r][j].set_title(text, fontsize=9, loc="right", pad=3)
     for r, label in enumerate(ROWS):
         axes[r][0].set_ylabel(label, fontsize=11)
     target = "circle r = %g m" % sc["target"]["circle"]["radius"] if circle else "%d points" % npts
@@ -169,6 +202,11 @@ def main():
     out_dir = sys.argv[1]
     with open(os.path.join(out_dir, "scenario.json")) as f:
         sc = json.load(f)
+    summary = read_summary(out_dir)
+    laws = [r["law"] for r in summary]
+    if laws != DEFAULT_LAWS:  # hvs-fig2 --laws: the laws chosen, in one figure
+        plot(out_dir, sc, laws, "fig2.png", {r["law"]: r for r in summary})
+        return
     plot(out_dir, sc, ["D", "C", "M", "K", "Ki"], "fig2.png")
     plot(out_dir, sc, ["G", "N", "Ks"], "fig2-extra.png")
     # Beyond the paper: the damped laws next to C and Ki.
