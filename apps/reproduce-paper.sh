@@ -2,7 +2,8 @@
 # Reproduces the paper's Fig. 2 in simulation: installs the Debian dependencies, builds (Release, in build/),
 # runs hvs-fig2 on data/paper-fig2.json with 20 seeds per law and depth mode into results/fig2/, and prints
 # the summary tables, the noise study (results/noise/), then the centered circle (./apps/reproduce-circle.sh,
-# results/circle*/), then the paper's measurement chain (rendered frames tracked by vpDot2, results/fig2-image/).
+# results/circle*/), then the paper's measurement chain (rendered frames tracked by vpDot2, results/fig2-image/),
+# then Reach beside C and Ki in the Fig. 2 layout (issue 13, results/fig2-reach/; docs/reach-figure.md).
 # About 25 minutes on 2 cores once built. It writes only under results/; --refresh-docs also copies the figures
 # into docs/ (the tracked figures the README and docs/ pages show).
 #   ./apps/reproduce-paper.sh [--refresh-docs] [extra hvs-fig2 options, e.g. --noise-px 0.5]
@@ -69,4 +70,15 @@ if [[ $refresh_docs == 1 ]]; then
   mkdir -p docs/image
   cp results/fig2-image/fig2.png results/fig2-image/fig2-damped.png results/fig2-image/initial.png \
      results/fig2-image/desired.png docs/image/
+fi
+
+# Beyond the paper (issue 13): the Reach controller beside C and Ki, pose depth, 0.1 px, 0.5 % odometry error.
+# Its options are fixed (the extra options above are not passed on): it is the figure of docs/reach-figure.md.
+echo "== Reach beside C and Ki (results/fig2-reach/)"
+./build/apps/hvs-fig2/hvs-fig2 --scenario data/paper-fig2.json --laws C,Ki,Reach --depth pose --noise-px 0.1 \
+  --odometry-error 0.005 --output-dir results/fig2-reach >/dev/null
+column -s, -t < results/fig2-reach/summary.csv | cut -c1-200
+if [[ $refresh_docs == 1 ]]; then
+  mkdir -p docs/reach
+  cp results/fig2-reach/fig2.png docs/reach/fig2-reach.png
 fi
