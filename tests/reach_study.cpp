@@ -1,6 +1,6 @@
 // reach_study: the tables of docs/reach.md. Reach (and, at the bar's condition, PBVS, C and Ki) over seeds
 // FIRST..FIRST+N-1 in each condition of noise, odometry scale error, hand-eye error and measurement, from the paper's
-// initial pose with pose depth and 1500 iterations:
+// initial pose with pose depth and 1500 iterations (at the bar's condition also the candidates of makeCandidate()):
 //   - converged count with its 95 % Wilson interval, median final errors and their efficiency (median / the
 //     Cramer-Rao bound of 1500 frames at the goal, information_bound.h);
 //   - the path (trajectory_metrics.h): median time to the goal, path length, largest excursion from the straight
@@ -54,6 +54,38 @@ std::pair<double, double> poseError(const vpHomogeneousMatrix &est, const vpHomo
           vpMath::deg(std::sqrt(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]))};
 }
 
+// The controllers of hvs::makeController(), and the candidates the default Reach was chosen against (reach.h):
+//   Reach/previous   the first Reach: over the circumcentre at the goal's depth, 0.01 m/s, 1 deg/s, gain 0.5, the
+//                    loop filter's random walk (1e-5 m, 5e-5 rad), started from the first frame;
+//   Reach/goal-depth the default but for the waypoint: over the circumcentre, at the goal's depth (0.5 m);
+//   Reach/walk       the default but with the loop filter's random walk;
+//   Reach/one-frame  the default but started from the first frame (rest_frames 1).
+std::unique_ptr<hvs::Controller> makeCandidate(const std::string &name, const hvs::Scenario &sc)
+{
+  hvs::ReachParams p;
+  if (name == "Reach/previous") {
+    p.waypoint_fraction = 1.0;
+    p.waypoint_depth = 0.0;
+    p.max_speed = 0.01;
+    p.max_rot_deg = 1.0;
+    p.lambda = 0.5;
+    p.process_noise_t = 1e-5;
+    p.process_noise_r = 5e-5;
+    p.rest_frames = 1;
+  } else if (name == "Reach/goal-depth") {
+    p.waypoint_fraction = 1.0;
+    p.waypoint_depth = 0.0;
+  } else if (name == "Reach/walk") {
+    p.process_noise_t = 1e-5;
+    p.process_noise_r = 5e-5;
+  } else if (name == "Reach/one-frame") {
+    p.rest_frames = 1;
+  } else {
+    return hvs::makeController(name, sc);
+  }
+  return std::make_unique<hvs::ReachController>(sc, p, name);
+}
+
 std::string g4(double x)
 {
   if (std::isnan(x))
@@ -72,7 +104,12 @@ int main(int argc, char **argv)
   const std::string only = argc > 3 ? argv[3] : "";
   using M = hvs::MeasurementMode;
   const std::vector<Condition> conditions{
-      {"bar", 0.1, 0.005, 0.0, M::Gaussian, {"Reach", "PBVS", "C", "Ki"}},
+      {"bar",
+       0.1,
+       0.005,
+       0.0,
+       M::Gaussian,
+       {"Reach", "PBVS", "Reach/previous", "Reach/goal-depth", "Reach/walk", "Reach/one-frame", "C", "Ki"}},
       {"noise-free", 0.0, 0.0, 0.0, M::Gaussian, {"Reach"}},
       {"noise-free-odo", 0.0, 0.005, 0.0, M::Gaussian, {"Reach"}},
       {"odo0", 0.1, 0.0, 0.0, M::Gaussian, {"Reach"}},
@@ -111,7 +148,7 @@ int main(int argc, char **argv)
           bound_t = b.t_mm;
           bound_r = b.r_deg;
         }
-        const std::unique_ptr<hvs::Controller> ctl = hvs::makeController(name, sc);
+        const std::unique_ptr<hvs::Controller> ctl = makeCandidate(name, sc);
         auto *reach = dynamic_cast<hvs::ReachController *>(ctl.get());
         hvs::TrajectoryMetrics metrics(sc.desired_pose.matrix(), sc.servo.sampling_time);
         vpHomogeneousMatrix last;
