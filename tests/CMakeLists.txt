@@ -38,6 +38,8 @@ target_link_libraries(bound_study PRIVATE halleyvs::halleyvs halleyvs_warnings)
 # Reach against the paper's laws over seeds and conditions, for docs/reach.md (a study, not a test).
 add_executable(reach_study reach_study.cpp)
 target_link_libraries(reach_study PRIVATE halleyvs::halleyvs halleyvs_warnings)
+add_executable(waypoint_study waypoint_study.cpp)
+target_link_libraries(waypoint_study PRIVATE halleyvs::halleyvs halleyvs_warnings)
 
 # Closed-loop study of the pose estimators (a program, not a ctest); options in the header of pose_study.cpp.
 add_executable(pose_study pose_study.cpp)
