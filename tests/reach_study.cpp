@@ -6,8 +6,8 @@
 //   - the path (trajectory_metrics.h): median time to the goal, path length, largest excursion from the straight
 //     path, peak image error; largest peak speeds;
 //   - every run that did not converge: its status, final errors, Reach's stage and its filter's own error at the
-//     end of the dwell and at the end (estimate against the true pose), to tell a filter that was wrong from a
-//     controller that did not get there.
+//     start (after the frames at rest), at the end of the dwell and at the end (estimate against the true pose), to
+//     tell a filter that was wrong from a controller that did not get there.
 //   reach_study [SEEDS [FIRST [CONDITIONS]]]   (default 50 1 all; CONDITIONS: comma-separated names of the table)
 #include <algorithm>
 #include <cmath>
@@ -116,8 +116,8 @@ int main(int argc, char **argv)
       {"odo2", 0.1, 0.02, 0.0, M::Gaussian, {"Reach"}},
       {"he0.5", 0.1, 0.005, 0.5, M::Gaussian, {"Reach"}},
       {"odo2-he0.5", 0.1, 0.02, 0.5, M::Gaussian, {"Reach"}},
-      {"0.25px", 0.25, 0.005, 0.0, M::Gaussian, {"Reach"}},
-      {"0.5px", 0.5, 0.005, 0.0, M::Gaussian, {"Reach"}},
+      {"0.25px", 0.25, 0.005, 0.0, M::Gaussian, {"Reach", "Reach/one-frame"}},
+      {"0.5px", 0.5, 0.005, 0.0, M::Gaussian, {"Reach", "Reach/one-frame"}},
       {"image", 0.1, 0.005, 0.0, M::Image, {"Reach", "C"}},
   };
   std::printf("seeds %u..%u; paper's initial pose, pose depth, 1500 iterations\n\n", first, first + seeds - 1);
@@ -152,12 +152,14 @@ int main(int argc, char **argv)
         auto *reach = dynamic_cast<hvs::ReachController *>(ctl.get());
         hvs::TrajectoryMetrics metrics(sc.desired_pose.matrix(), sc.servo.sampling_time);
         vpHomogeneousMatrix last;
-        std::pair<double, double> dwell_err{NAN, NAN};
+        std::pair<double, double> start_err{NAN, NAN}, dwell_err{NAN, NAN};
         int stage = reach ? reach->stage() : 0;
         const hvs::RunSummary s = hvs::runServo(sc, *ctl, {}, [&](const hvs::IterationRow &row) {
           metrics.push(row);
           last = row.cMo;
           if (reach) {
+            if (stage == 0 && reach->stage() != 0) // the first estimate, from the frames at rest
+              start_err = poseError(reach->estimate(), row.cMo);
             if (stage == 2 && reach->stage() == 3) // the estimate that carries the waypoint's knowledge back
               dwell_err = poseError(reach->estimate(), row.cMo);
             stage = reach->stage();
@@ -179,10 +181,11 @@ int main(int argc, char **argv)
                    << g4(s.t_err_mm) << " / " << g4(s.r_err_deg);
           if (reach) {
             const auto end_err = poseError(reach->estimate(), last);
-            failures << " | " << reach->stage() << " | " << g4(dwell_err.first) << " / " << g4(dwell_err.second)
-                     << " | " << g4(end_err.first) << " / " << g4(end_err.second);
+            failures << " | " << reach->stage() << " | " << g4(start_err.first) << " / " << g4(start_err.second)
+                     << " | " << g4(dwell_err.first) << " / " << g4(dwell_err.second) << " | " << g4(end_err.first)
+                     << " / " << g4(end_err.second);
           } else {
-            failures << " | - | - | -";
+            failures << " | - | - | - | -";
           }
           failures << " | " << (s.reason.empty() ? "-" : s.reason) << " |\n";
         }
@@ -202,9 +205,9 @@ int main(int argc, char **argv)
     }
   }
   std::printf("\nRuns that did not converge (Reach: its stage at the end, its filter's error t / r (mm / deg) when it "
-              "left the waypoint and at the end):\n\n");
-  std::printf("| condition | controller | seed | status | final t / r | stage | filter at the waypoint | filter at the "
-              "end | reason |\n|---|---|---|---|---|---|---|---|---|\n%s",
+              "started, when it left the waypoint and at the end):\n\n");
+  std::printf("| condition | controller | seed | status | final t / r | stage | filter at the start | filter at the "
+              "waypoint | filter at the end | reason |\n|---|---|---|---|---|---|---|---|---|---|\n%s",
               failures.str().c_str());
   return 0;
 }
