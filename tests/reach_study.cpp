@@ -114,6 +114,7 @@ int main(int argc, char **argv)
       {"noise-free-odo", 0.0, 0.005, 0.0, M::Gaussian, {"Reach"}},
       {"odo0", 0.1, 0.0, 0.0, M::Gaussian, {"Reach"}},
       {"odo2", 0.1, 0.02, 0.0, M::Gaussian, {"Reach"}},
+      {"odo0-he0.5", 0.1, 0.0, 0.5, M::Gaussian, {"Reach"}},
       {"he0.5", 0.1, 0.005, 0.5, M::Gaussian, {"Reach"}},
       {"odo2-he0.5", 0.1, 0.02, 0.5, M::Gaussian, {"Reach"}},
       {"0.25px", 0.25, 0.005, 0.0, M::Gaussian, {"Reach", "Reach/one-frame"}},
