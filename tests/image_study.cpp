@@ -1,6 +1,8 @@
 // Study of the image sensor (a program, not a ctest): the tracked centroid's noise against the intensity noise, and
-// its perspective bias against the closed form, at the paper's desired and initial poses.
-//   build/tests/image_study [FRAMES]        (default 1000 frames per row)
+// its perspective bias against the closed form, at the paper's desired and initial poses; with LOSS_RUNS > 0, how
+// often vpDot2 loses a dot with the camera at rest at the goal and at Reach's waypoint (reach.h), LOSS_RUNS runs of
+// 1500 frames each (noise seeds 100, 101, ...).
+//   build/tests/image_study [FRAMES [LOSS_RUNS]]        (default 1000 frames per row, 0)
 #include <cmath>
 #include <cstdlib>
 #include <iomanip>
@@ -8,6 +10,7 @@
 
 #include <halleyvs/circle_target.h>
 #include <halleyvs/image_dot_sensor.h>
+#include <halleyvs/reach.h>
 #include <halleyvs/simulation.h>
 
 namespace {
@@ -52,6 +55,7 @@ Stats measure(const hvs::Scenario &sc, const vpHomogeneousMatrix &cMo, int frame
 int main(int argc, char **argv)
 {
   const int frames = argc > 1 ? std::atoi(argv[1]) : 1000;
+  const int loss_runs = argc > 2 ? std::atoi(argv[2]) : 0;
   hvs::Scenario sc;
   sc.measurement = hvs::MeasurementMode::Image;
   std::cout << std::setprecision(4);
@@ -81,6 +85,24 @@ int main(int argc, char **argv)
       std::cout << name << "," << i + 1 << "," << (e[0] - s0[2 * i]) * 800 << "," << (e[1] - s0[2 * i + 1]) * 800 << ","
                 << noisy.bias[2 * i] << "," << noisy.bias[2 * i + 1] << "," << free.bias[2 * i] << ","
                 << free.bias[2 * i + 1] << "\n";
+    }
+  }
+  if (loss_runs > 0) {
+    std::cout << "\nvpDot2 losses at rest, " << loss_runs << " runs of 1500 frames (intensity_sigma "
+              << sc.image.intensity_sigma << ")\npose,runs_that_lost_a_dot,runs,frames_tracked\n";
+    const hvs::ReachController reach(sc);
+    for (const auto &[name, cMo] :
+         {std::pair{"goal", sc.desired_pose.matrix()}, std::pair{"Reach's waypoint", reach.waypoint()}}) {
+      int lost = 0;
+      long tracked = 0;
+      for (int r = 0; r < loss_runs; ++r) {
+        hvs::Scenario s = sc;
+        s.noise.seed = 100 + static_cast<unsigned int>(r);
+        const Stats st = measure(s, cMo, 1500);
+        lost += st.lost_at >= 0 ? 1 : 0;
+        tracked += st.lost_at >= 0 ? st.lost_at : 1500;
+      }
+      std::cout << name << "," << lost << "," << loss_runs << "," << tracked << "\n";
     }
   }
   return 0;
