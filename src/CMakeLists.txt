@@ -25,6 +25,7 @@ add_library(halleyvs
   controllers/reach.cpp
   controllers/controllers.cpp
   information_bound.cpp
+  teach_by_showing.cpp
   scenario.cpp
   targets/target.cpp
   targets/point_target.cpp

@@ -29,10 +29,15 @@ halleyvs_add_test(test_information_bound test_information_bound.cpp)
 halleyvs_add_test(test_reach test_reach.cpp)
 halleyvs_add_test(test_image_sensor test_image_sensor.cpp)
 halleyvs_add_test(test_servo test_servo.cpp)
+halleyvs_add_test(test_teach_by_showing test_teach_by_showing.cpp)
 
 # The Cramer-Rao bound at the goal, for docs/reach.md (a study, not a test).
 add_executable(bound_study bound_study.cpp)
 target_link_libraries(bound_study PRIVATE halleyvs::halleyvs halleyvs_warnings)
+
+# How precisely s* taught from N frames defines the singular goal, for docs/teach-by-showing.md (a study, not a test).
+add_executable(sstar_study sstar_study.cpp)
+target_link_libraries(sstar_study PRIVATE halleyvs::halleyvs Eigen3::Eigen halleyvs_warnings)
 
 # Closed-loop study of the pose estimators (a program, not a ctest); options in the header of pose_study.cpp.
 add_executable(pose_study pose_study.cpp)

@@ -33,4 +33,5 @@
 #include <halleyvs/simulation.h>
 #include <halleyvs/sweep.h>
 #include <halleyvs/target.h>
+#include <halleyvs/teach_by_showing.h>
 #include <halleyvs/version.h>
