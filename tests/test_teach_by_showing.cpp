@@ -106,12 +106,13 @@ TEST(TeachByShowing, BestFitFollowsTheClosedForm)
       zero[j] += (a < 0.1 ? 1.0 : 0.0) / M;
     }
   }
+  if (M < 100)
+    return; // HVS_PROPERTY_COUNT below 100: the per-draw bound only (a few draws reach neither the worst cases nor
+            // the statistics below)
   EXPECT_LT(worst_leading[1], std::pow(100.0, -0.25) * worst_leading[0])
       << "N = 100: " << worst_leading[0] << " c, N = 10000: " << worst_leading[1] << " c";
-  if (M >= 100) { // a few draws may not reach the worst cases
-    EXPECT_LT(3.0 * worst_next[0], worst_leading[0])
-        << "next order " << worst_next[0] << " c, leading " << worst_leading[0] << " c";
-  }
+  EXPECT_LT(3.0 * worst_next[0], worst_leading[0])
+      << "next order " << worst_next[0] << " c, leading " << worst_leading[0] << " c";
   const double c_ratio = hvs::teachingAlphaScale(g.amb, sigma, 100) / hvs::teachingAlphaScale(g.amb, sigma, 10000);
   EXPECT_NEAR(c_ratio, std::pow(100.0, 0.25), 1e-12);
   const double ratio = mean_alpha[0] / mean_alpha[1] * c_ratio; // mean |alpha| at N = 100 over that at N = 10000
@@ -122,8 +123,9 @@ TEST(TeachByShowing, BestFitFollowsTheClosedForm)
   }
 }
 
-// The law's constants against a Monte Carlo of |alpha| / c = sqrt(max(0, z)) (200000 draws: the mean to 0.1 % of
-// its sd, the quantiles to about 0.005).
+// The law's constants against a Monte Carlo of |alpha| / c = sqrt(max(0, z)), 200000 draws. 4 standard errors: of the
+// mean 4 x 0.48 / sqrt(M) = 0.0043; of the RMS about 0.004; of the quantiles sqrt(p (1 - p) / M) / f(q) x 4, largest
+// at p = 0.6 (density f = 0.389): 0.0113, so 0.012 is allowed.
 TEST(TeachByShowing, LawConstantsMatchTheirDefinition)
 {
   std::mt19937_64 rng(5);
@@ -144,7 +146,7 @@ TEST(TeachByShowing, LawConstantsMatchTheirDefinition)
   EXPECT_EQ(hvs::teachingAlphaQuantile(0.5), 0.0);
   EXPECT_EQ(hvs::teachingAlphaQuantile(0.25), 0.0);
   for (double p : {0.6, 0.75, 0.95})
-    EXPECT_NEAR(a[static_cast<std::size_t>(p * M)], hvs::teachingAlphaQuantile(p), 0.005) << "p " << p;
+    EXPECT_NEAR(a[static_cast<std::size_t>(p * M)], hvs::teachingAlphaQuantile(p), 0.012) << "p " << p;
 }
 
 TEST(TeachByShowing, BadInputIsNamed)
