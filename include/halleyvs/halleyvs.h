@@ -33,5 +33,6 @@
 #include <halleyvs/simulation.h>
 #include <halleyvs/sweep.h>
 #include <halleyvs/target.h>
+#include <halleyvs/teach_by_showing.h>
 #include <halleyvs/trajectory_metrics.h>
 #include <halleyvs/version.h>
