@@ -129,7 +129,7 @@ struct IterationRow {
   /// RMS over the k features of e_i times featurePixelScales()[i]: in pixels, the image displacement each
   /// error stands for (points: x * px, y * py; ellipse: centre likewise, moments as contour displacement)
   double e_px = 0.0;
-  vpHomogeneousMatrix cMo;    ///< the true pose at this iteration (for the path metrics; not a CSV column)
+  vpHomogeneousMatrix cMo; ///< the true pose at this iteration (for the path metrics; not a CSV column)
 };
 
 /// How a run went.
