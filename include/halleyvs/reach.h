@@ -60,11 +60,11 @@ struct ReachParams {
   double arrive_mm = 0.5;        ///< the waypoint is reached when the estimate is within this (mm, and deg / 10)
   double max_speed = 0.03;       ///< largest translation speed commanded (m/s), > 0
   double max_rot_deg = 2.0;      ///< largest rotation speed commanded (deg/s), > 0
-  /// The filter's random walk per step (m, rad; see pose_estimator.h). The robot does not move when it is not
-  /// commanded to, so these are far below the loop's PoseFilterDepth (1e-5 m, 5e-5 rad): at rest the filter keeps
-  /// averaging frames instead of forgetting them.
-  double process_noise_t = 1e-7;
-  double process_noise_r = 1e-7;
+  // The filter's random walk per step (see pose_estimator.h). The robot does not move when it is not commanded to,
+  // so these are far below the loop's PoseFilterDepth (1e-5 m, 5e-5 rad): at rest the filter keeps averaging frames
+  // instead of forgetting them.
+  double process_noise_t = 1e-7;   ///< translation random walk per step (m)
+  double process_noise_r = 1e-7;   ///< rotation random walk per step (rad)
   double process_noise_rel = 0.01; ///< the filter's execution error per step, relative to the commanded motion
 };
 

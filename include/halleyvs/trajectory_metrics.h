@@ -25,14 +25,14 @@ namespace hvs {
 
 /// The metrics of the file comment.
 struct Trajectory {
-  double time_to_goal_s = -1.0;
-  double path_mm = 0.0;
-  double rotation_deg = 0.0;
-  double straight_mm = 0.0;
-  double excursion_mm = 0.0;
-  double peak_e_px = 0.0;
-  double mean_e_px = 0.0;
-  unsigned int rows = 0;
+  double time_to_goal_s = -1.0; ///< from when the tolerances hold to the end (s); < 0 if the last row is out
+  double path_mm = 0.0;         ///< length of the optical centre's path (mm)
+  double rotation_deg = 0.0;    ///< sum of the rotation angles between rows (deg)
+  double straight_mm = 0.0;     ///< distance from the first optical centre to the desired one (mm)
+  double excursion_mm = 0.0;    ///< largest distance of the optical centre from the straight segment (mm)
+  double peak_e_px = 0.0;       ///< largest RMS image error of a row (px)
+  double mean_e_px = 0.0;       ///< mean RMS image error over the rows (px)
+  unsigned int rows = 0;        ///< rows pushed
 };
 
 /// Accumulates the metrics of one run, row by row (a RowCallback can push into it).
