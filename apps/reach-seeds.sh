@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The 20-seed table of docs/reach.md: hvs-servo over seeds 1..N for one law, every other option passed through;
-# prints one line per seed and the summary (converged count, median final errors, peak speeds, efficiency
-# against the Cramer-Rao bound of tests/bound_study when given with --bound T_MM,R_DEG).
+# prints one line per seed and the summary (converged count with its 95 % Wilson interval, median final errors,
+# peak speeds, efficiency against the Cramer-Rao bound of tests/bound_study when given with --bound T_MM,R_DEG).
 #   [FIRST_SEED=1] apps/reach-seeds.sh BUILD_DIR LAW SEEDS [--bound T_MM,R_DEG] [hvs-servo options...]
 # Writes nothing (hvs-servo runs without --output).
 set -euo pipefail
@@ -19,6 +19,7 @@ done | awk -v law="$law" -v bound="$bound" '
   function median(a, n,   i, j, x) {for (i=2;i<=n;++i) {x=a[i]; for (j=i-1;j>=1 && a[j]>x;--j) a[j+1]=a[j]; a[j+1]=x}
                                     return n%2 ? a[(n+1)/2] : (a[n/2]+a[n/2+1])/2}
   END {mt=median(t, n); mr=median(r, n);
-       printf "%s: converged %d/%d, median t_err %.4g mm, r_err %.4g deg, peak |v| %.4g m/s, |w| %.4g deg/s", law, c, n, mt, mr, pv, pw
+       z=1.959963984540054; p=c/n; d=1+z*z/n; m=(p+z*z/(2*n))/d; h=z*sqrt(p*(1-p)/n+z*z/(4*n*n))/d
+       printf "%s: converged %d/%d [%.2f, %.2f] (95 %% Wilson), median t_err %.4g mm, r_err %.4g deg, peak |v| %.4g m/s, |w| %.4g deg/s", law, c, n, m-h, m+h, mt, mr, pv, pw
        if (bound != "") {split(bound, b, ","); printf ", efficiency %.3g (t), %.3g (r)", mt/b[1], mr/b[2]}
        printf "\n"}'

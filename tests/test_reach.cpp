@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -153,4 +154,56 @@ TEST(Reach, MakeControllerBuildsLawsAndReach)
   } catch (const hvs::Exception &e) {
     EXPECT_NE(e.getStringMessage().find("unknown controller 'X' (expected D, C,"), std::string::npos);
   }
+}
+
+// Reach reads only the measured points, never the depths or the interaction matrices the loop puts in ServoState
+// (which come from the true pose with depth "true"): with true, desired and pose depth its twists are bit for bit the
+// same, through the rest, the way to the waypoint and the dwell.
+TEST(Reach, TwistsDoNotDependOnTheDepthMode)
+{
+  std::vector<std::vector<std::array<double, 6>>> twists;
+  for (const hvs::DepthMode d : {hvs::DepthMode::True, hvs::DepthMode::Desired, hvs::DepthMode::Pose}) {
+    hvs::Scenario sc;
+    sc.depth = d;
+    sc.servo.iterations = 400;
+    sc.robot.odometry.scale_error = 0.005;
+    hvs::ReachController reach(sc);
+    twists.emplace_back();
+    hvs::runServo(sc, reach, {}, [&](const hvs::IterationRow &r) { twists.back().push_back(r.v); });
+  }
+  ASSERT_EQ(twists[0].size(), 400u);
+  EXPECT_EQ(twists[0], twists[1]);
+  EXPECT_EQ(twists[0], twists[2]);
+}
+
+// Bad parameters are refused with the parameter and its value named; PBVS has no waypoint.
+TEST(Reach, BadParametersAreNamed)
+{
+  const hvs::Scenario sc;
+  const auto message = [&](auto change) {
+    hvs::ReachParams p;
+    change(p);
+    try {
+      hvs::ReachController c(sc, p);
+    } catch (const hvs::Exception &e) {
+      return e.getStringMessage();
+    }
+    return std::string("no exception");
+  };
+  EXPECT_EQ(message([](hvs::ReachParams &p) { p.rest_frames = 0; }),
+            "hvs::ReachController: rest_frames must be >= 1, got 0");
+  EXPECT_EQ(message([](hvs::ReachParams &p) { p.arrive_mm = 0.0; }),
+            "hvs::ReachController: arrive_mm must be finite and > 0, got 0");
+  EXPECT_EQ(message([](hvs::ReachParams &p) { p.max_speed = -1.0; }),
+            "hvs::ReachController: lambda, max_speed and max_rot_deg must be > 0, got 1, -1, 2");
+  EXPECT_EQ(message([](hvs::ReachParams &p) { p.waypoint_depth = -0.1; }),
+            "hvs::ReachController: waypoint_fraction must be finite and waypoint_depth finite and >= 0, got "
+            "0.6666666667, -0.1");
+  // 1 cm from the plane the triangle of 6 cm legs does not fit in the image.
+  EXPECT_NE(message([](hvs::ReachParams &p) { p.waypoint_depth = 0.01; }).find("is outside the image"),
+            std::string::npos);
+  const auto pbvs = hvs::makeController("PBVS", sc);
+  const auto *r = dynamic_cast<const hvs::ReachController *>(pbvs.get());
+  ASSERT_NE(r, nullptr);
+  EXPECT_EQ(r->waypoint(), sc.desired_pose.matrix());
 }

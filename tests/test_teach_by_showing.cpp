@@ -124,7 +124,8 @@ TEST(TeachByShowing, BestFitFollowsTheClosedForm)
 }
 
 // The law's constants against a Monte Carlo of |alpha| / c = sqrt(max(0, z)), 200000 draws. 4 standard errors: of the
-// mean 4 x 0.48 / sqrt(M) = 0.0043; of the RMS about 0.004; of the quantiles sqrt(p (1 - p) / M) / f(q) x 4, largest
+// mean 4 x 0.48 / sqrt(M) = 0.0043; of the RMS 4 sqrt(var(max(0, z)^2) / M) / (2 RMS), var = 1/2 - 1/(2 pi):
+// 0.0041; of the quantiles sqrt(p (1 - p) / M) / f(q) x 4, largest
 // at p = 0.6 (density f = 0.389): 0.0113, so 0.012 is allowed.
 TEST(TeachByShowing, LawConstantsMatchTheirDefinition)
 {
@@ -140,7 +141,8 @@ TEST(TeachByShowing, LawConstantsMatchTheirDefinition)
   }
   std::sort(a.begin(), a.end());
   EXPECT_NEAR(sum / M, hvs::teachingAlphaMean(), 4.0 * 0.48 / std::sqrt(M));
-  EXPECT_NEAR(std::sqrt(sum2 / M), hvs::teachingAlphaRms(), 0.005);
+  const double rms_se = std::sqrt((0.5 - 1.0 / (4.0 * std::acos(0.0))) / M) / (2.0 * hvs::teachingAlphaRms());
+  EXPECT_NEAR(std::sqrt(sum2 / M), hvs::teachingAlphaRms(), 4.0 * rms_se);
   EXPECT_NEAR(hvs::teachingAlphaMean(), 0.4111, 5e-5);
   EXPECT_NEAR(hvs::teachingAlphaRms(), 0.6316, 5e-5);
   EXPECT_EQ(hvs::teachingAlphaQuantile(0.5), 0.0);

@@ -35,7 +35,8 @@ hvs::IterationRow row(unsigned int it, const vpHomogeneousMatrix &cMo, double t_
 } // namespace
 
 // The optical centre goes from (0.1, 0, -0.5) up 0.05 m, across 0.1 m to x = 0, down to the goal (0, 0, -0.5):
-// path 0.2 m, straight 0.1 m, excursion 0.05 m; the tolerances hold from row 3 (the last two rows) on.
+// path 0.2 m, straight 0.1 m, excursion 0.05 m; the tolerances hold from row 4 (the last row) on: row 2 is within
+// them, row 3 is not.
 TEST(TrajectoryMetrics, SquareDetourClosedForm)
 {
   const vpHomogeneousMatrix cdMo = poseAt(0.0, 0.0, -0.5);

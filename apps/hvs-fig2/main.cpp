@@ -1,7 +1,7 @@
 // hvs-fig2: the paper's Fig. 2. Runs D, C, M, K, Ki (fig2.png) and G, N, Ks (fig2-extra.png) on a scenario,
 // writes one CSV per law, summary.csv, the initial and desired camera images, and plots with matplotlib.
-// With --seeds N, also N seeds x 12 laws x 3 depth modes (2 for a circle target, which has no pose filter):
-// seeds.csv and seeds-summary.csv. --damping (servo.damping) sets mu of the damped laws DLS, LM, KDLS, KiDLS.
+// With --seeds N, also N seeds x the laws (default: all 12) x 3 depth modes (2 for a circle target, which has no pose
+// filter): seeds.csv and seeds-summary.csv. --damping (servo.damping) sets mu of the damped laws DLS, LM, KDLS, KiDLS.
 // --laws L1,L2,... runs those controllers (hvs::makeController(), one object per run: Reach and PBVS keep state)
 // instead, in the figure (one figure, fig2.png, one column per law in that order) and in the seeds table.
 // Progress on stderr (a line redrawn on a terminal, a plain line every 5 s otherwise; --quiet: none).

@@ -7,9 +7,10 @@
  * pose filter (ThreePointPoseEstimator, pose_estimator.h), fed only with the measured image points (ServoState::s)
  * and the twists it commanded, and it goes through a waypoint where the image sees every direction:
  *
- *   0. at rest for `rest_frames` iterations: the filter starts from the mean of these frames (from a single frame
- *      at 0.25 px the first pose picked the wrong one of the two nearly equal P3P roots, 75 mm and 8.6 deg away, in
- *      3 of 50 runs; docs/reach.md);
+ *   0. at rest for `rest_frames` iterations of the servo (not the loop's servo.rest_frames, whose frames go to
+ *      the loop's depth source and never to a controller): the filter starts from the mean of these frames (from a
+ * single frame at 0.25 px the first pose picked the wrong one of the two nearly equal P3P roots, 75 mm and 8.6 deg
+ * away, in 3 of 50 runs; docs/reach.md);
  *   1. to the waypoint: the desired pose cdMo, its optical centre moved parallel to the target plane by
  *      `waypoint_fraction` of the way to the point above the circumcentre of the first three target points (the
  *      axis of the danger cylinder), then along the plane's normal to `waypoint_depth` from the plane;
@@ -20,15 +21,16 @@
  *
  * The default waypoint (2/3 of the way, 0.3 m from the plane: 28 mm aside and 0.2 m nearer than the goal) is the
  * pose that minimises the predicted error along the goal's null twist, sqrt(CRB at the waypoint over 500 frames,
- * transported to the goal + (0.5 % odometry error of the trip back)^2), over a 2.5 cm grid of translations whose
- * image error stays below 45 px RMS (the loop calls a run whose image error exceeds 50 px and 10 times the initial
- * one diverged): 0.034 deg, against 0.063 deg over the circumcentre at the goal's depth (docs/reach.md).
+ * transported to the goal + (0.5 % odometry error of the trip back)^2), over a grid of translations (1 cm across, 2.5
+ * cm along the optical axis) whose image error stays below 45 px RMS (the loop calls a run whose image error exceeds 50
+ * px and 10 times the initial one diverged): 0.034 deg, against 0.063 deg over the circumcentre at the goal's depth
+ * (docs/reach.md).
  *
  * Each stage is pose-based: v = lambda log(cMo_est cgMo^-1) (the camera twist that moves the estimated camera onto
  * the goal cgMo of the stage along the geodesic), scaled as a whole so that |v| <= max_speed and |w| <= max_rot,
  * then saturated by the scenario's limits as the robot will (vpRobot::saturateVelocities). The filter is predicted
  * with that twist (the commanded one; the robot's odometry error is unknown to it). waypoint_fraction = 0 gives the
- * plain candidate "pose-based control driven by the filter" (no waypoint).
+ * plain candidate "pose-based control driven by the filter" (no waypoint) when waypoint_depth is 0 too.
  *
  * What it reads: s (measured), the target model, the desired pose (as the pose that produces s*), the scenario's
  * image noise, sampling time and saturation. Never the true pose, nor the applied twist.
@@ -53,7 +55,7 @@ class ThreePointPoseEstimator;
 /// Parameters of ReachController.
 struct ReachParams {
   double lambda = 1.0;                  ///< gain of each pose-based stage (1/s), > 0
-  double waypoint_fraction = 2.0 / 3.0; ///< 0: no waypoint; 1: the optical centre over the circumcentre
+  double waypoint_fraction = 2.0 / 3.0; ///< 1: the optical centre over the circumcentre; 0 with depth 0: none
   double waypoint_depth = 0.3;   ///< distance of the waypoint's optical centre to the target plane (m); 0: the goal's
   unsigned int rest_frames = 25; ///< iterations at rest at the start (>= 1): the filter starts from their mean
   unsigned int dwell = 500;      ///< iterations at the waypoint once reached
@@ -78,7 +80,7 @@ public:
   LawResult step(const ServoState &state) override;
   bool usesHessians() const override { return false; }
   std::string name() const override { return name_; }
-  /// The waypoint pose cMo (the desired pose when waypoint_fraction is 0).
+  /// The waypoint pose cMo (the desired pose when waypoint_fraction and waypoint_depth are 0: no waypoint).
   const vpHomogeneousMatrix &waypoint() const { return cwMo_; }
   /// The stage: 0 at rest, 1 to the waypoint, 2 dwelling, 3 to the goal.
   int stage() const { return stage_; }

@@ -25,7 +25,7 @@ namespace hvs {
 
 /// The metrics of the file comment.
 struct Trajectory {
-  double time_to_goal_s = -1.0; ///< from when the tolerances hold to the end (s); < 0 if the last row is out
+  double time_to_goal_s = -1.0; ///< time of the first row from which the tolerances hold to the end (s, from row 0)
   double path_mm = 0.0;         ///< length of the optical centre's path (mm)
   double rotation_deg = 0.0;    ///< sum of the rotation angles between rows (deg)
   double straight_mm = 0.0;     ///< distance from the first optical centre to the desired one (mm)

@@ -35,9 +35,11 @@ std::vector<std::string> controllerNames()
 std::unique_ptr<Controller> makeController(const std::string &name, const Scenario &sc)
 {
   if (name == "Reach" || name == "PBVS") {
-    ReachParams p; // its own gains (reach.h): the scenario's lambda is the image-based laws'
-    if (name == "PBVS")
+    ReachParams p;        // its own gains (reach.h): the scenario's lambda is the image-based laws'
+    if (name == "PBVS") { // no waypoint
       p.waypoint_fraction = 0.0;
+      p.waypoint_depth = 0.0;
+    }
     return std::make_unique<ReachController>(sc, p, name);
   }
   for (const std::string &n : lawNames())

@@ -59,6 +59,9 @@ ReachController::ReachController(const Scenario &sc, const ReachParams &p, std::
     throw Exception(vpException::badValue, "hvs::ReachController: lambda, max_speed and max_rot_deg must be > 0, got " +
                                                formatNumber(p.lambda) + ", " + formatNumber(p.max_speed) + ", " +
                                                formatNumber(p.max_rot_deg));
+  if (!positive(p.arrive_mm))
+    throw Exception(vpException::badValue,
+                    "hvs::ReachController: arrive_mm must be finite and > 0, got " + formatNumber(p.arrive_mm));
   if (p.rest_frames == 0)
     throw Exception(vpException::badValue, "hvs::ReachController: rest_frames must be >= 1, got 0");
   if (!std::isfinite(p.waypoint_fraction) || !std::isfinite(p.waypoint_depth) || p.waypoint_depth < 0.0)
@@ -74,8 +77,22 @@ ReachController::ReachController(const Scenario &sc, const ReachParams &p, std::
   ep.process_noise_rel = p.process_noise_rel;
   ep.sigma_image = std::max(sc.noise.sigma_px, 0.01) / std::sqrt(sc.camera.px * sc.camera.py);
   filter_ = std::make_unique<ThreePointPoseEstimator>(target, ep);
-  cwMo_ = waypointOf(sc, p.waypoint_fraction, p.waypoint_depth);
-  stage_after_rest_ = p.waypoint_fraction == 0.0 ? 3 : 1;
+  const bool no_waypoint = p.waypoint_fraction == 0.0 && p.waypoint_depth == 0.0;
+  cwMo_ = no_waypoint ? cdMo_ : waypointOf(sc, p.waypoint_fraction, p.waypoint_depth);
+  stage_after_rest_ = no_waypoint ? 3 : 1;
+  for (std::size_t i = 0; i < target.size(); ++i) { // a waypoint the camera can servo on
+    vpPoint q = target[i];
+    q.track(cwMo_);
+    const double u = sc.camera.u0 + sc.camera.px * q.get_x(), v = sc.camera.v0 + sc.camera.py * q.get_y();
+    if (!(q.get_Z() > 0.0) || !(u >= 0.0 && u < sc.camera.width && v >= 0.0 && v < sc.camera.height))
+      throw Exception(
+          vpException::badValue,
+          "hvs::ReachController: waypoint_fraction " + formatNumber(p.waypoint_fraction) + ", waypoint_depth " +
+              formatNumber(p.waypoint_depth) + ": target point " + std::to_string(i + 1) + " is " +
+              (q.get_Z() > 0.0 ? "outside the image at (" + formatNumber(u) + ", " + formatNumber(v) + ") px"
+                               : "behind the camera (Z = " + formatNumber(q.get_Z()) + " m)") +
+              " at the waypoint");
+  }
   for (unsigned int i = 0; i < 3; ++i) {
     v_max_[i] = sc.saturation.max_translation;
     v_max_[i + 3] = vpMath::rad(sc.saturation.max_rotation_deg);
