@@ -23,6 +23,7 @@
 #include <halleyvs/exception.h>
 #include <halleyvs/numerical_features.h>
 #include <halleyvs/scenario.h>
+#include "exception_message.h"
 
 #include "property_count.h"
 
@@ -74,16 +75,6 @@ hvs::CircleSpec randomCircle(std::mt19937 &rng)
 double featureScale(const vpColVector &s, unsigned int i)
 {
   return i < 2 ? 1.0 : std::fabs(s[2]) + std::fabs(s[4]);
-}
-
-std::string errorOf(const std::function<void()> &f)
-{
-  try {
-    f();
-  } catch (const hvs::Exception &e) {
-    return e.getStringMessage();
-  }
-  return "";
 }
 
 // The fit of the exact contour points is the exact ellipse (both: the same conic, to rounding), and so is ViSP's.
@@ -222,28 +213,32 @@ TEST(EllipseFit, SmallestDepthIsThatOfTheCirclesPoints)
 
 TEST(EllipseFit, BadInputIsNamed)
 {
-  EXPECT_EQ(errorOf([] {
+  EXPECT_EQ(hvs_test::exceptionMessage([] {
               hvs::fitEllipseFeatures({{0, 0}, {1, 0}, {0, 1}, {1, 1}});
             }),
             "hvs::fitEllipseFeatures: needs at least 5 contour points, got 4");
-  EXPECT_EQ(errorOf([] {
+  EXPECT_EQ(hvs_test::exceptionMessage([] {
               hvs::fitEllipseFeatures({{0, 0}, {1, 0}, {0, 1}, {1, 1}, {NAN, 0.5}});
             }),
             "hvs::fitEllipseFeatures: point 4 = (nan, 0.5) is not finite");
-  const std::string same = errorOf([] { hvs::fitEllipseFeatures(XY(6, {0.1, 0.2})); });
+  const std::string same = hvs_test::exceptionMessage([] { hvs::fitEllipseFeatures(XY(6, {0.1, 0.2})); });
   EXPECT_EQ(same.rfind("hvs::fitEllipseFeatures: the 6 contour points coincide (RMS radius ", 0), 0u) << same;
   // Points on a hyperbola x y = 1: the best conic is that hyperbola.
   XY hyp;
   for (double x : {0.5, 1.0, 2.0, -0.5, -1.0, -2.0})
     hyp.push_back({x, 1.0 / x});
-  const std::string h = errorOf([&] { hvs::fitEllipseFeatures(hyp); });
+  const std::string h = hvs_test::exceptionMessage([&] { hvs::fitEllipseFeatures(hyp); });
   EXPECT_EQ(h.rfind("hvs::fitEllipseFeatures: the conic is not an ellipse (b^2 - 4ac = ", 0), 0u) << h;
   EXPECT_NE(h.find("(fitted to 6 contour points)"), std::string::npos) << h;
   // Collinear points: a line pair is not an ellipse either.
-  const std::string l = errorOf([] { hvs::fitEllipseFeatures({{0, 0}, {1, 1}, {2, 2}, {3, 3}, {4, 4}, {5, 5}}); });
+  const std::string l = hvs_test::exceptionMessage([] {
+    hvs::fitEllipseFeatures({{0, 0}, {1, 1}, {2, 2}, {3, 3}, {4, 4}, {5, 5}});
+  });
   EXPECT_EQ(l.rfind("hvs::fitEllipseFeatures: the conic is ", 0), 0u) << l;
   // The camera in the circle's plane: its image is a segment, not an ellipse.
-  const std::string p = errorOf([] { hvs::circleImageFeatures({0.0, 0.0, 0.5}, {1.0, 0.0, 0.0}, 0.05); });
+  const std::string p = hvs_test::exceptionMessage([] {
+    hvs::circleImageFeatures({0.0, 0.0, 0.5}, {1.0, 0.0, 0.0}, 0.05);
+  });
   EXPECT_EQ(p.rfind("hvs::circleImageFeatures: the conic is", 0), 0u) << p;
 }
 

@@ -19,6 +19,7 @@
 #include <halleyvs/information_bound.h>
 #include <halleyvs/pose_estimator.h>
 #include <halleyvs/scenario.h>
+#include "exception_message.h"
 
 namespace {
 
@@ -112,18 +113,10 @@ TEST(InformationBound, AtThePapersSingularGoal)
 
 TEST(InformationBound, BadInputIsNamed)
 {
-  auto msg = [](auto f) {
-    try {
-      f();
-    } catch (const hvs::Exception &e) {
-      return e.getStringMessage();
-    }
-    return std::string("no error");
-  };
-  EXPECT_EQ(msg([] { hvs::informationBound(vpMatrix(6, 5), 1e-4, 1); }),
+  EXPECT_EQ(hvs_test::exceptionMessage([] { hvs::informationBound(vpMatrix(6, 5), 1e-4, 1); }),
             "hvs::informationBound: L must be k x 6, got 6 x 5");
-  EXPECT_EQ(msg([] { hvs::informationBound(vpMatrix(6, 6), -1.0, 1); }),
+  EXPECT_EQ(hvs_test::exceptionMessage([] { hvs::informationBound(vpMatrix(6, 6), -1.0, 1); }),
             "hvs::informationBound: sigma must be a finite number > 0, got -1");
-  EXPECT_EQ(msg([] { hvs::informationBound(vpMatrix(6, 6), 1e-4, 0); }),
+  EXPECT_EQ(hvs_test::exceptionMessage([] { hvs::informationBound(vpMatrix(6, 6), 1e-4, 0); }),
             "hvs::informationBound: frames must be >= 1, got 0");
 }

@@ -15,6 +15,7 @@
 
 #include <halleyvs/exception.h>
 #include <halleyvs/pose_estimator.h>
+#include "exception_message.h"
 
 #include "pose_harness.h"
 
@@ -270,19 +271,6 @@ TEST(PoseFilter, NeesIsChiSquareAwayFromTheCylinder)
 
 // ---------------------------------------------------------------------------------------------
 // Error paths
-
-template <typename F> std::string messageOf(F &&f)
-{
-  try {
-    f();
-  } catch (const hvs::Exception &e) {
-    return e.getStringMessage();
-  }
-  return "(no exception)";
-}
-
-#define EXPECT_MESSAGE(call, text)                                                                                     \
-  EXPECT_NE(messageOf([&] { call; }).find(text), std::string::npos) << messageOf([&] { call; })
 
 TEST(PoseErrors, Construction)
 {

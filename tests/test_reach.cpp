@@ -11,6 +11,7 @@
 #include <halleyvs/exception.h>
 #include <halleyvs/reach.h>
 #include <halleyvs/simulation.h>
+#include "exception_message.h"
 
 namespace {
 
@@ -183,12 +184,7 @@ TEST(Reach, BadParametersAreNamed)
   const auto message = [&](auto change) {
     hvs::ReachParams p;
     change(p);
-    try {
-      hvs::ReachController c(sc, p);
-    } catch (const hvs::Exception &e) {
-      return e.getStringMessage();
-    }
-    return std::string("no exception");
+    return hvs_test::exceptionMessage([&] { hvs::ReachController c(sc, p); });
   };
   EXPECT_EQ(message([](hvs::ReachParams &p) { p.rest_frames = 0; }),
             "hvs::ReachController: rest_frames must be >= 1, got 0");

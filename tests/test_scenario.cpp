@@ -11,23 +11,15 @@
 #include <halleyvs/circle_target.h>
 #include <halleyvs/exception.h>
 #include <halleyvs/scenario.h>
+#include "exception_message.h"
 
 namespace {
 
 // The message of the hvs::Exception thrown by f, or "" if none.
-template <class F> std::string errorOf(F f)
-{
-  try {
-    f();
-  } catch (const hvs::Exception &e) {
-    return e.getStringMessage();
-  }
-  return "";
-}
 
 std::string parseError(const std::string &json)
 {
-  return errorOf([&] { hvs::parseScenario(json, "s.json"); });
+  return hvs_test::exceptionMessage([&] { hvs::parseScenario(json, "s.json"); });
 }
 
 void expectSame(const hvs::Scenario &a, const hvs::Scenario &b)
@@ -301,7 +293,7 @@ TEST(Scenario, EveryPointInsideTheImageAtBothPoses)
   s.camera.width = 417;
   EXPECT_NO_THROW(hvs::validateScenario(s));
   s.camera.width = 416;
-  const std::string msg = errorOf([&] { hvs::validateScenario(s); });
+  const std::string msg = hvs_test::exceptionMessage([&] { hvs::validateScenario(s); });
   EXPECT_EQ(msg.rfind("target.points[1]: outside the image at initial_pose (u = 416", 0), 0u) << msg;
   s = hvs::Scenario{};
   s.target = hvs::TargetKind::Circle;
@@ -311,22 +303,25 @@ TEST(Scenario, EveryPointInsideTheImageAtBothPoses)
   s.camera.height = 321; // the contour reaches v = 240 + 800 * 0.05 / 0.5 = 320 px
   EXPECT_NO_THROW(hvs::validateScenario(s));
   s.camera.height = 320;
-  EXPECT_NE(errorOf([&] { hvs::validateScenario(s); }).find("target.circle (contour point "), std::string::npos);
+  EXPECT_NE(hvs_test::exceptionMessage([&] { hvs::validateScenario(s); }).find("target.circle (contour point "),
+            std::string::npos);
 }
 
 TEST(Scenario, NonFiniteValuesAreRefused)
 {
   hvs::Scenario s;
   s.servo.lambda = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(errorOf([&] { hvs::validateScenario(s); }), "servo.lambda: must be a finite number > 0, got nan");
+  EXPECT_EQ(hvs_test::exceptionMessage([&] { hvs::validateScenario(s); }),
+            "servo.lambda: must be a finite number > 0, got nan");
   s = hvs::Scenario{};
   s.initial_pose.t[1] = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(errorOf([&] { hvs::validateScenario(s); }), "initial_pose.t[1]: must be a finite number, got inf");
+  EXPECT_EQ(hvs_test::exceptionMessage([&] { hvs::validateScenario(s); }),
+            "initial_pose.t[1]: must be a finite number, got inf");
 }
 
 TEST(Scenario, MissingFile)
 {
-  EXPECT_EQ(errorOf([] { hvs::loadScenario("/nonexistent/x.json"); }),
+  EXPECT_EQ(hvs_test::exceptionMessage([] { hvs::loadScenario("/nonexistent/x.json"); }),
             "/nonexistent/x.json: cannot read the scenario file");
 }
 
@@ -336,7 +331,7 @@ TEST(Scenario, OverridesNameTheOption)
     hvs::Scenario s;
     hvs::ScenarioOverrides o;
     set(o);
-    return errorOf([&] { hvs::applyOverrides(s, o); });
+    return hvs_test::exceptionMessage([&] { hvs::applyOverrides(s, o); });
   };
   EXPECT_EQ(bad([](auto &o) { o.lambda = -1; }), "--lambda: must be a finite number > 0, got -1");
   EXPECT_EQ(bad([](auto &o) { o.lambda1 = std::nan(""); }), "--lambda1: must be a finite number > 0, got nan");
@@ -351,7 +346,7 @@ TEST(Scenario, OverridesNameTheOption)
     hvs::Scenario c = hvs::loadScenario(HVS_DATA_DIR "/centered-circle.json");
     hvs::ScenarioOverrides o;
     o.depth = "pose";
-    EXPECT_EQ(errorOf([&] { hvs::applyOverrides(c, o); }),
+    EXPECT_EQ(hvs_test::exceptionMessage([&] { hvs::applyOverrides(c, o); }),
               "--depth: 'pose' needs a point target (the pose filter tracks three points); this scenario's target is "
               "a circle: use true or desired, got pose");
   }
@@ -392,7 +387,7 @@ TEST(Scenario, OdometryKeys)
   const hvs::Scenario back = hvs::parseScenario(hvs::scenarioToJson(s));
   EXPECT_EQ(back.robot.odometry.scale_error, 0.02);
   EXPECT_EQ(back.robot.odometry.hand_eye_deg, 0.5);
-  EXPECT_EQ(errorOf([] { hvs::parseScenario(R"({"robot": {"odometry": {"scale": 1}}})"); }),
+  EXPECT_EQ(hvs_test::exceptionMessage([] { hvs::parseScenario(R"({"robot": {"odometry": {"scale": 1}}})"); }),
             "scenario: unknown key 'robot.odometry.scale' (known keys of robot.odometry: scale_error, hand_eye_deg)");
   hvs::Scenario o = def;
   hvs::ScenarioOverrides ov;

@@ -31,6 +31,7 @@
 #include <halleyvs/numerical_features.h>
 #include <halleyvs/point_features.h>
 #include <halleyvs/servo.h>
+#include "exception_message.h"
 
 namespace {
 
@@ -419,19 +420,6 @@ TEST(Servo, PrintShowsTheLawTheGainAndTheError)
 
 // ---------------------------------------------------------------------------------------------
 // Error paths: hvs::Exception with a message that names the value.
-
-template <class F> std::string messageOf(F &&f)
-{
-  try {
-    f();
-  } catch (const hvs::Exception &e) {
-    return e.getStringMessage();
-  }
-  return "(no hvs::Exception)";
-}
-
-#define EXPECT_MESSAGE(statement, text)                                                                                \
-  EXPECT_NE(messageOf([&] { statement; }).find(text), std::string::npos) << messageOf([&] { statement; })
 
 TEST(ServoErrors, SettingsNameTheBadValue)
 {

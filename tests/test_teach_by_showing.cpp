@@ -13,6 +13,7 @@
 #include <halleyvs/point_features.h>
 #include <halleyvs/scenario.h>
 #include <halleyvs/teach_by_showing.h>
+#include "exception_message.h"
 
 #include "property_count.h"
 #include "teach_fit.h"
@@ -153,35 +154,33 @@ TEST(TeachByShowing, LawConstantsMatchTheirDefinition)
 
 TEST(TeachByShowing, BadInputIsNamed)
 {
-  auto msg = [](auto f) {
-    try {
-      f();
-    } catch (const hvs::Exception &e) {
-      return e.getStringMessage();
-    }
-    return std::string("no error");
-  };
   const Goal g;
-  EXPECT_EQ(msg([] { hvs::teachingAmbiguity(vpMatrix(5, 6), std::vector<vpMatrix>(5, vpMatrix(6, 6))); }),
+  EXPECT_EQ(hvs_test::exceptionMessage(
+                [] { hvs::teachingAmbiguity(vpMatrix(5, 6), std::vector<vpMatrix>(5, vpMatrix(6, 6))); }),
             "hvs::teachingAmbiguity: L must be k x 6 with k >= 6, got 5 x 6");
-  EXPECT_EQ(msg([&] { hvs::teachingAmbiguity(g.amb.L_pinv.t(), std::vector<vpMatrix>(5, vpMatrix(6, 6))); }),
+  EXPECT_EQ(hvs_test::exceptionMessage(
+                [&] { hvs::teachingAmbiguity(g.amb.L_pinv.t(), std::vector<vpMatrix>(5, vpMatrix(6, 6))); }),
             "hvs::teachingAmbiguity: needs one Hessian per row of L (6), got 5");
   vpMatrix I(6, 6);
   I.eye();
-  EXPECT_EQ(msg([&] { hvs::teachingAmbiguity(I, std::vector<vpMatrix>(6, vpMatrix(6, 6))); }),
+  EXPECT_EQ(hvs_test::exceptionMessage([&] { hvs::teachingAmbiguity(I, std::vector<vpMatrix>(6, vpMatrix(6, 6))); }),
             "hvs::teachingAmbiguity: L must have rank 5 (one null twist), got rank 6 (threshold 0.0001, "
             "sigma_6 / sigma_1 1)");
-  EXPECT_EQ(msg([&] { hvs::teachingAlphaSquared(g.amb, vpColVector(4)); }),
+  EXPECT_EQ(hvs_test::exceptionMessage([&] { hvs::teachingAlphaSquared(g.amb, vpColVector(4)); }),
             "hvs::teachingAlphaSquared: w must have 6 entries, got 4");
-  EXPECT_EQ(msg([&] { hvs::teachingPose(g.amb, vpColVector(6), 0); }),
+  EXPECT_EQ(hvs_test::exceptionMessage([&] { hvs::teachingPose(g.amb, vpColVector(6), 0); }),
             "hvs::teachingPose: branch must be +1 or -1, got 0");
-  EXPECT_EQ(msg([&] { hvs::teachingAlphaScale(g.amb, -1.0, 1); }),
+  EXPECT_EQ(hvs_test::exceptionMessage([&] { hvs::teachingAlphaScale(g.amb, -1.0, 1); }),
             "hvs::teachingAlphaScale: sigma must be a finite number > 0, got -1");
-  EXPECT_EQ(msg([&] { hvs::teachingAlphaScale(g.amb, 1e-4, 0); }),
+  EXPECT_EQ(hvs_test::exceptionMessage([&] { hvs::teachingAlphaScale(g.amb, 1e-4, 0); }),
             "hvs::teachingAlphaScale: frames must be >= 1, got 0");
-  EXPECT_EQ(msg([] { hvs::teachingAlphaQuantile(1.0); }), "hvs::teachingAlphaQuantile: p must be in [0, 1), got 1");
+  EXPECT_EQ(hvs_test::exceptionMessage([] { hvs::teachingAlphaQuantile(1.0); }),
+            "hvs::teachingAlphaQuantile: p must be in [0, 1), got 1");
   // A goal whose L* has full rank has no null twist: the scenario's parallel pose over the circumcentre.
   hvs::Scenario off;
   off.desired_pose.t = {-0.03, -0.03, 0.5};
-  EXPECT_EQ(msg([&] { hvs::teachingAmbiguity(off); }).rfind("hvs::teachingAmbiguity: L must have rank 5", 0), 0u);
+  EXPECT_EQ(hvs_test::exceptionMessage([&] {
+              hvs::teachingAmbiguity(off);
+            }).rfind("hvs::teachingAmbiguity: L must have rank 5", 0),
+            0u);
 }
