@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <tuple>
 #include <vector>
 
 #include <visp3/core/vpExponentialMap.h>
@@ -21,6 +22,7 @@
 #include <visp3/core/vpPoint.h>
 #include <visp3/core/vpVelocityTwistMatrix.h>
 
+#include <halleyvs/information_bound.h>
 #include <halleyvs/point_features.h>
 #include <halleyvs/scenario.h>
 
@@ -32,22 +34,16 @@ struct Candidate {
   double total() const { return std::hypot(crb_deg, odo_deg); }
 };
 
-// Stacked L (6 x 6) and s of the scenario's three points at cMo (ViSP's projection, the library's L).
-vpMatrix interaction(const hvs::Scenario &sc, const vpHomogeneousMatrix &cMo, vpColVector &s)
+// s and L of the scenario's points at cMo: ViSP's projection, the library's stack (point_features.h).
+hvs::PointFeatures stackAt(const hvs::Scenario &sc, const vpHomogeneousMatrix &cMo)
 {
-  vpMatrix L(6, 6);
-  s.resize(6);
-  for (unsigned int i = 0; i < 3; ++i) {
-    vpPoint p(sc.target_points[i][0], sc.target_points[i][1], sc.target_points[i][2]);
+  std::vector<hvs::ImagePoint> points;
+  for (const auto &q : sc.target_points) {
+    vpPoint p(q[0], q[1], q[2]);
     p.track(cMo);
-    s[2 * i] = p.get_x();
-    s[2 * i + 1] = p.get_y();
-    const vpMatrix Li = hvs::pointInteractionMatrix(p.get_x(), p.get_y(), p.get_Z());
-    for (unsigned int r = 0; r < 2; ++r)
-      for (unsigned int c = 0; c < 6; ++c)
-        L[2 * i + r][c] = Li[r][c];
+    points.push_back({p.get_x(), p.get_y(), p.get_Z()});
   }
-  return L;
+  return hvs::stackPointFeatures(points);
 }
 
 } // namespace
@@ -59,10 +55,11 @@ int main(int argc, char **argv)
   const double frames = argc > 3 ? std::atof(argv[3]) : 500.0;
   const double scale_error = argc > 4 ? std::atof(argv[4]) : 0.005;
   const hvs::Scenario sc;
-  const double f = sc.camera.px, sigma = sigma_px / f;
+  const double f = sc.camera.px;
   const vpHomogeneousMatrix cdMo = sc.desired_pose.matrix();
-  vpColVector s_star;
-  vpMatrix U = interaction(sc, cdMo, s_star), V;
+  const hvs::PointFeatures goal = stackAt(sc, cdMo);
+  const vpColVector &s_star = goal.s;
+  vpMatrix U = goal.L, V;
   vpColVector sv;
   U.svd(sv, V);
   unsigned int k = 0;
@@ -83,8 +80,7 @@ int main(int argc, char **argv)
     c[2] += dz;
     const vpColVector t = -1.0 * (vpMatrix(R) * c);
     const vpHomogeneousMatrix cwMo(vpTranslationVector(t[0], t[1], t[2]), R);
-    vpColVector s;
-    const vpMatrix Lw = interaction(sc, cwMo, s);
+    const vpColVector s = stackAt(sc, cwMo).s;
     double e2 = 0.0;
     for (unsigned int i = 0; i < 6; ++i) {
       const double pix = (i % 2 ? sc.camera.v0 : sc.camera.u0) + f * s[i];
@@ -94,15 +90,13 @@ int main(int argc, char **argv)
       e2 += std::pow(f * (s[i] - s_star[i]), 2);
     }
     out = {dx, dy, dz, std::sqrt(e2 / 6.0), 0.0, 0.0};
-    const vpMatrix J = Lw.t() * Lw;
-    vpColVector jsv;
-    vpMatrix JU = J, JV;
-    JU.svd(jsv, JV);
-    if (*std::min_element(jsv.data, jsv.data + 6) < 1e-12 * *std::max_element(jsv.data, jsv.data + 6))
+    // sigma^2 / frames (L_w^T L_w)^-1, where L_w has rank 6 (singular values above 1e-6 of the largest)
+    const hvs::InformationBound b = hvs::informationBound(sc, cwMo, sigma_px, static_cast<unsigned int>(frames), 1e-6);
+    if (b.rank < 6)
       return false; // on the cylinder again
     const vpHomogeneousMatrix E = cwMo * cdMo.inverse();
     const vpMatrix Ad(vpVelocityTwistMatrix(E.inverse()));
-    const double crb = (a.t() * (Ad * J.inverseByLU() * Ad.t()) * a) * sigma * sigma / frames;
+    const double crb = a.t() * (Ad * b.covariance * Ad.t()) * a;
     const vpColVector D = vpExponentialMap::inverse(E, 1.0);
     double odo = 0.0;
     for (unsigned int j = 0; j < 6; ++j)
@@ -120,7 +114,9 @@ int main(int argc, char **argv)
         if (evaluate(0.01 * ix, 0.01 * iy, 0.025 * iz, c) && c.e_px <= e_max)
           kept.push_back(c);
       }
-  std::sort(kept.begin(), kept.end(), [](const Candidate &l, const Candidate &r) { return l.total() < r.total(); });
+  // By total, rounded to 1e-9 deg so that mirror-image positions (equal but for rounding) keep a fixed order: by x.
+  const auto key = [](const Candidate &c) { return std::make_tuple(std::llround(1e9 * c.total()), c.dx, c.dy, c.dz); };
+  std::sort(kept.begin(), kept.end(), [&](const Candidate &l, const Candidate &r) { return key(l) < key(r); });
   std::printf("sigma %g px, %g frames at the waypoint, odometry scale error %g; RMS image error <= %g px: %zu "
               "positions\n\n| optical centre moved (mm) | RMS image error (px) | CRB (deg) | odometry (deg) | total "
               "(deg) |\n|---|---|---|---|---|\n",
