@@ -37,13 +37,9 @@ struct Condition {
   std::vector<std::string> controllers;
 };
 
-double median(std::vector<double> v)
+double median(const std::vector<double> &v)
 {
-  if (v.empty())
-    return NAN;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  return v.empty() ? NAN : hvs::percentile(v, 0.5); // NaN: no run (a time to the goal needs a converged run)
 }
 
 // |translation| (mm) and |rotation| (deg) of est * truth^-1.

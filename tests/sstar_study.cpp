@@ -22,20 +22,12 @@
 
 #include <halleyvs/information_bound.h>
 #include <halleyvs/scenario.h>
+#include <halleyvs/sweep.h>
 #include <halleyvs/teach_by_showing.h>
 
 #include "teach_fit.h"
 
 namespace {
-
-double quantile(std::vector<double> v, double p)
-{
-  std::sort(v.begin(), v.end());
-  const double pos = p * static_cast<double>(v.size() - 1);
-  const auto i = static_cast<std::size_t>(pos);
-  const double f = pos - static_cast<double>(i);
-  return i + 1 < v.size() ? (1.0 - f) * v[i] + f * v[i + 1] : v[i];
-}
 
 double mean(const std::vector<double> &v)
 {
@@ -198,9 +190,10 @@ int main(int argc, char **argv)
     std::printf("| %g | %s | %.4f / %.4f | %.4f / %.4f | %.4f / %.4f | %.4f / %.4f | %.3f / %.3f | %.2g / %.2g | %.2g "
                 "/ %.2g | %.2g | %u |\n",
                 row.sigma_px, label.c_str(), hvs::teachingAlphaMean(), mean(a), hvs::teachingAlphaQuantile(0.75),
-                quantile(a, 0.75), hvs::teachingAlphaQuantile(0.95), quantile(a, 0.95), hvs::teachingAlphaRms(), rms(a),
-                z0, static_cast<double>(zero) / draws, quantile(diff, 0.5), *std::max_element(diff.begin(), diff.end()),
-                quantile(excess, 0.5), *std::max_element(excess.begin(), excess.end()), rho, edge);
+                hvs::percentile(a, 0.75), hvs::teachingAlphaQuantile(0.95), hvs::percentile(a, 0.95),
+                hvs::teachingAlphaRms(), rms(a), z0, static_cast<double>(zero) / draws, hvs::percentile(diff, 0.5),
+                *std::max_element(diff.begin(), diff.end()), hvs::percentile(excess, 0.5),
+                *std::max_element(excess.begin(), excess.end()), rho, edge);
     char buf[512];
     const double c_tilt = vpMath::deg(c * amb.tilt_per_alpha), c_mm = 1e3 * c * amb.translation_per_alpha;
     const double q75 = hvs::teachingAlphaQuantile(0.75), q95 = hvs::teachingAlphaQuantile(0.95);
@@ -208,10 +201,10 @@ int main(int argc, char **argv)
     std::snprintf(buf, sizeof buf,
                   "| %g | %s | %.4g / %.4g | %.4g / %.4g (cf); %.4g / %.4g | %.4g / %.4g (cf); %.4g / %.4g | "
                   "%.4g / %.4g | %.4g / %.4g | %.4g / %.4g |",
-                  row.sigma_px, label.c_str(), c_tilt, c_mm, q75 * c_tilt, q95 * c_tilt, quantile(tilt, 0.75),
-                  quantile(tilt, 0.95), q75 * c_mm, q95 * c_mm, quantile(centre, 0.75), quantile(centre, 0.95),
-                  quantile(t_cf, 0.95), quantile(t, 0.95), quantile(r_cf, 0.95), quantile(r, 0.95), crb.t_mm,
-                  crb.r_deg);
+                  row.sigma_px, label.c_str(), c_tilt, c_mm, q75 * c_tilt, q95 * c_tilt, hvs::percentile(tilt, 0.75),
+                  hvs::percentile(tilt, 0.95), q75 * c_mm, q95 * c_mm, hvs::percentile(centre, 0.75),
+                  hvs::percentile(centre, 0.95), hvs::percentile(t_cf, 0.95), hvs::percentile(t, 0.95),
+                  hvs::percentile(r_cf, 0.95), hvs::percentile(r, 0.95), crb.t_mm, crb.r_deg);
     physical.emplace_back(buf);
   }
   std::printf("\nIn physical terms: c as tilt (deg) / camera centre (mm); |alpha| along n as tilt (deg) and camera "
