@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The 20-seed table of docs/reach.md: hvs-servo over seeds 1..N for one law, every other option passed through;
 # prints one line per seed and the summary (converged count with its 95 % Wilson interval, median final errors,
-# peak speeds, efficiency against the Cramer-Rao bound of tests/bound_study when given with --bound T_MM,R_DEG).
+# peak speeds, efficiency against the Cramer-Rao bound of apps/studies/bound_study when given with --bound T_MM,R_DEG).
 #   [FIRST_SEED=1] apps/reach-seeds.sh BUILD_DIR LAW SEEDS [--bound T_MM,R_DEG] [hvs-servo options...]
 # Writes nothing (hvs-servo runs without --output).
 set -euo pipefail

@@ -1,10 +1,11 @@
 # Installation and the CMake package: find_package(halleyvs CONFIG REQUIRED) then
-# target_link_libraries(app PRIVATE halleyvs::halleyvs).
+# target_link_libraries(app PRIVATE halleyvs::halleyvs) (both libraries), halleyvs::core (what a robot loop links:
+# no simulation, no nlohmann-json) or halleyvs::simulation.
 include(CMakePackageConfigHelpers)
 
 set(HALLEYVS_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/halleyvs)
 
-install(TARGETS halleyvs EXPORT halleyvsTargets
+install(TARGETS halleyvs_core halleyvs_simulation halleyvs EXPORT halleyvsTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}

@@ -31,40 +31,42 @@ halleyvs_add_test(test_trajectory_metrics test_trajectory_metrics.cpp)
 halleyvs_add_test(test_image_sensor test_image_sensor.cpp)
 halleyvs_add_test(test_servo test_servo.cpp)
 halleyvs_add_test(test_teach_by_showing test_teach_by_showing.cpp)
+# hvs::ReachTask in a user's loop: linked with halleyvs::core alone, as a robot program is.
+add_executable(test_reach_task test_reach_task.cpp)
+target_link_libraries(test_reach_task PRIVATE halleyvs::core GTest::gtest GTest::gtest_main halleyvs_warnings)
+gtest_discover_tests(test_reach_task DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
-# The Cramer-Rao bound at the goal, for docs/reach.md (a study, not a test).
-add_executable(bound_study bound_study.cpp)
-target_link_libraries(bound_study PRIVATE halleyvs::halleyvs halleyvs_warnings)
-
-# Reach against the paper's laws over seeds and conditions, for docs/reach.md (a study, not a test).
-add_executable(reach_study reach_study.cpp)
-target_link_libraries(reach_study PRIVATE halleyvs::halleyvs halleyvs_warnings)
-add_executable(waypoint_study waypoint_study.cpp)
-target_link_libraries(waypoint_study PRIVATE halleyvs::halleyvs halleyvs_warnings)
-
-# How precisely s* taught from N frames defines the singular goal, for docs/teach-by-showing.md (a study, not a test).
-add_executable(sstar_study sstar_study.cpp)
-target_link_libraries(sstar_study PRIVATE halleyvs::halleyvs Eigen3::Eigen halleyvs_warnings)
-
-# Closed-loop study of the pose estimators (a program, not a ctest); options in the header of pose_study.cpp.
-add_executable(pose_study pose_study.cpp)
-target_link_libraries(pose_study PRIVATE halleyvs::halleyvs Eigen3::Eigen halleyvs_warnings)
-
-# The image sensor's centroid noise and perspective bias (a program, not a ctest); see its header.
-add_executable(image_study image_study.cpp)
-target_link_libraries(image_study PRIVATE halleyvs::halleyvs halleyvs_warnings)
-
-# A project outside the repository links the installed halleyvs::halleyvs via find_package.
+# Projects outside the repository link the installed library via find_package: halleyvs::halleyvs (the laws and a
+# simulation header), and halleyvs::core alone (a ReachTask loop, as a robot program).
 add_test(NAME install.consumer
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DCONSUMER=consumer
+          -DEXE=consumer -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
+add_test(NAME install.consumer_core
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
-set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 600)
+          -DCONSUMER=consumer-core -DEXE=consumer_core -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_core
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
+set_tests_properties(install.consumer install.consumer_core PROPERTIES LABELS install TIMEOUT 600)
+# The core's headers never include the simulation's nor nlohmann-json (a robot links the core without them).
+add_test(NAME layout.core_headers
+  COMMAND ${CMAKE_COMMAND} -DINCLUDE_DIR=${PROJECT_SOURCE_DIR}/include/halleyvs -P ${CMAKE_CURRENT_SOURCE_DIR}/core_headers.cmake)
+set_tests_properties(layout.core_headers PROPERTIES LABELS unit)
 
 # ViSP's tutorial-ibvs-4pts loop with hvs::Servo and setLaw("Ki"): a short smoke run.
 if(TARGET hvs-servo-loop-example)
   add_test(NAME app.servo-loop-example COMMAND hvs-servo-loop-example --iterations 100)
   set_tests_properties(app.servo-loop-example PROPERTIES LABELS app TIMEOUT 60
                        PASS_REGULAR_EXPRESSION "^law Ki after 100 iterations: last [|]e[|] = ")
+endif()
+
+# ReachTask on rendered frames tracked by vpDot2, to the paper's singular goal: vpSimulatorCamera, and the Viper850 arm
+# (real-time thread: about a minute; label robot).
+if(TARGET hvs-reach-robot-example)
+  add_test(NAME app.reach-robot-example COMMAND hvs-reach-robot-example)
+  set_tests_properties(app.reach-robot-example PROPERTIES LABELS app TIMEOUT 300
+                       PASS_REGULAR_EXPRESSION "robot camera after 1500 iterations \\(to-goal\\): .*: converged")
+  add_test(NAME robot.reach-viper850 COMMAND hvs-reach-robot-example --robot viper850)
+  set_tests_properties(robot.reach-viper850 PROPERTIES LABELS robot TIMEOUT 600
+                       PASS_REGULAR_EXPRESSION "robot viper850 after 1500 iterations \\(to-goal\\): .*: converged")
 endif()
 
 # The apps: smoke runs (help, short runs, same seed same CSV) and bad input (exit 2, one line, nothing lost).

@@ -1,5 +1,5 @@
 // Closed-loop harness for the pose estimators, shared by tests/test_pose_estimator.cpp and
-// tests/pose_study.cpp: a true camera moves from the paper's initial pose to its desired (singular)
+// apps/studies/pose_study.cpp: a true camera moves from the paper's initial pose to its desired (singular)
 // pose with a known velocity profile; estimators are fed noisy normalized image points and the applied
 // twist; per-step depth and pose errors are recorded.
 #pragma once

@@ -8,8 +8,8 @@
 #                              (kept in build-fuzz/findings/; new inputs go to build-fuzz/corpus/, never tests/)
 # HVS_BUILD_DIR=<folder> overrides the build folder. The sanitized run sets HVS_PROPERTY_COUNT=200 (the
 # seeded property tests draw 200 states each instead of their default) unless HVS_PROPERTY_COUNT is set, and
-# skips install.consumer: that outside project is built without sanitizers and cannot load the instrumented
-# library (it segfaults before main); the normal run covers it. It also skips cluster.slurm (a Slurm cluster
+# skips install.consumer and install.consumer_core: those outside projects are built without sanitizers and cannot
+# load the instrumented library (they segfault before main); the normal run covers them. It also skips cluster.slurm (a Slurm cluster
 # running the sweep workflow: minutes under ASan on 2 cores; the normal run covers it, apps.sweep_signal covers
 # the sanitized hvs-sweep's SIGTERM path).
 set -euo pipefail
@@ -48,7 +48,9 @@ if [[ $sanitize == 1 ]]; then
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   export HVS_PROPERTY_COUNT=${HVS_PROPERTY_COUNT:-200}
 fi
-exclude=()
-[[ $sanitize == 1 ]] && exclude=(-E '^(install\.consumer|cluster\.slurm)$')
+# Label robot (ViSP's Viper850 arm, its joints integrated by a real-time thread) is not in the default suite: on a
+# loaded 2-core machine its timing decides whether it converges; `ctest -L robot` runs it.
+exclude=(-LE robot)
+[[ $sanitize == 1 ]] && exclude+=(-E '^(install\.consumer|install\.consumer_core|cluster\.slurm)$')
 cd "$build"
 ctest --output-on-failure -j "$jobs" "${exclude[@]}"

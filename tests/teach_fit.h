@@ -1,8 +1,8 @@
-// The reference of teach_by_showing.h, shared by tests/test_teach_by_showing.cpp and tests/sstar_study.cpp: a teaching
-// s*_N drawn at the paper's goal, and the pose near the goal that best fits it (fitAlongNull(): the cost profile along
-// the null twist n, minimised over the 5 other directions), over ViSP's projection (vpPoint::track); n and the other
-// directions are the right singular vectors of ViSP's interaction matrix (vpFeaturePoint::interaction). None of the
-// library's feature code is used.
+// The reference of teach_by_showing.h, shared by tests/test_teach_by_showing.cpp and apps/studies/sstar_study.cpp: a
+// teaching s*_N drawn at the paper's goal, and the pose near the goal that best fits it (fitAlongNull(): the cost
+// profile along the null twist n, minimised over the 5 other directions), over ViSP's projection (vpPoint::track); n
+// and the other directions are the right singular vectors of ViSP's interaction matrix (vpFeaturePoint::interaction).
+// None of the library's feature code is used.
 #pragma once
 
 #include <array>

@@ -13,11 +13,11 @@
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpThetaUVector.h>
 
-#include <halleyvs/circle_target.h>
+#include <halleyvs/simulation/circle_target.h>
 #include <halleyvs/control_law.h>
 #include <halleyvs/numerical_features.h>
-#include <halleyvs/scenario.h>
-#include <halleyvs/simulation.h>
+#include <halleyvs/simulation/scenario.h>
+#include <halleyvs/simulation/simulation.h>
 
 namespace {
 

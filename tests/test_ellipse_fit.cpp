@@ -18,11 +18,11 @@
 #include <visp3/visual_features/vpFeatureBuilder.h>
 #include <visp3/visual_features/vpFeatureEllipse.h>
 
-#include <halleyvs/circle_target.h>
+#include <halleyvs/simulation/circle_target.h>
 #include <halleyvs/ellipse_fit.h>
 #include <halleyvs/exception.h>
 #include <halleyvs/numerical_features.h>
-#include <halleyvs/scenario.h>
+#include <halleyvs/simulation/scenario.h>
 #include "exception_message.h"
 
 #include "property_count.h"

@@ -8,10 +8,10 @@
 #include <visp3/core/vpMeterPixelConversion.h>
 #include <visp3/core/vpPoint.h>
 
-#include <halleyvs/circle_target.h>
-#include <halleyvs/dot_renderer.h>
-#include <halleyvs/image_dot_sensor.h>
-#include <halleyvs/simulation.h>
+#include <halleyvs/simulation/circle_target.h>
+#include <halleyvs/simulation/dot_renderer.h>
+#include <halleyvs/simulation/image_dot_sensor.h>
+#include <halleyvs/simulation/simulation.h>
 
 #include "property_count.h"
 

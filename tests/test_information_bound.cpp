@@ -18,7 +18,7 @@
 #include <halleyvs/exception.h>
 #include <halleyvs/information_bound.h>
 #include <halleyvs/pose_estimator.h>
-#include <halleyvs/scenario.h>
+#include <halleyvs/simulation/scenario.h>
 #include "exception_message.h"
 
 namespace {
@@ -81,7 +81,8 @@ TEST(InformationBound, PoseFilterAtRestOffTheCylinderReachesIt)
   const hvs::Scenario sc;
   const vpHomogeneousMatrix cMo = wellConditioned();
   for (unsigned int frames : {1u, 100u}) {
-    const hvs::InformationBound b = hvs::informationBound(sc, cMo, 0.1, frames);
+    const hvs::InformationBound b =
+        hvs::informationBound(hvs::targetPoints(sc), cMo, hvs::cameraParameters(sc), 0.1, frames);
     EXPECT_EQ(b.rank, 6u);
     const std::array<double, 2> mc = filterAtRest(sc, cMo, 0.1, frames, 400);
     EXPECT_NEAR(mc[0] / b.t_mm, 1.0, 0.12) << frames << " frames: filter " << mc[0] << " mm, bound " << b.t_mm;
@@ -94,7 +95,9 @@ TEST(InformationBound, ScalesAsSigmaOverSqrtN)
 {
   const hvs::Scenario sc;
   const vpHomogeneousMatrix cMo(-0.03, -0.03, 0.5, 0.0, 0.0, 0.0);
-  const hvs::InformationBound a = hvs::informationBound(sc, cMo, 0.1, 1), b = hvs::informationBound(sc, cMo, 0.5, 100);
+  const hvs::InformationBound a = hvs::informationBound(hvs::targetPoints(sc), cMo, hvs::cameraParameters(sc), 0.1, 1),
+                              b = hvs::informationBound(hvs::targetPoints(sc), cMo, hvs::cameraParameters(sc), 0.5,
+                                                        100);
   EXPECT_NEAR(b.t_mm / a.t_mm, 0.5, 1e-12);
   EXPECT_NEAR(b.r_deg / a.r_deg, 0.5, 1e-12);
 }
@@ -104,7 +107,8 @@ TEST(InformationBound, ScalesAsSigmaOverSqrtN)
 TEST(InformationBound, AtThePapersSingularGoal)
 {
   const hvs::Scenario sc;
-  const hvs::InformationBound b = hvs::informationBound(sc, sc.desired_pose.matrix(), 0.1, 1500);
+  const hvs::InformationBound b =
+      hvs::informationBound(hvs::targetPoints(sc), sc.desired_pose.matrix(), hvs::cameraParameters(sc), 0.1, 1500);
   EXPECT_EQ(b.rank, 5u);
   EXPECT_NEAR(b.smallest_kept, 9.1e-3, 0.05e-3);
   EXPECT_NEAR(b.t_mm, 0.16, 0.005);

@@ -27,7 +27,7 @@
 #include <halleyvs/laws.h>
 #include <halleyvs/point_features.h>
 
-#include "../src/linalg.h" // the internal SVD helper, tested against ViSP's
+#include "../src/core/laws/linalg.h" // the internal SVD helper, tested against ViSP's
 
 namespace {
 

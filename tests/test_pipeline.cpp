@@ -11,16 +11,16 @@
 #include <visp3/visual_features/vpFeatureBuilder.h>
 #include <visp3/visual_features/vpFeaturePoint.h>
 
-#include <halleyvs/circle_target.h>
-#include <halleyvs/controller.h>
-#include <halleyvs/depth_source.h>
-#include <halleyvs/gaussian_point_sensor.h>
+#include <halleyvs/simulation/circle_target.h>
+#include <halleyvs/simulation/controller.h>
+#include <halleyvs/simulation/depth_source.h>
+#include <halleyvs/simulation/gaussian_point_sensor.h>
 #include <halleyvs/laws.h>
-#include <halleyvs/point_target.h>
+#include <halleyvs/simulation/point_target.h>
 #include <halleyvs/pose_estimator.h>
-#include <halleyvs/robot.h>
-#include <halleyvs/sensor.h>
-#include <halleyvs/simulation.h>
+#include <halleyvs/simulation/robot.h>
+#include <halleyvs/simulation/sensor.h>
+#include <halleyvs/simulation/simulation.h>
 
 namespace {
 

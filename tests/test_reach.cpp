@@ -7,10 +7,11 @@
 #include <string>
 #include <vector>
 
-#include <halleyvs/controllers.h>
+#include <halleyvs/simulation/controllers.h>
 #include <halleyvs/exception.h>
-#include <halleyvs/reach.h>
-#include <halleyvs/simulation.h>
+#include <halleyvs/simulation/reach.h>
+#include <halleyvs/reach_task.h>
+#include <halleyvs/simulation/simulation.h>
 #include "exception_message.h"
 
 namespace {
@@ -187,13 +188,13 @@ TEST(Reach, BadParametersAreNamed)
     return hvs_test::exceptionMessage([&] { hvs::ReachController c(sc, p); });
   };
   EXPECT_EQ(message([](hvs::ReachParams &p) { p.rest_frames = 0; }),
-            "hvs::ReachController: rest_frames must be >= 1, got 0");
+            "hvs::ReachTask::setParams: rest_frames must be >= 1, got 0");
   EXPECT_EQ(message([](hvs::ReachParams &p) { p.arrive_mm = 0.0; }),
-            "hvs::ReachController: arrive_mm must be finite and > 0, got 0");
+            "hvs::ReachTask::setParams: arrive_mm must be finite and > 0, got 0");
   EXPECT_EQ(message([](hvs::ReachParams &p) { p.max_speed = -1.0; }),
-            "hvs::ReachController: lambda, max_speed and max_rot_deg must be > 0, got 1, -1, 2");
+            "hvs::ReachTask::setParams: lambda, max_speed and max_rot_deg must be > 0, got 1, -1, 2");
   EXPECT_EQ(message([](hvs::ReachParams &p) { p.waypoint_depth = -0.1; }),
-            "hvs::ReachController: waypoint_fraction must be finite and waypoint_depth finite and >= 0, got "
+            "hvs::ReachTask::setParams: waypoint_fraction must be finite and waypoint_depth finite and >= 0, got "
             "0.6666666667, -0.1");
   // 1 cm from the plane the triangle of 6 cm legs does not fit in the image.
   EXPECT_NE(message([](hvs::ReachParams &p) { p.waypoint_depth = 0.01; }).find("is outside the image"),
@@ -202,4 +203,41 @@ TEST(Reach, BadParametersAreNamed)
   const auto *r = dynamic_cast<const hvs::ReachController *>(pbvs.get());
   ASSERT_NE(r, nullptr);
   EXPECT_EQ(r->waypoint(), sc.desired_pose.matrix());
+}
+
+// hvs::ReachTask in a loop written as a user writes it, configured from plain values (no Scenario, no limits) and fed
+// the points the simulation measured, gives runServo's Reach twists bit for bit, iteration by iteration: the
+// simulation's Reach is an adapter and adds nothing to the task.
+TEST(Reach, ReachTaskInAUserLoopGivesTheSimulationsTwists)
+{
+  hvs::Scenario sc;
+  sc.depth = hvs::DepthMode::Pose;
+  sc.noise.sigma_px = 0.1;
+  sc.noise.seed = 7;
+  sc.robot.odometry.scale_error = 0.005;
+  sc.servo.iterations = 1200;
+  hvs::ReachController reach(sc);
+  Recording rec(reach);
+  hvs::runServo(sc, rec);
+  ASSERT_EQ(rec.states.size(), sc.servo.iterations);
+  ASSERT_EQ(reach.stage(), 3); // the run went through every stage
+
+  hvs::ReachTask task;
+  task.setTarget({vpPoint(0, 0, 0), vpPoint(0.06, 0, 0), vpPoint(0, 0.06, 0)});
+  task.setCameraParameters(vpCameraParameters(800, 800, 320, 240));
+  task.setImageNoise(0.1);
+  task.setSamplingTime(0.04);
+  task.setDesiredPose(sc.desired_pose.matrix());
+  std::vector<vpFeaturePoint> p(3);
+  for (std::size_t n = 0; n < rec.states.size(); ++n) {
+    for (unsigned int i = 0; i < 3; ++i) {
+      p[i].set_x(rec.states[n].s[2 * i]);
+      p[i].set_y(rec.states[n].s[2 * i + 1]);
+    }
+    const vpColVector v = task.computeControlLaw(p);
+    for (unsigned int k = 0; k < 6; ++k)
+      ASSERT_EQ(v[k], rec.twists[n][k]) << "iteration " << n << ", component " << k;
+  }
+  EXPECT_EQ(task.getStage(), hvs::ReachStage::ToGoal);
+  EXPECT_EQ(task.getPoseEstimate(), reach.estimate());
 }

@@ -8,9 +8,9 @@
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpThetaUVector.h>
 
-#include <halleyvs/circle_target.h>
+#include <halleyvs/simulation/circle_target.h>
 #include <halleyvs/exception.h>
-#include <halleyvs/scenario.h>
+#include <halleyvs/simulation/scenario.h>
 #include "exception_message.h"
 
 namespace {

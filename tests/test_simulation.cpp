@@ -11,7 +11,7 @@
 
 #include <halleyvs/control_law.h>
 #include <halleyvs/exception.h>
-#include <halleyvs/simulation.h>
+#include <halleyvs/simulation/simulation.h>
 
 namespace {
 

@@ -15,7 +15,7 @@
 
 #include <halleyvs/exception.h>
 #include <halleyvs/point_features.h>
-#include <halleyvs/sweep.h>
+#include <halleyvs/simulation/sweep.h>
 
 namespace {
 

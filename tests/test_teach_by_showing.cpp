@@ -11,7 +11,7 @@
 
 #include <halleyvs/exception.h>
 #include <halleyvs/point_features.h>
-#include <halleyvs/scenario.h>
+#include <halleyvs/simulation/scenario.h>
 #include <halleyvs/teach_by_showing.h>
 #include "exception_message.h"
 
@@ -32,7 +32,7 @@ struct Goal {
   hvs::Scenario sc;
   vpHomogeneousMatrix cdMo = sc.desired_pose.matrix();
   std::vector<vpPoint> pts = hvs_teach::target(sc.target_points);
-  hvs::TeachingAmbiguity amb = hvs::teachingAmbiguity(sc);
+  hvs::TeachingAmbiguity amb = hvs::teachingAmbiguity(hvs::targetPoints(sc), sc.desired_pose.matrix());
   Eigen::VectorXd sv;
   hvs_teach::Vector6 n = hvs_teach::nullTwist(pts, cdMo, &sv);
   Eigen::Matrix<double, 6, 5> V = hvs_teach::rangeTwists(pts, cdMo);
@@ -180,7 +180,7 @@ TEST(TeachByShowing, BadInputIsNamed)
   hvs::Scenario off;
   off.desired_pose.t = {-0.03, -0.03, 0.5};
   EXPECT_EQ(hvs_test::exceptionMessage([&] {
-              hvs::teachingAmbiguity(off);
+              hvs::teachingAmbiguity(hvs::targetPoints(off), off.desired_pose.matrix());
             }).rfind("hvs::teachingAmbiguity: L must have rank 5", 0),
             0u);
 }

@@ -8,9 +8,9 @@
 #include <visp3/core/vpMath.h>
 
 #include <halleyvs/exception.h>
-#include <halleyvs/reach.h>
-#include <halleyvs/simulation.h>
-#include <halleyvs/trajectory_metrics.h>
+#include <halleyvs/simulation/reach.h>
+#include <halleyvs/simulation/simulation.h>
+#include <halleyvs/simulation/trajectory_metrics.h>
 
 namespace {
 

@@ -9,9 +9,9 @@
 #include <CLI/CLI.hpp>
 
 #include <halleyvs/control_law.h>
-#include <halleyvs/controllers.h>
+#include <halleyvs/simulation/controllers.h>
 #include <halleyvs/exception.h>
-#include <halleyvs/scenario.h>
+#include <halleyvs/simulation/scenario.h>
 
 namespace hvs_apps {
 

@@ -47,8 +47,8 @@
 #include <halleyvs/control_law.h>
 #include <halleyvs/point_features.h>
 #include <halleyvs/pose_estimator.h>
-#include <halleyvs/scenario.h>
-#include <halleyvs/simulation.h>
+#include <halleyvs/simulation/scenario.h>
+#include <halleyvs/simulation/simulation.h>
 
 namespace {
 

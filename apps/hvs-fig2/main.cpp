@@ -26,10 +26,10 @@
 
 #include <visp3/io/vpImageIo.h>
 
-#include <halleyvs/controllers.h>
+#include <halleyvs/simulation/controllers.h>
 #include <halleyvs/exception.h>
-#include <halleyvs/image_dot_sensor.h>
-#include <halleyvs/simulation.h>
+#include <halleyvs/simulation/image_dot_sensor.h>
+#include <halleyvs/simulation/simulation.h>
 
 #include "../common/interrupt.h"
 #include "../common/plot_script.h"

@@ -13,9 +13,9 @@
 
 #include <CLI/CLI.hpp>
 
-#include <halleyvs/controllers.h>
+#include <halleyvs/simulation/controllers.h>
 #include <halleyvs/exception.h>
-#include <halleyvs/scenario.h>
+#include <halleyvs/simulation/scenario.h>
 
 #include "../common/scenario_options.h"
 

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include <halleyvs/simulation.h>
-#include <halleyvs/sweep.h>
+#include <halleyvs/simulation/simulation.h>
+#include <halleyvs/simulation/sweep.h>
 
 namespace hvs_apps {
 

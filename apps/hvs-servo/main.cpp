@@ -10,8 +10,8 @@
 #include <sys/stat.h>
 
 #include <halleyvs/exception.h>
-#include <halleyvs/controllers.h>
-#include <halleyvs/simulation.h>
+#include <halleyvs/simulation/controllers.h>
+#include <halleyvs/simulation/simulation.h>
 
 #include "../common/interrupt.h"
 #include "options.h"

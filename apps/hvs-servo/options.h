@@ -10,10 +10,10 @@
 #include <CLI/CLI.hpp>
 
 #include <halleyvs/control_law.h>
-#include <halleyvs/controllers.h>
+#include <halleyvs/simulation/controllers.h>
 #include <halleyvs/exception.h>
-#include <halleyvs/scenario.h>
-#include <halleyvs/simulation.h>
+#include <halleyvs/simulation/scenario.h>
+#include <halleyvs/simulation/simulation.h>
 
 #include "../common/scenario_options.h"
 

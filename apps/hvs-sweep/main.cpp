@@ -1,4 +1,4 @@
-// hvs-sweep: the convergence domain of the laws, by Monte Carlo (see include/halleyvs/sweep.h).
+// hvs-sweep: the convergence domain of the laws, by Monte Carlo (see include/halleyvs/simulation/sweep.h).
 //   hvs-sweep --radii-mm 1,2,5 --angles-deg 0.5,1 --poses 4 --output sweep.csv
 //   hvs-sweep --shard 2/3 ... --output part2.csv;  hvs-sweep merge part1.csv part2.csv part3.csv --output sweep.csv
 // Writes FILE.csv (one row per run), and for a whole sweep FILE-summary.csv, FILE-rate.png, FILE-errors.png.
@@ -20,7 +20,7 @@
 #include <unistd.h>
 
 #include <halleyvs/exception.h>
-#include <halleyvs/sweep.h>
+#include <halleyvs/simulation/sweep.h>
 
 #include "../common/interrupt.h"
 #include "../common/plot_script.h"

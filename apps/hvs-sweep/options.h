@@ -16,7 +16,7 @@
 
 #include <halleyvs/control_law.h>
 #include <halleyvs/exception.h>
-#include <halleyvs/sweep.h>
+#include <halleyvs/simulation/sweep.h>
 
 #include "../common/scenario_options.h"
 

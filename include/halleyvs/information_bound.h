@@ -17,10 +17,12 @@
  */
 #pragma once
 
+#include <vector>
+
+#include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpMatrix.h>
-
-#include <halleyvs/scenario.h>
+#include <visp3/core/vpPoint.h>
 
 namespace hvs {
 
@@ -41,11 +43,12 @@ struct InformationBound {
 InformationBound informationBound(const vpMatrix &L, double sigma, unsigned int frames, double threshold = 1e-4);
 
 /**
- * @brief The bound of the scenario's point target seen at cMo: L is the stacked point interaction matrix at the
- *        exact projection and depths, sigma = sigma_px / sqrt(px py).
- * Precondition: a valid scenario with a point target, every point in front at cMo; sigma_px > 0; frames >= 1.
+ * @brief The bound of a point target (object-frame points, in measurement order) seen at cMo by the camera `cam`: L
+ *        is the stacked point interaction matrix at the exact projection and depths, sigma = sigma_px / sqrt(px py).
+ * Precondition: at least one point, every point in front at cMo; sigma_px > 0; frames >= 1.
  */
-InformationBound informationBound(const Scenario &scenario, const vpHomogeneousMatrix &cMo, double sigma_px,
-                                  unsigned int frames, double threshold = 1e-4);
+InformationBound informationBound(const std::vector<vpPoint> &target, const vpHomogeneousMatrix &cMo,
+                                  const vpCameraParameters &cam, double sigma_px, unsigned int frames,
+                                  double threshold = 1e-4);
 
 } // namespace hvs

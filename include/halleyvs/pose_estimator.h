@@ -34,7 +34,7 @@
  * with R = sigma_image^2 I and Q = diag(qt^2 I3, qr^2 I3), qt^2 = process_noise_t^2 +
  * (process_noise_rel |v_t| dt)^2 and the same for the rotation.
  *
- * Measured (tests/pose_study.cpp, paper's scenario, 1000 steps of 0.04 s ending at the singular pose,
+ * Measured (apps/studies/pose_study.cpp, paper's scenario, 1000 steps of 0.04 s ending at the singular pose,
  * 20 seeds, 25 frames at rest for the initialization): depth error |Z_est - Z_true| median / p95 / max
  * 0.05 / 0.58 / 1.8 mm at 0.1 px and 0.16 / 1.4 / 5.0 mm at 0.5 px, mean NEES 5.7 and 6.6. The
  * unobservable direction is a tilt of the target about its point on the optical axis, observable at
@@ -53,7 +53,7 @@
 
 namespace hvs {
 
-/// Parameters of ThreePointPoseEstimator. The defaults are the ones measured in tests/pose_study.cpp.
+/// Parameters of ThreePointPoseEstimator. The defaults are the ones measured in apps/studies/pose_study.cpp.
 struct PoseEstimatorParams {
   double sigma_image = 0.1 / 800;    ///< std of each measured normalized coordinate (dimensionless; px / focal in px)
   double process_noise_t = 1e-5;     ///< std of the translation execution error per step, each axis (m)

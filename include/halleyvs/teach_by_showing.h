@@ -30,16 +30,17 @@
  * / |h_p|) (teachingAlphaSquaredNextOrder()); its size relative to e^T w is rho_2 = sigma / sqrt(N) |M|_F / sqrt 2,
  * M = (L*^+)^T H_e L*^+ (teachingNextOrderRatio()), ~ N^-1/2. The linear term b alpha (from alpha n^T H*_i beta and the
  * third-order term in n, beta, beta, of the same order here because beta is large along the weak direction; not in
- * closed form here) shifts the two minima by -b / |h_p| and makes them unequal; tests/sstar_study measures its effect.
+ * closed form here) shifts the two minima by -b / |h_p| and makes them unequal; apps/studies/sstar_study measures its
+ * effect.
  */
 #pragma once
 
 #include <vector>
 
 #include <visp3/core/vpColVector.h>
+#include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpMatrix.h>
-
-#include <halleyvs/scenario.h>
+#include <visp3/core/vpPoint.h>
 
 namespace hvs {
 
@@ -66,10 +67,11 @@ struct TeachingAmbiguity {
 TeachingAmbiguity teachingAmbiguity(const vpMatrix &L, const std::vector<vpMatrix> &H, double threshold = 1e-4);
 
 /**
- * @brief The ambiguity at the desired pose of the scenario's point target: L* and H* at the exact projection and
- *        depths. Precondition: a valid scenario with a point target whose L* has rank 5, as above.
+ * @brief The ambiguity of a point target (object-frame points, in measurement order) at the desired pose cdMo: L* and
+ *        H* at the exact projection and depths. Precondition: every point in front at cdMo, L* of rank 5, as above.
  */
-TeachingAmbiguity teachingAmbiguity(const Scenario &scenario, double threshold = 1e-4);
+TeachingAmbiguity teachingAmbiguity(const std::vector<vpPoint> &target, const vpHomogeneousMatrix &cdMo,
+                                    double threshold = 1e-4);
 
 /**
  * @brief alpha^2 = max(0, 2 h_p^T w / |h_p|^2): the squared distance along n of the best-fitting pose for the

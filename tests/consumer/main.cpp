@@ -5,6 +5,7 @@
 #include <vector>
 
 #include <halleyvs/halleyvs.h>
+#include <halleyvs/simulation/scenario.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpPoint.h>
@@ -80,5 +81,11 @@ int main()
     std::cout << "refused: " << e.getStringMessage() << std::endl;
   }
   const bool lawsOk = lawsWork();
-  return ok && lawsOk ? 0 : 1;
+  // halleyvs::halleyvs links the simulation too: the paper's scenario, its three points.
+  const hvs::Scenario sc;
+  hvs::validateScenario(sc);
+  const bool simOk = hvs::targetPoints(sc).size() == 3;
+  std::cout << "simulation: the default scenario has " << hvs::targetPoints(sc).size() << " points"
+            << (simOk ? " ok" : " WRONG") << std::endl;
+  return ok && lawsOk && simOk ? 0 : 1;
 }

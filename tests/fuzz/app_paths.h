@@ -10,9 +10,9 @@
 
 #include <halleyvs/control_law.h>
 #include <halleyvs/exception.h>
-#include <halleyvs/scenario.h>
-#include <halleyvs/simulation.h>
-#include <halleyvs/sweep.h>
+#include <halleyvs/simulation/scenario.h>
+#include <halleyvs/simulation/simulation.h>
+#include <halleyvs/simulation/sweep.h>
 
 namespace hvs_fuzz {
 

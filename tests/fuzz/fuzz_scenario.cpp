@@ -6,7 +6,7 @@
 #include <string>
 
 #include <halleyvs/exception.h>
-#include <halleyvs/scenario.h>
+#include <halleyvs/simulation/scenario.h>
 
 #include "app_paths.h"
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include <halleyvs/exception.h>
-#include <halleyvs/sweep.h>
+#include <halleyvs/simulation/sweep.h>
 
 #include "app_paths.h"
 

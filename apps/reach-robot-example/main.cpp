@@ -1,0 +1,228 @@
+// Reaching the paper's singular goal in a ViSP loop, the way ViSP's tutorial-ibvs-4pts-image-tracking is written: the
+// camera's frames rendered by vpImageSimulator (three white dots on black, the paper's target), the dots tracked by
+// vpDot2, hvs::ReachTask (linked from halleyvs::core alone), and a vpRobot:
+//   --robot camera    vpSimulatorCamera (default): a free-flying camera that executes the twist exactly;
+//   --robot viper850  vpSimulatorViper850(false), headless: the model of a real 6-dof arm, with its joints and their
+//                     limits, driven through the same setVelocity(vpRobot::CAMERA_FRAME, v) as the real one; its
+//                     thread integrates the joints in real time, so the loop is paced by vpTime::wait.
+// Options: --iterations N (default 1500, 0.04 s each), --robot camera|viper850. Prints the stage changes, the final
+// pose error against the project's tolerance (1 mm, 0.1 deg) and, for the arm, each joint's excursion against its
+// limits. Exits 1 if a dot is lost or the arm cannot reach the initial pose. Writes nothing.
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include <visp3/blob/vpDot2.h>
+#include <visp3/core/vpCameraParameters.h>
+#include <visp3/core/vpExponentialMap.h>
+#include <visp3/core/vpImage.h>
+#include <visp3/core/vpMath.h>
+#include <visp3/core/vpMeterPixelConversion.h>
+#include <visp3/core/vpPoint.h>
+#include <visp3/core/vpRxyzVector.h>
+#include <visp3/core/vpTime.h>
+#include <visp3/robot/vpImageSimulator.h>
+#include <visp3/robot/vpSimulatorCamera.h>
+#include <visp3/robot/vpSimulatorViper850.h>
+
+#include <halleyvs/reach_task.h>
+
+namespace {
+
+// The target's texture: a 10 cm square of the target plane, 500 x 500 texels, black with a white disc of radius 4 mm
+// at each point. vpImageSimulator maps texel column c to the fraction c / (width - 1) of the square's side (its first
+// and last texels sit on the square's edges), so the texels are placed so too: with (c + 0.5) / width the target
+// would look 0.2 % larger, and the camera end 1 mm too far.
+const double kSide = 0.10, kOrigin = -0.02, kDotRadius = 0.004;
+const unsigned int kTexels = 500;
+
+vpImage<unsigned char> targetTexture(const std::vector<vpPoint> &points)
+{
+  vpImage<unsigned char> T(kTexels, kTexels, 0);
+  const double m_per_texel = kSide / (kTexels - 1);
+  for (unsigned int r = 0; r < kTexels; ++r)
+    for (unsigned int c = 0; c < kTexels; ++c) {
+      const double X = kOrigin + c * m_per_texel, Y = kOrigin + r * m_per_texel;
+      for (const vpPoint &p : points)
+        if (std::hypot(X - p.get_oX(), Y - p.get_oY()) <= kDotRadius)
+          T[r][c] = 255;
+    }
+  return T;
+}
+
+// The robot behind one interface: the true camera pose, the velocity command, the pacing.
+class Robot
+{
+public:
+  virtual ~Robot() = default;
+  virtual vpHomogeneousMatrix cMo() = 0;
+  virtual void setVelocity(const vpColVector &v) = 0;
+  virtual void endIteration() {}
+};
+
+class FreeCamera final : public Robot
+{
+public:
+  FreeCamera(const vpHomogeneousMatrix &cMo0, double dt)
+  {
+    robot_.setSamplingTime(dt);
+    robot_.setPosition(cMo0.inverse()); // the object at the world's origin
+  }
+  vpHomogeneousMatrix cMo() override { return robot_.getPosition().inverse(); }
+  void setVelocity(const vpColVector &v) override { robot_.setVelocity(vpRobot::CAMERA_FRAME, v); }
+
+private:
+  vpSimulatorCamera robot_;
+};
+
+class Viper850 final : public Robot
+{
+public:
+  Viper850(const vpHomogeneousMatrix &cMo0, double dt) : robot_(false), dt_(dt)
+  {
+    robot_.setSamplingTime(dt);
+    robot_.init(vpViper850::TOOL_PTGREY_FLEA2_CAMERA, vpCameraParameters::perspectiveProjWithoutDistortion);
+    robot_.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
+    // The target 0.6 m in front of the arm's base at the height of its shoulder, its z axis down (the camera above it,
+    // looking down): every joint at least 22 deg from its limits at the goal and at the waypoint (joints 2 and 3
+    // nearest).
+    robot_.set_fMo(vpHomogeneousMatrix(vpTranslationVector(0.6, 0.0, 0.0), vpRotationMatrix(vpRxyzVector(M_PI, 0, 0))));
+    if (!robot_.initialiseCameraRelativeToObject(cMo0))
+      throw std::runtime_error("the Viper850 cannot reach the initial pose (no joint solution)");
+    qmin_ = robot_.getJointMin();
+    qmax_ = robot_.getJointMax();
+    robot_.getPosition(vpRobot::ARTICULAR_FRAME, q_lo_);
+    q_hi_ = q_lo_;
+    t_ = vpTime::measureTimeMs();
+  }
+  vpHomogeneousMatrix cMo() override { return robot_.get_cMo(); }
+  void setVelocity(const vpColVector &v) override { robot_.setVelocity(vpRobot::CAMERA_FRAME, v); }
+  void endIteration() override
+  {
+    vpTime::wait(t_, 1000.0 * dt_); // the arm's thread integrates in real time: one command per sampling period
+    t_ = vpTime::measureTimeMs();
+    vpColVector q;
+    robot_.getPosition(vpRobot::ARTICULAR_FRAME, q);
+    for (unsigned int j = 0; j < 6; ++j) {
+      q_lo_[j] = std::min(q_lo_[j], q[j]);
+      q_hi_[j] = std::max(q_hi_[j], q[j]);
+    }
+  }
+  void printExcursions() const
+  {
+    for (unsigned int j = 0; j < 6; ++j)
+      std::cout << "joint " << j + 1 << ": [" << vpMath::deg(q_lo_[j]) << ", " << vpMath::deg(q_hi_[j])
+                << "] deg, excursion " << vpMath::deg(q_hi_[j] - q_lo_[j]) << " deg, limits [" << vpMath::deg(qmin_[j])
+                << ", " << vpMath::deg(qmax_[j]) << "] deg" << std::endl;
+  }
+
+private:
+  vpSimulatorViper850 robot_;
+  double dt_, t_ = 0.0;
+  vpColVector qmin_, qmax_, q_lo_, q_hi_;
+};
+
+} // namespace
+
+int main(int argc, char **argv)
+{
+  unsigned int iterations = 1500;
+  std::string robot_name = "camera";
+  CLI::App app{"Reach the paper's singular goal with hvs::ReachTask, rendered frames, vpDot2 and a vpRobot"};
+  app.add_option("--iterations", iterations, "number of iterations (0.04 s each)")->check(CLI::PositiveNumber);
+  app.add_option("--robot", robot_name, "camera (vpSimulatorCamera) or viper850 (vpSimulatorViper850, headless)")
+      ->check(CLI::IsMember({"camera", "viper850"}));
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    const double dt = 0.04;
+    // The paper's target and goal: a right isosceles triangle of 6 cm sides, parallel at 0.5 m, point 1 on the axis.
+    const std::vector<vpPoint> points = {vpPoint(0, 0, 0), vpPoint(0.06, 0, 0), vpPoint(0, 0.06, 0)};
+    const vpHomogeneousMatrix cdMo(0, 0, 0.5, 0, 0, 0);
+    // Its initial pose, 8.1 mm and 1.1 deg from the goal: p_i = (2.2, 1, 501) mm, (0.8, 0.4, 0.6) deg.
+    const vpHomogeneousMatrix cMo0(0.0022, 0.001, 0.501, vpMath::rad(0.8), vpMath::rad(0.4), vpMath::rad(0.6));
+    const vpCameraParameters cam(800, 800, 320, 240);
+
+    hvs::ReachTask task;
+    task.setTarget(points);
+    task.setCameraParameters(cam);
+    task.setImageNoise(0.1); // the std the filter assumes for a tracked centroid (px)
+    task.setSamplingTime(dt);
+    task.setDesiredPose(cdMo);
+
+    // The camera's view of the target plane, as vpImageSimulator renders it.
+    std::vector<vpPoint> corners = {vpPoint(kOrigin, kOrigin, 0), vpPoint(kOrigin + kSide, kOrigin, 0),
+                                    vpPoint(kOrigin + kSide, kOrigin + kSide, 0), vpPoint(kOrigin, kOrigin + kSide, 0)};
+    vpImageSimulator sim;
+    sim.setInterpolationType(vpImageSimulator::BILINEAR_INTERPOLATION);
+    sim.init(targetTexture(points), corners);
+    vpImage<unsigned char> I(480, 640, 0);
+    const auto render = [&](const vpHomogeneousMatrix &cMo) {
+      I = 0;
+      sim.setCameraPosition(cMo);
+      sim.getImage(I, cam);
+    };
+
+    std::unique_ptr<Robot> robot;
+    Viper850 *arm = nullptr;
+    if (robot_name == "viper850") {
+      auto v = std::make_unique<Viper850>(cMo0, dt);
+      arm = v.get();
+      robot = std::move(v);
+    } else {
+      robot = std::make_unique<FreeCamera>(cMo0, dt);
+    }
+
+    // The dots, initialised where the target's points project in the first frame (a user clicks them instead).
+    render(robot->cMo());
+    std::vector<vpDot2> dots(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      vpPoint p = points[i];
+      p.track(robot->cMo());
+      vpImagePoint ip;
+      vpMeterPixelConversion::convertPoint(cam, p.get_x(), p.get_y(), ip);
+      dots[i].initTracking(I, ip);
+    }
+
+    std::vector<vpImagePoint> cogs(points.size());
+    hvs::ReachStage stage = task.getStage();
+    for (unsigned int it = 0; it < iterations; ++it) {
+      render(robot->cMo());
+      for (std::size_t i = 0; i < dots.size(); ++i) {
+        dots[i].track(I);
+        cogs[i] = dots[i].getCog();
+      }
+      const vpColVector v = task.computeControlLaw(cogs);
+      robot->setVelocity(v);
+      robot->endIteration();
+      if (task.getStage() != stage) {
+        stage = task.getStage();
+        std::cout << "iteration " << it << ": " << hvs::toString(stage) << std::endl;
+      }
+    }
+
+    const vpHomogeneousMatrix cdMc = cdMo * robot->cMo().inverse();
+    const vpColVector e = vpExponentialMap::inverse(cdMc, 1.0);
+    const double t_mm = 1e3 * cdMc.getTranslationVector().frobeniusNorm();
+    const double r_deg = vpMath::deg(std::sqrt(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]));
+    std::cout << "robot " << robot_name << " after " << iterations << " iterations (" << hvs::toString(stage)
+              << "): translation error = " << t_mm << " mm, rotation error = " << r_deg
+              << " deg: " << (t_mm <= 1.0 && r_deg <= 0.1 ? "converged" : "not converged")
+              << " (tolerance 1 mm and 0.1 deg)" << std::endl;
+    if (arm)
+      arm->printExcursions();
+  } catch (const vpException &e) {
+    std::cerr << "hvs-reach-robot-example: " << e.getStringMessage() << std::endl;
+    return 1;
+  } catch (const std::exception &e) {
+    std::cerr << "hvs-reach-robot-example: " << e.what() << std::endl;
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,177 @@
+/**
+ * @file reach_task.h
+ * @brief hvs::ReachTask: Reach in a user's own ViSP loop. It reaches a goal where the image cannot see one twist at
+ *        first order (the paper's singular goal) by making the pose observable first; configured once, then one
+ *        computeControlLaw(centroids) per frame, as vpServo.
+ *
+ * At such a goal (the optical centre on the danger cylinder of the first three points, e.g. one point on the optical
+ * axis) the interaction matrix L* has rank 5, and the image sees its null twist only at second order: no law driven by
+ * the image error can tell the goal from a pose a small tilt away along it. The task therefore servoes the estimate of
+ * its own pose filter (ThreePointPoseEstimator, pose_estimator.h), fed only with the measured points and the twists it
+ * commanded, and goes through a waypoint where the image sees every direction:
+ *
+ *   0. Rest: `rest_frames` frames at rest (v = 0); the filter starts from their mean (one frame at 0.25 px picked the
+ *      wrong one of the two nearly equal P3P roots, 75 mm and 8.6 deg away, in 3 of 50 runs; docs/reach.md);
+ *   1. ToWaypoint: to the waypoint, the desired pose cdMo with its optical centre moved parallel to the plane of the
+ *      first three points by `waypoint_fraction` of the way to the axis of their danger cylinder (the line through
+ *      their circumcentre along the plane's normal), then along the normal to `waypoint_depth` from the plane;
+ *   2. Dwell: `dwell` frames there once the estimate is within `arrive_mm` (and arrive_mm / 10 deg) of it: every
+ *      direction is observable at first order;
+ *   3. ToGoal: to cdMo, where the filter keeps along the null twist what it learnt at the waypoint, carried by the
+ *      commanded twists, and the image corrects the other five.
+ *
+ * Each stage is pose-based (the equation of the task):
+ *
+ *     v = lambda log(cMo_est cgMo^-1),  then  v <- v min(1, max_speed / |v_t|, max_rot / |v_w|),
+ *
+ * the camera twist that moves the estimated camera onto the stage's goal cgMo along the geodesic, scaled as a whole
+ * within the task's own speed caps (ReachParams). The filter is predicted with that twist, saturated by
+ * setVelocityLimits() when given (as vpRobot::saturateVelocities does): the twist the robot executes. A robot's own
+ * limits are the user's to apply to the returned twist, as with vpServo.
+ *
+ * What it reads: the target model (object frame), the camera's intrinsics, the image noise, the sampling time, the
+ * goal cdMo, the measured points of each frame and its own commanded twists. It never needs the true pose, nor the
+ * twist the robot actually applied. With more than three points the filter uses them all; the waypoint avoids the
+ * danger cylinder of the first three.
+ */
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <visp3/core/vpCameraParameters.h>
+#include <visp3/core/vpColVector.h>
+#include <visp3/core/vpHomogeneousMatrix.h>
+#include <visp3/core/vpImagePoint.h>
+#include <visp3/core/vpMatrix.h>
+#include <visp3/core/vpPoint.h>
+#include <visp3/visual_features/vpFeaturePoint.h>
+
+namespace hvs {
+
+class ThreePointPoseEstimator;
+
+/// The gains, caps and filter noises of ReachTask (and of the simulation's Reach). Defaults: docs/reach.md.
+struct ReachParams {
+  double lambda = 1.0;                  ///< gain of each pose-based stage (1/s), > 0
+  double waypoint_fraction = 2.0 / 3.0; ///< 1: the optical centre over the circumcentre; 0 with depth 0: none
+  double waypoint_depth = 0.3;   ///< distance of the waypoint's optical centre to the target plane (m); 0: the goal's
+  unsigned int rest_frames = 25; ///< frames at rest at the start (>= 1): the filter starts from their mean
+  unsigned int dwell = 500;      ///< frames at the waypoint once reached
+  double arrive_mm = 0.5;        ///< the waypoint is reached when the estimate is within this (mm, and deg / 10)
+  double max_speed = 0.03;       ///< largest translation speed commanded (m/s), > 0
+  double max_rot_deg = 2.0;      ///< largest rotation speed commanded (deg/s), > 0
+  // The filter's random walk per step (see pose_estimator.h). The robot does not move when it is not commanded to,
+  // so these are far below the loop's PoseFilterDepth (1e-5 m, 5e-5 rad): at rest the filter keeps averaging frames
+  // instead of forgetting them.
+  double process_noise_t = 1e-7;   ///< translation random walk per step (m), >= 0
+  double process_noise_r = 1e-7;   ///< rotation random walk per step (rad), >= 0
+  double process_noise_rel = 0.01; ///< the filter's execution error per step, relative to the commanded motion, >= 0
+};
+
+/// The stage of a ReachTask (see the file comment).
+enum class ReachStage {
+  Rest = 0,       ///< collecting the first frames at rest
+  ToWaypoint = 1, ///< on the way to the waypoint
+  Dwell = 2,      ///< at the waypoint
+  ToGoal = 3      ///< on the way to the goal, and holding it
+};
+
+/// "rest", "to-waypoint", "dwell" or "to-goal".
+std::string toString(ReachStage stage);
+
+/**
+ * @brief Reach as a task in the user's own loop (see the file comment). Configure it with the setters, then call
+ *        computeControlLaw() once per frame with that frame's measurement, and send the twist to the robot.
+ *
+ * The setters may be called in any order before the first computeControlLaw(); after it they throw (the filter is
+ * under way), until reset(). Bad input throws hvs::Exception naming the value.
+ */
+class ReachTask
+{
+public:
+  /// With the default ReachParams, noise 0.1 px and sampling time 0.04 s; target, camera and goal unset.
+  ReachTask();
+  /// With `params` (validated as setParams()).
+  explicit ReachTask(const ReachParams &params);
+  ~ReachTask();
+  ReachTask(ReachTask &&) noexcept;            ///< moves the settings and the run (its filter)
+  ReachTask &operator=(ReachTask &&) noexcept; ///< moves the settings and the run (its filter)
+  ReachTask(const ReachTask &) = delete;
+  ReachTask &operator=(const ReachTask &) = delete;
+
+  /// Precondition: lambda, max_speed, max_rot_deg, arrive_mm finite and > 0; rest_frames >= 1; waypoint_fraction
+  /// finite; waypoint_depth finite and >= 0; process noises finite and >= 0.
+  void setParams(const ReachParams &params);
+  const ReachParams &getParams() const { return p_; } ///< the parameters in use
+
+  /// The target model: its points in the object frame (m), in the order of the measurements. Precondition: at
+  /// least 3 finite points, no two coincident, the first three not collinear (their danger cylinder is the waypoint's
+  /// reference).
+  void setTarget(const std::vector<vpPoint> &points);
+  /// The camera's intrinsics (px, py, u0, v0; computeControlLaw(centroids) converts as vpPixelMeterConversion does).
+  void setCameraParameters(const vpCameraParameters &cam);
+  /// The standard deviation of a measured centroid, each coordinate (px), finite and > 0. Default 0.1 px.
+  void setImageNoise(double sigma_px);
+  /// The time between two calls of computeControlLaw() (s), finite and > 0. Default 0.04 s.
+  void setSamplingTime(double dt);
+  /// The goal cMo (cdMo), finite; every target point in front of the camera there.
+  void setDesiredPose(const vpHomogeneousMatrix &cdMo);
+  /**
+   * @brief Optional: the robot's velocity limits (6, m/s and rad/s, each > 0), if it scales a faster twist down
+   *        as vpRobot::saturateVelocities does; the filter then predicts with the twist the robot will execute.
+   *        The returned twist is not saturated by them: that is the robot's. Default: none.
+   */
+  void setVelocityLimits(const vpColVector &v_max);
+  /// Forgets the run (stage, frames, filter) and keeps the settings: the next computeControlLaw() starts at rest.
+  void reset();
+
+  /**
+   * @brief The twist of this frame (6, camera frame, m/s and rad/s) from the measured centroids (pixels), in the
+   *        order of the target's points, as vpDot2::getCog() gives them.
+   * Precondition: the target, the camera and the goal are set; one finite centroid per target point.
+   */
+  vpColVector computeControlLaw(const std::vector<vpImagePoint> &cogs);
+  /// computeControlLaw() from the points in normalized coordinates (vpFeaturePoint::get_x(), get_y(); Z unused).
+  vpColVector computeControlLaw(const std::vector<vpFeaturePoint> &points);
+
+  ReachStage getStage() const { return stage_; }     ///< the stage after the last frame
+  unsigned int getFrames() const { return frames_; } ///< frames processed since the start (or reset())
+  bool hasPoseEstimate() const;                      ///< whether the filter has started (after the rest frames)
+  /// The filter's estimate of cMo after the last frame. Throws hvs::Exception before hasPoseEstimate().
+  vpHomogeneousMatrix getPoseEstimate() const;
+  /// The 6 x 6 covariance of the filter's error twist (m^2, m rad, rad^2; pose_estimator.h). Throws as
+  /// getPoseEstimate().
+  vpMatrix getPoseCovariance() const;
+  /// The estimated depth Z of each target point (m). Throws as getPoseEstimate().
+  std::vector<double> getDepths() const;
+  /// The waypoint cMo (the goal when waypoint_fraction and waypoint_depth are 0). Precondition: target and goal set.
+  vpHomogeneousMatrix getWaypoint() const;
+  /// The goal cdMo given to setDesiredPose(). Precondition: set.
+  const vpHomogeneousMatrix &getDesiredPose() const;
+
+private:
+  vpColVector step();
+  void requireNotStarted(const char *who) const;
+
+  ReachParams p_;
+  std::vector<vpPoint> target_;
+  vpCameraParameters cam_;
+  double sigma_px_ = 0.1, dt_ = 0.04;
+  vpHomogeneousMatrix cdMo_;
+  vpColVector v_max_; // empty: no limits
+  bool has_target_ = false, has_camera_ = false, has_goal_ = false;
+
+  // The run.
+  std::unique_ptr<ThreePointPoseEstimator> filter_;
+  vpHomogeneousMatrix cwMo_;
+  vpColVector v_prev_;
+  unsigned int frames_ = 0, dwelt_ = 0;
+  ReachStage stage_ = ReachStage::Rest, stage_after_rest_ = ReachStage::ToWaypoint;
+  std::vector<std::array<double, 2>> xy_;
+  std::vector<std::vector<std::array<double, 2>>> rest_;
+};
+
+} // namespace hvs

@@ -1,0 +1,67 @@
+/**
+ * @file robot.h
+ * @brief The robot, as one part of the loop: ViSP's vpSimulatorCamera (a free-flying camera integrating the
+ *        camera-frame twist over the sampling time by the exponential map) behind its velocity saturation, with
+ *        the scenario's odometry error (OdometrySpec, scenario.h): it applies
+ *
+ *            v_applied = blockdiag(R, R) diag(1 + eps) v_commanded,
+ *            eps_j = scale_error n_j,   R = the rotation of hand_eye_deg about a,
+ *
+ *        with n_1..n_6 and the axis a = m / |m| (m = (m_1, m_2, m_3)) standard normals drawn once per run, in that
+ *        order, from GaussianPairs(noise.seed, noise_stream ^ kOdometryStream) (src/simulation/gaussian_pairs.h):
+ *        a stream of the run's seed independent of the image noise's. Perfect odometry (both 0) applies
+ *        v_commanded itself. Only the robot knows v_applied: the loop gives the depth source and the controller
+ *        the commanded twist.
+ */
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include <visp3/core/vpColVector.h>
+#include <visp3/core/vpHomogeneousMatrix.h>
+#include <visp3/core/vpRotationMatrix.h>
+#include <visp3/robot/vpSimulatorCamera.h>
+
+#include <halleyvs/simulation/scenario.h>
+
+namespace hvs {
+
+/// A twist after saturation.
+struct SaturatedTwist {
+  vpColVector v;          ///< the twist sent (6, m/s and rad/s)
+  bool saturated = false; ///< whether any component of the requested twist exceeded its limit
+};
+
+/// The stream index (xored with RunOptions::noise_stream) of the odometry error's draws: "odometry" in ASCII.
+constexpr std::uint64_t kOdometryStream = 0x6f646f6d65747279ull;
+
+/// vpSimulatorCamera at the scenario's sampling time, limits and initial pose (wMo = identity).
+class SimulatedRobot
+{
+public:
+  /// Precondition: a valid scenario. `noise_stream` is RunOptions::noise_stream (the odometry error's draws).
+  explicit SimulatedRobot(const Scenario &scenario, std::uint64_t noise_stream = 0);
+  /// The true pose cMo = wMc^-1 of the simulated camera.
+  vpHomogeneousMatrix cMo() const;
+  /**
+   * @brief v saturated exactly as vpSimulatorCamera::setVelocity() does (vpRobot::saturateVelocities, one scale for
+   *        the whole twist); a component a rounding above its limit is clamped, so that the simulator's own
+   *        saturation is then the identity (and prints nothing).
+   */
+  SaturatedTwist saturate(const vpColVector &v) const;
+  /// Applies the odometry error to v (the commanded twist, already saturated), saturates the result again and
+  /// applies it for one sampling period.
+  void apply(const vpColVector &v);
+  /// The twist the robot applies for a commanded v (before the second saturation): v itself with perfect odometry.
+  vpColVector distort(const vpColVector &v) const;
+
+private:
+  vpSimulatorCamera robot_;
+  vpColVector v_max_;
+  bool perfect_ = true;
+  std::array<double, 6> scale_{1, 1, 1, 1, 1, 1}; // 1 + eps_j
+  vpRotationMatrix R_;                            // the hand-eye rotation error
+};
+
+} // namespace hvs

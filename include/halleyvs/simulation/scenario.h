@@ -1,0 +1,249 @@
+/**
+ * @file scenario.h
+ * @brief The experiment as data: target, poses, camera, gains, saturation, noise and depth source of
+ *        one servo run, loaded from a JSON file (data/paper-fig2.json is the paper's Section V).
+ *
+ * Every field has the paper's value as its default, so `Scenario{}` is the paper's experiment and a
+ * file only needs the keys it changes. Keys (all optional; an unknown key is an error):
+ *
+ *     description                                  free text (string), ignored
+ *     target.points                                [[X, Y, Z], ...] in the target frame (m), >= 3
+ *     target.circle.{center, normal, radius, contour_points}
+ *                                                  instead of points: a circle (m, target frame), seen as the
+ *                                                  ellipse features (xc, yc, n20, n11, n02) of vpFeatureEllipse
+ *     desired_pose.t, desired_pose.thetau_deg      cdMo: translation (m), theta-u rotation (deg)
+ *     initial_pose.t, initial_pose.thetau_deg      cMo at the start
+ *     camera.{width, height, px, py, u0, v0}       pixels; no distortion
+ *     servo.{lambda, lambda1, svd_threshold, damping, sampling_time, iterations, rest_frames}
+ *     saturation.{max_translation, max_rotation_deg}   m/s, deg/s (vpSimulatorCamera's defaults)
+ *     noise.{sigma_px, seed}                       Gaussian image noise (px), seed of its generator
+ *     depth                                        "true" | "desired" | "pose" ("pose": point targets only)
+ *     measurement                                  "gaussian" (exact projection + noise.sigma_px) | "image"
+ *                                                  (rendered frames tracked by vpDot2; point targets only)
+ *     image.{dot_radius, intensity_sigma, blur_sigma_px, desired_frames, desired}
+ *                                                  the image sensor (ImageSpec); desired: "image" | "exact"
+ *     robot.odometry.{scale_error, hand_eye_deg}   the robot's execution error (OdometrySpec); 0: perfect
+ *
+ * Validation happens before any work (validateScenario()); each error throws hvs::Exception whose
+ * message starts with the key and ends with the bad value, e.g.
+ * `servo.lambda: must be a finite number > 0, got -1`.
+ */
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <visp3/core/vpCameraParameters.h>
+#include <visp3/core/vpHomogeneousMatrix.h>
+#include <visp3/core/vpPoint.h>
+
+namespace hvs {
+
+/// Where the depths Z used in L and in the Hessians come from.
+enum class DepthMode {
+  True,    ///< "true": the simulator's exact depth of each point (circle: L and H at the true pose)
+  Desired, ///< "desired": Z* of each point, constant (circle: L = L*, H = H*)
+  Pose     ///< "pose": estimated at each iteration from the noisy image (ThreePointPoseEstimator), as the paper;
+           ///< point targets only
+};
+
+/// What the camera looks at.
+enum class TargetKind {
+  Points, ///< "points": image points (x, y) of 3-D points, analytic L and Hessians (point_features.h)
+  Circle  ///< "circle": the ellipse (xc, yc, n20, n11, n02) of a 3-D circle, numerical L and Hessians
+          ///< (numerical_features.h), measured by an ellipse fit to noisy contour points (ellipse_fit.h)
+};
+
+/// How the camera measures the target's features.
+enum class MeasurementMode {
+  Gaussian, ///< "gaussian": the exact projection plus Gaussian noise of noise.sigma_px (px) on u and v
+  Image     ///< "image": 8-bit frames of white dots rendered by vpImageSimulator and tracked by vpDot2
+            ///< (image_dot_sensor.h); point targets only
+};
+
+/// Where the image sensor's s* comes from.
+enum class DesiredSource {
+  Image, ///< "image": the mean of desired_frames rendered, tracked frames at the desired pose (teach-by-showing)
+  Exact  ///< "exact": the exact projection at the desired pose
+};
+
+/// "true", "desired" or "pose".
+std::string toString(DepthMode mode);
+
+/// "gaussian" or "image".
+std::string toString(MeasurementMode mode);
+
+/// Parses "gaussian" or "image". Throws hvs::Exception "<who>: unknown measurement '<text>' (...)".
+MeasurementMode measurementModeFromString(const std::string &text, const std::string &who = "measurement");
+
+/// "image" or "exact".
+std::string toString(DesiredSource source);
+
+/// Parses "true", "desired" or "pose". Throws hvs::Exception "<who>: unknown depth mode '<text>' (...)".
+DepthMode depthModeFromString(const std::string &text, const std::string &who = "depth");
+
+/// "points" or "circle".
+std::string toString(TargetKind kind);
+
+/// A pose cMo given as translation and theta-u rotation.
+struct PoseSpec {
+  std::array<double, 3> t{0.0, 0.0, 0.0};          ///< translation (m)
+  std::array<double, 3> thetau_deg{0.0, 0.0, 0.0}; ///< theta-u rotation vector (deg)
+  vpHomogeneousMatrix matrix() const;              ///< the homogeneous matrix (object frame to camera frame)
+};
+
+/// Pinhole camera without distortion: u = u0 + px x, v = v0 + py y.
+struct CameraSpec {
+  unsigned int width = 640;  ///< image width (px), in [1, 4096]
+  unsigned int height = 480; ///< image height (px), in [1, 4096]
+  double px = 800.0;         ///< focal length over pixel width (px), > 0
+  double py = 800.0;         ///< focal length over pixel height (px), > 0
+  double u0 = 320.0;         ///< principal point, column (px)
+  double v0 = 240.0;         ///< principal point, row (px)
+};
+
+/// A circle target: centre, normal of its plane and radius in the target frame.
+struct CircleSpec {
+  std::array<double, 3> center{0.0, 0.0, 0.0}; ///< centre (m), finite
+  std::array<double, 3> normal{0.0, 0.0, 1.0}; ///< normal of its plane, finite, non-zero (normalized on use)
+  double radius = 0.05;                        ///< radius (m), finite, > 0
+  /// Points of the contour the camera measures (each with the image noise) and fits the ellipse to, >= 5
+  /// (a conic has 5 degrees of freedom). 36 = one every 10 degrees, a coarse edge tracker (vpMeEllipse).
+  unsigned int contour_points = 36;
+};
+
+/// Gains and timing of the servo (paper Section V).
+struct ServoSpec {
+  double lambda = 0.5;         ///< gain of every law (1/s), > 0
+  double lambda1 = 1.0;        ///< gain of the inner Newton step of K, Ks, Ki (dimensionless), > 0
+  double svd_threshold = 1e-4; ///< relative SVD threshold of the pseudo-inverses, in (0, 1)
+  double damping = 3e-3;       ///< damping mu of DLS, LM, KDLS, KiDLS (LawParams::damping), finite, >= 0
+  double sampling_time = 0.04; ///< simulator sampling time (s), > 0
+  /// Number of iterations (>= 1). 1500 x 0.04 s = 60 s = 30 time constants 1/lambda: the exponential
+  /// part of every law is over (e^-30), so what remains at the end is the behaviour at the singularity.
+  unsigned int iterations = 1500;
+  /// Frames measured with the camera at rest at the initial pose before the servo starts, the first frame of
+  /// iteration 0 included, >= 1. The pose filter (depth "pose") is initialised from their mean
+  /// (ThreePointPoseEstimator::initialize(frames, ...)); 1: from iteration 0's frame alone. The other depth sources
+  /// ignore them, but the image noise they draw shifts the stream of the servo's frames.
+  unsigned int rest_frames = 1;
+};
+
+/// Velocity saturation of vpSimulatorCamera (vpRobot::saturateVelocities scales the whole twist).
+struct SaturationSpec {
+  double max_translation = 1.0;   ///< max |v_i|, each translation axis (m/s), > 0; the simulator's default
+  double max_rotation_deg = 90.0; ///< max |w_i|, each rotation axis (deg/s), > 0; the simulator's default
+};
+
+/// Gaussian image noise added to each pixel coordinate of each point.
+struct NoiseSpec {
+  /// Standard deviation (px), >= 0. The paper gives none; 0.1 px is the typical accuracy of the centroid of
+  /// a white dot of some ten pixels in diameter on a black background, the paper's target.
+  double sigma_px = 0.1;
+  std::uint64_t seed = 1; ///< seed of the noise generator (see simulation.h for the stream scheme)
+};
+
+/// The image sensor (measurement "image"): the frames of white disks on a black plane and how they are tracked.
+struct ImageSpec {
+  /// Radius of each white disk on the target (m), > 0. 3.75 mm is a dot 12 px across at the paper's desired pose
+  /// (0.5 m, px = 800): large enough for vpDot2 and for a centroid of some 0.1 px, far from the 96 px between dots.
+  double dot_radius = 0.00375;
+  /// Standard deviation of the Gaussian noise added to each gray level (0..255), >= 0. The default gives the
+  /// centroid a standard deviation of about 0.1 px at the desired pose, the Gaussian sensor's default (README).
+  double intensity_sigma = 35.0;
+  double blur_sigma_px = 0.0;       ///< std of the Gaussian blur of the frame (px), >= 0; 0: no blur
+  unsigned int desired_frames = 25; ///< frames averaged at the desired pose to record s* (desired "image"), >= 1
+  DesiredSource desired = DesiredSource::Image; ///< where s* comes from
+};
+
+/**
+ * @brief The robot's odometry error: the twist the robot executes is not the one commanded. Drawn once per run:
+ *        eps_j ~ N(0, scale_error) (j = 1..6) and a unit axis a (uniform on the sphere); the robot applies
+ *        v_applied = blockdiag(R, R) diag(1 + eps) v_commanded, R the rotation of hand_eye_deg about a (a hand-eye
+ *        calibration error). The pose filter and every controller only get v_commanded. 0, 0: perfect odometry.
+ */
+struct OdometrySpec {
+  double scale_error = 0.0;  ///< std of the relative scale error of each twist component (fraction), finite, >= 0
+  double hand_eye_deg = 0.0; ///< angle of the hand-eye rotation error (deg), finite, in [0, 180]
+};
+
+/// The robot (vpSimulatorCamera) beyond its saturation.
+struct RobotSpec {
+  OdometrySpec odometry; ///< its odometry error
+};
+
+/// One experiment. The defaults are the paper's (Section V; noise level and iterations chosen, see above).
+struct Scenario {
+  TargetKind target = TargetKind::Points; ///< which of target_points and circle is the target
+  /// Target points in the target frame (m): the right isosceles triangle of legs 0.06 m. Empty for a circle.
+  std::vector<std::array<double, 3>> target_points{{0.0, 0.0, 0.0}, {0.06, 0.0, 0.0}, {0.0, 0.06, 0.0}};
+  CircleSpec circle;                                              ///< the target when target == TargetKind::Circle
+  PoseSpec desired_pose{{0.0, 0.0, 0.5}, {0.0, 0.0, 0.0}};        ///< cdMo: parallel at 0.5 m, point 1 on the axis
+  PoseSpec initial_pose{{0.0022, 0.001, 0.501}, {0.8, 0.4, 0.6}}; ///< cMo at the start: the paper's p_i
+  CameraSpec camera;                                              ///< the camera's intrinsics and image size
+  ServoSpec servo;                                                ///< the law, its gains and the iterations
+  SaturationSpec saturation;                                      ///< the simulator's velocity limits
+  NoiseSpec noise;                                                ///< the image noise and its seed
+  DepthMode depth = DepthMode::Pose; ///< the paper estimates the depths with a pose estimation
+  /// How the features are measured. With "image", noise.sigma_px adds no noise: it is the measurement's nominal
+  /// sigma that the pose filter and the classification (StatusCriteria) assume.
+  MeasurementMode measurement = MeasurementMode::Gaussian;
+  ImageSpec image; ///< the image sensor, when measurement is "image"
+  RobotSpec robot; ///< the robot's odometry error (perfect by default)
+};
+
+/**
+ * @brief Checks every field (ranges, finiteness, >= 3 non-collinear target points or a valid circle, every
+ *        point / contour point in front of the camera and inside the image, [0, width) x [0, height) px, at the
+ *        initial and at the desired pose (a scenario that cannot start), depth "pose" only with points).
+ *
+ * Throws hvs::Exception whose message names the key and the bad value.
+ */
+void validateScenario(const Scenario &scenario);
+
+/**
+ * @brief Parses a scenario from JSON text; missing keys keep their defaults, then validateScenario().
+ *
+ * Throws hvs::Exception on invalid JSON ("<source>: invalid JSON: ..."), an unknown key
+ * ("<source>: unknown key 'servo.lamda'"), a wrong type ("<source>: servo.lambda: expected a number,
+ * got \"0.5\"") or an invalid value.
+ */
+Scenario parseScenario(const std::string &json_text, const std::string &source = "scenario");
+
+/// The point target as vpPoints (object frame, in measurement order): what the core's functions take.
+std::vector<vpPoint> targetPoints(const Scenario &scenario);
+
+/// The scenario's camera as ViSP's vpCameraParameters (px, py, u0, v0, no distortion).
+vpCameraParameters cameraParameters(const Scenario &scenario);
+
+/// Reads and parses a scenario file. Throws hvs::Exception if the file cannot be read, or as parseScenario().
+Scenario loadScenario(const std::string &path);
+
+/// The scenario as JSON text with every key (what loadScenario() reads back to the same values).
+std::string scenarioToJson(const Scenario &scenario);
+
+/// Command-line overrides of a scenario; each set field replaces the scenario's value.
+struct ScenarioOverrides {
+  std::optional<long long> iterations;    ///< --iterations: servo.iterations
+  std::optional<double> noise_px;         ///< --noise-px: noise.sigma_px
+  std::optional<std::uint64_t> seed;      ///< --seed: noise.seed
+  std::optional<std::string> depth;       ///< --depth: depth
+  std::optional<double> lambda;           ///< --lambda: servo.lambda
+  std::optional<double> lambda1;          ///< --lambda1: servo.lambda1
+  std::optional<double> threshold;        ///< --threshold: servo.svd_threshold
+  std::optional<double> damping;          ///< --damping: servo.damping
+  std::optional<std::string> measurement; ///< --measurement: measurement
+  std::optional<double> odometry_error;   ///< --odometry-error: robot.odometry.scale_error
+  std::optional<long long> rest_frames;   ///< --rest-frames: servo.rest_frames
+};
+
+/**
+ * @brief Applies the overrides, then validates the result. A bad override throws hvs::Exception naming
+ *        the option, e.g. `--lambda: must be a finite number > 0, got nan`.
+ */
+void applyOverrides(Scenario &scenario, const ScenarioOverrides &overrides);
+
+} // namespace hvs

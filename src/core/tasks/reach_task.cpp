@@ -1,0 +1,392 @@
+#include <halleyvs/reach_task.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include <visp3/core/vpExponentialMap.h>
+#include <visp3/core/vpMath.h>
+#include <visp3/core/vpPixelMeterConversion.h>
+#include <visp3/robot/vpRobot.h>
+
+#include <halleyvs/exception.h>
+#include <halleyvs/format_number.h>
+#include <halleyvs/pose_estimator.h>
+
+namespace hvs {
+
+namespace {
+
+[[noreturn]] void fail(const std::string &who, const std::string &what, int code = vpException::badValue)
+{
+  throw Exception(code, "hvs::ReachTask::" + who + ": " + what);
+}
+
+bool positive(double x)
+{
+  return std::isfinite(x) && x > 0.0;
+}
+
+vpColVector objectPoint(const vpPoint &p)
+{
+  return vpColVector({p.get_oX(), p.get_oY(), p.get_oZ()});
+}
+
+// The desired pose moved parallel to the plane of the first three points, its optical centre a `fraction` of the
+// way to the line through their circumcentre along the plane's normal, then along the normal to `depth` from it.
+vpHomogeneousMatrix waypointOf(const vpHomogeneousMatrix &cdMo, const std::vector<vpPoint> &target, double fraction,
+                               double depth)
+{
+  const vpRotationMatrix R = cdMo.getRotationMatrix();
+  const vpTranslationVector t = cdMo.getTranslationVector();
+  const vpColVector c = -1.0 * (R.t() * vpColVector(t)); // optical centre in the object frame
+  const vpColVector p0 = objectPoint(target[0]);
+  const vpColVector a = objectPoint(target[1]) - p0, b = objectPoint(target[2]) - p0;
+  const vpColVector n = vpColVector::crossProd(a, b);
+  const double n2 = n.sumSquare();
+  // Circumcentre of P0, P0 + a, P0 + b: P0 + (|a|^2 (b x n) + |b|^2 (n x a)) / (2 |n|^2).
+  const vpColVector cc = (a.sumSquare() * vpColVector::crossProd(b, n) + b.sumSquare() * vpColVector::crossProd(n, a)) *
+                         (1.0 / (2.0 * n2));
+  vpColVector q(3);
+  for (unsigned int k = 0; k < 3; ++k)
+    q[k] = p0[k] + cc[k];
+  vpColVector d = q - c;
+  d -= (vpColVector::dotProd(d, n) / n2) * n; // parallel to the plane
+  vpColVector cw = c + fraction * d;
+  if (depth > 0.0) { // along the normal, to `depth` from the plane, on the side of the camera
+    const double h = vpColVector::dotProd(cw - q, n) / std::sqrt(n2);
+    cw += ((h > 0.0 ? depth : -depth) - h) / std::sqrt(n2) * n;
+  }
+  const vpColVector tw = -1.0 * (vpMatrix(R) * cw);
+  return vpHomogeneousMatrix(vpTranslationVector(tw[0], tw[1], tw[2]), R);
+}
+
+bool finitePose(const vpHomogeneousMatrix &M)
+{
+  for (unsigned int i = 0; i < 4; ++i)
+    for (unsigned int j = 0; j < 4; ++j)
+      if (!std::isfinite(M[i][j]))
+        return false;
+  return true;
+}
+
+// The first target point behind the camera at cMo (1-based), or 0.
+std::size_t firstBehind(const std::vector<vpPoint> &target, const vpHomogeneousMatrix &cMo, double &Z)
+{
+  for (std::size_t i = 0; i < target.size(); ++i) {
+    vpPoint q = target[i];
+    q.track(cMo);
+    Z = q.get_Z();
+    if (!(Z > 0.0))
+      return i + 1;
+  }
+  return 0;
+}
+
+} // namespace
+
+std::string toString(ReachStage stage)
+{
+  switch (stage) {
+  case ReachStage::Rest:
+    return "rest";
+  case ReachStage::ToWaypoint:
+    return "to-waypoint";
+  case ReachStage::Dwell:
+    return "dwell";
+  case ReachStage::ToGoal:
+    return "to-goal";
+  }
+  return "unknown";
+}
+
+ReachTask::ReachTask() : v_prev_(6, 0.0) {}
+
+ReachTask::ReachTask(const ReachParams &params) : ReachTask()
+{
+  setParams(params);
+}
+
+ReachTask::~ReachTask() = default;
+ReachTask::ReachTask(ReachTask &&) noexcept = default;
+ReachTask &ReachTask::operator=(ReachTask &&) noexcept = default;
+
+void ReachTask::requireNotStarted(const char *who) const
+{
+  if (frames_ > 0)
+    fail(who, "the task is under way (frames so far: " + std::to_string(frames_) + "); call reset() first");
+}
+
+void ReachTask::setParams(const ReachParams &p)
+{
+  requireNotStarted("setParams");
+  if (!positive(p.lambda) || !positive(p.max_speed) || !positive(p.max_rot_deg))
+    fail("setParams", "lambda, max_speed and max_rot_deg must be > 0, got " + formatNumber(p.lambda) + ", " +
+                          formatNumber(p.max_speed) + ", " + formatNumber(p.max_rot_deg));
+  if (!positive(p.arrive_mm))
+    fail("setParams", "arrive_mm must be finite and > 0, got " + formatNumber(p.arrive_mm));
+  if (p.rest_frames == 0)
+    fail("setParams", "rest_frames must be >= 1, got 0");
+  if (!std::isfinite(p.waypoint_fraction) || !std::isfinite(p.waypoint_depth) || p.waypoint_depth < 0.0)
+    fail("setParams", "waypoint_fraction must be finite and waypoint_depth finite and >= 0, got " +
+                          formatNumber(p.waypoint_fraction) + ", " + formatNumber(p.waypoint_depth));
+  const std::pair<const char *, double> noises[] = {{"process_noise_t", p.process_noise_t},
+                                                    {"process_noise_r", p.process_noise_r},
+                                                    {"process_noise_rel", p.process_noise_rel}};
+  for (const auto &[name, value] : noises)
+    if (!std::isfinite(value) || value < 0.0)
+      fail("setParams", std::string(name) + " must be a finite number >= 0, got " + formatNumber(value));
+  p_ = p;
+}
+
+void ReachTask::setTarget(const std::vector<vpPoint> &points)
+{
+  requireNotStarted("setTarget");
+  if (points.size() < 3)
+    fail("setTarget", "needs at least 3 points, got " + std::to_string(points.size()), vpException::dimensionError);
+  double extent = 0.0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const vpColVector P = objectPoint(points[i]);
+    for (unsigned int k = 0; k < 3; ++k)
+      if (!std::isfinite(P[k]))
+        fail("setTarget", "point " + std::to_string(i + 1) + ": coordinate " + "XYZ"[k] + " is not finite, got " +
+                              std::to_string(P[k]));
+    for (std::size_t j = 0; j < i; ++j)
+      extent = std::max(extent, (P - objectPoint(points[j])).frobeniusNorm());
+  }
+  for (std::size_t i = 0; i < points.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j) {
+      const double d = (objectPoint(points[i]) - objectPoint(points[j])).frobeniusNorm();
+      if (!(d > 1e-9 * extent))
+        fail("setTarget", "points " + std::to_string(j + 1) + " and " + std::to_string(i + 1) + " coincide (distance " +
+                              formatNumber(d) + " m)");
+    }
+  const vpColVector p0 = objectPoint(points[0]);
+  const double area = vpColVector::crossProd(objectPoint(points[1]) - p0, objectPoint(points[2]) - p0).frobeniusNorm();
+  if (!(area > 1e-9 * extent * extent))
+    fail("setTarget", "points 1, 2 and 3 are collinear (twice their triangle's area " + formatNumber(area) +
+                          " m^2, extent " + formatNumber(extent) + " m): their danger cylinder is undefined");
+  target_ = points;
+  has_target_ = true;
+}
+
+void ReachTask::setCameraParameters(const vpCameraParameters &cam)
+{
+  requireNotStarted("setCameraParameters");
+  if (!positive(cam.get_px()) || !positive(cam.get_py()) || !std::isfinite(cam.get_u0()) ||
+      !std::isfinite(cam.get_v0()))
+    fail("setCameraParameters", "px and py must be finite and > 0, u0 and v0 finite, got px " +
+                                    formatNumber(cam.get_px()) + ", py " + formatNumber(cam.get_py()) + ", u0 " +
+                                    formatNumber(cam.get_u0()) + ", v0 " + formatNumber(cam.get_v0()));
+  cam_ = cam;
+  has_camera_ = true;
+}
+
+void ReachTask::setImageNoise(double sigma_px)
+{
+  requireNotStarted("setImageNoise");
+  if (!positive(sigma_px))
+    fail("setImageNoise", "the noise must be a finite number > 0 (px), got " + formatNumber(sigma_px));
+  sigma_px_ = sigma_px;
+}
+
+void ReachTask::setSamplingTime(double dt)
+{
+  requireNotStarted("setSamplingTime");
+  if (!positive(dt))
+    fail("setSamplingTime", "the sampling time must be a finite number > 0 (s), got " + formatNumber(dt));
+  dt_ = dt;
+}
+
+void ReachTask::setDesiredPose(const vpHomogeneousMatrix &cdMo)
+{
+  requireNotStarted("setDesiredPose");
+  if (!finitePose(cdMo))
+    fail("setDesiredPose", "the pose is not finite");
+  cdMo_ = cdMo;
+  has_goal_ = true;
+}
+
+void ReachTask::setVelocityLimits(const vpColVector &v_max)
+{
+  requireNotStarted("setVelocityLimits");
+  if (v_max.size() != 6)
+    fail("setVelocityLimits", "expected 6 limits, got " + std::to_string(v_max.size()), vpException::dimensionError);
+  for (unsigned int k = 0; k < 6; ++k)
+    if (!positive(v_max[k]))
+      fail("setVelocityLimits",
+           "limit " + std::to_string(k + 1) + " must be a finite number > 0, got " + formatNumber(v_max[k]));
+  v_max_ = v_max;
+}
+
+void ReachTask::reset()
+{
+  filter_.reset();
+  v_prev_ = vpColVector(6, 0.0);
+  frames_ = dwelt_ = 0;
+  stage_ = ReachStage::Rest;
+  rest_.clear();
+}
+
+const vpHomogeneousMatrix &ReachTask::getDesiredPose() const
+{
+  if (!has_goal_)
+    fail("getDesiredPose", "no desired pose: call setDesiredPose() first", vpException::notInitialized);
+  return cdMo_;
+}
+
+vpHomogeneousMatrix ReachTask::getWaypoint() const
+{
+  if (!has_target_ || !has_goal_)
+    fail("getWaypoint",
+         std::string("no ") + (has_target_ ? "desired pose" : "target") + ": call " +
+             (has_target_ ? "setDesiredPose()" : "setTarget()") + " first",
+         vpException::notInitialized);
+  if (p_.waypoint_fraction == 0.0 && p_.waypoint_depth == 0.0)
+    return cdMo_;
+  return waypointOf(cdMo_, target_, p_.waypoint_fraction, p_.waypoint_depth);
+}
+
+bool ReachTask::hasPoseEstimate() const
+{
+  return filter_ && filter_->initialized();
+}
+
+vpHomogeneousMatrix ReachTask::getPoseEstimate() const
+{
+  if (!hasPoseEstimate())
+    fail("getPoseEstimate",
+         "no estimate yet: the filter starts after " + std::to_string(p_.rest_frames) + " frames at rest, " +
+             std::to_string(frames_) + " so far",
+         vpException::notInitialized);
+  return filter_->cMo();
+}
+
+vpMatrix ReachTask::getPoseCovariance() const
+{
+  if (!hasPoseEstimate())
+    fail("getPoseCovariance",
+         "no estimate yet: the filter starts after " + std::to_string(p_.rest_frames) + " frames at rest, " +
+             std::to_string(frames_) + " so far",
+         vpException::notInitialized);
+  return filter_->covariance();
+}
+
+std::vector<double> ReachTask::getDepths() const
+{
+  if (!hasPoseEstimate())
+    fail("getDepths",
+         "no estimate yet: the filter starts after " + std::to_string(p_.rest_frames) + " frames at rest, " +
+             std::to_string(frames_) + " so far",
+         vpException::notInitialized);
+  return filter_->depths();
+}
+
+vpColVector ReachTask::computeControlLaw(const std::vector<vpImagePoint> &cogs)
+{
+  if (!has_camera_)
+    fail("computeControlLaw", "no camera parameters: call setCameraParameters() first", vpException::notInitialized);
+  std::vector<vpFeaturePoint> points(cogs.size());
+  for (std::size_t i = 0; i < cogs.size(); ++i) {
+    if (!std::isfinite(cogs[i].get_u()) || !std::isfinite(cogs[i].get_v()))
+      fail("computeControlLaw", "centroid " + std::to_string(i + 1) + " is not finite, got (" +
+                                    formatNumber(cogs[i].get_u()) + ", " + formatNumber(cogs[i].get_v()) + ") px");
+    double x = 0.0, y = 0.0;
+    vpPixelMeterConversion::convertPoint(cam_, cogs[i], x, y);
+    points[i].set_x(x);
+    points[i].set_y(y);
+  }
+  return computeControlLaw(points);
+}
+
+vpColVector ReachTask::computeControlLaw(const std::vector<vpFeaturePoint> &points)
+{
+  const char *who = "computeControlLaw";
+  if (!has_target_)
+    fail(who, "no target: call setTarget() first", vpException::notInitialized);
+  if (!has_camera_)
+    fail(who, "no camera parameters: call setCameraParameters() first", vpException::notInitialized);
+  if (!has_goal_)
+    fail(who, "no desired pose: call setDesiredPose() first", vpException::notInitialized);
+  if (points.size() != target_.size())
+    fail(who,
+         "expected " + std::to_string(target_.size()) + " points (one per target point), got " +
+             std::to_string(points.size()),
+         vpException::dimensionError);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double x = points[i].get_x(), y = points[i].get_y();
+    if (!std::isfinite(x) || !std::isfinite(y))
+      fail(who,
+           "point " + std::to_string(i + 1) + " is not finite, got (" + formatNumber(x) + ", " + formatNumber(y) + ")");
+  }
+  if (frames_ == 0) { // the first frame: the run's filter and waypoint from the settings
+    double Z = 0.0;
+    if (const std::size_t i = firstBehind(target_, cdMo_, Z))
+      fail(who, "target point " + std::to_string(i) +
+                    " is behind the camera at the desired pose (Z = " + formatNumber(Z) + " m)");
+    cwMo_ = getWaypoint();
+    if (const std::size_t i = firstBehind(target_, cwMo_, Z))
+      fail(who, "target point " + std::to_string(i) + " is behind the camera at the waypoint (Z = " + formatNumber(Z) +
+                    " m): waypoint_fraction " + formatNumber(p_.waypoint_fraction) + ", waypoint_depth " +
+                    formatNumber(p_.waypoint_depth));
+    PoseEstimatorParams ep;
+    ep.process_noise_t = p_.process_noise_t;
+    ep.process_noise_r = p_.process_noise_r;
+    ep.process_noise_rel = p_.process_noise_rel;
+    ep.sigma_image = sigma_px_ / std::sqrt(cam_.get_px() * cam_.get_py());
+    filter_ = std::make_unique<ThreePointPoseEstimator>(target_, ep);
+    stage_after_rest_ =
+        p_.waypoint_fraction == 0.0 && p_.waypoint_depth == 0.0 ? ReachStage::ToGoal : ReachStage::ToWaypoint;
+    xy_.resize(target_.size());
+  }
+  for (std::size_t i = 0; i < points.size(); ++i)
+    xy_[i] = {points[i].get_x(), points[i].get_y()};
+  return step();
+}
+
+vpColVector ReachTask::step()
+{
+  vpColVector v(6, 0.0);          // (vpColVector::resize(6, 0.0) would not nullify: its second argument is a bool)
+  if (frames_ < p_.rest_frames) { // at rest: collect the first frames, start the filter from their mean
+    rest_.push_back(xy_);
+    if (++frames_ == p_.rest_frames) {
+      filter_->initialize(rest_, cdMo_);
+      rest_.clear();
+      stage_ = stage_after_rest_;
+    }
+    v_prev_ = 0.0;
+    return v;
+  }
+  filter_->update(v_prev_, dt_, xy_);
+  ++frames_;
+  const vpHomogeneousMatrix &cMo = filter_->cMo();
+
+  // The stage's goal, and the switch from one stage to the next.
+  if (stage_ == ReachStage::ToWaypoint) {
+    const vpColVector e = vpExponentialMap::inverse(cMo * cwMo_.inverse(), 1.0);
+    double t2 = 0.0, r2 = 0.0;
+    for (unsigned int k = 0; k < 3; ++k) {
+      t2 += e[k] * e[k];
+      r2 += e[k + 3] * e[k + 3];
+    }
+    if (1e3 * std::sqrt(t2) <= p_.arrive_mm && vpMath::deg(std::sqrt(r2)) <= p_.arrive_mm / 10.0)
+      stage_ = ReachStage::Dwell;
+  }
+  if (stage_ == ReachStage::Dwell && ++dwelt_ > p_.dwell)
+    stage_ = ReachStage::ToGoal;
+  const vpHomogeneousMatrix &cgMo = stage_ == ReachStage::ToGoal ? cdMo_ : cwMo_;
+
+  v = p_.lambda * vpExponentialMap::inverse(cMo * cgMo.inverse(), 1.0);
+  double vn = 0.0, wn = 0.0;
+  for (unsigned int k = 0; k < 3; ++k) {
+    vn += v[k] * v[k];
+    wn += v[k + 3] * v[k + 3];
+  }
+  const double scale = std::min({1.0, p_.max_speed / std::max(std::sqrt(vn), 1e-300),
+                                 vpMath::rad(p_.max_rot_deg) / std::max(std::sqrt(wn), 1e-300)});
+  v *= scale;
+  // The twist the robot will execute: saturated as vpRobot does when its limits are known.
+  v_prev_ = v_max_.size() == 6 ? vpRobot::saturateVelocities(v, v_max_, false) : v;
+  return v;
+}
+
+} // namespace hvs

@@ -1,0 +1,55 @@
+#include <halleyvs/simulation/controllers.h>
+
+#include <halleyvs/exception.h>
+#include <halleyvs/simulation/reach.h>
+#include <halleyvs/simulation/simulation.h>
+
+namespace hvs {
+
+namespace {
+
+// A law and the LawController over it, owned together.
+class OwnedLawController final : public Controller
+{
+public:
+  explicit OwnedLawController(std::unique_ptr<ControlLaw> law) : law_(std::move(law)), c_(*law_) {}
+  LawResult step(const ServoState &state) override { return c_.step(state); }
+  bool usesHessians() const override { return c_.usesHessians(); }
+  std::string name() const override { return c_.name(); }
+
+private:
+  std::unique_ptr<ControlLaw> law_;
+  LawController c_;
+};
+
+} // namespace
+
+std::vector<std::string> controllerNames()
+{
+  std::vector<std::string> names = lawNames();
+  names.emplace_back("Reach");
+  names.emplace_back("PBVS");
+  return names;
+}
+
+std::unique_ptr<Controller> makeController(const std::string &name, const Scenario &sc)
+{
+  if (name == "Reach" || name == "PBVS") {
+    ReachParams p;        // its own gains (reach.h): the scenario's lambda is the image-based laws'
+    if (name == "PBVS") { // no waypoint
+      p.waypoint_fraction = 0.0;
+      p.waypoint_depth = 0.0;
+    }
+    return std::make_unique<ReachController>(sc, p, name);
+  }
+  for (const std::string &n : lawNames())
+    if (n == name)
+      return std::make_unique<OwnedLawController>(makeLaw(name, lawParams(sc)));
+  std::string valid;
+  for (const std::string &n : controllerNames())
+    valid += (valid.empty() ? "" : ", ") + n;
+  throw Exception(vpException::badValue,
+                  "hvs::makeController: unknown controller '" + name + "' (expected " + valid + ")");
+}
+
+} // namespace hvs

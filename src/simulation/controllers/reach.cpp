@@ -1,0 +1,71 @@
+#include <halleyvs/simulation/reach.h>
+
+#include <algorithm>
+#include <functional>
+
+#include <visp3/core/vpMath.h>
+
+#include <halleyvs/exception.h>
+#include <halleyvs/format_number.h>
+
+namespace hvs {
+
+ReachController::ReachController(const Scenario &sc, const ReachParams &p, std::string name)
+    : name_(std::move(name)), task_(p)
+{
+  if (sc.target != TargetKind::Points)
+    throw Exception(vpException::badValue, "hvs::ReachController: needs a point target, got circle");
+  task_.setTarget(targetPoints(sc));
+  task_.setCameraParameters(cameraParameters(sc));
+  task_.setImageNoise(std::max(sc.noise.sigma_px, 0.01));
+  task_.setSamplingTime(sc.servo.sampling_time);
+  task_.setDesiredPose(sc.desired_pose.matrix());
+  vpColVector v_max(6);
+  for (unsigned int i = 0; i < 3; ++i) {
+    v_max[i] = sc.saturation.max_translation;
+    v_max[i + 3] = vpMath::rad(sc.saturation.max_rotation_deg);
+  }
+  task_.setVelocityLimits(v_max);
+  cwMo_ = task_.getWaypoint();
+  const std::vector<vpPoint> target = targetPoints(sc);
+  for (std::size_t i = 0; i < target.size(); ++i) { // a waypoint the camera can servo on
+    vpPoint q = target[i];
+    q.track(cwMo_);
+    const double u = sc.camera.u0 + sc.camera.px * q.get_x(), v = sc.camera.v0 + sc.camera.py * q.get_y();
+    if (!(q.get_Z() > 0.0) || !(u >= 0.0 && u < sc.camera.width && v >= 0.0 && v < sc.camera.height))
+      throw Exception(
+          vpException::badValue,
+          "hvs::ReachController: waypoint_fraction " + formatNumber(p.waypoint_fraction) + ", waypoint_depth " +
+              formatNumber(p.waypoint_depth) + ": target point " + std::to_string(i + 1) + " is " +
+              (q.get_Z() > 0.0 ? "outside the image at (" + formatNumber(u) + ", " + formatNumber(v) + ") px"
+                               : "behind the camera (Z = " + formatNumber(q.get_Z()) + " m)") +
+              " at the waypoint");
+  }
+  points_.resize(target.size());
+}
+
+LawResult ReachController::step(const ServoState &state)
+{
+  if (state.s.size() != 2 * points_.size())
+    throw Exception(vpException::dimensionError, "hvs::ReachController: expected " +
+                                                     std::to_string(2 * points_.size()) + " features, got " +
+                                                     std::to_string(state.s.size()));
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    points_[i].set_x(state.s[static_cast<unsigned int>(2 * i)]);
+    points_[i].set_y(state.s[static_cast<unsigned int>(2 * i + 1)]);
+  }
+  LawResult res;
+  res.v = task_.computeControlLaw(points_);
+  // The diagnostics of the loop's L at the current depths.
+  res.control_matrix = state.L;
+  vpMatrix U = state.L;
+  vpMatrix V;
+  U.svd(res.singular_values, V);
+  std::sort(res.singular_values.data, res.singular_values.data + res.singular_values.size(), std::greater<double>());
+  const double s_max = res.singular_values.size() ? res.singular_values[0] : 0.0;
+  for (unsigned int i = 0; i < res.singular_values.size(); ++i)
+    res.rank += res.singular_values[i] > 1e-4 * s_max ? 1 : 0;
+  return res;
+}
+
+} // namespace hvs

@@ -1,0 +1,82 @@
+#include <halleyvs/simulation/robot.h>
+
+#include <cmath>
+
+#include <visp3/core/vpMath.h>
+#include <visp3/core/vpThetaUVector.h>
+#include <visp3/robot/vpRobot.h>
+
+#include "../gaussian_pairs.h"
+
+namespace hvs {
+
+SimulatedRobot::SimulatedRobot(const Scenario &sc, std::uint64_t noise_stream) : v_max_(6)
+{
+  const OdometrySpec &od = sc.robot.odometry;
+  perfect_ = od.scale_error == 0.0 && od.hand_eye_deg == 0.0;
+  if (!perfect_) {
+    detail::GaussianPairs draws(sc.noise.seed, noise_stream ^ kOdometryStream);
+    for (unsigned int j = 0; j < 6; j += 2) {
+      const std::array<double, 2> n = draws.next();
+      scale_[j] = 1.0 + od.scale_error * n[0];
+      scale_[j + 1] = 1.0 + od.scale_error * n[1];
+    }
+    const std::array<double, 2> m12 = draws.next(), m3 = draws.next();
+    const double norm = std::sqrt(m12[0] * m12[0] + m12[1] * m12[1] + m3[0] * m3[0]);
+    const double angle = vpMath::rad(od.hand_eye_deg);
+    R_.buildFrom(vpThetaUVector(angle * m12[0] / norm, angle * m12[1] / norm, angle * m3[0] / norm));
+  }
+  robot_.setSamplingTime(sc.servo.sampling_time);
+  robot_.setMaxTranslationVelocity(sc.saturation.max_translation);
+  robot_.setMaxRotationVelocity(vpMath::rad(sc.saturation.max_rotation_deg));
+  robot_.setPosition(sc.initial_pose.matrix().inverse()); // wMc with wMo = identity
+  for (unsigned int i = 0; i < 3; ++i) {
+    v_max_[i] = robot_.getMaxTranslationVelocity();
+    v_max_[i + 3] = robot_.getMaxRotationVelocity();
+  }
+}
+
+vpHomogeneousMatrix SimulatedRobot::cMo() const
+{
+  return robot_.getPosition().inverse();
+}
+
+SaturatedTwist SimulatedRobot::saturate(const vpColVector &v) const
+{
+  SaturatedTwist out;
+  out.v = vpRobot::saturateVelocities(v, v_max_, false);
+  for (unsigned int k = 0; k < 6; ++k)
+    if (std::fabs(out.v[k]) > v_max_[k])
+      out.v[k] = std::copysign(v_max_[k], out.v[k]);
+  for (unsigned int k = 0; k < 6; ++k)
+    out.saturated = out.saturated || std::fabs(v[k]) > v_max_[k];
+  return out;
+}
+
+vpColVector SimulatedRobot::distort(const vpColVector &v) const
+{
+  if (perfect_)
+    return v;
+  vpColVector t(3), w(3);
+  for (unsigned int k = 0; k < 3; ++k) {
+    t[k] = scale_[k] * v[k];
+    w[k] = scale_[k + 3] * v[k + 3];
+  }
+  const vpColVector Rt = R_ * t, Rw = R_ * w;
+  vpColVector out(6);
+  for (unsigned int k = 0; k < 3; ++k) {
+    out[k] = Rt[k];
+    out[k + 3] = Rw[k];
+  }
+  return out;
+}
+
+void SimulatedRobot::apply(const vpColVector &v)
+{
+  if (perfect_)
+    robot_.setVelocity(vpRobot::CAMERA_FRAME, v);
+  else
+    robot_.setVelocity(vpRobot::CAMERA_FRAME, saturate(distort(v)).v);
+}
+
+} // namespace hvs

@@ -1,0 +1,313 @@
+// hvs::ReachTask (reach_task.h) in loops written as a ViSP user writes them, with ViSP's vpSimulatorCamera and
+// vpPoint's projection, linking halleyvs::core only: it reaches a singular goal of an equilateral three-point target
+// and the goal of ViSP's four-point tutorial noise-free; its pixel and normalized inputs agree; every bad input throws
+// hvs::Exception naming the value.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <visp3/core/vpCameraParameters.h>
+#include <visp3/core/vpExponentialMap.h>
+#include <visp3/core/vpMath.h>
+#include <visp3/core/vpMeterPixelConversion.h>
+#include <visp3/core/vpPoint.h>
+#include <visp3/robot/vpSimulatorCamera.h>
+
+#include <halleyvs/exception.h>
+#include <halleyvs/point_features.h>
+#include <halleyvs/reach_task.h>
+#include "exception_message.h"
+
+namespace {
+
+const vpCameraParameters kCam(800, 800, 320, 240);
+
+// An equilateral triangle of circumradius 5 cm in the plane Z = 0, centred at the origin.
+std::vector<vpPoint> equilateral()
+{
+  std::vector<vpPoint> pts;
+  for (int k = 0; k < 3; ++k) {
+    const double a = vpMath::rad(90.0 + 120.0 * k);
+    pts.emplace_back(0.05 * std::cos(a), 0.05 * std::sin(a), 0.0);
+  }
+  return pts;
+}
+
+// The pose where the target is parallel to the image plane at 0.5 m and point 1 is on the optical axis.
+vpHomogeneousMatrix pointOnAxis(const std::vector<vpPoint> &pts)
+{
+  return vpHomogeneousMatrix(-pts[0].get_oX(), -pts[0].get_oY(), 0.5, 0, 0, 0);
+}
+
+// The rank of the stacked point interaction matrix at cMo (relative threshold 1e-4, as the paper's).
+unsigned int rankAt(const std::vector<vpPoint> &pts, const vpHomogeneousMatrix &cMo)
+{
+  std::vector<hvs::ImagePoint> ip;
+  for (vpPoint p : pts) {
+    p.track(cMo);
+    ip.push_back({p.get_x(), p.get_y(), p.get_Z()});
+  }
+  vpMatrix L = hvs::stackPointFeatures(ip).L;
+  vpColVector sv;
+  vpMatrix V;
+  L.svd(sv, V);
+  double smax = 0.0;
+  for (unsigned int i = 0; i < sv.size(); ++i)
+    smax = std::max(smax, sv[i]);
+  unsigned int rank = 0;
+  for (unsigned int i = 0; i < sv.size(); ++i)
+    rank += sv[i] > 1e-4 * smax ? 1 : 0;
+  return rank;
+}
+
+struct LoopEnd {
+  double t_mm = 0.0, r_deg = 0.0;
+  hvs::ReachStage stage = hvs::ReachStage::Rest;
+};
+
+// The user's loop: vpSimulatorCamera, the centroids of the projected points in pixels, the task's twist.
+LoopEnd runLoop(hvs::ReachTask &task, const std::vector<vpPoint> &pts, const vpHomogeneousMatrix &cMo0,
+                const vpHomogeneousMatrix &cdMo, unsigned int iterations)
+{
+  vpSimulatorCamera robot;
+  robot.setSamplingTime(0.04);
+  const vpHomogeneousMatrix wMo; // the object at the world's origin
+  robot.setPosition(wMo * cMo0.inverse());
+  for (unsigned int it = 0; it < iterations; ++it) {
+    const vpHomogeneousMatrix cMo = robot.getPosition().inverse() * wMo;
+    std::vector<vpImagePoint> cogs(pts.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      vpPoint p = pts[i];
+      p.track(cMo);
+      vpMeterPixelConversion::convertPoint(kCam, p.get_x(), p.get_y(), cogs[i]);
+    }
+    const vpColVector v = task.computeControlLaw(cogs);
+    robot.setVelocity(vpRobot::CAMERA_FRAME, v);
+  }
+  const vpHomogeneousMatrix cdMc = cdMo * (robot.getPosition().inverse() * wMo).inverse();
+  const vpColVector e = vpExponentialMap::inverse(cdMc, 1.0);
+  LoopEnd end;
+  std::cout << "after " << iterations << " iterations: " << 1e3 * cdMc.getTranslationVector().frobeniusNorm() << " mm, "
+            << vpMath::deg(std::sqrt(e[3] * e[3] + e[4] * e[4] + e[5] * e[5])) << " deg from the goal\n";
+  end.t_mm = 1e3 * cdMc.getTranslationVector().frobeniusNorm();
+  end.r_deg = vpMath::deg(std::sqrt(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]));
+  end.stage = task.getStage();
+  return end;
+}
+
+hvs::ReachTask configured(const std::vector<vpPoint> &pts, const vpHomogeneousMatrix &cdMo)
+{
+  hvs::ReachTask task;
+  task.setTarget(pts);
+  task.setCameraParameters(kCam);
+  task.setImageNoise(0.01); // the filter's model; the images are exact
+  task.setSamplingTime(0.04);
+  task.setDesiredPose(cdMo);
+  return task;
+}
+
+// The paper's initial offset from the goal: (2.2, 1, 1) mm and (0.8, 0.4, 0.6) deg.
+vpHomogeneousMatrix nearby(const vpHomogeneousMatrix &cdMo)
+{
+  return vpHomogeneousMatrix(0.0022, 0.001, 0.001, vpMath::rad(0.8), vpMath::rad(0.4), vpMath::rad(0.6)) * cdMo;
+}
+
+} // namespace
+
+// The singular goal of an equilateral target (point 1 on the optical axis, the target parallel): L* has rank 5, and
+// the task, in the user's loop, ends there within 1e-3 mm and 1e-4 deg, noise-free.
+TEST(ReachTask, ReachesTheSingularGoalOfAnEquilateralTarget)
+{
+  const std::vector<vpPoint> pts = equilateral();
+  const vpHomogeneousMatrix cdMo = pointOnAxis(pts);
+  ASSERT_EQ(rankAt(pts, cdMo), 5U); // the goal is singular
+  hvs::ReachTask task = configured(pts, cdMo);
+  const LoopEnd end = runLoop(task, pts, nearby(cdMo), cdMo, 2000);
+  EXPECT_EQ(end.stage, hvs::ReachStage::ToGoal);
+  EXPECT_LT(end.t_mm, 1e-3);
+  EXPECT_LT(end.r_deg, 1e-4);
+  EXPECT_TRUE(task.hasPoseEstimate());
+}
+
+// ViSP's tutorial-ibvs-4pts target (four coplanar points, a 0.2 m square) and its goal, from its initial pose, the
+// filter on all four points: within 1e-3 mm, noise-free.
+TEST(ReachTask, ReachesTheGoalOfFourCoplanarPoints)
+{
+  const std::vector<vpPoint> pts = {vpPoint(-0.1, -0.1, 0), vpPoint(0.1, -0.1, 0), vpPoint(0.1, 0.1, 0),
+                                    vpPoint(-0.1, 0.1, 0)};
+  const vpHomogeneousMatrix cdMo(0, 0, 0.75, 0, 0, 0);
+  ASSERT_EQ(rankAt(pts, cdMo), 6U);
+  hvs::ReachParams p;
+  p.waypoint_depth = 0.5; // the square stays in a 640 x 480 image
+  hvs::ReachTask task(p);
+  task.setTarget(pts);
+  task.setCameraParameters(kCam);
+  task.setImageNoise(0.01);
+  task.setDesiredPose(cdMo);
+  const vpHomogeneousMatrix cMo0(0.05, -0.05, 0.8, vpMath::rad(3), vpMath::rad(-3), vpMath::rad(10));
+  const LoopEnd end = runLoop(task, pts, cMo0, cdMo, 3000);
+  EXPECT_EQ(end.stage, hvs::ReachStage::ToGoal);
+  EXPECT_LT(end.t_mm, 1e-3);
+  EXPECT_LT(end.r_deg, 1e-4);
+  EXPECT_EQ(task.getDepths().size(), 4U);
+}
+
+// Its stages in order, at rest (v = 0 exactly) for rest_frames frames, and its covariance: 6 x 6, symmetric, with
+// positive variances.
+TEST(ReachTask, RestsThenGoesThroughItsStagesInOrder)
+{
+  const std::vector<vpPoint> pts = equilateral();
+  const vpHomogeneousMatrix cdMo = pointOnAxis(pts);
+  hvs::ReachTask task = configured(pts, cdMo);
+  vpSimulatorCamera robot;
+  robot.setSamplingTime(0.04);
+  robot.setPosition(nearby(cdMo).inverse());
+  std::vector<hvs::ReachStage> seen;
+  for (unsigned int it = 0; it < 2000; ++it) {
+    const vpHomogeneousMatrix cMo = robot.getPosition().inverse();
+    std::vector<vpFeaturePoint> fp(pts.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      vpPoint q = pts[i];
+      q.track(cMo);
+      fp[i].set_x(q.get_x());
+      fp[i].set_y(q.get_y());
+    }
+    EXPECT_EQ(task.hasPoseEstimate(), it >= task.getParams().rest_frames);
+    const vpColVector v = task.computeControlLaw(fp);
+    if (it + 1 < task.getParams().rest_frames) {
+      EXPECT_EQ(v.frobeniusNorm(), 0.0) << it;
+    }
+    if (seen.empty() || seen.back() != task.getStage())
+      seen.push_back(task.getStage());
+    robot.setVelocity(vpRobot::CAMERA_FRAME, v);
+  }
+  const std::vector<hvs::ReachStage> order = {hvs::ReachStage::Rest, hvs::ReachStage::ToWaypoint,
+                                              hvs::ReachStage::Dwell, hvs::ReachStage::ToGoal};
+  EXPECT_EQ(seen, order);
+  const vpMatrix P = task.getPoseCovariance();
+  ASSERT_EQ(P.getRows(), 6U);
+  ASSERT_EQ(P.getCols(), 6U);
+  for (unsigned int i = 0; i < 6; ++i) {
+    EXPECT_GT(P[i][i], 0.0);
+    for (unsigned int j = 0; j < 6; ++j)
+      EXPECT_NEAR(P[i][j], P[j][i], 1e-12 * (P[i][i] + P[j][j]));
+  }
+  EXPECT_EQ(task.getFrames(), 2000U);
+  EXPECT_EQ(hvs::toString(hvs::ReachStage::Dwell), "dwell");
+}
+
+// The centroids in pixels and the same points in normalized coordinates give the same twists (to the rounding of
+// the pixel conversion), and reset() starts the run again from rest.
+TEST(ReachTask, PixelAndNormalizedInputsAgree)
+{
+  const std::vector<vpPoint> pts = equilateral();
+  const vpHomogeneousMatrix cdMo = pointOnAxis(pts);
+  hvs::ReachTask a = configured(pts, cdMo), b = configured(pts, cdMo);
+  vpHomogeneousMatrix cMo = nearby(cdMo);
+  for (unsigned int it = 0; it < 200; ++it) {
+    std::vector<vpImagePoint> cogs(3);
+    std::vector<vpFeaturePoint> fp(3);
+    for (std::size_t i = 0; i < 3; ++i) {
+      vpPoint q = pts[i];
+      q.track(cMo);
+      fp[i].set_x(q.get_x());
+      fp[i].set_y(q.get_y());
+      vpMeterPixelConversion::convertPoint(kCam, q.get_x(), q.get_y(), cogs[i]);
+    }
+    const vpColVector va = a.computeControlLaw(cogs), vb = b.computeControlLaw(fp);
+    for (unsigned int k = 0; k < 6; ++k)
+      ASSERT_NEAR(va[k], vb[k], 1e-9) << "iteration " << it << ", component " << k;
+    cMo = vpExponentialMap::direct(va, 0.04).inverse() * cMo;
+  }
+  EXPECT_EQ(a.getStage(), hvs::ReachStage::ToWaypoint);
+  a.reset();
+  EXPECT_EQ(a.getStage(), hvs::ReachStage::Rest);
+  EXPECT_EQ(a.getFrames(), 0U);
+  EXPECT_FALSE(a.hasPoseEstimate());
+}
+
+// Every broken contract throws hvs::Exception whose message names the value.
+TEST(ReachTask, BadInputNamesTheValue)
+{
+  using hvs_test::exceptionMessage;
+  const std::vector<vpPoint> pts = equilateral();
+  const vpHomogeneousMatrix cdMo = pointOnAxis(pts);
+  hvs::ReachTask t;
+  EXPECT_EQ(exceptionMessage([&] {
+              t.setTarget({vpPoint(0, 0, 0), vpPoint(0.1, 0, 0)});
+            }),
+            "hvs::ReachTask::setTarget: needs at least 3 points, got 2");
+  EXPECT_EQ(exceptionMessage([&] {
+              t.setTarget({vpPoint(0, 0, 0), vpPoint(0.1, NAN, 0), vpPoint(0, 0.1, 0)});
+            }),
+            "hvs::ReachTask::setTarget: point 2: coordinate Y is not finite, got nan");
+  EXPECT_EQ(exceptionMessage([&] {
+              t.setTarget({vpPoint(0, 0, 0), vpPoint(0.1, 0, 0), vpPoint(0.2, 0, 0)});
+            }),
+            "hvs::ReachTask::setTarget: points 1, 2 and 3 are collinear (twice their triangle's area 0 m^2, extent "
+            "0.2 m): their danger cylinder is undefined");
+  EXPECT_EQ(exceptionMessage([&] {
+              t.setTarget({vpPoint(0, 0, 0), vpPoint(0.1, 0, 0), vpPoint(0, 0.1, 0), vpPoint(0.1, 0, 0)});
+            }),
+            "hvs::ReachTask::setTarget: points 2 and 4 coincide (distance 0 m)");
+  EXPECT_EQ(exceptionMessage([&] { t.setImageNoise(0.0); }),
+            "hvs::ReachTask::setImageNoise: the noise must be a finite number > 0 (px), got 0");
+  EXPECT_EQ(exceptionMessage([&] { t.setImageNoise(-0.1); }),
+            "hvs::ReachTask::setImageNoise: the noise must be a finite number > 0 (px), got -0.1");
+  EXPECT_EQ(exceptionMessage([&] { t.setSamplingTime(0.0); }),
+            "hvs::ReachTask::setSamplingTime: the sampling time must be a finite number > 0 (s), got 0");
+  EXPECT_EQ(exceptionMessage([&] { t.setSamplingTime(-0.04); }),
+            "hvs::ReachTask::setSamplingTime: the sampling time must be a finite number > 0 (s), got -0.04");
+  EXPECT_EQ(exceptionMessage([&] { t.setCameraParameters(vpCameraParameters(-800, 800, 320, 240)); }),
+            "hvs::ReachTask::setCameraParameters: px and py must be finite and > 0, u0 and v0 finite, got px -800, py "
+            "800, u0 320, v0 240");
+  hvs::ReachParams bad;
+  bad.dwell = 10;
+  bad.process_noise_r = -1.0;
+  EXPECT_EQ(exceptionMessage([&] { t.setParams(bad); }),
+            "hvs::ReachTask::setParams: process_noise_r must be a finite number >= 0, got -1");
+
+  // computeControlLaw before the target, the camera or the goal.
+  const std::vector<vpImagePoint> cogs(3, vpImagePoint(240, 320));
+  EXPECT_EQ(exceptionMessage([&] { t.computeControlLaw(cogs); }),
+            "hvs::ReachTask::computeControlLaw: no camera parameters: call setCameraParameters() first");
+  t.setCameraParameters(kCam);
+  EXPECT_EQ(exceptionMessage([&] { t.computeControlLaw(cogs); }),
+            "hvs::ReachTask::computeControlLaw: no target: call setTarget() first");
+  t.setTarget(pts);
+  EXPECT_EQ(exceptionMessage([&] { t.computeControlLaw(cogs); }),
+            "hvs::ReachTask::computeControlLaw: no desired pose: call setDesiredPose() first");
+  EXPECT_EQ(exceptionMessage([&] { t.getWaypoint(); }),
+            "hvs::ReachTask::getWaypoint: no desired pose: call setDesiredPose() first");
+  t.setDesiredPose(cdMo);
+  EXPECT_EQ(exceptionMessage([&] { t.getPoseEstimate(); }),
+            "hvs::ReachTask::getPoseEstimate: no estimate yet: the filter starts after 25 frames at rest, 0 so far");
+
+  // The measurements: their number and finiteness.
+  EXPECT_EQ(exceptionMessage([&] { t.computeControlLaw(std::vector<vpImagePoint>(2, vpImagePoint(240, 320))); }),
+            "hvs::ReachTask::computeControlLaw: expected 3 points (one per target point), got 2");
+  std::vector<vpImagePoint> nan_cogs = cogs;
+  nan_cogs[1].set_u(NAN);
+  EXPECT_EQ(exceptionMessage([&] { t.computeControlLaw(nan_cogs); }),
+            "hvs::ReachTask::computeControlLaw: centroid 2 is not finite, got (nan, 240) px");
+  std::vector<vpFeaturePoint> inf_points(3);
+  inf_points[2].set_y(INFINITY);
+  EXPECT_EQ(exceptionMessage([&] { t.computeControlLaw(inf_points); }),
+            "hvs::ReachTask::computeControlLaw: point 3 is not finite, got (0, inf)");
+
+  // A goal with the target behind the camera, and settings changed while under way.
+  hvs::ReachTask behind = configured(pts, vpHomogeneousMatrix(0, 0, -0.5, 0, 0, 0));
+  EXPECT_EQ(exceptionMessage([&] { behind.computeControlLaw(cogs); }),
+            "hvs::ReachTask::computeControlLaw: target point 1 is behind the camera at the desired pose (Z = -0.5 m)");
+  t.computeControlLaw(cogs);
+  EXPECT_EQ(exceptionMessage([&] { t.setImageNoise(0.2); }),
+            "hvs::ReachTask::setImageNoise: the task is under way (frames so far: 1); call reset() first");
+  EXPECT_EQ(exceptionMessage([&] { t.setVelocityLimits(vpColVector(6, 0.0)); }),
+            "hvs::ReachTask::setVelocityLimits: the task is under way (frames so far: 1); call reset() first");
+  t.reset();
+  EXPECT_EQ(exceptionMessage([&] { t.setVelocityLimits(vpColVector(5, 1.0)); }),
+            "hvs::ReachTask::setVelocityLimits: expected 6 limits, got 5");
+}
