@@ -117,7 +117,7 @@ if(HALLEYVS_BUILD_APPS)
     "iterations_negative|--iterations,-5|--iterations: must be an integer >= 1, got -5"
     "iterations_fraction|--iterations,1.5|--iterations: must be an integer >= 1, got 1.5"
     "iterations_text|--iterations,ten|--iterations: must be an integer >= 1, got ten"
-    "iterations_huge|--iterations,4294967296|--iterations: must be an integer >= 1, got 4294967296"
+    "iterations_huge|--iterations,4294967296|--iterations: must be at most 10000000 .the work of one run., got 4294967296"
     "noise_inf|--noise-px,inf|--noise-px: must be a finite number >= 0, got inf"
     "noise_nan|--noise-px,nan|--noise-px: must be a finite number >= 0, got nan"
     "noise_text|--noise-px,0.1px|Could not convert: --noise-px = 0.1px"

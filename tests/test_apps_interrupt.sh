@@ -46,12 +46,12 @@ for sig in INT TERM; do
   mkdir -p "$d"
   echo "precious earlier result" >"$d/out.csv"
   # A run far longer than the test: only the signal can end it.
-  "$servo" --law Ki --depth true --iterations 4000000000 --output "$d/out.csv" 2>"$d/stderr" >/dev/null &
+  "$servo" --law Ki --depth true --iterations 10000000 --output "$d/out.csv" 2>"$d/stderr" >/dev/null &
   check "hvs-servo SIG$sig" "$sig" "$want" "$d" $! "$d/stderr" "$d/out.csv"
 done
 
 d=$work/fig2
 mkdir -p "$d"
 for f in D.csv Ki.csv summary.csv; do echo "precious earlier result" >"$d/$f"; done
-"$fig2" --output-dir "$d" --iterations 4000000000 --threads 2 --no-plot 2>"$d/stderr" >/dev/null &
+"$fig2" --output-dir "$d" --iterations 10000000 --threads 2 --no-plot 2>"$d/stderr" >/dev/null &
 check "hvs-fig2 SIGINT" INT 130 "$d" $! "$d/stderr" "$d/D.csv" "$d/Ki.csv" "$d/summary.csv"

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <string>
 
 #include <visp3/core/vpMath.h>
@@ -11,6 +12,7 @@
 #include <halleyvs/simulation/circle_target.h>
 #include <halleyvs/exception.h>
 #include <halleyvs/simulation/scenario.h>
+#include <halleyvs/simulation/simulation.h>
 #include "exception_message.h"
 
 namespace {
@@ -405,4 +407,145 @@ TEST(Scenario, RestFramesKey)
   const hvs::Scenario s = hvs::parseScenario(R"({"servo": {"rest_frames": 25}})");
   EXPECT_EQ(s.servo.rest_frames, 25u);
   EXPECT_EQ(hvs::parseScenario(hvs::scenarioToJson(s)).servo.rest_frames, 25u);
+}
+
+// ---- Hostile files (issue 24): what the fuzzers' few-kilobyte inputs never reached ----
+
+namespace {
+
+// A message that quotes its input stays one short line: no newline, and at most `max` characters.
+void expectShortLine(const std::string &message, std::size_t max = 300)
+{
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message.substr(0, 300);
+  EXPECT_LE(message.size(), max) << message.substr(0, 300);
+}
+
+} // namespace
+
+TEST(Scenario, DeepNestingIsRefusedWithAShortMessage)
+{
+  // 100000 levels: the recursive dump() of the old message overflowed the stack (exit 139 in the apps).
+  for (const char *open : {"[", "{\"a\":"}) {
+    std::string text;
+    for (int k = 0; k < 100000; ++k)
+      text += open;
+    const std::string m = parseError(text);
+    EXPECT_EQ(m.rfind("s.json: the JSON nests arrays and objects deeper than 32 levels (at '", 0), 0u)
+        << m.substr(0, 200);
+    expectShortLine(m);
+  }
+  // 5000 closed levels (valid JSON): the old message quoted all 10000 characters back.
+  const std::string closed = std::string(5000, '[') + std::string(5000, ']');
+  const std::string m = parseError(closed);
+  EXPECT_EQ(m,
+            "s.json: the JSON nests arrays and objects deeper than 32 levels (at '[0][0][0][0][0][0][0][0][0][0][0][0]"
+            "[0][0][0][0][0][0][0][0]...')");
+  // The deepest nesting a scenario uses (target.points[i][k], 4 levels) and 32 levels are accepted by the reader.
+  EXPECT_EQ(parseError(R"({"description": "x", "target": {"points": [[0, 0, 0], [0.06, 0, 0], [0, 0.06, 0]]}})"),
+            "(no hvs::Exception)");
+  EXPECT_EQ(
+      parseError("{\"description\": " + std::string(31, '[') + std::string(31, ']') + "}"),
+      "s.json: description: expected a string, got [[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[]]]]]]]]]]]]]]]]]]]]]]]]]]]]]...");
+  EXPECT_EQ(parseError("{\"description\": " + std::string(32, '[') + std::string(32, ']') + "}"),
+            "s.json: the JSON nests arrays and objects deeper than 32 levels (at 'description[0][0][0][0][0][0][0][0]"
+            "[0][0][0][0][0][0][0][0][...')");
+}
+
+TEST(Scenario, DuplicateKeysAreRefusedAtAnyLevelWithTheirPath)
+{
+  const std::pair<std::string, std::string> cases[] = {
+      {R"({"depth": "true", "depth": "pose"})", "s.json: key 'depth' given twice (each key once per object)"},
+      {R"({"servo": {"lambda": 0.5, "iterations": 9, "lambda": 1}})",
+       "s.json: key 'servo.lambda' given twice (each key once per object)"},
+      {R"({"robot": {"odometry": {"scale_error": 0, "scale_error": 0}}})",
+       "s.json: key 'robot.odometry.scale_error' given twice (each key once per object)"},
+      {R"({"servo": {}, "noise": {}, "servo": {}})", "s.json: key 'servo' given twice (each key once per object)"},
+      // Inside arrays the path carries the index (no scenario key is an object in an array: the reader would refuse
+      // it as a wrong type afterwards, but the duplicate is what the file gets wrong first).
+      {R"({"target": {"points": [[0, 0, 0], {"a": 1, "a": 2}]}})",
+       "s.json: key 'target.points[1].a' given twice (each key once per object)"},
+  };
+  for (const auto &c : cases)
+    EXPECT_EQ(parseError(c.first), c.second) << c.first;
+  // The same key in two different objects is no duplicate.
+  EXPECT_EQ(parseError(R"({"initial_pose": {"t": [0.001, 0, 0.5]}, "desired_pose": {"t": [0, 0, 0.5]}})"),
+            "(no hvs::Exception)");
+}
+
+TEST(Scenario, AOneMegabyteValueGivesOneShortLine)
+{
+  const std::string big(1 << 20, 'x');
+  const std::string quoted = "\"" + big + "\"";
+  std::string nl_value = "\"";
+  for (int k = 0; k < (1 << 18); ++k)
+    nl_value += "a\\nb"; // a string of newlines: the message must stay one line
+  nl_value += "\"";
+  const std::string numbers = "[" + std::string(1 << 20, '1') + "]";
+  std::string ones = "[1";
+  for (int k = 0; k < (1 << 19); ++k)
+    ones += ",1";
+  ones += "]";
+  const std::string texts[] = {
+      "{\"depth\": " + quoted + "}",               // unknown depth mode '<value>'
+      "{\"measurement\": " + nl_value + "}",       // a newline in the value
+      "{\"servo\": {\"lambda\": " + quoted + "}}", // expected a number, got "<value>"
+      "{\"servo\": " + numbers + "}",              // expected an object, got [111...]
+      "{\"" + big + "\": 1}",                      // unknown key '<key>'
+      "{\"" + big + "\": 1, \"" + big + "\": 2}",  // key '<key>' given twice
+      "{\"initial_pose\": {\"t\": " + ones + "}}", // expected an array of 3 numbers, got [1,1,...]
+      "{\"description\": \"" + big,                // invalid JSON: an unterminated string
+      "{\"servo\": {\"lambda\": 1" + std::string(1 << 20, '0') + "e999}}", // number overflow parsing '<number>'
+      "{\"target\": {\"points\": " + quoted + "}}", // expected an array of [X, Y, Z], got "<value>"
+  };
+  for (const auto &t : texts) {
+    const std::string m = parseError(t);
+    EXPECT_NE(m, "(no hvs::Exception)");
+    EXPECT_NE(m.find("..."), std::string::npos) << m.substr(0, 300); // the quote is an excerpt
+    expectShortLine(m);
+  }
+  EXPECT_EQ(parseError("{\"depth\": " + quoted + "}"),
+            "s.json: depth: unknown depth mode '" + std::string(60, 'x') + "...' (expected true, desired or pose)");
+}
+
+TEST(Scenario, EveryKeyThatScalesTheWorkHasABound)
+{
+  // Each refusal names the key and the bound; the bound itself is accepted (where a valid scenario can hold it).
+  const std::pair<std::string, std::string> cases[] = {
+      {R"({"servo": {"iterations": 10000001}})",
+       "s.json: servo.iterations: must be at most 10000000 (the work of one run), got 10000001"},
+      {R"({"servo": {"iterations": 4294967295}})",
+       "s.json: servo.iterations: must be at most 10000000 (the work of one run), got 4294967295"},
+      {R"({"servo": {"rest_frames": 100001}})",
+       "s.json: servo.rest_frames: must be an integer in [1, 100000], got 100001"},
+      {R"({"image": {"blur_sigma_px": 20.5}})",
+       "s.json: image.blur_sigma_px: must be a finite number in [0, 20] (px; the work of one frame), got 20.5"},
+      {R"({"image": {"blur_sigma_px": 1e300}})",
+       "s.json: image.blur_sigma_px: must be a finite number in [0, 20] (px; the work of one frame), got 1e+300"},
+      {R"({"image": {"desired_frames": 100001}})",
+       "s.json: image.desired_frames: must be an integer in [1, 100000], got 100001"},
+      {R"({"target": {"circle": {"contour_points": 10001}}, "depth": "true"})",
+       "s.json: target.circle.contour_points: must be an integer in [5, 10000] (the work of one frame), got 10001"},
+  };
+  for (const auto &c : cases)
+    EXPECT_EQ(parseError(c.first), c.second) << c.first;
+  for (const char *ok : {R"({"servo": {"iterations": 10000000}})", R"({"servo": {"rest_frames": 100000}})",
+                         R"({"image": {"blur_sigma_px": 20, "desired_frames": 100000}})",
+                         R"({"target": {"circle": {"contour_points": 10000}}, "depth": "true"})"})
+    EXPECT_EQ(parseError(ok), "(no hvs::Exception)") << ok;
+  // target.points: at most 1000 (their pairs are checked when the scenario is read, every frame measures each one).
+  auto points = [](int n) {
+    std::string t = R"({"target": {"points": [)";
+    for (int k = 0; k < n; ++k) // on a circle of 5 cm in the target plane: in the image at both poses
+      t += (k ? ", [" : "[") + hvs::formatNumber(0.05 * std::cos(0.001 * k)) + ", " +
+           hvs::formatNumber(0.05 * std::sin(0.001 * k)) + ", 0]";
+    return t + "]}}";
+  };
+  EXPECT_EQ(parseError(points(1000)), "(no hvs::Exception)");
+  EXPECT_EQ(parseError(points(1001)), "s.json: target.points: at most 1000 points (the work of one frame), got 1001");
+  // The options that set those keys have the same bounds.
+  hvs::Scenario s;
+  hvs::ScenarioOverrides o;
+  o.iterations = 10000001;
+  EXPECT_EQ(hvs_test::exceptionMessage([&] { hvs::applyOverrides(s, o); }),
+            "--iterations: must be at most 10000000 (the work of one run), got 10000001");
 }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <set>
 #include <string>
 
@@ -16,6 +17,8 @@
 #include <halleyvs/exception.h>
 #include <halleyvs/point_features.h>
 #include <halleyvs/simulation/sweep.h>
+
+#include "exception_message.h"
 
 namespace {
 
@@ -231,8 +234,17 @@ TEST(Sweep, MergeRefusesBadInputs)
   const std::string whole = hvs::sweepCsv(meta, {}, hvs::runSweep(s, c, {}, 1));
   EXPECT_EQ(message({{"w", whole}}), "w: not a shard file (no '# shard i/n' line): it is already a whole sweep");
   // A truncated part: the last row cut, then the last line cut in the middle.
-  const std::string cut_row = p1.substr(0, p1.rfind('\n', p1.size() - 2) + 1);
-  EXPECT_EQ(message({{"a", cut_row}, {"b", p2}}), "a: 1 rows, the shard has 2 (a truncated file?)");
+  auto without_lines = [](const std::string &text, int n) { // the last n lines removed
+    std::size_t end = text.size() - 1;
+    for (int k = 0; k < n; ++k)
+      end = text.rfind('\n', end - 1);
+    return text.substr(0, end + 1);
+  };
+  EXPECT_EQ(message({{"a", without_lines(p1, 2)}, {"b", p2}}),
+            "a: line 5: run 2 is missing, the file ends after 1 rows of the shard's 2 (a truncated file?)");
+  EXPECT_EQ(message({{"a", without_lines(p1, 1)}, {"b", p2}}),
+            "a: no last line '# end of shard 1/2: ...' after the rows: the part was not completed by hvs-sweep (a "
+            "truncated file?) or an older hvs-sweep wrote it");
   EXPECT_EQ(message({{"a", p1.substr(0, p1.size() - 3)}, {"b", p2}}),
             "a: the last line has no newline (a truncated file?)");
   // Rows of another shard, a wrong header, a file that is no sweep.
@@ -243,6 +255,82 @@ TEST(Sweep, MergeRefusesBadInputs)
   header.replace(header.find("run,shell"), 3, "rum");
   EXPECT_EQ(message({{"a", header}, {"b", p2}}).rfind("a: line 3 is not the header", 0), 0u);
   EXPECT_EQ(message({{"x", "iter,vx\n"}}).rfind("x: not a hvs-sweep CSV", 0), 0u);
+}
+
+// Issue 24: a part whose header is right but whose rows were changed is refused, naming the file and the first row
+// that does not belong (its run's shell, pose, seed and law are those of the grid in line 1), or, for a change the
+// grid cannot see, the checksum that the part carries in its last line.
+TEST(Sweep, MergeChecksEveryRowOfAPart)
+{
+  hvs::Scenario s = smallScenario();
+  s.servo.iterations = 5;
+  const hvs::SweepConfig c = smallConfig(); // 2 laws x 2 radii x 1 angle x 2 poses x 2 seeds = 16 runs
+  const std::string meta = hvs::sweepMetadata(s, c);
+  auto part = [&](const hvs::SweepConfig &cfg, unsigned int i) {
+    return hvs::sweepCsv(hvs::sweepMetadata(s, cfg), {i, 2}, hvs::runSweep(s, cfg, {i, 2}, 1));
+  };
+  const std::string p1 = part(c, 1), p2 = part(c, 2);
+  auto message = [&](const std::string &first) {
+    return hvs_test::exceptionMessage([&] { hvs::mergeSweepCsvs({{"part-1.csv", first}, {"part-2.csv", p2}}); });
+  };
+  ASSERT_EQ(message(p1), "(no hvs::Exception)");
+  // The last line: the rows counted and the hash of every byte above it (fnv1a64, computed here independently).
+  const std::size_t last = p1.rfind('\n', p1.size() - 2) + 1;
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (std::size_t k = 0; k < last; ++k) {
+    h ^= static_cast<unsigned char>(p1[k]);
+    h *= 0x100000001b3ull;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(h));
+  EXPECT_EQ(p1.substr(last), "# end of shard 1/2: 8 rows, fnv1a64 " + std::string(hex) + "\n");
+
+  // Row k of part 1 is run 2k: law k % 2 is D for every row of part 1 (2 laws, 2 shards), and run 2k's seed is k % 2.
+  auto edited = [&](int row, int field, const std::string &value) { // field `field` of row `row` (0-based) replaced
+    std::size_t at = p1.find("\nrun,shell");
+    at = p1.find('\n', at + 1) + 1;
+    for (int k = 0; k < row; ++k)
+      at = p1.find('\n', at) + 1;
+    for (int k = 0; k < field; ++k)
+      at = p1.find(',', at) + 1;
+    const std::size_t end = p1.find_first_of(",\n", at);
+    return p1.substr(0, at) + value + p1.substr(end);
+  };
+  EXPECT_EQ(message(edited(2, 6, "Ki")),
+            "part-1.csv: line 6: run 4 has law D in this sweep, the row says 'Ki' (the row is not this sweep's)");
+  EXPECT_EQ(message(edited(1, 5, "0")),
+            "part-1.csv: line 5: run 2 has seed 1 in this sweep, the row says '0' (the row is not this sweep's)");
+  EXPECT_EQ(message(edited(3, 4, "0")),
+            "part-1.csv: line 7: run 6 has pose 1 in this sweep, the row says '0' (the row is not this sweep's)");
+  EXPECT_EQ(message(edited(4, 2, "1")),
+            "part-1.csv: line 8: run 8 has radius_mm 5 in this sweep, the row says '1' (the row is not this sweep's)");
+  // A value the grid cannot check (a final error) edited: the checksum.
+  const std::string t_err = edited(0, 9, "0.5");
+  ASSERT_NE(t_err, p1);
+  EXPECT_EQ(message(t_err).rfind("part-1.csv: line 12: '# end of shard 1/2: 8 rows, fnv1a64 " + std::string(hex) +
+                                     "', but the lines above give '# end of shard 1/2: 8 rows, fnv1a64 ",
+                                 0),
+            0u)
+      << message(t_err);
+  // The rows of another run of the same grid (another pose seed) pasted under this part's header: same runs, same
+  // grid, other values.
+  hvs::SweepConfig other = c;
+  other.seed = 8;
+  const std::string q1 = part(other, 1);
+  const std::size_t rows_p = p1.find("\nrun,shell"), rows_q = q1.find("\nrun,shell");
+  const std::string pasted = p1.substr(0, rows_p) + q1.substr(rows_q, q1.rfind('\n', q1.size() - 2) - rows_q) +
+                             p1.substr(p1.rfind('\n', p1.size() - 2));
+  ASSERT_NE(pasted, p1);
+  EXPECT_NE(message(pasted).find("': the part was changed after hvs-sweep wrote it"), std::string::npos)
+      << message(pasted);
+  // A metadata line whose run count is not its grid's.
+  std::string runs = p1;
+  runs.replace(runs.find("runs 16"), 7, "runs 17");
+  EXPECT_EQ(message(runs), "part-1.csv: line 1: runs 17, but its grid has 16 (2 shells x 2 poses x 2 seeds x 2 laws)");
+  // A 1-MB field gives one short line.
+  const std::string big = edited(0, 9, std::string(1 << 20, '7') + "x");
+  const std::string m = message(big);
+  EXPECT_EQ(m, "part-1.csv: line 4, t_err_mm: expected a finite number, got '" + std::string(60, '7') + "...'");
 }
 
 // ---- status of constructed runs ----
@@ -414,7 +502,7 @@ TEST(Sweep, WhatTheCheckThrowsStopsTheSweepAndComesOut)
 {
   // Runs far longer than the test: only the check can end them. It throws on the 5000th call (any thread).
   hvs::Scenario s = smallScenario();
-  s.servo.iterations = 2000000000;
+  s.servo.iterations = 10000000; // the most one run may have
   const hvs::SweepConfig c = smallConfig();
   std::atomic<long> calls{0};
   const auto check = [&]() {

@@ -82,8 +82,23 @@ refuse("cut2.csv: the last line has no newline \\(a truncated file\\?\\)" ${WORK
        ${WORK}/part3.csv)
 string(REGEX REPLACE "\n[^\n]*$" "\n" text "${text}")
 file(WRITE ${WORK}/short2.csv "${text}")
-refuse("short2.csv: [0-9]+ rows, the shard has [0-9]+ \\(a truncated file\\?\\)" ${WORK}/part1.csv
-       ${WORK}/short2.csv ${WORK}/part3.csv)
+refuse("short2.csv: no last line '# end of shard 2/3: [.][.][.]' after the rows: the part was not completed"
+       ${WORK}/part1.csv ${WORK}/short2.csv ${WORK}/part3.csv)
+string(REGEX REPLACE "\n[^\n]*\n$" "\n" text "${text}")
+file(WRITE ${WORK}/shorter2.csv "${text}")
+refuse("shorter2.csv: line [0-9]+: run [0-9]+ is missing, the file ends after [0-9]+ rows of the shard's [0-9]+ "
+       ${WORK}/part1.csv ${WORK}/shorter2.csv ${WORK}/part3.csv)
+# A part whose rows were changed (issue 24): a law name edited, a final error edited.
+file(READ ${WORK}/part2.csv text)
+string(REPLACE ",Ki," ",C," edited "${text}")
+file(WRITE ${WORK}/edited2.csv "${edited}")
+refuse("edited2.csv: line [0-9]+: run [0-9]+ has law Ki in this sweep, the row says 'C' \\(the row is not this sweep's\\)"
+       ${WORK}/part1.csv ${WORK}/edited2.csv ${WORK}/part3.csv)
+string(REGEX REPLACE "(\n[0-9]+,[0-9]+,[^,]*,[^,]*,[0-9]+,[0-9]+,[A-Za-z]+,[a-z-]+,[0-9]+,)[^,]*" "\\1123.25" edited
+       "${text}")
+file(WRITE ${WORK}/altered2.csv "${edited}")
+refuse("altered2.csv: line [0-9]+: '# end of shard 2/3: .*': the part was changed after hvs-sweep wrote it"
+       ${WORK}/part1.csv ${WORK}/altered2.csv ${WORK}/part3.csv)
 set(other --laws D,Ki --radii-mm 1,5 --angles-deg 0.5 --poses 2 --seeds 2 --max-iterations 260 --seed 6 --no-plot)
 run(${SWEEP} ${other} --threads 2 --shard 2/3 --output ${WORK}/other2.csv)
 refuse("other2.csv: a different sweep from .*part1.csv" ${WORK}/part1.csv ${WORK}/other2.csv ${WORK}/part3.csv)

@@ -19,7 +19,7 @@ for sig in TERM INT; do
   mkdir -p $sig
   echo "precious earlier result" >$sig/part-2.csv
   # Part 2 of a sweep whose runs last far longer than the test: only the signal ends it.
-  "$sweep" "${base[@]}" --max-iterations 4000000000 --threads 2 --shard 2/3 --output $sig/part-2.csv \
+  "$sweep" "${base[@]}" --max-iterations 10000000 --threads 2 --shard 2/3 --output $sig/part-2.csv \
     >$sig/out 2>$sig/err &
   pid=$!
   for _ in $(seq 1200); do # at most 120 s for the temporary file: a guard against a hang, not a timing

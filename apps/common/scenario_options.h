@@ -11,6 +11,7 @@
 #include <halleyvs/control_law.h>
 #include <halleyvs/simulation/controllers.h>
 #include <halleyvs/exception.h>
+#include <halleyvs/excerpt.h>
 #include <halleyvs/simulation/scenario.h>
 
 namespace hvs_apps {
@@ -23,7 +24,7 @@ template <typename T> T parseDecimal(const std::string &text, const std::string 
   const char *end = text.data() + text.size();
   const auto res = std::from_chars(text.data(), end, value);
   if (text.empty() || res.ec != std::errc() || res.ptr != end)
-    throw hvs::Exception(option + ": must be " + what + ", got " + text);
+    throw hvs::Exception(option + ": must be " + what + ", got " + hvs::excerpt(text));
   return value;
 }
 
@@ -33,7 +34,7 @@ inline long long parseDecimalIn(const std::string &text, const std::string &opti
   const std::string what = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
   const long long value = parseDecimal<long long>(text, option, what);
   if (value < lo || value > hi)
-    throw hvs::Exception(option + ": must be " + what + ", got " + text);
+    throw hvs::Exception(option + ": must be " + what + ", got " + hvs::excerpt(text));
   return value;
 }
 
@@ -115,7 +116,29 @@ inline std::string checkLawName(const std::string &name, const std::string &opti
       return "";
     list += (list.empty() ? "" : ", ") + n;
   }
-  return option + ": unknown law '" + name + "' (expected " + list + ")";
+  return option + ": unknown law '" + hvs::excerpt(name) + "' (expected " + list + ")";
+}
+
+// CLI11's message for a bad command line, which quotes arguments whole ("Could not convert: --lambda = <value>", "The
+// following arguments were not expected: <argument>"), each argument longer than hvs::kMaxQuoted characters (or its
+// value after "=") replaced by its hvs::excerpt(): one short line, whatever the arguments.
+inline std::string cliMessage(const std::string &what, int argc, const char *const *argv)
+{
+  std::string m = what;
+  const auto shorten = [&m](const std::string &text) {
+    if (text.size() <= hvs::kMaxQuoted)
+      return;
+    const std::string short_text = hvs::excerpt(text);
+    for (std::size_t at = m.find(text); at != std::string::npos; at = m.find(text, at + short_text.size()))
+      m.replace(at, text.size(), short_text);
+  };
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    shorten(a);
+    if (const std::size_t eq = a.find('='); eq != std::string::npos)
+      shorten(a.substr(eq + 1));
+  }
+  return hvs::excerpt(m, 8 * hvs::kMaxQuoted); // and on one line
 }
 
 } // namespace hvs_apps

@@ -72,7 +72,7 @@ inline std::optional<int> parseFig2Args(int argc, const char *const *argv, Fig2R
   } catch (const CLI::CallForHelp &e) {
     return app.exit(e, out, err);
   } catch (const CLI::ParseError &e) {
-    err << "hvs-fig2: " << e.what() << std::endl;
+    err << "hvs-fig2: " << cliMessage(e.what(), argc, argv) << std::endl;
     return 2;
   }
   try {
@@ -93,7 +93,7 @@ inline std::optional<int> parseFig2Args(int argc, const char *const *argv, Fig2R
       }
     }
     if (!run.no_plot && access(run.python.c_str(), X_OK) != 0)
-      throw hvs::Exception("--python: not an executable file, got " + run.python);
+      throw hvs::Exception("--python: not an executable file, got " + hvs::excerpt(run.python));
   } catch (const vpException &e) {
     err << "hvs-fig2: " << e.getStringMessage() << std::endl;
     return 2;

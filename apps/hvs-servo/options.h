@@ -47,7 +47,7 @@ inline std::optional<int> parseServoArgs(int argc, const char *const *argv, Serv
   } catch (const CLI::CallForHelp &e) {
     return app.exit(e, out, err);
   } catch (const CLI::ParseError &e) {
-    err << "hvs-servo: " << e.what() << std::endl;
+    err << "hvs-servo: " << cliMessage(e.what(), argc, argv) << std::endl;
     return 2;
   }
   try {

@@ -35,7 +35,7 @@ struct PlotOptions {
   void check() const
   {
     if (!no_plot && access(python.c_str(), X_OK) != 0)
-      throw hvs::Exception("--python: not an executable file, got " + python);
+      throw hvs::Exception("--python: not an executable file, got " + hvs::excerpt(python));
   }
 };
 
@@ -117,7 +117,7 @@ inline std::optional<int> parseSweepArgs(int argc, const char *const *argv, Swee
   } catch (const CLI::CallForHelp &e) {
     return app.exit(e, out, err);
   } catch (const CLI::ParseError &e) {
-    err << "hvs-sweep: " << e.what() << std::endl;
+    err << "hvs-sweep: " << cliMessage(e.what(), argc, argv) << std::endl;
     return 2;
   }
 

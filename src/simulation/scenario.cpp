@@ -5,7 +5,9 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <set>
 #include <sstream>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -19,6 +21,7 @@
 
 #include <halleyvs/simulation/circle_target.h>
 #include <halleyvs/exception.h>
+#include <halleyvs/excerpt.h>
 
 namespace hvs {
 namespace {
@@ -26,6 +29,12 @@ namespace {
 using json = nlohmann::json;
 
 constexpr unsigned int kMaxImageSide = 4096; // camera.width, camera.height (px)
+// The bounds of the keys that scale the work of one frame or of one run (issue 24): each refusal names its bound.
+constexpr long long kMaxIterations = 10000000;    // servo.iterations: some minutes at 10-20 us an iteration (Gaussian)
+constexpr unsigned int kMaxFrames = 100000;       // servo.rest_frames, image.desired_frames: frames before iteration 0
+constexpr std::size_t kMaxPoints = 1000;          // target.points: measured every frame, their pairs checked once
+constexpr unsigned int kMaxContourPoints = 10000; // target.circle.contour_points: fitted every frame
+constexpr double kMaxBlurPx = 20.0; // image.blur_sigma_px: a 121-px kernel over windows grown by 3 sigmas a frame
 
 // Shortest text that reads back to the same double ("-1", "0.0022", "nan", "inf").
 std::string num(double value)
@@ -77,8 +86,11 @@ void checkFinite(const std::string &key, double value)
 
 void checkIterations(const std::string &key, long long value)
 {
-  if (value < 1 || value > static_cast<long long>(std::numeric_limits<unsigned int>::max()))
+  if (value < 1)
     fail(key, "must be an integer >= 1, got " + std::to_string(value));
+  if (value > kMaxIterations)
+    fail(key,
+         "must be at most " + std::to_string(kMaxIterations) + " (the work of one run), got " + std::to_string(value));
 }
 
 void checkVector(const std::string &key, const std::array<double, 3> &v)
@@ -157,6 +169,9 @@ void validatePoints(const Scenario &sc)
 {
   if (sc.target_points.size() < 3)
     fail("target.points", "needs at least 3 points, got " + std::to_string(sc.target_points.size()));
+  if (sc.target_points.size() > kMaxPoints)
+    fail("target.points", "at most " + std::to_string(kMaxPoints) + " points (the work of one frame), got " +
+                              std::to_string(sc.target_points.size()));
   for (std::size_t i = 0; i < sc.target_points.size(); ++i)
     checkVector("target.points[" + std::to_string(i) + "]", sc.target_points[i]);
   // Not all collinear: some pair of edges from point 0 spans a triangle of non-negligible area.
@@ -188,6 +203,9 @@ void validateCircle(const CircleSpec &c)
   if (c.contour_points < 5)
     fail("target.circle.contour_points",
          "must be an integer >= 5 (an ellipse fit needs 5 points), got " + std::to_string(c.contour_points));
+  if (c.contour_points > kMaxContourPoints)
+    fail("target.circle.contour_points", "must be an integer in [5, " + std::to_string(kMaxContourPoints) +
+                                             "] (the work of one frame), got " + std::to_string(c.contour_points));
 }
 
 // The image sensor: its values, a point target, and at the desired pose dots that do not overlap (their discs,
@@ -197,9 +215,12 @@ void validateImage(const Scenario &sc)
   const ImageSpec &im = sc.image;
   checkPositive("image.dot_radius", im.dot_radius);
   checkNonNegative("image.intensity_sigma", im.intensity_sigma);
-  checkNonNegative("image.blur_sigma_px", im.blur_sigma_px);
-  if (im.desired_frames < 1)
-    fail("image.desired_frames", "must be an integer >= 1, got " + std::to_string(im.desired_frames));
+  if (!std::isfinite(im.blur_sigma_px) || im.blur_sigma_px < 0.0 || im.blur_sigma_px > kMaxBlurPx)
+    fail("image.blur_sigma_px", "must be a finite number in [0, " + num(kMaxBlurPx) +
+                                    "] (px; the work of one frame), got " + num(im.blur_sigma_px));
+  if (im.desired_frames < 1 || im.desired_frames > kMaxFrames)
+    fail("image.desired_frames",
+         "must be an integer in [1, " + std::to_string(kMaxFrames) + "], got " + std::to_string(im.desired_frames));
   if (sc.measurement != MeasurementMode::Image)
     return;
   if (sc.target != TargetKind::Points)
@@ -224,6 +245,88 @@ void validateImage(const Scenario &sc)
 
 // ---- JSON reading: every key known, every type checked, the message names the key and the value ----
 
+// A value as a message quotes it: excerpt() of its JSON text. Its nesting is bounded (parseStrict()), so dump()'s
+// recursion is too.
+std::string shown(const json &v)
+{
+  return excerpt(v.dump());
+}
+
+// The deepest nesting of arrays and objects a scenario file may have: the deepest key is 4 levels down
+// (target.points[i][k]); 32 leaves room and keeps every recursion over the tree (dump(), the destructor) shallow.
+constexpr int kMaxJsonDepth = 32;
+
+// nlohmann::json::parse() with its parser callback (the public API of nlohmann-json 3.11): it refuses, while it
+// reads, a nesting deeper than kMaxJsonDepth and a key given twice in one object (which parse() alone resolves
+// silently to the last), naming the key by its path ("servo.lambda", "target.circle.radius").
+json parseStrict(const std::string &text, const std::string &source)
+{
+  struct Level {
+    bool object = false;        // an object (its keys so far, the key being read) or an array (its element's index)
+    std::string key;            // the object's current key
+    std::size_t index = 0;      // the array's current element
+    std::set<std::string> keys; // the object's keys so far
+  };
+  std::vector<Level> stack;
+  const auto path = [&stack](std::size_t levels) {
+    std::string p;
+    for (std::size_t k = 0; k < levels && k < stack.size(); ++k) {
+      if (stack[k].object)
+        p += (p.empty() ? "" : ".") + stack[k].key;
+      else
+        p += "[" + std::to_string(stack[k].index) + "]";
+    }
+    return p;
+  };
+  const auto elementDone = [&stack]() {
+    if (!stack.empty() && !stack.back().object)
+      ++stack.back().index;
+  };
+  using event = json::parse_event_t;
+  const json::parser_callback_t check = [&](int depth, event ev, json &parsed) {
+    switch (ev) {
+    case event::object_start:
+    case event::array_start:
+      if (depth >= kMaxJsonDepth)
+        throw Exception(vpException::badValue, source + ": the JSON nests arrays and objects deeper than " +
+                                                   std::to_string(kMaxJsonDepth) + " levels (at '" +
+                                                   excerpt(path(stack.size())) + "')");
+      stack.push_back({ev == event::object_start, {}, 0, {}});
+      break;
+    case event::key: {
+      Level &o = stack.back();
+      o.key = parsed.get<std::string>();
+      if (!o.keys.insert(o.key).second)
+        throw Exception(vpException::badValue,
+                        source + ": key '" + excerpt(path(stack.size())) + "' given twice (each key once per object)");
+      break;
+    }
+    case event::object_end:
+    case event::array_end:
+      stack.pop_back();
+      elementDone();
+      break;
+    case event::value:
+      elementDone();
+      break;
+    }
+    return true;
+  };
+  try {
+    return json::parse(text, check);
+  } catch (const json::exception &e) {
+    // nlohmann's message quotes the input once, between single quotes ("last read: '<token>'", "number overflow
+    // parsing '<number>'"), and that can be the whole input (an unterminated string): quote an excerpt of it.
+    std::string what = e.what();
+    const std::size_t open = what.find('\''), close = what.rfind('\'');
+    if (open != std::string::npos && close > open)
+      what = what.substr(0, open + 1) + excerpt(what.substr(open + 1, close - open - 1)) + what.substr(close);
+    else
+      what = excerpt(what, 4 * kMaxQuoted);
+    throw Exception(vpException::badValue, source + ": invalid JSON: " + what);
+  }
+}
+
 class Reader
 {
 public:
@@ -240,7 +343,7 @@ public:
       return nullptr;
     const json &o = parent.at(name);
     if (!o.is_object())
-      error(key, "expected an object, got " + o.dump());
+      error(key, "expected an object, got " + shown(o));
     return &o;
   }
 
@@ -255,7 +358,7 @@ public:
         for (const char *k : keys)
           list += (list.empty() ? "" : ", ") + std::string(k);
         throw Exception(vpException::badValue,
-                        source_ + ": unknown key '" + prefix + it.key() + "' (known keys" +
+                        source_ + ": unknown key '" + excerpt(prefix + it.key()) + "' (known keys" +
                             (prefix.empty() ? "" : " of " + prefix.substr(0, prefix.size() - 1)) + ": " + list + ")");
       }
     }
@@ -264,7 +367,7 @@ public:
   double number(const json &v, const std::string &key) const
   {
     if (!v.is_number())
-      error(key, "expected a number, got " + v.dump());
+      error(key, "expected a number, got " + shown(v));
     return v.get<double>();
   }
 
@@ -283,16 +386,16 @@ public:
     long long value = 0;
     if (v.is_number_integer()) {
       if (v.is_number_unsigned() && v.get<unsigned long long>() > std::numeric_limits<unsigned int>::max())
-        error(key, "must be an integer >= " + std::to_string(min) + " that fits 32 bits, got " + v.dump());
+        error(key, "must be an integer >= " + std::to_string(min) + " that fits 32 bits, got " + shown(v));
       value = v.get<long long>();
     } else if (v.is_number_float() && std::isfinite(v.get<double>()) &&
                std::floor(v.get<double>()) == v.get<double>() && std::fabs(v.get<double>()) < 4.3e9) {
       value = static_cast<long long>(v.get<double>());
     } else {
-      error(key, "expected an integer, got " + v.dump());
+      error(key, "expected an integer, got " + shown(v));
     }
     if (value < min || value > static_cast<long long>(std::numeric_limits<unsigned int>::max()))
-      error(key, "must be an integer >= " + std::to_string(min) + ", got " + v.dump());
+      error(key, "must be an integer >= " + std::to_string(min) + ", got " + shown(v));
     out = static_cast<unsigned int>(value);
   }
 
@@ -304,15 +407,15 @@ public:
     if (v.is_number_unsigned())
       out = v.get<std::uint64_t>();
     else if (v.is_number_integer())
-      error(key, "must be an integer >= 0, got " + v.dump());
+      error(key, "must be an integer >= 0, got " + shown(v));
     else
-      error(key, "expected an integer, got " + v.dump());
+      error(key, "expected an integer, got " + shown(v));
   }
 
   std::array<double, 3> triple(const json &v, const std::string &key) const
   {
     if (!v.is_array() || v.size() != 3)
-      error(key, "expected an array of 3 numbers, got " + v.dump());
+      error(key, "expected an array of 3 numbers, got " + shown(v));
     std::array<double, 3> out{};
     for (std::size_t i = 0; i < 3; ++i)
       out[i] = number(v[i], key + "[" + std::to_string(i) + "]");
@@ -358,7 +461,8 @@ DepthMode depthModeFromString(const std::string &text, const std::string &who)
     return DepthMode::Desired;
   if (text == "pose")
     return DepthMode::Pose;
-  throw Exception(vpException::badValue, who + ": unknown depth mode '" + text + "' (expected true, desired or pose)");
+  throw Exception(vpException::badValue,
+                  who + ": unknown depth mode '" + excerpt(text) + "' (expected true, desired or pose)");
 }
 
 std::string toString(MeasurementMode mode)
@@ -372,7 +476,8 @@ MeasurementMode measurementModeFromString(const std::string &text, const std::st
     return MeasurementMode::Gaussian;
   if (text == "image")
     return MeasurementMode::Image;
-  throw Exception(vpException::badValue, who + ": unknown measurement '" + text + "' (expected gaussian or image)");
+  throw Exception(vpException::badValue,
+                  who + ": unknown measurement '" + excerpt(text) + "' (expected gaussian or image)");
 }
 
 std::string toString(DesiredSource source)
@@ -422,8 +527,9 @@ void validateScenario(const Scenario &sc)
   checkNonNegative("servo.damping", sc.servo.damping);
   checkPositive("servo.sampling_time", sc.servo.sampling_time);
   checkIterations("servo.iterations", sc.servo.iterations);
-  if (sc.servo.rest_frames < 1 || sc.servo.rest_frames > 100000)
-    fail("servo.rest_frames", "must be an integer in [1, 100000], got " + std::to_string(sc.servo.rest_frames));
+  if (sc.servo.rest_frames < 1 || sc.servo.rest_frames > kMaxFrames)
+    fail("servo.rest_frames",
+         "must be an integer in [1, " + std::to_string(kMaxFrames) + "], got " + std::to_string(sc.servo.rest_frames));
 
   checkPositive("saturation.max_translation", sc.saturation.max_translation);
   checkPositive("saturation.max_rotation_deg", sc.saturation.max_rotation_deg);
@@ -447,22 +553,17 @@ void validateScenario(const Scenario &sc)
 
 Scenario parseScenario(const std::string &json_text, const std::string &source)
 {
-  json root;
-  try {
-    root = json::parse(json_text);
-  } catch (const json::exception &e) {
-    throw Exception(vpException::badValue, source + ": invalid JSON: " + e.what());
-  }
+  const json root = parseStrict(json_text, source);
   const Reader r(source);
   if (!root.is_object())
-    throw Exception(vpException::badValue, source + ": expected a JSON object at the top, got " + root.dump());
+    throw Exception(vpException::badValue, source + ": expected a JSON object at the top, got " + shown(root));
   r.onlyKeys(root, "",
              {"description", "target", "desired_pose", "initial_pose", "camera", "servo", "saturation", "noise",
               "depth", "measurement", "image", "robot"});
 
   Scenario sc;
   if (root.contains("description") && !root.at("description").is_string())
-    r.error("description", "expected a string, got " + root.at("description").dump());
+    r.error("description", "expected a string, got " + shown(root.at("description")));
 
   if (const json *o = r.object(root, "target", "target")) {
     r.onlyKeys(*o, "target.", {"points", "circle"});
@@ -482,7 +583,7 @@ Scenario parseScenario(const std::string &json_text, const std::string &source)
     if (o->contains("points")) {
       const json &pts = o->at("points");
       if (!pts.is_array())
-        r.error("target.points", "expected an array of [X, Y, Z], got " + pts.dump());
+        r.error("target.points", "expected an array of [X, Y, Z], got " + shown(pts));
       sc.target_points.clear();
       for (std::size_t i = 0; i < pts.size(); ++i)
         sc.target_points.push_back(r.triple(pts[i], "target.points[" + std::to_string(i) + "]"));
@@ -524,7 +625,7 @@ Scenario parseScenario(const std::string &json_text, const std::string &source)
   if (root.contains("depth")) {
     const json &d = root.at("depth");
     if (!d.is_string())
-      r.error("depth", "expected a string (true, desired or pose), got " + d.dump());
+      r.error("depth", "expected a string (true, desired or pose), got " + shown(d));
     try {
       sc.depth = depthModeFromString(d.get<std::string>(), "depth");
     } catch (const Exception &e) {
@@ -534,7 +635,7 @@ Scenario parseScenario(const std::string &json_text, const std::string &source)
   if (root.contains("measurement")) {
     const json &m = root.at("measurement");
     if (!m.is_string())
-      r.error("measurement", "expected a string (gaussian or image), got " + m.dump());
+      r.error("measurement", "expected a string (gaussian or image), got " + shown(m));
     try {
       sc.measurement = measurementModeFromString(m.get<std::string>(), "measurement");
     } catch (const Exception &e) {
@@ -550,7 +651,7 @@ Scenario parseScenario(const std::string &json_text, const std::string &source)
     if (o->contains("desired")) {
       const json &d = o->at("desired");
       if (!d.is_string() || (d.get<std::string>() != "image" && d.get<std::string>() != "exact"))
-        r.error("image.desired", "expected \"image\" or \"exact\", got " + d.dump());
+        r.error("image.desired", "expected \"image\" or \"exact\", got " + shown(d));
       sc.image.desired = d.get<std::string>() == "exact" ? DesiredSource::Exact : DesiredSource::Image;
     }
   }
@@ -570,14 +671,15 @@ Scenario parseScenario(const std::string &json_text, const std::string &source)
   return sc;
 }
 
-Scenario loadScenario(const std::string &path)
+Scenario loadScenario(const std::string &file)
 {
+  const std::string path = excerpt(file, kMaxQuotedPath); // as the messages name it
   // A folder opens as a stream on Linux and reads as empty text; say what it is instead of "invalid JSON".
   struct stat st {
   };
-  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+  if (::stat(file.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
     throw Exception(vpException::ioError, path + ": cannot read the scenario file (it is a folder)");
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(file, std::ios::binary);
   if (!in)
     throw Exception(vpException::ioError, path + ": cannot read the scenario file");
   std::ostringstream text;

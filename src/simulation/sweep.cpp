@@ -21,6 +21,7 @@
 #include <halleyvs/control_law.h>
 #include <halleyvs/simulation/controllers.h>
 #include <halleyvs/exception.h>
+#include <halleyvs/excerpt.h>
 
 #include "splitmix.h"
 
@@ -69,13 +70,33 @@ std::uint64_t fnv1a(const std::string &text)
   return h;
 }
 
+std::string hex64(std::uint64_t h)
+{
+  char buf[17];
+  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+// The trailer of a part file: "# end of shard i/n: R rows, fnv1a64 <hash of every byte above this line>".
+std::string shardTrailer(const Shard &shard, std::size_t rows, const std::string &above)
+{
+  return "# end of shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count) + ": " +
+         std::to_string(rows) + " rows, fnv1a64 " + hex64(fnv1a(above));
+}
+
+// The grid a metadata line describes, each value as the rows write it (formatNumber()).
+struct Grid {
+  std::vector<std::string> laws, radii, angles;
+  std::size_t poses = 0, seeds = 0;
+};
+
 RunStatus statusFromString(const std::string &s, const std::string &where)
 {
   for (auto st : {RunStatus::Converged, RunStatus::LocalMinimum, RunStatus::WrongPose, RunStatus::Diverged,
                   RunStatus::MaxIterations, RunStatus::LostTracking})
     if (toString(st) == s)
       return st;
-  throw Exception(where + ": unknown status '" + s + "'");
+  throw Exception(where + ": unknown status '" + excerpt(s) + "'");
 }
 
 std::vector<std::string> splitOn(const std::string &s, char sep)
@@ -101,15 +122,73 @@ double toDouble(const std::string &s, const std::string &where)
     used = 0;
   }
   if (s.empty() || used != s.size() || !std::isfinite(x))
-    throw Exception(where + ": expected a finite number, got '" + s + "'");
+    throw Exception(where + ": expected a finite number, got '" + excerpt(s) + "'");
   return x;
 }
 
 unsigned long long toUnsigned(const std::string &s, const std::string &where)
 {
   if (s.empty() || s.size() > 19 || s.find_first_not_of("0123456789") != std::string::npos)
-    throw Exception(where + ": expected an unsigned integer, got '" + s + "'");
+    throw Exception(where + ": expected an unsigned integer, got '" + excerpt(s) + "'");
   return std::stoull(s);
+}
+
+// The grid of the metadata line (sweepMetadata()): laws, radii_mm, angles_deg, poses, seeds; N must be their product.
+Grid gridOf(const std::string &metadata, std::size_t runs, const std::string &name)
+{
+  Grid g;
+  bool poses = false, seeds = false;
+  for (const std::string &field : splitOn(metadata, ';')) {
+    const std::size_t from = field.find_first_not_of(' '), space = field.find(' ', from);
+    if (from == std::string::npos || space == std::string::npos)
+      continue;
+    const std::string key = field.substr(from, space - from), value = field.substr(space + 1);
+    if (key == "laws")
+      g.laws = splitOn(value, ',');
+    else if (key == "radii_mm")
+      g.radii = splitOn(value, ',');
+    else if (key == "angles_deg")
+      g.angles = splitOn(value, ',');
+    else if (key == "poses" && !poses)
+      poses = true, g.poses = static_cast<std::size_t>(toUnsigned(value, name + ": line 1, poses"));
+    else if (key == "seeds" && !seeds)
+      seeds = true, g.seeds = static_cast<std::size_t>(toUnsigned(value, name + ": line 1, seeds"));
+  }
+  if (g.laws.empty() || g.radii.empty() || g.angles.empty() || g.poses == 0 || g.seeds == 0)
+    throw Exception(name + ": line 1: expected laws, radii_mm, angles_deg, poses and seeds, got '" + excerpt(metadata) +
+                    "'");
+  const double product = static_cast<double>(g.laws.size()) * static_cast<double>(g.radii.size()) *
+                         static_cast<double>(g.angles.size()) * static_cast<double>(g.poses) *
+                         static_cast<double>(g.seeds);
+  if (product != static_cast<double>(runs) ||
+      g.laws.size() * g.radii.size() * g.angles.size() * g.poses * g.seeds != runs)
+    throw Exception(name + ": line 1: runs " + std::to_string(runs) + ", but its grid has " + formatNumber(product) +
+                    " (" + std::to_string(g.radii.size() * g.angles.size()) + " shells x " + std::to_string(g.poses) +
+                    " poses x " + std::to_string(g.seeds) + " seeds x " + std::to_string(g.laws.size()) + " laws)");
+  return g;
+}
+
+// Checks that the fields of a row that name its run (shell, radius_mm, angle_deg, pose, seed, law) are those of run
+// `index` of the grid; throws "<where>: run <index> is ..., the row says ..." naming the first field that is not.
+void checkRowInGrid(const std::vector<std::string> &f, const Grid &g, std::size_t index, const std::string &where)
+{
+  std::size_t rest = index;
+  const std::size_t law = rest % g.laws.size();
+  rest /= g.laws.size();
+  const std::size_t seed = rest % g.seeds;
+  rest /= g.seeds;
+  const std::size_t pose = rest % g.poses, shell = rest / g.poses;
+  const std::string expected[6] = {std::to_string(shell),
+                                   g.radii[shell / g.angles.size()],
+                                   g.angles[shell % g.angles.size()],
+                                   std::to_string(pose),
+                                   std::to_string(seed),
+                                   g.laws[law]};
+  static const char *const names[6] = {"shell", "radius_mm", "angle_deg", "pose", "seed", "law"};
+  for (std::size_t k = 0; k < 6; ++k)
+    if (f[k + 1] != expected[k])
+      throw Exception(where + ": run " + std::to_string(index) + " has " + names[k] + " " + expected[k] +
+                      " in this sweep, the row says '" + excerpt(f[k + 1]) + "' (the row is not this sweep's)");
 }
 
 } // namespace
@@ -153,10 +232,10 @@ void validateSweepConfig(const SweepConfig &c)
     list += (list.empty() ? "" : ", ") + n;
   for (std::size_t i = 0; i < c.laws.size(); ++i) {
     if (std::find(names.begin(), names.end(), c.laws[i]) == names.end())
-      throw Exception("--laws: unknown law '" + c.laws[i] + "' (expected " + list + ")");
+      throw Exception("--laws: unknown law '" + excerpt(c.laws[i]) + "' (expected " + list + ")");
     const auto before = c.laws.begin() + static_cast<long>(i);
     if (std::find(c.laws.begin(), before, c.laws[i]) != before)
-      throw Exception("--laws: law '" + c.laws[i] + "' given twice");
+      throw Exception("--laws: law '" + excerpt(c.laws[i]) + "' given twice");
   }
   if (c.radii_mm.empty())
     throw Exception("--radii-mm: needs at least one radius, got none");
@@ -233,7 +312,7 @@ SweepRun sweepRun(const SweepConfig &c, std::size_t index)
 SweepRow runSweepRun(const Scenario &scenario, const SweepConfig &c, std::size_t index, const SweepCheck &check)
 {
   const SweepRun run = sweepRun(c, index);
-  const Shell shell = sweepShells(c)[run.shell];
+  const Shell shell{c.radii_mm[run.shell / c.angles_deg.size()], c.angles_deg[run.shell % c.angles_deg.size()]};
   SweepRow row;
   row.run = index;
   row.shell = run.shell;
@@ -286,7 +365,7 @@ SweepRow runSweepRun(const Scenario &scenario, const SweepConfig &c, std::size_t
 // ---------------------------------------------------------------------------------------------------
 Shard parseShard(const std::string &text)
 {
-  const std::string msg = "--shard: expected i/n with 1 <= i <= n, got '" + text + "'";
+  const std::string msg = "--shard: expected i/n with 1 <= i <= n, got '" + excerpt(text) + "'";
   const std::size_t slash = text.find('/');
   if (slash == std::string::npos)
     throw Exception(msg);
@@ -437,11 +516,14 @@ std::string sweepCsv(const std::string &metadata, const Shard &shard, const std:
   s += sweepCsvHeader() + "\n";
   for (const auto &r : rows)
     s += sweepCsvRow(r) + "\n";
+  if (shard.count > 1)
+    s += shardTrailer(shard, rows.size(), s) + "\n";
   return s;
 }
 
-SweepFile parseSweepCsv(const std::string &text, const std::string &name)
+SweepFile parseSweepCsv(const std::string &text, const std::string &file)
 {
+  const std::string name = excerpt(file, kMaxQuotedPath); // as the messages name it
   if (text.empty())
     throw Exception(name + ": empty file");
   if (text.back() != '\n')
@@ -454,33 +536,56 @@ SweepFile parseSweepCsv(const std::string &text, const std::string &name)
   f.metadata = lines[0];
   const std::string runs = lines[0].substr(magic.size(), lines[0].find(';', magic.size()) - magic.size());
   f.runs = static_cast<std::size_t>(toUnsigned(runs, name + ": line 1, runs"));
+  const Grid grid = gridOf(lines[0], f.runs, name);
   std::size_t next = 1;
   if (lines.size() > 1 && lines[1].compare(0, 8, "# shard ") == 0) {
     try {
       f.shard = parseShard(lines[1].substr(8));
     } catch (const Exception &) {
-      throw Exception(name + ": line 2: expected '# shard i/n' with 1 <= i <= n, got '" + lines[1] + "'");
+      throw Exception(name + ": line 2: expected '# shard i/n' with 1 <= i <= n, got '" + excerpt(lines[1]) + "'");
     }
     f.has_shard_line = true;
     next = 2;
   }
   if (lines.size() <= next || lines[next] != sweepCsvHeader())
     throw Exception(name + ": line " + std::to_string(next + 1) + " is not the header '" + sweepCsvHeader() + "'");
+  // A part ends with its trailer (sweepCsv()): its row count and the hash of every byte above it.
+  std::size_t end = lines.size();
+  const std::string trailer = "# end of shard ";
+  const bool has_trailer = f.has_shard_line && lines.back().compare(0, trailer.size(), trailer) == 0;
+  if (has_trailer)
+    --end;
   std::size_t expected = f.shard.index - 1;
-  for (std::size_t i = next + 1; i < lines.size(); ++i, expected += f.shard.count) {
+  for (std::size_t i = next + 1; i < end; ++i, expected += f.shard.count) {
     const std::string where = name + ": line " + std::to_string(i + 1);
+    if (lines[i].compare(0, trailer.size(), trailer) == 0)
+      throw Exception(where + ": '" + excerpt(lines[i]) + "' before the last line");
     SweepRow r = parseSweepCsvRow(lines[i], where);
     if (r.run != expected || expected >= f.runs)
       throw Exception(where + ": run " + std::to_string(r.run) + ", expected " +
                       (expected >= f.runs ? std::string("no more rows (") + std::to_string(f.runs) + " runs)"
                                           : std::to_string(expected)));
+    checkRowInGrid(splitOn(lines[i], ','), grid, expected, where);
     f.rows.push_back(std::move(r));
     f.lines.push_back(std::move(lines[i]));
   }
   if (expected < f.runs)
-    throw Exception(name + ": " + std::to_string(f.rows.size()) + " rows, the shard has " +
+    throw Exception(name + ": line " + std::to_string(end + 1) + ": run " + std::to_string(expected) +
+                    " is missing, the file ends after " + std::to_string(f.rows.size()) + " rows of the shard's " +
                     std::to_string((f.runs - (f.shard.index - 1) + f.shard.count - 1) / f.shard.count) +
                     " (a truncated file?)");
+  if (f.has_shard_line) {
+    if (!has_trailer)
+      throw Exception(name + ": no last line '" + trailer + std::to_string(f.shard.index) + "/" +
+                      std::to_string(f.shard.count) +
+                      ": ...' after the rows: the part was not "
+                      "completed by hvs-sweep (a truncated file?) or an older hvs-sweep wrote it");
+    const std::size_t above = text.size() - 1 - lines.back().size();
+    const std::string want = shardTrailer(f.shard, f.rows.size(), text.substr(0, above));
+    if (lines.back() != want)
+      throw Exception(name + ": line " + std::to_string(lines.size()) + ": '" + excerpt(lines.back(), 100) +
+                      "', but the lines above give '" + want + "': the part was changed after hvs-sweep wrote it");
+  }
   return f;
 }
 
@@ -489,26 +594,28 @@ std::string mergeSweepCsvs(const std::vector<std::pair<std::string, std::string>
   if (files.empty())
     throw Exception("merge: no input files");
   std::vector<SweepFile> parts;
+  const auto nameOf = [&files](std::size_t k) { return excerpt(files[k].first, kMaxQuotedPath); };
   for (const auto &[name, text] : files) {
     parts.push_back(parseSweepCsv(text, name));
     if (!parts.back().has_shard_line)
-      throw Exception(name + ": not a shard file (no '# shard i/n' line): it is already a whole sweep");
+      throw Exception(excerpt(name, kMaxQuotedPath) +
+                      ": not a shard file (no '# shard i/n' line): it is already a whole sweep");
   }
   const unsigned int n = parts[0].shard.count;
   if (shards > 0 && n != shards)
-    throw Exception(files[0].first + ": shard " + std::to_string(parts[0].shard.index) + "/" + std::to_string(n) +
+    throw Exception(nameOf(0) + ": shard " + std::to_string(parts[0].shard.index) + "/" + std::to_string(n) +
                     ", but --shards is " + std::to_string(shards) + " (the size of the job array)");
   // Shard index -> part. A map, not a table of n entries: n comes from the files (up to 999999999).
   std::map<unsigned int, std::size_t> owner;
   for (std::size_t k = 0; k < parts.size(); ++k) {
     const auto &p = parts[k];
     if (p.metadata != parts[0].metadata)
-      throw Exception(files[k].first + ": a different sweep from " + files[0].first + " (line 1 differs)");
+      throw Exception(nameOf(k) + ": a different sweep from " + nameOf(0) + " (line 1 differs)");
     if (p.shard.count != n)
-      throw Exception(files[k].first + ": shard " + std::to_string(p.shard.index) + "/" +
-                      std::to_string(p.shard.count) + ", but " + files[0].first + " is a part of " + std::to_string(n));
+      throw Exception(nameOf(k) + ": shard " + std::to_string(p.shard.index) + "/" + std::to_string(p.shard.count) +
+                      ", but " + nameOf(0) + " is a part of " + std::to_string(n));
     if (const auto it = owner.find(p.shard.index); it != owner.end())
-      throw Exception("merge: overlap: " + files[it->second].first + " and " + files[k].first + " are both shard " +
+      throw Exception("merge: overlap: " + nameOf(it->second) + " and " + nameOf(k) + " are both shard " +
                       std::to_string(p.shard.index) + "/" + std::to_string(n));
     owner[p.shard.index] = k;
   }

@@ -1,6 +1,7 @@
 #include <halleyvs/control_law.h>
 
 #include <halleyvs/exception.h>
+#include <halleyvs/excerpt.h>
 #include <halleyvs/laws.h>
 
 namespace hvs {
@@ -39,7 +40,8 @@ std::unique_ptr<ControlLaw> makeLaw(const std::string &name, const LawParams &pa
   std::string valid;
   for (const std::string &n : lawNames())
     valid += (valid.empty() ? "" : ", ") + n;
-  throw Exception(vpException::badValue, "hvs::makeLaw: unknown law name '" + name + "'; valid names are " + valid);
+  throw Exception(vpException::badValue,
+                  "hvs::makeLaw: unknown law name '" + excerpt(name) + "'; valid names are " + valid);
 }
 
 } // namespace hvs

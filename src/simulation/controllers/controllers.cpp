@@ -1,6 +1,7 @@
 #include <halleyvs/simulation/controllers.h>
 
 #include <halleyvs/exception.h>
+#include <halleyvs/excerpt.h>
 #include <halleyvs/simulation/reach.h>
 #include <halleyvs/simulation/simulation.h>
 
@@ -49,7 +50,7 @@ std::unique_ptr<Controller> makeController(const std::string &name, const Scenar
   for (const std::string &n : controllerNames())
     valid += (valid.empty() ? "" : ", ") + n;
   throw Exception(vpException::badValue,
-                  "hvs::makeController: unknown controller '" + name + "' (expected " + valid + ")");
+                  "hvs::makeController: unknown controller '" + excerpt(name) + "' (expected " + valid + ")");
 }
 
 } // namespace hvs
