@@ -1,18 +1,35 @@
-// Ctrl-C for the apps (hvs-servo, hvs-fig2): SIGINT and SIGTERM only set a flag; the run checks it once per
-// iteration and throws Interrupted, so the stack unwinds and every hvs::AtomicFile removes its temporary
-// file; the final names are never touched. Header-only, for the apps.
+// Ctrl-C for the apps (hvs-servo, hvs-fig2, hvs-sweep): SIGINT and SIGTERM set a flag, which the runs check once per
+// iteration: they throw Interrupted, the stack unwinds, every hvs::AtomicFile removes its temporary file, and the
+// final names are never touched. Where no check comes in time (a long step between iterations: the rest frames
+// before the pose filter starts, s* taught from many frames, reading the parts of a large merge), a watchdog thread
+// ends the process kGrace after the signal: it removes every unfinished temporary file
+// (hvs::discardUnfinishedFiles()), interrupts a running plot script, prints the same line and _exit()s with
+// 128 + signal. Either way the app stops within a second of the signal and writes nothing partial.
+// Header-only, for the apps.
 #pragma once
 
+#include <cerrno>
+#include <chrono>
 #include <csignal>
+#include <cstring>
 #include <string>
+#include <thread>
 
+#include <fcntl.h>
 #include <signal.h> // NOLINT(modernize-deprecated-headers): sigaction() is POSIX, declared here only
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <halleyvs/exception.h>
+#include <halleyvs/simulation.h>
 
 namespace hvs_apps {
 
-inline volatile std::sig_atomic_t g_signal = 0; // the signal received, 0 if none
+inline volatile std::sig_atomic_t g_signal = 0;  // the signal received, 0 if none
+inline volatile std::sig_atomic_t g_child = 0;   // the plot script running (its pid), 0 if none
+inline int g_wake[2] = {-1, -1};                 // the handler writes a byte to g_wake[1], the watchdog reads it
+constexpr std::chrono::milliseconds kGrace{500}; // the cooperative stop's time before the watchdog ends the process
 
 /// Thrown when SIGINT or SIGTERM was received; the app exits with 128 + signal().
 class Interrupted : public hvs::Exception
@@ -33,12 +50,42 @@ private:
 
 extern "C" inline void onSignal(int sig)
 {
-  g_signal = sig;
+  if (g_signal == 0)
+    g_signal = sig;
+  const int saved = errno; // write() is async-signal-safe; errno is the interrupted code's
+  const char byte = 1;
+  [[maybe_unused]] const ssize_t n = ::write(g_wake[1], &byte, 1);
+  errno = saved;
 }
 
-/// Installs the handler for SIGINT and SIGTERM.
-inline void installInterruptHandler()
+/// The watchdog (see the file comment); `app` prefixes its line ("hvs-sweep: interrupted by SIGTERM; ...").
+inline void watchdog(const std::string &app)
 {
+  char byte = 0;
+  while (::read(g_wake[0], &byte, 1) < 0 && errno == EINTR) {
+  }
+  if (const pid_t child = g_child; child > 0)
+    ::kill(child, SIGINT); // Python: KeyboardInterrupt, its temporary file removed by its own `finally`
+  const auto end = std::chrono::steady_clock::now() + kGrace;
+  while (std::chrono::steady_clock::now() < end) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (const pid_t child = g_child; child > 0 && ::waitpid(child, nullptr, WNOHANG) == child)
+      g_child = 0;
+  }
+  hvs::discardUnfinishedFiles(); // from here on no file is created, committed or removed: the process ends
+  if (const pid_t child = g_child; child > 0)
+    ::kill(child, SIGKILL);
+  const std::string line = app + ": " + Interrupted(g_signal).getStringMessage() + "\n";
+  [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, line.data(), line.size());
+  ::_exit(128 + g_signal);
+}
+
+/// Installs the handler for SIGINT and SIGTERM and starts the watchdog. `app` names the app in the watchdog's line.
+inline void installInterruptHandler(const std::string &app)
+{
+  if (::pipe2(g_wake, O_CLOEXEC) != 0)
+    throw hvs::Exception(vpException::fatalError, app + ": cannot create a pipe (" + std::strerror(errno) + ")");
+  std::thread(watchdog, app).detach();
   struct sigaction sa = {};
   sa.sa_handler = onSignal;
   sigemptyset(&sa.sa_mask);

@@ -80,8 +80,16 @@ int runPlot(const std::string &python, const std::string &script, const std::str
     std::perror(("hvs-fig2: cannot run " + python).c_str());
     _exit(127);
   }
+  if (pid < 0)
+    return -1;
+  hvs_apps::g_child = pid; // the watchdog interrupts it on SIGINT / SIGTERM
   int status = 0;
-  if (pid < 0 || waitpid(pid, &status, 0) < 0)
+  pid_t got = 0;
+  while ((got = waitpid(pid, &status, 0)) < 0 && errno == EINTR) {
+  }
+  hvs_apps::g_child = 0;
+  hvs_apps::throwIfInterrupted();
+  if (got < 0)
     return -1;
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
@@ -107,7 +115,7 @@ int main(int argc, char **argv)
   const long long seeds = run.seeds, threads = run.threads;
   const bool no_plot = run.no_plot, quiet = run.quiet;
 
-  hvs_apps::installInterruptHandler();
+  hvs_apps::installInterruptHandler("hvs-fig2");
   try {
     if (mkdir(out_dir.c_str(), 0777) != 0 && errno != EEXIST)
       throw hvs::Exception(vpException::ioError,

@@ -17,12 +17,16 @@ import csv
 import json
 import math
 import os
+import signal
 import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+# SIGINT (the app forwards its SIGINT or SIGTERM here): end quietly, the `finally` clauses removing the temporary file.
+signal.signal(signal.SIGINT, lambda *_: sys.exit(130))
 
 ROWS = ["image", "v (cm/s)", "w (deg/s)", "e (px)", "rank", "t err (mm)", "r err (deg)"]
 # hvs-fig2's laws without --laws (hvs_apps::defaultFig2Laws()).

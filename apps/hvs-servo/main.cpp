@@ -25,7 +25,7 @@ int main(int argc, char **argv)
   const std::string &law_name = run.law_name, &output = run.output;
   hvs::Controller *law = run.law.get();
 
-  hvs_apps::installInterruptHandler();
+  hvs_apps::installInterruptHandler("hvs-servo");
   try {
     std::unique_ptr<hvs::AtomicFile> file;
     std::ofstream csv;

@@ -7,6 +7,7 @@
 // 130 / 143 interrupted by SIGINT / SIGTERM (e.g. a scheduler's time limit): the output file is not written, an
 // earlier file under its name is kept, and no temporary file is left.
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -20,6 +21,7 @@
 #include <unistd.h>
 
 #include <halleyvs/exception.h>
+#include <halleyvs/excerpt.h>
 #include <halleyvs/simulation/sweep.h>
 
 #include "../common/interrupt.h"
@@ -33,7 +35,7 @@ std::string readFile(const std::string &path)
 {
   std::ifstream in(path, std::ios::binary);
   if (!in)
-    throw hvs::Exception(vpException::ioError, path + ": cannot read the file");
+    throw hvs::Exception(vpException::ioError, hvs::excerpt(path, hvs::kMaxQuotedPath) + ": cannot read the file");
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();
@@ -62,7 +64,15 @@ void writeSummaryAndPlots(const std::string &csv_path, const std::string &csv_te
     _exit(127);
   }
   int status = 0;
-  const bool ok = pid > 0 && waitpid(pid, &status, 0) >= 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  pid_t got = -1;
+  if (pid > 0) {
+    hvs_apps::g_child = pid; // the watchdog interrupts it on SIGINT / SIGTERM
+    while ((got = waitpid(pid, &status, 0)) < 0 && errno == EINTR) {
+    }
+    hvs_apps::g_child = 0;
+  }
+  hvs_apps::throwIfInterrupted();
+  const bool ok = got == pid && WIFEXITED(status) && WEXITSTATUS(status) == 0;
   if (!ok)
     throw hvs::Exception(vpException::ioError, "plotting failed: " + po.python + " " + script + " " + csv_path);
   std::cout << "wrote " << stem << "-rate.png and " << stem << "-errors.png" << std::endl;
@@ -76,6 +86,7 @@ int main(int argc, char **argv)
   if (const auto status = hvs_apps::parseSweepArgs(argc, argv, run, std::cout, std::cerr))
     return *status;
 
+  hvs_apps::installInterruptHandler("hvs-sweep");
   if (run.merge) {
     std::string text;
     try { // reading and checking the inputs: nothing is written if they are wrong (exit 2)
@@ -89,8 +100,12 @@ int main(int argc, char **argv)
       return 2;
     }
     try {
+      hvs_apps::throwIfInterrupted();
       hvs::writeFileAtomically(run.merge_output, text);
       writeSummaryAndPlots(run.merge_output, text, run.merge_po);
+    } catch (const hvs_apps::Interrupted &e) {
+      std::cerr << "hvs-sweep: " << e.getStringMessage() << std::endl;
+      return 128 + e.signal();
     } catch (const vpException &e) {
       std::cerr << "hvs-sweep: merge: " << e.getStringMessage() << std::endl;
       return 1;
@@ -104,7 +119,6 @@ int main(int argc, char **argv)
   const long long threads = run.threads;
   const std::string &output = run.output;
 
-  hvs_apps::installInterruptHandler();
   try {
     const std::size_t total = hvs::sweepRunCount(cfg);
     std::cout << "sweep: " << total << " runs (" << hvs::sweepShells(cfg).size() << " shells x " << cfg.poses
@@ -159,6 +173,10 @@ int main(int argc, char **argv)
     std::cerr << "hvs-sweep: " << e.getStringMessage() << std::endl;
     return 128 + e.signal();
   } catch (const vpException &e) {
+    if (hvs_apps::g_signal != 0) { // a failure the signal caused (a plot script interrupted)
+      std::cerr << "hvs-sweep: " << hvs_apps::Interrupted(hvs_apps::g_signal).getStringMessage() << std::endl;
+      return 128 + hvs_apps::g_signal;
+    }
     std::cerr << "hvs-sweep: " << e.getStringMessage() << std::endl;
     return 1;
   }

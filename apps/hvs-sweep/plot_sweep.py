@@ -12,12 +12,16 @@ Files are written under a temporary name and renamed when complete.
 import csv
 import math
 import os
+import signal
 import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+# SIGINT (the app forwards its SIGINT or SIGTERM here): end quietly, the `finally` clauses removing the temporary file.
+signal.signal(signal.SIGINT, lambda *_: sys.exit(130))
 
 STYLE = {"D": ("tab:red", "o"), "C": ("tab:green", "s"), "M": ("tab:blue", "^"), "G": ("tab:gray", "v"),
          "N": ("tab:olive", "D"), "K": ("tab:orange", "P"), "Ks": ("tab:brown", "X"), "Ki": ("tab:purple", "*")}
@@ -49,8 +53,12 @@ def style(law, laws):
 def save(fig, path):
     root, ext = os.path.splitext(path)
     tmp = "%s.tmp-%d%s" % (root, os.getpid(), ext)
-    fig.savefig(tmp, dpi=110)
-    os.replace(tmp, path)
+    try:
+        fig.savefig(tmp, dpi=110)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
     plt.close(fig)
 
 

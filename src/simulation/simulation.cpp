@@ -8,7 +8,9 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <mutex>
 #include <random>
+#include <set>
 #include <sstream>
 
 #include <sys/stat.h>
@@ -252,6 +254,31 @@ std::string summaryCsvFields(const RunSummary &m)
 }
 
 // ---------------------------------------------------------------------------------------------------
+namespace {
+
+// The temporary files of the AtomicFiles alive, for discardUnfinishedFiles(). Never destroyed (a function's static
+// would be, at exit, while another thread may still need it).
+struct Unfinished {
+  std::mutex mutex;
+  std::set<std::string> temps;
+};
+
+Unfinished &unfinished()
+{
+  static Unfinished *const u = new Unfinished; // NOLINT(cppcoreguidelines-owning-memory): deliberately never freed
+  return *u;
+}
+
+} // namespace
+
+void discardUnfinishedFiles()
+{
+  Unfinished &u = unfinished();
+  u.mutex.lock(); // never unlocked: no AtomicFile is created, committed or removed after this
+  for (const std::string &t : u.temps)
+    ::unlink(t.c_str());
+}
+
 AtomicFile::AtomicFile(const std::string &path) : path_(path)
 {
   const std::size_t slash = path.find_last_of('/');
@@ -262,6 +289,7 @@ AtomicFile::AtomicFile(const std::string &path) : path_(path)
   std::string templ = dir + "." + name + ".tmp-XXXXXX" + ext;
   std::vector<char> buf(templ.begin(), templ.end());
   buf.push_back('\0');
+  const std::lock_guard<std::mutex> lock(unfinished().mutex);
   const int fd = mkstemps(buf.data(), static_cast<int>(ext.size()));
   if (fd < 0)
     throw Exception(vpException::ioError,
@@ -272,20 +300,25 @@ AtomicFile::AtomicFile(const std::string &path) : path_(path)
   ::fchmod(fd, 0666 & ~mask);
   ::close(fd);
   temp_ = buf.data();
+  unfinished().temps.insert(temp_);
 }
 
 AtomicFile::~AtomicFile()
 {
+  const std::lock_guard<std::mutex> lock(unfinished().mutex);
   if (!done_)
     std::remove(temp_.c_str());
+  unfinished().temps.erase(temp_);
 }
 
 void AtomicFile::commit()
 {
+  const std::lock_guard<std::mutex> lock(unfinished().mutex);
   if (std::rename(temp_.c_str(), path_.c_str()) != 0)
     throw Exception(vpException::ioError,
                     path_ + ": cannot rename " + temp_ + " onto it (" + std::strerror(errno) + ")");
   done_ = true;
+  unfinished().temps.erase(temp_);
 }
 
 void writeFileAtomically(const std::string &path, const std::string &text)

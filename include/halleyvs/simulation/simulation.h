@@ -143,6 +143,14 @@ private:
   bool done_ = false;
 };
 
+/**
+ * @brief Removes the temporary file of every AtomicFile alive, for a process that must end now (the apps' watchdog
+ *        after SIGINT or SIGTERM, apps/common/interrupt.h). It keeps the files' lock: from then on, creating,
+ *        committing or destroying an AtomicFile blocks, so no file is renamed into place after it. The caller ends
+ *        the process (_exit()) next. Files already committed are whole and stay.
+ */
+void discardUnfinishedFiles();
+
 /// Writes `text` to `path` through an AtomicFile. Throws hvs::Exception (ioError) on failure.
 void writeFileAtomically(const std::string &path, const std::string &text);
 
