@@ -205,6 +205,65 @@ if(HALLEYVS_BUILD_APPS)
     hvs_bad_input(fig2.scenario.${name} hvs-fig2 "^hvs-fig2: .*${name}.json: ${expect}"
                   "--scenario,${hvs_bad_json_dir}/${name}.json")
   endforeach()
+  # Hostile files (issue 24), given to the three apps: 100000 nested '[' (exit 139 before), a key given twice, a
+  # 1-MB value, a key whose work is unbounded. Each: exit 2, one line of at most 400 characters (MAX_LENGTH).
+  string(REPEAT "[" 100000 hvs_deep)
+  string(REPEAT "x" 1048576 hvs_mb)
+  file(WRITE ${hvs_bad_json_dir}/deep.json "${hvs_deep}")
+  file(WRITE ${hvs_bad_json_dir}/deep5000.json "{\"target\": ")
+  string(REPEAT "[" 5000 hvs_deep)
+  file(APPEND ${hvs_bad_json_dir}/deep5000.json "${hvs_deep}")
+  string(REPEAT "]" 5000 hvs_deep)
+  file(APPEND ${hvs_bad_json_dir}/deep5000.json "${hvs_deep}}")
+  file(WRITE ${hvs_bad_json_dir}/twice.json "{\"depth\": \"true\", \"noise\": {\"sigma_px\": 0.1}, \"depth\": \"pose\"}")
+  file(WRITE ${hvs_bad_json_dir}/twice_nested.json "{\"servo\": {\"lambda\": 0.5, \"iterations\": 9, \"lambda\": 1}}")
+  file(WRITE ${hvs_bad_json_dir}/mb_value.json "{\"depth\": \"${hvs_mb}\"}")
+  file(WRITE ${hvs_bad_json_dir}/mb_key.json "{\"${hvs_mb}\": 1}")
+  file(WRITE ${hvs_bad_json_dir}/mb_string.json "{\"description\": \"${hvs_mb}")
+  file(WRITE ${hvs_bad_json_dir}/blur.json "{\"measurement\": \"image\", \"image\": {\"blur_sigma_px\": 1e6}}")
+  file(WRITE ${hvs_bad_json_dir}/iterations.json "{\"servo\": {\"iterations\": 4294967295}}")
+  set(hvs_hostile
+    "deep|the JSON nests arrays and objects deeper than 32 levels \\(at '\\[0\\]\\[0\\].*[.][.][.]'\\)$"
+    "deep5000|the JSON nests arrays and objects deeper than 32 levels \\(at 'target\\[0\\]\\[0\\].*[.][.][.]'\\)$"
+    "twice|key 'depth' given twice \\(each key once per object\\)$"
+    "twice_nested|key 'servo.lambda' given twice \\(each key once per object\\)$"
+    "mb_value|depth: unknown depth mode 'x+[.][.][.]' \\(expected true, desired or pose\\)$"
+    "mb_key|unknown key 'x+[.][.][.]' \\(known keys: "
+    "mb_string|invalid JSON: .*missing closing quote. last read: '.x+[.][.][.]'$"
+    "blur|image.blur_sigma_px: must be a finite number in \\[0, 20\\] \\(px. the work of one frame\\), got 1e.06$"
+    "iterations|servo.iterations: must be at most 10000000 \\(the work of one run\\), got 4294967295$")
+  foreach(case IN LISTS hvs_hostile)
+    string(REPLACE "|" ";" parts "${case}")
+    list(GET parts 0 name)
+    list(GET parts 1 expect)
+    foreach(app hvs-servo hvs-fig2 hvs-sweep)
+      if(TARGET ${app})
+        string(REPLACE "hvs-" "" short ${app})
+        hvs_bad_input(${short}.hostile.${name} ${app} "^${app}: .*${name}.json: ${expect}"
+                      "--scenario,${hvs_bad_json_dir}/${name}.json" -DMAX_LENGTH=400)
+      endif()
+    endforeach()
+  endforeach()
+  # Arguments of 100000 characters (Linux takes at most 128 KB in one): the message quotes 60 of them.
+  string(REPEAT "x" 100000 hvs_long)
+  hvs_bad_input(servo.long_depth hvs-servo "^hvs-servo: --depth: unknown depth mode 'x+[.][.][.]' \\(expected"
+                "--depth,${hvs_long}" -DMAX_LENGTH=400)
+  hvs_bad_input(servo.long_lambda hvs-servo "^hvs-servo: .*--lambda.*x+[.][.][.]" "--lambda,1${hvs_long}"
+                -DMAX_LENGTH=400)
+  hvs_bad_input(servo.long_option hvs-servo "^hvs-servo: .*--x+[.][.][.]" "--${hvs_long}" -DMAX_LENGTH=400)
+  hvs_bad_input(servo.long_law hvs-servo "^hvs-servo: --law: unknown law 'x+[.][.][.]' \\(expected"
+                "--law,${hvs_long}" -DMAX_LENGTH=400)
+  hvs_bad_input(fig2.long_seeds hvs-fig2 "^hvs-fig2: --seeds: must be an integer in .0, 1000000., got 1x+[.][.][.]$"
+                "--seeds,1${hvs_long}" -DMAX_LENGTH=400)
+  if(TARGET hvs-sweep)
+    hvs_bad_input(sweep.long_shard hvs-sweep "^hvs-sweep: --shard: expected i/n with 1 <= i <= n, got '1/x+[.][.][.]'$"
+                  "--shard,1/${hvs_long}" -DMAX_LENGTH=400)
+    hvs_bad_input(sweep.long_laws hvs-sweep "^hvs-sweep: --laws: unknown law 'x+[.][.][.]' \\(expected"
+                  "--laws,${hvs_long}" -DMAX_LENGTH=400)
+    hvs_bad_input(sweep.max_iterations_bound hvs-sweep
+                  "^hvs-sweep: --max-iterations: must be at most 10000000 \\(the work of one run\\), got 10000001$"
+                  "--max-iterations,10000001")
+  endif()
   hvs_bad_input(servo.scenario_unreadable hvs-servo "locked.json: cannot read the scenario file$"
                 "--scenario,@WORK@/locked.json" -DUNREADABLE=@WORK@/locked.json)
   set_tests_properties(apps.bad_input.servo.scenario_unreadable PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
@@ -247,7 +306,7 @@ if(HALLEYVS_BUILD_APPS)
   # Ctrl-C: SIGINT / SIGTERM in the middle of long runs keep the earlier files and leave no temporary file.
   add_test(NAME apps.interrupt
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_apps_interrupt.sh $<TARGET_FILE:hvs-servo>
-            $<TARGET_FILE:hvs-fig2> ${CMAKE_CURRENT_BINARY_DIR}/apps_interrupt)
+            $<TARGET_FILE:hvs-fig2> ${CMAKE_CURRENT_BINARY_DIR}/apps_interrupt $<$<TARGET_EXISTS:hvs-sweep>:$<TARGET_FILE:hvs-sweep>>)
   set_tests_properties(apps.interrupt PROPERTIES LABELS apps TIMEOUT 600)
   # A run made to diverge: status and reason on stdout, no NaN or inf in the CSV.
   add_test(NAME apps.diverge

@@ -2,6 +2,7 @@
 # stderr that matches EXPECT, do no work, and leave a pre-existing output file untouched.
 # Arguments: -DEXE= -DWORK= -DARGS=<comma-separated; @OUT@ is the output file, @WORK@ the folder> -DEXPECT=<regex>
 # [-DSTATUS=<expected exit status, default 2; 1 for an output error>]
+# [-DMAX_LENGTH=<the most characters the line may have>]
 # [-DUNREADABLE=<file (@WORK@ allowed) made unreadable by chmod 000 first; prints SKIPPED when run as root>]
 cmake_minimum_required(VERSION 3.16)
 if(NOT DEFINED STATUS)
@@ -33,6 +34,13 @@ endif()
 string(STRIP "${stderr}" line)
 if(line MATCHES "\n")
   message(FATAL_ERROR "expected one line on stderr, got:\n${stderr}")
+endif()
+if(DEFINED MAX_LENGTH)
+  string(LENGTH "${line}" length)
+  if(length GREATER MAX_LENGTH)
+    string(SUBSTRING "${line}" 0 300 start)
+    message(FATAL_ERROR "the line on stderr has ${length} characters, more than ${MAX_LENGTH}: ${start}...")
+  endif()
 endif()
 if(NOT line MATCHES "${EXPECT}")
   message(FATAL_ERROR "stderr does not match '${EXPECT}':\n${stderr}")
