@@ -18,8 +18,19 @@ namespace hvs_fuzz {
 
 [[noreturn]] inline void failed(const std::string &what)
 {
-  std::fprintf(stderr, "fuzz check failed: %s\n", what.c_str());
+  std::fprintf(stderr, "fuzz check failed: %s\n", what.substr(0, 2000).c_str());
   std::abort();
+}
+
+/// The longest message a refusal may have: one line that quotes excerpts (hvs::excerpt()), never the input.
+constexpr std::size_t kMaxMessage = 1000;
+
+/// Fails unless `message` is one line of at most kMaxMessage characters (a trailing newline allowed).
+inline void checkShortLine(const std::string &message)
+{
+  const std::string line = !message.empty() && message.back() == '\n' ? message.substr(0, message.size() - 1) : message;
+  if (line.find('\n') != std::string::npos || line.size() > kMaxMessage)
+    failed("a message of " + std::to_string(line.size()) + " characters or several lines: " + line);
 }
 
 /// hvs-fig2 before its runs: scenario.json (read back: the same scenario), features.csv, initial.png, desired.png,

@@ -20,6 +20,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
     }
     return 0;
   }
+  if (*status == 2)
+    hvs_fuzz::checkShortLine(err.str());
   if (*status == 2 && (err.str().rfind("hvs-fig2: ", 0) != 0 || err.str().find('\n') + 1 != err.str().size()))
     hvs_fuzz::failed("exit 2 without one line 'hvs-fig2: ...': " + err.str());
   if (*status != 0 && *status != 2)

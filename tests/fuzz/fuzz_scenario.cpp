@@ -16,7 +16,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
   hvs::Scenario sc;
   try {
     sc = hvs::parseScenario(text, "fuzz.json");
-  } catch (const hvs::Exception &) {
+  } catch (const hvs::Exception &e) {
+    hvs_fuzz::checkShortLine(e.getStringMessage());
     return 0;
   }
   try {

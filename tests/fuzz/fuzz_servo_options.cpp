@@ -17,6 +17,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
       hvs_fuzz::failed("no law after a successful parse");
     return 0;
   }
+  if (*status == 2)
+    hvs_fuzz::checkShortLine(err.str());
   if (*status == 2 && (err.str().rfind("hvs-servo: ", 0) != 0 || err.str().find('\n') + 1 != err.str().size()))
     hvs_fuzz::failed("exit 2 without one line 'hvs-servo: ...': " + err.str());
   if (*status != 0 && *status != 2)

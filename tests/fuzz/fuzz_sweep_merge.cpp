@@ -26,7 +26,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
   std::string merged;
   try {
     merged = hvs::mergeSweepCsvs(files);
-  } catch (const hvs::Exception &) {
+  } catch (const hvs::Exception &e) {
+    hvs_fuzz::checkShortLine(e.getStringMessage());
     return 0;
   }
   try {

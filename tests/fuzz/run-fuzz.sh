@@ -36,9 +36,15 @@ for t in "${targets[@]}"; do
   while ((${#pid_of[@]} >= $(nproc))); do reap; done
   seeds=(tests/fuzz/corpus/$t)
   [[ $t == scenario ]] && seeds+=(data)
+  [[ -d $build/tests/fuzz/generated/$t ]] && seeds+=("$build/tests/fuzz/generated/$t")
+  # -max_len: 1.1 MB for the two readers of files (their hostile inputs are deep or long: 100000 levels, 1-MB
+  # values); libFuzzer's default (the largest seed, at least 4096 bytes) for the command lines, whose arguments
+  # Linux limits to 128 KB each and the targets to 64.
+  max_len=()
+  [[ $t == scenario || $t == sweep_merge ]] && max_len=(-max_len=1100000)
   mkdir -p "$build/corpus/$t"
   env ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    "$build/tests/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=1 -rss_limit_mb=2048 -print_final_stats=1 \
+    "$build/tests/fuzz/fuzz_$t" "${max_len[@]}" -max_total_time="$seconds" -timeout=1 -rss_limit_mb=2048 -print_final_stats=1 \
     -dict="tests/fuzz/$t.dict" -artifact_prefix="$build/findings/$t-" "$build/corpus/$t" "${seeds[@]}" \
     >"$build/fuzz-$t.log" 2>&1 &
   pid_of[$t]=$!

@@ -20,7 +20,8 @@
  *
  * CSV file: line 1 is the metadata "# hvs-sweep 1; runs N; ..." (every parameter and a hash of the
  * scenario), shard files have "# shard i/n" as line 2, then the header sweepCsvHeader() and one row per
- * run in index order. Merging the n shards gives, byte for byte, the file of the unsharded sweep.
+ * run in index order; a shard file ends with "# end of shard i/n: R rows, fnv1a64 H" (R its rows, H the FNV-1a
+ * hash of every byte above that line). Merging the n shards gives, byte for byte, the file of the unsharded sweep.
  */
 #pragma once
 
@@ -186,8 +187,10 @@ struct SweepFile {
   std::vector<SweepRow> rows;     ///< the rows, parsed
 };
 
-/// Parses a sweep CSV (`name` prefixes the messages). Checks the metadata, shard line, header, and that
-/// the rows are exactly the shard's run indices in order. Throws hvs::Exception on any mismatch.
+/// Parses a sweep CSV (`name` prefixes the messages). Checks the metadata (its run count is its grid's), shard
+/// line, header, that the rows are exactly the shard's run indices in order, that each row's shell, radius_mm,
+/// angle_deg, pose, seed and law are its run's in the grid of line 1, and a shard file's last line (row count and
+/// hash). Throws hvs::Exception naming the file and the first line that does not belong.
 SweepFile parseSweepCsv(const std::string &text, const std::string &name);
 
 /**
