@@ -22,7 +22,7 @@
 #include <unistd.h>
 
 #include <halleyvs/exception.h>
-#include <halleyvs/simulation.h>
+#include <halleyvs/simulation/simulation.h>
 
 namespace hvs_apps {
 
