@@ -14,7 +14,7 @@ int main(int argc, char **argv)
   if (argc > 1) {
     cases.clear();
     for (int i = 1; i + 1 < argc; i += 2)
-      cases.push_back({std::atof(argv[i]), static_cast<unsigned int>(std::atoi(argv[i + 1]))});
+      cases.emplace_back(std::atof(argv[i]), static_cast<unsigned int>(std::atoi(argv[i + 1])));
   }
   const hvs::Scenario sc;
   const vpHomogeneousMatrix off(-0.03, -0.03, 0.5, 0.0, 0.0, 0.0);
