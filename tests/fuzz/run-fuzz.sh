@@ -5,7 +5,7 @@
 # data/ and tests/fuzz/corpus/ by relative paths). Seeds: tests/fuzz/corpus/<target>/ (and data/ for the scenario);
 # new inputs go to BUILD_DIR/corpus/<target>/, findings to BUILD_DIR/findings/. A finding is a crash, a leak, UB,
 # an uncaught exception (anything but hvs::Exception escapes the targets), a failed check, a timeout (> 1 s for one
-# input) or more than 2 GB of memory. Prints each target's "Done N runs in S second(s)" and final coverage line;
+# input of a command line, > 10 s for one of the file readers' inputs of up to 1.1 MB) or more than 2 GB of memory. Prints each target's "Done N runs in S second(s)" and final coverage line;
 # exits 1 on any finding.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -19,7 +19,7 @@ CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -D
 cmake --build "$build" -j "$(nproc)" --target "${targets[@]/#/fuzz_}"
 
 mkdir -p "$build/findings"
-declare -A pid_of=() rc_of=()
+declare -A pid_of=() rc_of=() timeout_of=()
 stop() { for p in "${pid_of[@]}"; do kill "$p" 2>/dev/null || true; done; }
 trap stop EXIT
 reap() { # waits for one fuzzer, records its exit status
@@ -40,11 +40,15 @@ for t in "${targets[@]}"; do
   # -max_len: 1.1 MB for the two readers of files (their hostile inputs are deep or long: 100000 levels, 1-MB
   # values); libFuzzer's default (the largest seed, at least 4096 bytes) for the command lines, whose arguments
   # Linux limits to 128 KB each and the targets to 64.
+  # -timeout: 1 s for a command line; 10 s for the file readers, whose work is linear in inputs of up to 1.1 MB:
+  # the generated 15000-row part takes 0.36 s in the Release build and 5 to 8 s instrumented (ASan, UBSan,
+  # coverage) on a loaded 2-core machine. An input whose work grows faster than its size still exceeds it.
   max_len=()
-  [[ $t == scenario || $t == sweep_merge ]] && max_len=(-max_len=1100000)
+  timeout_of[$t]=1
+  [[ $t == scenario || $t == sweep_merge ]] && max_len=(-max_len=1100000) && timeout_of[$t]=10
   mkdir -p "$build/corpus/$t"
   env ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    "$build/tests/fuzz/fuzz_$t" "${max_len[@]}" -max_total_time="$seconds" -timeout=1 -rss_limit_mb=2048 -print_final_stats=1 \
+    "$build/tests/fuzz/fuzz_$t" "${max_len[@]}" -max_total_time="$seconds" -timeout="${timeout_of[$t]}" -rss_limit_mb=2048 -print_final_stats=1 \
     -dict="tests/fuzz/$t.dict" -artifact_prefix="$build/findings/$t-" "$build/corpus/$t" "${seeds[@]}" \
     >"$build/fuzz-$t.log" 2>&1 &
   pid_of[$t]=$!
@@ -57,12 +61,12 @@ for t in "${targets[@]}"; do
   rc=${rc_of[$t]}
   done_line=$(grep -E '^Done [0-9]+ runs in [0-9]+ second' "$build/fuzz-$t.log" | tail -1 || true)
   cov_line=$(grep -oE 'cov: [0-9]+ ft: [0-9]+' "$build/fuzz-$t.log" | tail -1 || true)
-  # A timeout that does not come back when its input runs alone (3 times, each under the same 1 s limit) was the
+  # A timeout that does not come back when its input runs alone (3 times, each under the same limit) was the
   # machine's load (the process descheduled), not the input: reported, kept aside, not a finding.
   timeouts=("$build"/findings/$t-timeout-*)
   if [[ $rc != 0 && -e ${timeouts[0]} && $(ls "$build"/findings/$t-* | wc -l) == 1 ]]; then
     again=0
-    for k in 1 2 3; do "$build/tests/fuzz/fuzz_$t" -timeout=1 "${timeouts[0]}" >/dev/null 2>&1 || again=1; done
+    for k in 1 2 3; do "$build/tests/fuzz/fuzz_$t" -timeout="${timeout_of[$t]}" "${timeouts[0]}" >/dev/null 2>&1 || again=1; done
     if [[ $again == 0 ]]; then
       mkdir -p "$build/findings/load"
       mv "${timeouts[0]}" "$build/findings/load/"
