@@ -127,6 +127,8 @@ if [[ -n $sweep ]]; then
     for (i = 0; i < n; i += 2) print i ",0,1,0.5," i ",0,D,converged,1500,0.5,0.05,0.08,0.01,0.5,60,0"
   }' >"$d/part-1.csv"
   "$sweep" merge "$d/part-1.csv" "$d/part-1.csv" --output "$d/merged.csv" --no-plot 2>"$d/stderr" >/dev/null &
-  SYNC=30 check "hvs-sweep merge SIGTERM while reading its parts" TERM 143 "$d" $! "$d/stderr" "$d/merged.csv"
+  # 150 ticks (1.5 s of CPU): past the start-up, which takes 0.3 to 0.4 s of CPU on its own (the shared libraries;
+  # `/usr/bin/time hvs-sweep --help`), and before the reading and checking of the rows end (about 7 s).
+  SYNC=150 check "hvs-sweep merge SIGTERM while reading its parts" TERM 143 "$d" $! "$d/stderr" "$d/merged.csv"
   rm -f "$d/part-1.csv"
 fi
