@@ -213,29 +213,36 @@ std::string csvHeader(const Scenario &sc)
   return h;
 }
 
+std::vector<double> csvValues(const IterationRow &r)
+{
+  std::vector<double> out;
+  out.reserve(1 + r.v.size() + r.e.size() + 3 + r.sv.size() + r.Z.size() + r.Z_err.size() + 3);
+  out.push_back(r.iter);
+  out.insert(out.end(), r.v.begin(), r.v.end());
+  out.insert(out.end(), r.e.begin(), r.e.end());
+  out.push_back(r.rank);
+  out.push_back(r.t_err_mm);
+  out.push_back(r.r_err_deg);
+  out.insert(out.end(), r.sv.begin(), r.sv.end());
+  out.insert(out.end(), r.Z.begin(), r.Z.end());
+  out.insert(out.end(), r.Z_err.begin(), r.Z_err.end());
+  out.push_back(r.saturated ? 1.0 : 0.0);
+  out.push_back(r.e_norm);
+  out.push_back(r.e_px);
+  return out;
+}
+
 std::string csvRow(const IterationRow &r)
 {
-  std::string s = std::to_string(r.iter);
-  auto add = [&](double x) {
-    s += ',';
+  // formatNumber() of a whole number below 1e10 (iter, rank, saturated) is its decimal digits, as std::to_string.
+  std::string s;
+  bool first = true;
+  for (double x : csvValues(r)) {
+    if (!first)
+      s += ',';
     s += formatNumber(x);
-  };
-  for (double x : r.v)
-    add(x);
-  for (double x : r.e)
-    add(x);
-  s += ',' + std::to_string(r.rank);
-  add(r.t_err_mm);
-  add(r.r_err_deg);
-  for (double x : r.sv)
-    add(x);
-  for (double x : r.Z)
-    add(x);
-  for (double x : r.Z_err)
-    add(x);
-  s += r.saturated ? ",1" : ",0";
-  add(r.e_norm);
-  add(r.e_px);
+    first = false;
+  }
   return s;
 }
 

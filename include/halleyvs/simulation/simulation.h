@@ -112,7 +112,10 @@ vpImage<unsigned char> renderDots(const Scenario &scenario, const vpHomogeneousM
 /// Header of the per-iteration CSV: iter,vx..wz,e1..ek,rank,t_err_mm,r_err_deg,sv1..sv6,Z1..Zn,
 /// Zerr1..Zerrn (m),saturated,e_norm,e_px, for k = featureCount() and n = depthCount().
 std::string csvHeader(const Scenario &scenario);
-/// One row of that CSV (no trailing newline).
+/// The values of one row in the order of csvHeader(): what csvRow() formats and the Python module's run_servo()
+/// returns as columns (iter, rank and saturated as whole numbers).
+std::vector<double> csvValues(const IterationRow &row);
+/// One row of that CSV (no trailing newline): formatNumber() of each of csvValues().
 std::string csvRow(const IterationRow &row);
 
 /// Columns of a summary: status,iterations,t_err_mm,r_err_deg,e_norm,e_px,rank6_iterations,
