@@ -14,6 +14,10 @@ packages=(
   nlohmann-json3-dev   # scenario files
   libcli11-dev         # app options
   python3-matplotlib   # figures, run with Debian's /usr/bin/python3
+  pybind11-dev         # the Python module halleyvs (src/python), built for Debian's /usr/bin/python3
+  python3-dev          # Python.h for that module (pybind11-dev does not depend on it)
+  python3-numpy        # the module's arrays in and out
+  python3-pytest       # its tests (tests/python, ctest label python)
   slurm-wlm munge      # tests/test_slurm_cluster.sh: a one-node Slurm cluster runs apps/hvs-sweep/slurm/
   parallel             # tests/test_sweep_parallel.sh: the README's GNU parallel line
   doxygen              # the API reference (cmake --build build --target doc)

@@ -368,5 +368,10 @@ if(TARGET hvs-sweep)
   hvs_bad_option_cases(sweep hvs-sweep ${hvs_bad_sweep})
 endif()
 
+# The Python package (pytest, label python), when the module is built.
+if(HALLEYVS_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
 # The fuzz targets' corpora replayed (fuzz.replay.*); the fuzzing itself is tests/run.sh --fuzz SECONDS.
 add_subdirectory(fuzz)

@@ -1,0 +1,28 @@
+"""The examples of apps/python run as a user runs them (Debian's python3, PYTHONPATH at the package), writing into a
+temporary folder; what they print is what the library computes."""
+import os
+import subprocess
+import sys
+
+import halleyvs
+from conftest import env_path
+
+
+def run_example(name, *args):
+    script = os.path.join(env_path("HVS_SOURCE_DIR"), "apps", "python", name)
+    return subprocess.run([sys.executable, script, *args], check=True, capture_output=True, text=True,
+                          env=dict(os.environ)).stdout
+
+
+def test_fig2_writes_its_png(tmp_path):
+    out = run_example("fig2.py", str(tmp_path / "fig"), "--iterations", "200", "--seed", "2")
+    png = tmp_path / "fig" / "fig2.png"
+    with open(png, "rb") as f:
+        assert f.read(8) == b"\x89PNG\r\n\x1a\n"
+    assert os.path.getsize(png) > 10000
+    lines = out.splitlines()
+    for law, line in zip(["D", "C", "M", "K", "Ki"], lines):
+        r = halleyvs.run_servo(halleyvs.paper_scenario(), law, seed=2, iterations=200)
+        assert line == (f"{law}: {r.status}, t_err {r.summary.t_err_mm:.3f} mm, r_err {r.summary.r_err_deg:.3f} deg, "
+                        f"image {r.summary.e_px:.3f} px RMS"), line
+    assert lines[-1] == f"wrote {png}"

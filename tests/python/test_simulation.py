@@ -1,0 +1,103 @@
+"""The simulation from Python: run_servo against hvs-servo's CSV for the same run (every column of every row, as the
+app formats it: 10 significant digits), run_sweep against hvs-sweep's CSV byte for byte, the scenario's attributes
+against the JSON file, and the rows coming back as views of one buffer (one copy)."""
+import csv
+import subprocess
+
+import numpy as np
+import pytest
+
+import halleyvs
+from conftest import env_path
+
+
+def csv_text(value):
+    """A number as hvs-servo writes it (hvs::formatNumber): printf's %.10g, and "0" for -0. Written here from the
+    documented format, not taken from the library."""
+    return "0" if value == 0 else "%.10g" % value
+
+
+@pytest.mark.parametrize("law", ["D", "C", "Ki", "Reach"])
+def test_run_servo_rows_are_hvs_servos_csv(tmp_path, law):
+    out = tmp_path / f"{law}.csv"
+    app = subprocess.run([env_path("HVS_SERVO"), "--law", law, "--seed", "3", "--iterations", "200", "--output",
+                          str(out)], check=True, capture_output=True, text=True)
+    with open(out, newline="") as f:
+        table = list(csv.reader(f))
+    header, lines = table[0], table[1:]
+    r = halleyvs.run_servo(halleyvs.paper_scenario(), law, seed=3, iterations=200)
+    assert list(r.rows) == header
+    assert len(lines) == 200 and all(len(c) == 200 for c in r.rows.values())
+    for j, name in enumerate(header):
+        column = r.rows[name]
+        assert column.dtype == np.float64
+        texts = [csv_text(x) for x in column]
+        mismatched = [i for i in range(200) if texts[i] != lines[i][j]]
+        assert not mismatched, (name, mismatched[:3], [(texts[i], lines[i][j]) for i in mismatched[:3]])
+    assert f"status {r.status} " in app.stdout or f"status {r.status}\n" in app.stdout
+    assert r.summary.iterations == 200 and r.summary.status == r.status
+    assert r.summary.t_err_mm == r.rows["t_err_mm"][-1] and r.summary.e_px == r.rows["e_px"][-1]
+
+
+def test_run_servo_columns_are_views_of_one_buffer():
+    r = halleyvs.run_servo(halleyvs.paper_scenario(), "C", depth="true", iterations=50)
+    bases = {id(c.base) for c in r.rows.values()}
+    assert len(bases) == 1, "every column is a view of the one array the run filled"
+    assert all(c.flags.c_contiguous and c.shape == (50,) for c in r.rows.values())
+    np.testing.assert_array_equal(r.rows["iter"], np.arange(50))
+    # e_norm is |e| of the row's e1..e6 (IterationRow::e_norm), recomputed here from the columns.
+    e = np.column_stack([r.rows[f"e{k}"] for k in range(1, 7)])
+    np.testing.assert_allclose(r.rows["e_norm"], np.linalg.norm(e, axis=1), rtol=1e-14)
+
+
+def test_scenario_attributes(tmp_path):
+    sc = halleyvs.paper_scenario()
+    assert sc.to_json() == halleyvs.load_scenario(env_path("HVS_DATA_DIR") + "/paper-fig2.json").to_json()
+    assert sc.target == "points" and sc.depth == "pose" and sc.measurement == "gaussian"
+    np.testing.assert_array_equal(sc.target_points, [[0, 0, 0], [0.06, 0, 0], [0, 0.06, 0]])
+    assert sc.desired_pose.t == [0.0, 0.0, 0.5] and sc.servo.lambda_ == 0.5 and sc.noise.sigma_px == 0.1
+    np.testing.assert_array_equal(sc.desired_pose.matrix(), [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0.5], [0, 0, 0, 1]])
+    sc.servo.iterations = 7  # nested attributes write through
+    sc.noise.sigma_px = 0.0
+    sc.depth = "true"
+    sc.initial_pose.t = [0.002, 0.001, 0.501]
+    sc.target_points = np.array([[0, 0, 0], [0.06, 0, 0], [0, 0.06, 0], [0.06, 0.06, 0]])
+    assert sc.servo.iterations == 7 and sc.noise.sigma_px == 0.0 and sc.initial_pose.t == [0.002, 0.001, 0.501]
+    sc.validate()
+    r = halleyvs.run_servo(sc, "C")
+    assert len(r.rows["iter"]) == 7 and "Z4" in r.rows and list(r.rows) == sc.csv_header()
+    (tmp_path / "sc.json").write_text(sc.to_json())
+    assert halleyvs.load_scenario(str(tmp_path / "sc.json")).to_json() == sc.to_json()
+    # The overrides of run_servo() are the app's options: the same run as setting the fields.
+    a = halleyvs.run_servo(halleyvs.paper_scenario(), "Ki", depth="true", noise_px=0.0, seed=5, iterations=7)
+    s2 = halleyvs.paper_scenario()
+    s2.depth, s2.noise.sigma_px, s2.noise.seed, s2.servo.iterations = "true", 0.0, 5, 7
+    b = halleyvs.run_servo(s2, "Ki")
+    for k in a.rows:
+        np.testing.assert_array_equal(a.rows[k], b.rows[k])
+
+
+def test_run_sweep_is_hvs_sweeps_csv(tmp_path):
+    out = tmp_path / "sweep.csv"
+    args = ["--laws", "C,Ki", "--radii-mm", "1,5", "--angles-deg", "0.5", "--poses", "2", "--seeds", "2",
+            "--seed", "4", "--iterations", "60", "--threads", "2"]
+    subprocess.run([env_path("HVS_SWEEP"), *args, "--output", str(out), "--no-plot", "--quiet"], check=True,
+                   capture_output=True, text=True)
+    r = halleyvs.run_sweep(halleyvs.paper_scenario(), laws=["C", "Ki"], radii_mm=[1, 5], angles_deg=[0.5], poses=2,
+                           seeds=2, seed=4, iterations=60, threads=2)
+    text = out.read_text()
+    assert r.csv() == text
+    lines = text.splitlines()
+    assert r.metadata == lines[0]
+    header = lines[1].split(",")
+    assert list(r.columns) == header == halleyvs.sweep_csv_header()
+    rows = [line.split(",") for line in lines[2:]]
+    assert len(rows) == 2 * 2 * 2 * 2
+    for j, name in enumerate(header):
+        col = r.columns[name]
+        texts = list(col) if col.dtype.kind == "U" else [csv_text(x) for x in col]
+        assert texts == [row[j] for row in rows], name
+    # The rows do not depend on the threads.
+    one = halleyvs.run_sweep(halleyvs.paper_scenario(), laws=["C", "Ki"], radii_mm=[1, 5], angles_deg=[0.5],
+                             poses=2, seeds=2, seed=4, iterations=60, threads=1)
+    assert one.csv() == text
