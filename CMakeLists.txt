@@ -34,27 +34,23 @@ endif()
 # the first library loaded), so there the module and its tests (label python) are left out, with a message.
 # Debian's own interpreter, not whatever python3 comes first on PATH: pass -DPython3_EXECUTABLE=... to change it.
 set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module is built for (Debian's own)")
-set(hvs_python_default OFF)
-if(NOT HALLEYVS_SANITIZE AND NOT HALLEYVS_FUZZ)
+if(HALLEYVS_SANITIZE OR HALLEYVS_FUZZ)
+  message(STATUS "halleyvs: no Python module in a sanitized or fuzz build (an ASan extension cannot be imported by "
+                 "the uninstrumented python3); its tests (label python) are skipped")
+  set(HALLEYVS_BUILD_PYTHON OFF)
+else()
   find_package(Python3 COMPONENTS Interpreter Development.Module)
   if(Python3_FOUND)
     find_package(pybind11 2.6 CONFIG QUIET)
   endif()
-  if(pybind11_FOUND)
-    set(hvs_python_default ON)
-  else()
+  if(NOT pybind11_FOUND)
     message(STATUS "halleyvs: pybind11 or the Python headers not found: the Python module and its tests are skipped "
                    "(cmake/install-deps.sh installs pybind11-dev)")
   endif()
-endif()
-option(HALLEYVS_BUILD_PYTHON "Build the Python module halleyvs (pybind11, numpy)" ${hvs_python_default})
-if(HALLEYVS_BUILD_PYTHON AND (HALLEYVS_SANITIZE OR HALLEYVS_FUZZ))
-  message(STATUS "halleyvs: no Python module in a sanitized or fuzz build (an ASan extension cannot be imported by "
-                 "the uninstrumented python3); its tests are skipped")
-  set(HALLEYVS_BUILD_PYTHON OFF CACHE BOOL "Build the Python module halleyvs (pybind11, numpy)" FORCE)
-endif()
-if(HALLEYVS_BUILD_PYTHON AND NOT pybind11_FOUND)
-  message(FATAL_ERROR "HALLEYVS_BUILD_PYTHON is ON but pybind11 (pybind11-dev) or the Python headers were not found")
+  option(HALLEYVS_BUILD_PYTHON "Build the Python module halleyvs (pybind11, numpy)" ${pybind11_FOUND})
+  if(HALLEYVS_BUILD_PYTHON AND NOT pybind11_FOUND)
+    message(FATAL_ERROR "HALLEYVS_BUILD_PYTHON is ON but pybind11 (pybind11-dev) or the Python headers were not found")
+  endif()
 endif()
 
 # Warnings and sanitizers apply to the project's own targets only.
