@@ -141,3 +141,23 @@ def test_make_law_gains_reach_the_law(reference):
     assert (law.name, law.lambda_, law.lambda1, law.svd_threshold, law.damping) == ("KiDLS", 0.3, 0.7, 1e-6, 1e-2)
     v = law.compute(st["s"], st["s_star"], st["L"], st["L_star"], st["H"], st["H_star"]).v
     np.testing.assert_allclose(v, numpy_law("KiDLS", st, lam=0.3, lam1=0.7, thr=1e-6, mu=1e-2), rtol=1e-10)
+
+
+def test_every_function_and_method_has_a_docstring():
+    """help() says what the C++ comment says: beyond pybind11's signature line, every public function, method and
+    property has a text of its own."""
+    missing = []
+    for name in dir(halleyvs):
+        obj = getattr(halleyvs, name)
+        if name.startswith("_") or not callable(obj):
+            continue
+        members = [(name, obj)]
+        if isinstance(obj, type):
+            members += [(f"{name}.{m}", getattr(obj, m)) for m in vars(obj) if not m.startswith("_")]
+        for label, member in members:
+            doc = member.__doc__ or ""
+            own = [line for line in doc.splitlines() if line.strip() and not line.startswith(label.split(".")[-1] + "(")]
+            if not own:
+                missing.append(label)
+    assert not missing, missing
+    assert "one of law_names()" in halleyvs.make_law.__doc__
