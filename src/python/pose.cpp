@@ -1,4 +1,5 @@
 // halleyvs.ThreePointPoseEstimator (pose_estimator.h) and information_bound (information_bound.h).
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -171,7 +172,14 @@ with the image the one closest to cMo_prior wins. Returns the pose cMo, (4, 4).)
   m.def(
       "information_bound",
       [](const Array &L, double sigma, long long frames, double threshold) {
-        return hvs::informationBound(toMatrix(L, "L", -1, 6), sigma, framesArg(frames), threshold);
+        const vpMatrix Lm = toMatrix(L, "L", -1, 6);
+        // hvs::informationBound() does not check the entries (a NaN gives rank 0); the caller is told here.
+        for (unsigned int i = 0; i < Lm.getRows(); ++i)
+          for (unsigned int j = 0; j < 6; ++j)
+            if (!std::isfinite(Lm[i][j]))
+              throw py::value_error("L: entry (" + std::to_string(i) + ", " + std::to_string(j) + ") is " +
+                                    std::to_string(Lm[i][j]) + ", expected a finite number");
+        return hvs::informationBound(Lm, sigma, framesArg(frames), threshold);
       },
       py::arg("L"), py::arg("sigma"), py::arg("frames"), py::arg("threshold") = 1e-4,
       R"doc(The Cramer-Rao bound of the camera pose from `frames` frames of a point target at rest:

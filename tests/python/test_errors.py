@@ -129,6 +129,10 @@ def test_information_bound_raises():
         halleyvs.information_bound(L, -1.0, 10)
     with pytest.raises(ValueError, match=r"^L: expected shape \(m, 6\), got \(6, 5\)$"):
         halleyvs.information_bound(L[:, :5], 1e-4, 10)
+    bad = L.copy()
+    bad[4, 1] = math.nan
+    with pytest.raises(ValueError, match=r"^L: entry \(4, 1\) is nan, expected a finite number$"):
+        halleyvs.information_bound(bad, 1e-4, 10)
 
 
 def test_scenario_and_runs_raise_the_cpp_message(tmp_path):
