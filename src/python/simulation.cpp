@@ -428,8 +428,14 @@ summary. Raises ValueError on an invalid scenario or option, KeyboardInterrupt o
           "csv", [](const SweepResult &r) { return hvs::sweepCsv(r.metadata, r.shard, r.rows); },
           "The CSV hvs-sweep writes for the same sweep, byte for byte.")
       .def(
-          "summary_csv", [](const SweepResult &r) { return hvs::sweepSummaryCsv(r.rows); },
-          "The summary per law and shell (rates with 95 % Wilson intervals, median and p90 errors), as hvs-sweep's.");
+          "summary_csv",
+          [](const SweepResult &r) {
+            // As hvs-sweep: from the rows as written in the CSV (10 significant digits), so that it is its file's.
+            const std::string text = hvs::sweepCsv(r.metadata, r.shard, r.rows);
+            return hvs::sweepSummaryCsv(hvs::parseSweepCsv(text, "run_sweep").rows);
+          },
+          "The summary per law and shell (rates with 95 % Wilson intervals, median and p90 errors), computed as\n"
+          "hvs-sweep computes its FILE-summary.csv: from the rows as the CSV writes them (10 significant digits).");
 
   m.def(
       "run_sweep",

@@ -87,6 +87,7 @@ def test_run_sweep_is_hvs_sweeps_csv(tmp_path):
                            seeds=2, seed=4, iterations=60, threads=2)
     text = out.read_text()
     assert r.csv() == text
+    assert r.metadata + "\n" + r.summary_csv() == (tmp_path / "sweep-summary.csv").read_text()
     lines = text.splitlines()
     assert r.metadata == lines[0]
     header = lines[1].split(",")
