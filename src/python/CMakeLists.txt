@@ -11,10 +11,12 @@ pybind11_add_module(halleyvs_python MODULE NO_EXTRAS
   features.cpp
   laws.cpp
   servo.cpp
+  reach_task.cpp
   pose.cpp
   simulation.cpp
 )
-target_link_libraries(halleyvs_python PRIVATE halleyvs::halleyvs halleyvs_warnings)
+# The core (features, laws, Servo, ReachTask, pose filter, bound) and the simulation (Scenario, run_servo, run_sweep).
+target_link_libraries(halleyvs_python PRIVATE halleyvs::core halleyvs::simulation halleyvs_warnings)
 # The installed module finds the installed library: from lib/python3/dist-packages/halleyvs to the library folder.
 file(RELATIVE_PATH hvs_py_to_lib /prefix/${HALLEYVS_PYTHON_INSTALL_DIR}/halleyvs /prefix/${CMAKE_INSTALL_LIBDIR})
 set_target_properties(halleyvs_python PROPERTIES

@@ -8,6 +8,7 @@ namespace hvs_py {
 void bindFeatures(pybind11::module_ &m);   ///< features.cpp: point features and Hessians
 void bindLaws(pybind11::module_ &m);       ///< laws.cpp: law_names, make_law, Law, LawResult
 void bindServo(pybind11::module_ &m);      ///< servo.cpp: Servo
+void bindReachTask(pybind11::module_ &m);  ///< reach_task.cpp: ReachTask, ReachParams
 void bindPose(pybind11::module_ &m);       ///< pose.cpp: ThreePointPoseEstimator, information_bound
 void bindSimulation(pybind11::module_ &m); ///< simulation.cpp: Scenario, run_servo, run_sweep
 

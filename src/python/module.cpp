@@ -28,6 +28,7 @@ PYBIND11_MODULE(_halleyvs, m)
   hvs_py::bindFeatures(m);
   hvs_py::bindLaws(m);
   hvs_py::bindServo(m);
+  hvs_py::bindReachTask(m);
   hvs_py::bindPose(m);
   hvs_py::bindSimulation(m);
 }

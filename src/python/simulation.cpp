@@ -10,12 +10,12 @@
 
 #include <pybind11/stl.h>
 
-#include <halleyvs/controllers.h>
+#include <halleyvs/simulation/controllers.h>
 #include <halleyvs/exception.h>
 #include <halleyvs/information_bound.h>
-#include <halleyvs/scenario.h>
-#include <halleyvs/simulation.h>
-#include <halleyvs/sweep.h>
+#include <halleyvs/simulation/scenario.h>
+#include <halleyvs/simulation/simulation.h>
+#include <halleyvs/simulation/sweep.h>
 
 #include "bindings.h"
 #include "convert.h"
@@ -467,7 +467,8 @@ option, KeyboardInterrupt on Ctrl-C.)doc");
   m.def(
       "information_bound",
       [](const hvs::Scenario &scenario, const Array &cMo, double sigma_px, long long frames, double threshold) {
-        return hvs::informationBound(scenario, toPose(cMo, "cMo"), sigma_px, framesArg(frames), threshold);
+        return hvs::informationBound(hvs::targetPoints(scenario), toPose(cMo, "cMo"), hvs::cameraParameters(scenario),
+                                     sigma_px, framesArg(frames), threshold);
       },
       py::arg("scenario"), py::arg("cMo"), py::arg("sigma_px"), py::arg("frames"), py::arg("threshold") = 1e-4,
       "The bound of the scenario's point target seen at cMo (4, 4): L is the stacked point interaction matrix at\n"

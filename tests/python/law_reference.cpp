@@ -14,7 +14,7 @@
 #include <halleyvs/control_law.h>
 #include <halleyvs/feature_stack.h>
 #include <halleyvs/point_features.h>
-#include <halleyvs/scenario.h>
+#include <halleyvs/simulation/scenario.h>
 
 namespace {
 

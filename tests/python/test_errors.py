@@ -185,9 +185,10 @@ def test_ctrl_c_interrupts_a_run():
                               "halleyvs.run_servo(halleyvs.paper_scenario(), 'D', iterations=10**6)"],
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     assert child.stdout.readline() == "start\n"
-    time.sleep(0.5)
+    time.sleep(2.0)  # past the allocation of the rows' buffer (1e6 rows x 35 columns)
     t0 = time.monotonic()
     child.send_signal(signal.SIGINT)
     _, err = child.communicate(timeout=60)
     assert child.returncode != 0 and "KeyboardInterrupt" in err, err
-    assert time.monotonic() - t0 < 5, "a million iterations take minutes: the run was interrupted"
+    # A million iterations take 20 s or more (20 to 30 us each, docs/performance.md): the run was interrupted.
+    assert time.monotonic() - t0 < 10

@@ -26,3 +26,15 @@ def test_fig2_writes_its_png(tmp_path):
         assert line == (f"{law}: {r.status}, t_err {r.summary.t_err_mm:.3f} mm, r_err {r.summary.r_err_deg:.3f} deg, "
                         f"image {r.summary.e_px:.3f} px RMS"), line
     assert lines[-1] == f"wrote {png}"
+
+
+def test_reach_loop_reaches_the_singular_goal():
+    """The paper's singular goal within the README's tolerances (1 mm, 0.1 deg), from a loop in Python with its own
+    0.1 px noise on the centroids."""
+    out = run_example("reach_loop.py", "--seed", "1")
+    lines = out.splitlines()
+    assert [line.split(": ")[1] for line in lines[:-1]] == ["rest", "to-waypoint", "dwell", "to-goal"], lines
+    last = lines[-1].split()
+    assert last[:3] == ["after", "1500", "frames:"], lines[-1]
+    t_mm, r_deg = float(last[3]), float(last[6])
+    assert t_mm < 1.0 and r_deg < 0.1, lines[-1]

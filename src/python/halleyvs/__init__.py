@@ -22,6 +22,8 @@ from ._halleyvs import (  # noqa: F401
     OdometrySpec,
     PoseEstimatorParams,
     PoseSpec,
+    ReachParams,
+    ReachTask,
     RobotSpec,
     RunSummary,
     SaturationSpec,

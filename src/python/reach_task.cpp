@@ -1,0 +1,148 @@
+// halleyvs.ReachTask, ReachParams (reach_task.h): Reach in a user's own loop, measurements as arrays.
+#include <string>
+#include <vector>
+
+#include <pybind11/stl.h>
+
+#include <visp3/core/vpCameraParameters.h>
+#include <visp3/core/vpImagePoint.h>
+#include <visp3/core/vpPoint.h>
+#include <visp3/visual_features/vpFeaturePoint.h>
+
+#include <halleyvs/reach_task.h>
+
+#include "bindings.h"
+#include "convert.h"
+
+namespace hvs_py {
+
+void bindReachTask(py::module_ &m)
+{
+  py::class_<hvs::ReachParams>(m, "ReachParams",
+                               "The gains, caps and filter noises of ReachTask (and of the simulation's Reach).")
+      .def(py::init<>())
+      .def_readwrite("lambda_", &hvs::ReachParams::lambda, "gain of each pose-based stage (1/s), > 0")
+      .def_readwrite("waypoint_fraction", &hvs::ReachParams::waypoint_fraction,
+                     "1: the optical centre over the circumcentre; 0 with depth 0: no waypoint")
+      .def_readwrite("waypoint_depth", &hvs::ReachParams::waypoint_depth,
+                     "distance of the waypoint's optical centre to the target plane (m); 0: the goal's")
+      .def_readwrite("rest_frames", &hvs::ReachParams::rest_frames,
+                     "frames at rest at the start (>= 1): the filter starts from their mean")
+      .def_readwrite("dwell", &hvs::ReachParams::dwell, "frames at the waypoint once reached")
+      .def_readwrite("arrive_mm", &hvs::ReachParams::arrive_mm,
+                     "the waypoint is reached when the estimate is within this (mm, and deg / 10)")
+      .def_readwrite("max_speed", &hvs::ReachParams::max_speed, "largest translation speed commanded (m/s), > 0")
+      .def_readwrite("max_rot_deg", &hvs::ReachParams::max_rot_deg, "largest rotation speed commanded (deg/s), > 0")
+      .def_readwrite("process_noise_t", &hvs::ReachParams::process_noise_t,
+                     "the filter's translation random walk per step (m), >= 0")
+      .def_readwrite("process_noise_r", &hvs::ReachParams::process_noise_r,
+                     "the filter's rotation random walk per step (rad), >= 0")
+      .def_readwrite("process_noise_rel", &hvs::ReachParams::process_noise_rel,
+                     "the filter's execution error per step, relative to the commanded motion, >= 0");
+
+  py::class_<hvs::ReachTask>(
+      m, "ReachTask",
+      R"doc(Reach in a user's own loop (hvs::ReachTask): it reaches a goal where the image cannot see one
+twist at first order (the paper's singular goal) by making the pose observable first. Configure it
+once (set_target, set_camera_parameters, set_image_noise, set_sampling_time, set_desired_pose), then
+call compute_control_law(cogs) once per frame and send the twist to the robot.
+
+Stages: rest (frames at rest, the filter starts from their mean), to-waypoint (a pose where the
+image sees every direction), dwell, to-goal. Each stage is pose-based, v = lambda log(cMo_est cgMo^-1),
+scaled within the task's speed caps. It reads the target model, the camera, the image noise, the
+sampling time, the goal, the measured points and its own commanded twists; never the true pose.
+The setters raise once the run is under way, until reset(). Bad input raises ValueError naming it.)doc")
+      .def(py::init<>(), "With the default ReachParams, noise 0.1 px and sampling time 0.04 s.")
+      .def(py::init<const hvs::ReachParams &>(), py::arg("params"), "With `params` (validated as set_params()).")
+      .def("set_params", &hvs::ReachTask::setParams, py::arg("params"),
+           "Precondition: lambda_, max_speed, max_rot_deg, arrive_mm finite and > 0; rest_frames >= 1; "
+           "waypoint_fraction\nfinite; waypoint_depth finite and >= 0; process noises finite and >= 0.")
+      .def_property_readonly("params", &hvs::ReachTask::getParams, "The parameters in use.")
+      .def(
+          "set_target",
+          [](hvs::ReachTask &self, const Array &points) {
+            std::vector<vpPoint> pts;
+            for (const auto &r : toRows3(points, "points"))
+              pts.emplace_back(r[0], r[1], r[2]);
+            self.setTarget(pts);
+          },
+          py::arg("points"),
+          "The target model: an (N, 3) array of its points in the object frame (m), in the order of the measurements.\n"
+          "Precondition: at least 3 finite points, no two coincident, the first three not collinear.")
+      .def(
+          "set_camera_parameters",
+          [](hvs::ReachTask &self, double px, double py, double u0, double v0) {
+            self.setCameraParameters(vpCameraParameters(px, py, u0, v0));
+          },
+          py::arg("px"), py::arg("py"), py::arg("u0"), py::arg("v0"),
+          "The camera's intrinsics without distortion (px, py, u0, v0 in pixels): u = u0 + px x, v = v0 + py y.")
+      .def("set_image_noise", &hvs::ReachTask::setImageNoise, py::arg("sigma_px"),
+           "The standard deviation of a measured centroid, each coordinate (px), finite and > 0. Default 0.1 px.")
+      .def("set_sampling_time", &hvs::ReachTask::setSamplingTime, py::arg("dt"),
+           "The time between two calls of compute_control_law() (s), finite and > 0. Default 0.04 s.")
+      .def(
+          "set_desired_pose",
+          [](hvs::ReachTask &self, const Array &cdMo) { self.setDesiredPose(toPose(cdMo, "cdMo")); }, py::arg("cdMo"),
+          "The goal cMo (cdMo, (4, 4)); every target point in front of the camera there.")
+      .def(
+          "set_velocity_limits",
+          [](hvs::ReachTask &self, const Array &v_max) { self.setVelocityLimits(toColVector(v_max, "v_max", 6)); },
+          py::arg("v_max"),
+          "Optional: the robot's velocity limits ((6,), m/s and rad/s, each > 0), if it scales a faster twist down as\n"
+          "vpRobot::saturateVelocities does; the filter then predicts with the twist the robot will execute. The\n"
+          "returned twist is not saturated by them.")
+      .def("reset", &hvs::ReachTask::reset,
+           "Forgets the run (stage, frames, filter) and keeps the settings: the next frame starts at rest.")
+      .def(
+          "compute_control_law",
+          [](hvs::ReachTask &self, const Array &cogs) {
+            std::vector<vpImagePoint> pts;
+            for (const auto &uv : toXY(cogs, "cogs")) {
+              vpImagePoint p;
+              p.set_uv(uv[0], uv[1]);
+              pts.push_back(p);
+            }
+            return fromColVector(self.computeControlLaw(pts));
+          },
+          py::arg("cogs"),
+          "The twist of this frame ((6,), camera frame, m/s and rad/s) from the measured centroids, an (N, 2) array "
+          "of\n"
+          "(u, v) pixels in the order of the target's points (vpDot2::getCog()'s get_u(), get_v()).\n"
+          "Precondition: the target, the camera and the goal are set; one finite centroid per target point.")
+      .def(
+          "compute_control_law_normalized",
+          [](hvs::ReachTask &self, const Array &xy) {
+            std::vector<vpFeaturePoint> pts;
+            for (const auto &p : toXY(xy, "xy")) {
+              pts.emplace_back();
+              pts.back().set_x(p[0]);
+              pts.back().set_y(p[1]);
+            }
+            return fromColVector(self.computeControlLaw(pts));
+          },
+          py::arg("xy"),
+          "compute_control_law() from the points in normalized coordinates, an (N, 2) array of (x, y) (x = X/Z).")
+      .def_property_readonly(
+          "stage", [](const hvs::ReachTask &self) { return hvs::toString(self.getStage()); },
+          "The stage after the last frame: 'rest', 'to-waypoint', 'dwell' or 'to-goal'.")
+      .def_property_readonly("frames", &hvs::ReachTask::getFrames, "Frames processed since the start (or reset()).")
+      .def_property_readonly("has_pose_estimate", &hvs::ReachTask::hasPoseEstimate,
+                             "Whether the filter has started (after the rest frames).")
+      .def_property_readonly(
+          "pose_estimate", [](const hvs::ReachTask &self) { return fromPose(self.getPoseEstimate()); },
+          "The filter's estimate of cMo after the last frame, (4, 4). Raises ValueError before has_pose_estimate.")
+      .def_property_readonly(
+          "pose_covariance", [](const hvs::ReachTask &self) { return fromMatrix(self.getPoseCovariance()); },
+          "The (6, 6) covariance of the filter's error twist (m^2, m rad, rad^2). Raises as pose_estimate.")
+      .def_property_readonly(
+          "depths", [](const hvs::ReachTask &self) { return fromVector(self.getDepths()); },
+          "The estimated depth Z of each target point (m). Raises as pose_estimate.")
+      .def_property_readonly(
+          "waypoint", [](const hvs::ReachTask &self) { return fromPose(self.getWaypoint()); },
+          "The waypoint cMo, (4, 4) (the goal when waypoint_fraction and waypoint_depth are 0).")
+      .def_property_readonly(
+          "desired_pose", [](const hvs::ReachTask &self) { return fromPose(self.getDesiredPose()); },
+          "The goal cdMo given to set_desired_pose(), (4, 4).");
+}
+
+} // namespace hvs_py

@@ -1,0 +1,92 @@
+"""halleyvs.ReachTask in a loop written in Python (the camera moved here, under the exponential map in numpy) against
+the simulation's Reach (run_servo(..., "Reach"), an adapter over the same C++ task fed by the simulator), and its bad
+inputs with the C++ messages; apps/python/reach_loop.py converges (test_examples.py)."""
+import math
+
+import numpy as np
+import pytest
+
+import halleyvs
+from test_features import camera_motion
+from test_servo import pose
+
+
+def configured(sc, sigma_px):
+    """The task as the simulation's adapter configures it from a scenario (src/simulation/controllers/reach.cpp)."""
+    cam = sc.camera
+    task = halleyvs.ReachTask()
+    task.set_target(sc.target_points)
+    task.set_camera_parameters(cam.px, cam.py, cam.u0, cam.v0)
+    task.set_image_noise(sigma_px)
+    task.set_sampling_time(sc.servo.sampling_time)
+    task.set_desired_pose(sc.desired_pose.matrix())
+    task.set_velocity_limits([sc.saturation.max_translation] * 3 + [math.radians(sc.saturation.max_rotation_deg)] * 3)
+    return task
+
+
+def test_a_python_loop_gives_the_simulations_twists():
+    """Noise-free (the adapter then gives the task 0.01 px): the Python loop projects the points exactly and moves the
+    camera with its own exponential map, the simulation with ViSP's; 700 frames cover rest, the trip to the waypoint
+    and the dwell there."""
+    sc = halleyvs.paper_scenario()
+    n = 700
+    run = halleyvs.run_servo(sc, "Reach", noise_px=0.0, iterations=n)
+    task = configured(sc, 0.01)
+    cMo = sc.initial_pose.matrix()
+    P = sc.target_points
+    twists, stages = [], set()
+    for _ in range(n):
+        Q = P @ cMo[:3, :3].T + cMo[:3, 3]
+        v = task.compute_control_law_normalized(np.column_stack([Q[:, 0] / Q[:, 2], Q[:, 1] / Q[:, 2]]))
+        twists.append(v)
+        stages.add(task.stage)
+        R, p = camera_motion(v, sc.servo.sampling_time)
+        cMo = np.linalg.inv(pose(p, R)) @ cMo
+    assert stages == {"rest", "to-waypoint", "dwell"}, stages
+    sim = np.column_stack([run.rows[c] for c in ["vx", "vy", "vz", "wx", "wy", "wz"]])
+    twists = np.array(twists)
+    # Two implementations of the same motion (numpy's and ViSP's exponential map and projection) round differently:
+    # the difference stays at the level of the rounding of the poses, amplified by the filter (6.6e-13 of the largest
+    # component measured; the bound is 15 times that).
+    scale = np.max(np.abs(sim))
+    assert np.max(np.abs(twists - sim)) <= 1e-11 * scale, np.max(np.abs(twists - sim)) / scale
+    assert task.frames == n and task.has_pose_estimate
+    assert task.pose_estimate.shape == (4, 4) and task.pose_covariance.shape == (6, 6) and task.depths.shape == (3,)
+    np.testing.assert_allclose(task.pose_estimate, cMo, atol=1e-6)
+
+
+def test_reach_task_raises_the_cpp_messages():
+    sc = halleyvs.paper_scenario()
+    task = halleyvs.ReachTask()
+    with pytest.raises(ValueError, match=r"^hvs::ReachTask::computeControlLaw: no target: call setTarget\(\) first$"):
+        task.compute_control_law_normalized(np.zeros((3, 2)))
+    with pytest.raises(ValueError, match=r"^hvs::ReachTask::setTarget: needs at least 3 points, got 2$"):
+        task.set_target(sc.target_points[:2])
+    with pytest.raises(ValueError, match=r"^hvs::ReachTask::setTarget: points 1, 2 and 3 are collinear"):
+        task.set_target([[0, 0, 0], [0.06, 0, 0], [0.12, 0, 0]])
+    with pytest.raises(ValueError, match=r"^hvs::ReachTask::setImageNoise: the noise must be a finite number > 0 \(px\), "
+                                         r"got 0$"):
+        task.set_image_noise(0.0)
+    with pytest.raises(ValueError, match=r"^hvs::ReachTask::setSamplingTime: .*got -0.04$"):
+        task.set_sampling_time(-0.04)
+    with pytest.raises(ValueError, match=r"^cdMo: expected shape \(4, 4\), got \(3, 4\)$"):
+        task.set_desired_pose(np.eye(4)[:3])
+    with pytest.raises(ValueError, match=r"^hvs::ReachTask::getPoseEstimate: no estimate yet"):
+        task.pose_estimate
+    task = configured(sc, 0.1)
+    with pytest.raises(ValueError, match=r"^hvs::ReachTask::computeControlLaw: expected 3 points \(one per target "
+                                         r"point\), got 2$"):
+        task.compute_control_law(np.zeros((2, 2)))
+    with pytest.raises(ValueError, match=r"^hvs::ReachTask::computeControlLaw: centroid 2 is not finite, got \(nan, 1\) "
+                                         r"px$"):
+        task.compute_control_law([[320, 240], [math.nan, 1], [300, 200]])
+    with pytest.raises(ValueError, match=r"^cogs: expected shape \(N, 2\), got \(3, 3\)$"):
+        task.compute_control_law(np.zeros((3, 3)))
+    with pytest.raises(ValueError, match=r"^v_max: expected shape \(6,\), got \(5,\)$"):
+        task.set_velocity_limits(np.ones(5))
+    task.compute_control_law([[320, 240], [416, 240], [320, 336]])
+    with pytest.raises(ValueError, match=r"^hvs::ReachTask::setSamplingTime: the task is under way \(frames so far: 1\); "
+                                         r"call reset\(\) first$"):
+        task.set_sampling_time(0.02)
+    task.reset()
+    task.set_sampling_time(0.02)
