@@ -11,6 +11,7 @@
 #include <halleyvs/simulation/circle_target.h>
 #include <halleyvs/simulation/dot_renderer.h>
 #include <halleyvs/simulation/image_dot_sensor.h>
+#include <halleyvs/simulation/reach.h>
 #include <halleyvs/simulation/simulation.h>
 
 #include "property_count.h"
@@ -208,4 +209,79 @@ TEST(ImageSensor, ASeedGivesTheSameRunByteForByte)
   EXPECT_FALSE(a.empty());
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);
+}
+
+// Issue 22, the loss reproduced: vpDot2 used as the sensor of issue 12 did (initTracking() at 128..255, then
+// track() alone), at rest at Reach's waypoint, loses a dot that is in the image. The check that refuses it is the
+// size test: after each frame vpDot2 moves gray_level_min up from the mean gray level it saw (here above 128),
+// the border search from the centroid stops at the first pixel below it, a noise pixel inside the disc, and the
+// outline of that pixel is a blob of a few px^2 against the dot's hundreds. The tracker of ImageDotSensor keeps
+// every dot over the same frames.
+TEST(ImageSensor, TheSizeTestRefusesADotWhoseBorderSearchStopsInsideItAndTheSensorKeepsIt)
+{
+  hvs::Scenario sc = imageScenario(hvs::ImageSpec{}.intensity_sigma);
+  const hvs::ReachController reach(sc);
+  const vpHomogeneousMatrix cMo = reach.waypoint();
+  const vpCameraParameters cam(sc.camera.px, sc.camera.py, sc.camera.u0, sc.camera.v0);
+  const int frames = 1500;
+  bool reproduced = false;
+  for (unsigned int seed = 100; seed < 110 && !reproduced; ++seed) {
+    sc.noise.seed = seed;
+    hvs::DotRenderer renderer(sc, 3);
+    vpImage<unsigned char> I;
+    std::vector<vpDot2> dots(3);
+    for (int f = 0; f < frames && !reproduced; ++f) {
+      renderer.render(cMo, static_cast<std::uint64_t>(f), I);
+      for (std::size_t i = 0; i < 3 && !reproduced; ++i) {
+        const vpImagePoint c = ellipseCentre(sc, i, cMo);
+        if (f == 0) {
+          dots[i].setGraphics(false);
+          dots[i].setEllipsoidShapePrecision(0.0);
+          dots[i].initTracking(I, vpImagePoint(std::round(c.get_i()), std::round(c.get_j())), 128, 255);
+          continue;
+        }
+        const vpDot2 wanted = dots[i];
+        try {
+          dots[i].track(I);
+          continue;
+        } catch (const vpException &) {
+        }
+        reproduced = true;
+        // The same start without the size test: the blob vpDot2 traced.
+        vpDot2 probe = wanted;
+        probe.setSizePrecision(0.0);
+        probe.track(I);
+        const double p = wanted.getSizePrecision(), area_min = wanted.getArea() * p * p - 0.001;
+        // The pixel that stopped the border search: the first one right of the start below gray_level_min.
+        const unsigned int v = static_cast<unsigned int>(wanted.getCog().get_v());
+        unsigned int u = static_cast<unsigned int>(wanted.getCog().get_u());
+        while (I[v][u + 1] >= wanted.getGrayLevelMin())
+          ++u;
+        const double r_px = sc.camera.px * sc.image.dot_radius / cMo[2][3];
+        const double inside = r_px - vpImagePoint::distance(vpImagePoint(v, u + 1.0), c);
+        std::cout << "seed " << seed << ", frame " << f << ", dot " << i + 1 << ": gray_level_min "
+                  << wanted.getGrayLevelMin() << "; the border search stops at pixel (u " << u + 1 << ", v " << v
+                  << "), gray " << static_cast<int>(I[v][u + 1]) << ", " << inside
+                  << " px inside the disc's edge; the blob traced: area " << probe.getArea() << " px^2, "
+                  << probe.getWidth() << " x " << probe.getHeight() << " px, against the dot's " << wanted.getArea()
+                  << " px^2, " << wanted.getWidth() << " x " << wanted.getHeight() << " px (the size test's least area "
+                  << area_min << ")\n";
+        EXPECT_GT(wanted.getGrayLevelMin(), 128u);
+        EXPECT_LT(I[v][u + 1], wanted.getGrayLevelMin());
+        EXPECT_GT(inside, 2.0);
+        EXPECT_LT(probe.getArea(), area_min);
+        // The sensor over the same frames (the same renderer stream): no dot lost.
+        const auto target = hvs::makeTarget(sc);
+        hvs::ImageDotSensor sensor(sc, *target, 3);
+        hvs::Measurement m;
+        for (int g = 0; g < frames; ++g) {
+          const std::optional<hvs::Stop> stop = sensor.measure(cMo, m);
+          ASSERT_FALSE(stop) << "frame " << g << ": " << stop->reason;
+        }
+        std::cout << "the sensor kept the 3 dots over the " << frames << " frames, " << sensor.recoveries()
+                  << " recoveries\n";
+      }
+    }
+  }
+  EXPECT_TRUE(reproduced) << "vpDot2 alone lost no dot in 10 runs of " << frames << " frames";
 }

@@ -19,6 +19,7 @@ namespace {
 struct Stats {
   double bias[6] = {0}, sd = 0;
   int lost_at = -1;
+  unsigned int recoveries = 0;
 };
 
 Stats measure(const hvs::Scenario &sc, const vpHomogeneousMatrix &cMo, int frames)
@@ -41,6 +42,7 @@ Stats measure(const hvs::Scenario &sc, const vpHomogeneousMatrix &cMo, int frame
       ss += d * d;
     }
   }
+  st.recoveries = sensor.recoveries();
   for (double &b : st.bias)
     b /= std::max(n, 1);
   double b2 = 0;
@@ -61,7 +63,7 @@ int main(int argc, char **argv)
   std::cout << std::setprecision(4);
   std::cout << "centroid noise at the desired pose, " << frames << " frames (dot radius " << sc.image.dot_radius
             << " m):\nintensity_sigma,centroid_sigma_px,lost_at_frame\n";
-  for (double sigma : {0.0, 5.0, 10.0, 20.0, 25.0, 30.0, 35.0, 40.0}) {
+  for (double sigma : {0.0, 10.0, 20.0, 30.0, 35.0, 40.0, 45.0, 50.0, 55.0, 60.0}) {
     sc.image.intensity_sigma = sigma;
     const Stats st = measure(sc, sc.desired_pose.matrix(), frames);
     std::cout << sigma << "," << st.sd << "," << st.lost_at << "\n";
@@ -89,20 +91,21 @@ int main(int argc, char **argv)
   }
   if (loss_runs > 0) {
     std::cout << "\nvpDot2 losses at rest, " << loss_runs << " runs of 1500 frames (intensity_sigma "
-              << sc.image.intensity_sigma << ")\npose,runs_that_lost_a_dot,runs,frames_tracked\n";
+              << sc.image.intensity_sigma << ")\npose,runs_that_lost_a_dot,runs,frames_tracked,recoveries\n";
     const hvs::ReachController reach(sc);
     for (const auto &[name, cMo] :
          {std::pair{"goal", sc.desired_pose.matrix()}, std::pair{"Reach's waypoint", reach.waypoint()}}) {
       int lost = 0;
-      long tracked = 0;
+      long tracked = 0, recoveries = 0;
       for (int r = 0; r < loss_runs; ++r) {
         hvs::Scenario s = sc;
         s.noise.seed = 100 + static_cast<unsigned int>(r);
         const Stats st = measure(s, cMo, 1500);
         lost += st.lost_at >= 0 ? 1 : 0;
         tracked += st.lost_at >= 0 ? st.lost_at : 1500;
+        recoveries += st.recoveries;
       }
-      std::cout << name << "," << lost << "," << loss_runs << "," << tracked << "\n";
+      std::cout << name << "," << lost << "," << loss_runs << "," << tracked << "," << recoveries << "\n";
     }
   }
   return 0;

@@ -152,8 +152,9 @@ struct ImageSpec {
   /// (0.5 m, px = 800): large enough for vpDot2 and for a centroid of some 0.1 px, far from the 96 px between dots.
   double dot_radius = 0.00375;
   /// Standard deviation of the Gaussian noise added to each gray level (0..255), >= 0. The default gives the
-  /// centroid a standard deviation of about 0.1 px at the desired pose, the Gaussian sensor's default (README).
-  double intensity_sigma = 35.0;
+  /// tracked centroid a standard deviation of 0.1 px at the desired pose, the Gaussian sensor's default (README,
+  /// docs/image-measurement.md: 35 before issue 22, when vpDot2's threshold drifted to about 168).
+  double intensity_sigma = 50.0;
   double blur_sigma_px = 0.0;       ///< std of the Gaussian blur of the frame (px), >= 0; 0: no blur
   unsigned int desired_frames = 25; ///< frames averaged at the desired pose to record s* (desired "image"), >= 1
   DesiredSource desired = DesiredSource::Image; ///< where s* comes from
