@@ -285,3 +285,51 @@ TEST(ImageSensor, TheSizeTestRefusesADotWhoseBorderSearchStopsInsideItAndTheSens
   }
   EXPECT_TRUE(reproduced) << "vpDot2 alone lost no dot in 10 runs of " << frames << " frames";
 }
+
+// No swaps: the camera slides along the line of dots 1 and 2 (96 px apart in the image) to and fro, from rest, the
+// image moving by up to 56 px a frame and accelerating by up to 22 px a frame squared. At the fastest frames the dot
+// nearest where dot 1 was is dot 2 (the test checks that it tempts so), and the constant-displacement prediction is off
+// by up to 22 px; every tracked centroid must stay within 1 px of the true projection of its own point.
+TEST(ImageSensor, DotsKeepTheirIdentitiesWhenTheImageMovesFasterThanHalfTheirSpacing)
+{
+  const hvs::Scenario sc = imageScenario(hvs::ImageSpec{}.intensity_sigma);
+  const auto target = hvs::makeTarget(sc);
+  hvs::ImageDotSensor sensor(sc, *target, 11);
+  const double amplitude_px = 140.0, omega = 0.4, z = sc.desired_pose.t[2];
+  auto pose = [&](int k) {
+    vpHomogeneousMatrix cMo = sc.desired_pose.matrix();
+    // The image moves to the left by this many px: u = u0 + px (X + t_x) / Z.
+    cMo[0][3] -= amplitude_px * (1.0 - std::cos(omega * k)) * z / sc.camera.px;
+    return cMo;
+  };
+  auto pixel = [&](const vpHomogeneousMatrix &cMo, std::size_t i) {
+    vpPoint P(sc.target_points[i][0], sc.target_points[i][1], sc.target_points[i][2]);
+    P.track(cMo);
+    double u = 0, v = 0;
+    vpMeterPixelConversion::convertPoint(vpCameraParameters(sc.camera.px, sc.camera.py, sc.camera.u0, sc.camera.v0),
+                                         P.get_x(), P.get_y(), u, v);
+    return vpImagePoint(v, u);
+  };
+  hvs::Measurement m;
+  int tempting = 0;
+  double worst = 0.0;
+  const int frames = 100;
+  for (int k = 0; k < frames; ++k) {
+    const vpHomogeneousMatrix cMo = pose(k);
+    const std::optional<hvs::Stop> stop = sensor.measure(cMo, m);
+    ASSERT_FALSE(stop) << "frame " << k << ": " << stop->reason;
+    if (k > 0 && vpImagePoint::distance(pixel(cMo, 1), pixel(pose(k - 1), 0)) <
+                     vpImagePoint::distance(pixel(cMo, 0), pixel(pose(k - 1), 0)))
+      ++tempting;
+    for (std::size_t i = 0; i < 3; ++i) {
+      const vpImagePoint truth = pixel(cMo, i);
+      const vpImagePoint got(sc.camera.v0 + sc.camera.py * m.xy[i][1], sc.camera.u0 + sc.camera.px * m.xy[i][0]);
+      const double err = vpImagePoint::distance(got, truth);
+      worst = std::max(worst, err);
+      EXPECT_LT(err, 1.0) << "frame " << k << ", dot " << i + 1;
+    }
+  }
+  std::cout << tempting << " frames of " << frames << " where dot 2 is nearer dot 1's last position than dot 1; "
+            << sensor.recoveries() << " recoveries; worst centroid error " << worst << " px\n";
+  EXPECT_GT(tempting, 10);
+}

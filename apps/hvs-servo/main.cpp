@@ -71,7 +71,8 @@ int main(int argc, char **argv)
                 << (sc.image.desired == hvs::DesiredSource::Exact
                         ? std::string("exact")
                         : "from " + std::to_string(sc.image.desired_frames) + " frames")
-                << " (noise.sigma_px is the filter's and the classification's nominal sigma)\n";
+                << " (noise.sigma_px is the filter's and the classification's nominal sigma); dots re-detected: "
+                << m.recoveries.value_or(0) << "\n";
     std::cout << "saturation (vpSimulatorCamera, whole twist scaled): " << sc.saturation.max_translation << " m/s, "
               << sc.saturation.max_rotation_deg << " deg/s per axis; saturated iterations: " << m.saturated_iterations
               << "\n"

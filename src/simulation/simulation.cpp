@@ -160,6 +160,7 @@ RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions
     const vpHomogeneousMatrix cMo = robot.cMo();
     // 2.-4. Measure, depths, linearize.
     std::optional<Stop> stop = sensor->measure(cMo, m);
+    recorder.noteRecoveries(m.recoveries);
     if (!stop)
       stop = depth->estimate(it, m, cMo, v_sent, d);
     if (!stop) {
@@ -210,13 +211,15 @@ std::string csvHeader(const Scenario &sc)
   for (std::size_t k = 1; k <= n_points; ++k)
     h += ",Zerr" + std::to_string(k);
   h += ",saturated,e_norm,e_px";
+  if (sc.measurement == MeasurementMode::Image && sc.target == TargetKind::Points)
+    h += ",recoveries";
   return h;
 }
 
 std::vector<double> csvValues(const IterationRow &r)
 {
   std::vector<double> out;
-  out.reserve(1 + r.v.size() + r.e.size() + 3 + r.sv.size() + r.Z.size() + r.Z_err.size() + 3);
+  out.reserve(1 + r.v.size() + r.e.size() + 3 + r.sv.size() + r.Z.size() + r.Z_err.size() + 4);
   out.push_back(r.iter);
   out.insert(out.end(), r.v.begin(), r.v.end());
   out.insert(out.end(), r.e.begin(), r.e.end());
@@ -229,6 +232,8 @@ std::vector<double> csvValues(const IterationRow &r)
   out.push_back(r.saturated ? 1.0 : 0.0);
   out.push_back(r.e_norm);
   out.push_back(r.e_px);
+  if (r.recoveries)
+    out.push_back(static_cast<double>(*r.recoveries));
   return out;
 }
 

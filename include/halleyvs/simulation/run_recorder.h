@@ -24,6 +24,8 @@ public:
    */
   bool record(unsigned int it, const LawResult &result, const ServoState &state, const vpHomogeneousMatrix &cMo,
               const DepthEstimate &depths, bool saturated);
+  /// The sensor's recoveries so far (Measurement::recoveries), for the next record() and the summary.
+  void noteRecoveries(std::optional<unsigned int> recoveries);
   /// Ends the run at iteration `it`, the camera at cMo, with `stop` (its reason gets " at iteration it"). When no
   /// row was recorded, the summary's pose errors are those of cMo (the simulator's truth), never a 0 nobody measured.
   void stop(const Stop &stop, unsigned int it, const vpHomogeneousMatrix &cMo);

@@ -10,6 +10,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -107,6 +108,8 @@ struct IterationRow {
   /// error stands for (points: x * px, y * py; ellipse: centre likewise, moments as contour displacement)
   double e_px = 0.0;
   vpHomogeneousMatrix cMo; ///< the true pose at this iteration (for the path metrics; not a CSV column)
+  /// Dots the image sensor re-detected so far (Measurement::recoveries); a CSV column in image mode only
+  std::optional<unsigned int> recoveries;
 };
 
 /// How a run went.
@@ -118,11 +121,12 @@ struct RunSummary {
   double r_err_deg = 0.0;                      ///< final rotation error (deg), last row
   double e_norm = 0.0;                         ///< final |e| (normalized units), last row
   double e_px = 0.0;                           ///< final RMS image error (px), last row
-  unsigned int rank6_iterations = 0;     ///< rows whose control matrix had rank 6 (never for k = 5 ellipse features)
-  unsigned int saturated_iterations = 0; ///< rows whose twist was saturated
-  double peak_v_mps = 0.0;               ///< max over rows of |(vx, vy, vz)| before saturation (m/s)
-  double peak_w_dps = 0.0;               ///< max over rows of |(wx, wy, wz)| before saturation (deg/s)
-  double max_depth_err_mm = 0.0;         ///< max over rows and points of |Z used - Z true| (mm)
+  unsigned int rank6_iterations = 0;      ///< rows whose control matrix had rank 6 (never for k = 5 ellipse features)
+  unsigned int saturated_iterations = 0;  ///< rows whose twist was saturated
+  double peak_v_mps = 0.0;                ///< max over rows of |(vx, vy, vz)| before saturation (m/s)
+  double peak_w_dps = 0.0;                ///< max over rows of |(wx, wy, wz)| before saturation (deg/s)
+  double max_depth_err_mm = 0.0;          ///< max over rows and points of |Z used - Z true| (mm)
+  std::optional<unsigned int> recoveries; ///< dots re-detected by the image sensor (image mode), last row
 };
 
 /// Options of one run that are not part of the scenario.

@@ -110,10 +110,11 @@ vpImage<unsigned char> renderDots(const Scenario &scenario, const vpHomogeneousM
 // ---- Writing results (locale-independent, byte-identical for identical values) ----
 
 /// Header of the per-iteration CSV: iter,vx..wz,e1..ek,rank,t_err_mm,r_err_deg,sv1..sv6,Z1..Zn,
-/// Zerr1..Zerrn (m),saturated,e_norm,e_px, for k = featureCount() and n = depthCount().
+/// Zerr1..Zerrn (m),saturated,e_norm,e_px, for k = featureCount() and n = depthCount(); in image mode
+/// (measurement "image") a last column, recoveries (IterationRow::recoveries).
 std::string csvHeader(const Scenario &scenario);
 /// The values of one row in the order of csvHeader(): what csvRow() formats and the Python module's run_servo()
-/// returns as columns (iter, rank and saturated as whole numbers).
+/// returns as columns (iter, rank, saturated and recoveries as whole numbers; recoveries when the row has it).
 std::vector<double> csvValues(const IterationRow &row);
 /// One row of that CSV (no trailing newline): formatNumber() of each of csvValues().
 std::string csvRow(const IterationRow &row);

@@ -31,6 +31,9 @@ struct Measurement {
   vpColVector s;                         ///< measured features (k, normalized units)
   std::vector<std::array<double, 2>> xy; ///< the measured image points (normalized x, y): the target points,
                                          ///< the circle's contour points, or the tracked dots' centroids
+  /// Dots re-detected so far in the run by a sensor that tracks them (ImageDotSensor::recoveries()); absent for
+  /// a sensor that tracks nothing.
+  std::optional<unsigned int> recoveries;
 };
 
 /// s = (x1, y1, ..., xN, yN) of the image points xy (resized in place: no allocation at a constant N).

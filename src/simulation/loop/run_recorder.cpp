@@ -93,6 +93,12 @@ bool RunRecorder::record(unsigned int it, const LawResult &res, const ServoState
   return false;
 }
 
+void RunRecorder::noteRecoveries(std::optional<unsigned int> recoveries)
+{
+  row_.recoveries = recoveries;
+  sum_.recoveries = recoveries;
+}
+
 RunSummary RunRecorder::summary() const
 {
   RunSummary out = sum_;

@@ -262,6 +262,7 @@ std::optional<Stop> ImageDotSensor::measure(const vpHomogeneousMatrix &cMo, Meas
   if (stop)
     return stop;
   stackImagePoints(m.xy, m.s);
+  m.recoveries = recoveries_;
   return std::nullopt;
 }
 
