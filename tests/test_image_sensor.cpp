@@ -14,6 +14,7 @@
 #include <halleyvs/simulation/reach.h>
 #include <halleyvs/simulation/simulation.h>
 
+#include "../src/simulation/ziggurat.h" // the renderer's per-pixel normal, tested against the normal CDF
 #include "property_count.h"
 
 namespace {
@@ -128,6 +129,79 @@ TEST(ImageSensor, NoiseInTheWindowsTracksAsNoiseEverywhere)
       EXPECT_EQ(dw[i].getCog().get_v(), de[i].getCog().get_v()) << "pose " << k << " dot " << i;
     }
   }
+}
+
+// Rendering only the windows about the dots gives, in the windows, the same pixels byte for byte as the full-frame
+// render with the same noise on every pixel, and black elsewhere; rendering into the frame of the last render
+// (only the pixels it wrote cleared) gives the same frame as rendering into a fresh one.
+TEST(ImageSensor, TheWindowRenderIsTheFullRenderOnTheWindows)
+{
+  const hvs::Scenario sc = imageScenario(hvs::ImageSpec{}.intensity_sigma);
+  hvs::DotRenderer renderer(sc, 3);
+  const hvs::ReachController reach(sc);
+  std::mt19937_64 rng(9);
+  vpImage<unsigned char> reused;
+  const int poses = hvs_test::propertyCount(40);
+  for (int k = 0; k < poses; ++k) {
+    const vpHomogeneousMatrix cMo = k % 4 == 3 ? reach.waypoint() : nearGoal(rng);
+    vpImage<unsigned char> Iw, Ie;
+    renderer.render(cMo, k, Iw, false);
+    const std::vector<vpRect> windows = renderer.windows();
+    ASSERT_EQ(windows.size(), 3u);
+    renderer.render(cMo, k, Ie, true);
+    long in = 0;
+    for (unsigned int i = 0; i < Iw.getHeight(); ++i)
+      for (unsigned int j = 0; j < Iw.getWidth(); ++j) {
+        bool inside = false;
+        for (const vpRect &r : windows)
+          inside = inside || r.isInside(vpImagePoint(i, j));
+        if (inside) {
+          ++in;
+          ASSERT_EQ(Iw[i][j], Ie[i][j]) << "pose " << k << ", pixel (" << i << ", " << j << ")";
+        } else
+          ASSERT_EQ(Iw[i][j], 0) << "pose " << k << ", pixel (" << i << ", " << j << ") outside the windows";
+      }
+    EXPECT_GT(in, 3 * 20 * 20) << "pose " << k; // each window holds its disc, 12 to 20 px across
+    renderer.render(cMo, k, reused, false);
+    EXPECT_TRUE(reused == Iw) << "pose " << k;
+  }
+}
+
+// The renderer's per-pixel noise: 2^20 draws of keys 0, 1, ... against the standard normal, its CDF by std::erfc:
+// mean and variance within 4 standard errors, and a chi-square over 34 bins (width 0.25 from -4 to 4 and the two
+// tails) under its 99.9 % quantile for 33 degrees of freedom, 63.87; the tail beyond 3 sigma (0.27 %) within
+// 4 standard errors too.
+TEST(ImageSensor, ThePixelNoiseIsAStandardNormal)
+{
+  const hvs::detail::Ziggurat normal;
+  const std::size_t n = std::size_t{1} << 20;
+  const int bins = 34;
+  std::vector<double> count(bins, 0.0);
+  double sum = 0.0, sum2 = 0.0, beyond3 = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double x = normal(k);
+    sum += x;
+    sum2 += x * x;
+    beyond3 += std::fabs(x) > 3.0 ? 1.0 : 0.0;
+    const int b = x < -4.0 ? 0 : x >= 4.0 ? bins - 1 : 1 + static_cast<int>(std::floor((x + 4.0) / 0.25));
+    count[static_cast<std::size_t>(b)] += 1.0;
+  }
+  const double N = static_cast<double>(n), mean = sum / N, var = sum2 / N - mean * mean;
+  auto cdf = [](double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); };
+  double chi2 = 0.0;
+  for (int b = 0; b < bins; ++b) {
+    const double lo = b == 0 ? -INFINITY : -4.0 + 0.25 * (b - 1), hi = b == bins - 1 ? INFINITY : -4.0 + 0.25 * b;
+    const double expected = N * ((std::isinf(hi) ? 1.0 : cdf(hi)) - (std::isinf(lo) ? 0.0 : cdf(lo)));
+    chi2 +=
+        (count[static_cast<std::size_t>(b)] - expected) * (count[static_cast<std::size_t>(b)] - expected) / expected;
+  }
+  const double p3 = 2.0 * cdf(-3.0), se3 = std::sqrt(p3 * (1.0 - p3) / N);
+  std::cout << "mean " << mean << ", variance " << var << ", chi-square " << chi2 << " (33 dof), beyond 3 sigma "
+            << beyond3 / N << " against " << p3 << "\n";
+  EXPECT_LT(std::fabs(mean), 4.0 / std::sqrt(N));
+  EXPECT_LT(std::fabs(var - 1.0), 4.0 * std::sqrt(2.0 / N));
+  EXPECT_LT(chi2, 63.87);
+  EXPECT_LT(std::fabs(beyond3 / N - p3), 4.0 * se3);
 }
 
 // Teach-by-showing: s* is the mean of the desired frames, within 4 sigma / sqrt(N) of the exact projection at

@@ -10,14 +10,17 @@
  * interpolation of that texture stands for the pixel's integration of light, so edge pixels take intermediate gray
  * levels, which the intensity noise moves across the tracker's threshold.
  *
- * Noise: the noise of pixel (i, j) in frame f is a fixed function of (seed, stream, f, i, j): Box-Muller of two
- * splitmix64 hashes. It is added within a window about each dot (the disc's square grown by 8 px and by 3 blur
- * sigmas), which holds every pixel vpDot2 reads while it tracks a dot that moves by less than a few pixels per
- * frame; elsewhere the frame stays black. render(..., everywhere = true) adds the same noise to every pixel
- * (a test shows that the tracked centroids are then the same).
+ * Noise: the noise of pixel (i, j) in frame f is a fixed function of (seed, stream, f, i, j): a standard normal
+ * drawn by the ziggurat method (Marsaglia & Tsang 2000) from splitmix64 hashes of the key (issue 22: it replaced
+ * Box-Muller, whose log, cos and sqrt per pixel were most of a frame's cost). It is added within a window about each
+ * dot (windows(): a square that holds the whole imaged disc, grown by 6 px and by 3 blur sigmas), which holds
+ * every pixel of the dot and of its edge that vpDot2 reads; elsewhere the frame stays black. render(...,
+ * everywhere = true) adds the same noise to every pixel: the pixels in the windows are the same byte for byte
+ * (test). Only the pixels the last render wrote are cleared when the same frame is rendered into again.
  */
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -49,11 +52,18 @@ public:
    */
   void render(const vpHomogeneousMatrix &cMo, std::uint64_t frame, vpImage<unsigned char> &I, bool everywhere = false);
 
+  /// The noise windows of the last render() (one per disc drawn, the whole frame with `everywhere`): every pixel the
+  /// tracker reads; outside them the frame is black.
+  const std::vector<vpRect> &windows() const { return windows_; }
+
 private:
   Scenario sc_;
   std::uint64_t stream_;
   std::vector<vpImageSimulator> discs_;
+  std::vector<std::array<std::array<double, 3>, 4>> corners_; // each disc's square on the target (m)
   vpImage<unsigned char> texture_;
+  std::vector<vpRect> windows_, dirty_;        // the last render's noise windows, and every pixel it wrote
+  const unsigned char *last_bitmap_ = nullptr; // the frame it wrote them in
 };
 
 } // namespace hvs

@@ -1,6 +1,7 @@
 #include <halleyvs/simulation/dot_renderer.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <visp3/core/vpCameraParameters.h>
@@ -9,13 +10,23 @@
 #include <visp3/core/vpPoint.h>
 #include <visp3/robot/vpImageSimulator.h>
 
-#include "../gaussian_pairs.h"
+#include "../splitmix.h"
+#include "../ziggurat.h"
 
 namespace hvs {
 namespace {
 
-using detail::boxMuller;
 using detail::splitmix64;
+
+// The noise windows reach this far beyond the disc (px): a chain of noise pixels over the threshold that touches the
+// dot's edge is longer than this with a probability under 1e-5 per edge pixel at the default noise.
+constexpr double kWindowMarginPx = 6.0;
+
+const detail::Ziggurat &ziggurat()
+{
+  static const detail::Ziggurat z;
+  return z;
+}
 
 // The disc's texture: texels x texels, the disc of radius 1/4 of the side centred, 8 x 8 coverage per texel.
 vpImage<unsigned char> discTexture(unsigned int texels)
@@ -32,13 +43,6 @@ vpImage<unsigned char> discTexture(unsigned int texels)
       T[a][b] = static_cast<unsigned char>((255 * inside + 32) / 64);
     }
   return T;
-}
-
-// A standard normal that depends only on the key: boxMuller() of two splitmix64 hashes.
-double normalOf(std::uint64_t key)
-{
-  const std::uint64_t h1 = splitmix64(key), h2 = splitmix64(h1);
-  return boxMuller(h1, h2)[0];
 }
 
 } // namespace
@@ -77,11 +81,13 @@ DotRenderer::DotRenderer(const Scenario &sc, std::uint64_t stream) : sc_(sc), st
   const double h = 0.5 * side, corner[4][2] = {{-h, -h}, {h, -h}, {h, h}, {-h, h}}; // TL, TR, BR, BL
   for (const auto &p : P) {
     vpColVector X[4];
+    std::array<std::array<double, 3>, 4> square{};
     for (int c = 0; c < 4; ++c) {
       X[c].resize(3);
       for (unsigned int k = 0; k < 3; ++k)
-        X[c][k] = p[k] + corner[c][0] * e1[k] + corner[c][1] * e2[k];
+        square[c][k] = X[c][k] = p[k] + corner[c][0] * e1[k] + corner[c][1] * e2[k];
     }
+    corners_.push_back(square);
     vpImageSimulator sim(vpImageSimulator::GRAY_SCALED);
     sim.setInterpolationType(vpImageSimulator::BILINEAR_INTERPOLATION);
     sim.init(texture_, X);
@@ -95,11 +101,30 @@ void DotRenderer::render(const vpHomogeneousMatrix &cMo, std::uint64_t frame, vp
                          bool everywhere)
 {
   const unsigned int W = sc_.camera.width, H = sc_.camera.height;
-  I.resize(H, W, 0);
-  I = 0;
+  // Black again: the whole frame when it is not the one rendered last, else only what the last render wrote.
+  if (I.getHeight() != H || I.getWidth() != W || I.bitmap != last_bitmap_ || dirty_.empty()) {
+    I.resize(H, W, 0);
+    I = 0;
+  } else
+    for (const vpRect &r : dirty_)
+      for (unsigned int i = static_cast<unsigned int>(r.getTop()); i <= static_cast<unsigned int>(r.getBottom()); ++i)
+        std::fill(I[i] + static_cast<unsigned int>(r.getLeft()), I[i] + static_cast<unsigned int>(r.getRight()) + 1,
+                  static_cast<unsigned char>(0));
+  dirty_.clear();
+  last_bitmap_ = I.bitmap;
   const vpCameraParameters cam(sc_.camera.px, sc_.camera.py, sc_.camera.u0, sc_.camera.v0);
-  const double margin = 8.0 + 3.0 * sc_.image.blur_sigma_px, h = 2.0 * sc_.image.dot_radius;
-  std::vector<vpRect> windows;
+  const double f = std::max(sc_.camera.px, sc_.camera.py);
+  const double margin = kWindowMarginPx + 3.0 * sc_.image.blur_sigma_px, R = sc_.image.dot_radius, h = 2.0 * R;
+  auto clipped = [&](double left, double top, double right, double bottom, std::vector<vpRect> &out) {
+    left = std::max(0.0, std::floor(left));
+    top = std::max(0.0, std::floor(top));
+    right = std::min(W - 1.0, std::ceil(right));
+    bottom = std::min(H - 1.0, std::ceil(bottom));
+    if (left <= right && top <= bottom)
+      out.emplace_back(vpImagePoint(top, left), vpImagePoint(bottom, right));
+  };
+  windows_.clear();
+  bool whole_frame_dirty = everywhere;
   for (std::size_t d = 0; d < discs_.size(); ++d) {
     const auto &p = sc_.target_points[d];
     vpPoint P(p[0], p[1], p[2]);
@@ -108,22 +133,42 @@ void DotRenderer::render(const vpHomogeneousMatrix &cMo, std::uint64_t frame, vp
       continue;
     discs_[d].setCameraPosition(cMo);
     discs_[d].getImage(I, cam);
-    // Window: the disc's square (its bounding circle, radius h sqrt 2 at depth Z) grown by the margin.
+    // What vpImageSimulator wrote: within the bounding box of the disc's square's corners (side 2 h), in front.
+    double su_min = 1e300, su_max = -1e300, sv_min = 1e300, sv_max = -1e300;
+    for (const auto &c : corners_[d]) {
+      vpPoint C(c[0], c[1], c[2]);
+      C.track(cMo);
+      if (!(C.get_Z() > 0.0)) {
+        whole_frame_dirty = true;
+        break;
+      }
+      double cu = 0, cv = 0;
+      vpMeterPixelConversion::convertPoint(cam, C.get_x(), C.get_y(), cu, cv);
+      su_min = std::min(su_min, cu);
+      su_max = std::max(su_max, cu);
+      sv_min = std::min(sv_min, cv);
+      sv_max = std::max(sv_max, cv);
+    }
+    if (!whole_frame_dirty)
+      clipped(su_min - 1.0, sv_min - 1.0, su_max + 1.0, sv_max + 1.0, dirty_);
+    // Window: about the projection c of the disc's centre, every point of the disc (depth >= Z - R) images within
+    // f R (1 + |x_c| + |y_c|) / (Z - R) of c; grown by the margin.
     double u = 0, v = 0;
     vpMeterPixelConversion::convertPoint(cam, P.get_x(), P.get_y(), u, v);
-    const double r = std::max(sc_.camera.px, sc_.camera.py) * h * std::sqrt(2.0) / (P.get_Z() - h) + margin;
-    const double left = std::max(0.0, std::floor(u - r)), top = std::max(0.0, std::floor(v - r));
-    const double right = std::min(W - 1.0, std::ceil(u + r)), bottom = std::min(H - 1.0, std::ceil(v + r));
-    if (left <= right && top <= bottom)
-      windows.emplace_back(vpImagePoint(top, left), vpImagePoint(bottom, right));
+    const double r = f * R * (1.0 + std::fabs(P.get_x()) + std::fabs(P.get_y())) / (P.get_Z() - R) + margin;
+    clipped(u - r, v - r, u + r, v + r, windows_);
   }
   if (everywhere)
-    windows.assign(1, vpRect(vpImagePoint(0, 0), vpImagePoint(H - 1.0, W - 1.0)));
+    windows_.assign(1, vpRect(vpImagePoint(0, 0), vpImagePoint(H - 1.0, W - 1.0)));
+  if (whole_frame_dirty)
+    dirty_.assign(1, vpRect(vpImagePoint(0, 0), vpImagePoint(H - 1.0, W - 1.0)));
+  else
+    dirty_.insert(dirty_.end(), windows_.begin(), windows_.end());
 
   // Blur, window by window (the frame is black outside the windows, so this is the blur of the whole frame).
   if (sc_.image.blur_sigma_px > 0.0) {
     const unsigned int size = 2 * static_cast<unsigned int>(std::ceil(3.0 * sc_.image.blur_sigma_px)) + 1;
-    for (const vpRect &r : windows) {
+    for (const vpRect &r : windows_) {
       const unsigned int i0 = static_cast<unsigned int>(r.getTop()), j0 = static_cast<unsigned int>(r.getLeft());
       const unsigned int h_w = static_cast<unsigned int>(r.getBottom()) - i0 + 1,
                          w_w = static_cast<unsigned int>(r.getRight()) - j0 + 1;
@@ -139,23 +184,30 @@ void DotRenderer::render(const vpHomogeneousMatrix &cMo, std::uint64_t frame, vp
     }
   }
 
-  // Noise, each pixel once (a pixel in several windows gets the noise of its first).
+  // Noise, each pixel once (a pixel in several windows gets the noise of its first), rounded to the nearest
+  // level (std::lround) and clamped to 0..255.
   const double sigma = sc_.image.intensity_sigma;
   if (!(sigma > 0.0))
     return;
   const std::uint64_t base = splitmix64(splitmix64(splitmix64(sc_.noise.seed) ^ stream_) ^ frame);
-  for (std::size_t w = 0; w < windows.size(); ++w) {
-    const vpRect &r = windows[w];
-    for (unsigned int i = static_cast<unsigned int>(r.getTop()); i <= static_cast<unsigned int>(r.getBottom()); ++i)
-      for (unsigned int j = static_cast<unsigned int>(r.getLeft()); j <= static_cast<unsigned int>(r.getRight()); ++j) {
+  const detail::Ziggurat &normal = ziggurat();
+  for (std::size_t w = 0; w < windows_.size(); ++w) {
+    const vpRect &r = windows_[w];
+    const unsigned int top = static_cast<unsigned int>(r.getTop()), bottom = static_cast<unsigned int>(r.getBottom());
+    const unsigned int left = static_cast<unsigned int>(r.getLeft()), right = static_cast<unsigned int>(r.getRight());
+    for (unsigned int i = top; i <= bottom; ++i) {
+      unsigned char *row = I[i];
+      for (unsigned int j = left; j <= right; ++j) {
         bool seen = false;
         for (std::size_t k = 0; k < w && !seen; ++k)
-          seen = windows[k].isInside(vpImagePoint(i, j));
+          seen = i >= windows_[k].getTop() && i <= windows_[k].getBottom() && j >= windows_[k].getLeft() &&
+                 j <= windows_[k].getRight();
         if (seen)
           continue;
-        const double g = I[i][j] + sigma * normalOf(base ^ (static_cast<std::uint64_t>(i) * W + j));
-        I[i][j] = static_cast<unsigned char>(std::clamp(std::lround(g), 0L, 255L));
+        const double g = row[j] + sigma * normal(base ^ (static_cast<std::uint64_t>(i) * W + j));
+        row[j] = g <= 0.0 ? 0 : g >= 255.0 ? 255 : static_cast<unsigned char>(std::lround(g));
       }
+    }
   }
 }
 
