@@ -61,7 +61,8 @@ echo
 # The paper's second open question: the centered circle.
 ./apps/reproduce-circle.sh
 
-# The paper's own measurement chain: the same 20 seeds with rendered frames tracked by vpDot2 (about 12 minutes).
+# The paper's own measurement chain: the same 20 seeds with rendered frames tracked by vpDot2 (4 min 47 s wall on 2
+# threads of a shared machine since issue 22; docs/image-measurement.md).
 echo "== measurement image: 20 seeds per law and depth mode, frames rendered and tracked by vpDot2 (results/fig2-image/)"
 ./build/apps/hvs-fig2/hvs-fig2 --scenario data/paper-fig2.json --measurement image --output-dir results/fig2-image \
   --seeds 20 "$@" >/dev/null
