@@ -239,7 +239,8 @@ std::vector<double> csvValues(const IterationRow &r)
 
 std::string csvRow(const IterationRow &r)
 {
-  // formatNumber() of a whole number below 1e10 (iter, rank, saturated) is its decimal digits, as std::to_string.
+  // formatNumber() of a whole number below 1e10 (iter, rank, saturated, recoveries) is its decimal digits, as
+  // std::to_string.
   std::string s;
   bool first = true;
   for (double x : csvValues(r)) {
