@@ -17,8 +17,9 @@ constexpr std::size_t kMaxQuotedPath = 256;
 
 /**
  * @brief A value as a message quotes it, on one line: its first `max_chars` characters, then "..." if it is longer.
- *        A control character (newline, tab, NUL...) is written `\n`, `\t`, `\r` or `\xHH`, so that the message stays
- * one line: at most 4 max_chars + 3 characters, whatever the length of the value (a 1-MB value gives 63).
+ *        A control character (newline, tab, NUL...) is written `\n`, `\t`, `\r` or `\xHH`, so that the message
+ *        stays one line: at most 4 max_chars + 3 characters, whatever the length of the value (a 1-MB value gives
+ *        63).
  */
 inline std::string excerpt(const std::string &text, std::size_t max_chars = kMaxQuoted)
 {
