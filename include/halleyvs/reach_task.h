@@ -155,6 +155,7 @@ public:
 private:
   vpColVector step();
   void requireNotStarted(const char *who) const;
+  void requireEstimate(const char *who) const;
 
   ReachParams p_;
   std::vector<vpPoint> target_;

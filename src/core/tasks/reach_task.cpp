@@ -246,6 +246,15 @@ vpHomogeneousMatrix ReachTask::getWaypoint() const
   return waypointOf(cdMo_, target_, p_.waypoint_fraction, p_.waypoint_depth);
 }
 
+void ReachTask::requireEstimate(const char *who) const
+{
+  if (!hasPoseEstimate())
+    fail(who,
+         "no estimate yet: the filter starts after " + std::to_string(p_.rest_frames) + " frames at rest, " +
+             std::to_string(frames_) + " so far",
+         vpException::notInitialized);
+}
+
 bool ReachTask::hasPoseEstimate() const
 {
   return filter_ && filter_->initialized();
@@ -253,31 +262,19 @@ bool ReachTask::hasPoseEstimate() const
 
 vpHomogeneousMatrix ReachTask::getPoseEstimate() const
 {
-  if (!hasPoseEstimate())
-    fail("getPoseEstimate",
-         "no estimate yet: the filter starts after " + std::to_string(p_.rest_frames) + " frames at rest, " +
-             std::to_string(frames_) + " so far",
-         vpException::notInitialized);
+  requireEstimate("getPoseEstimate");
   return filter_->cMo();
 }
 
 vpMatrix ReachTask::getPoseCovariance() const
 {
-  if (!hasPoseEstimate())
-    fail("getPoseCovariance",
-         "no estimate yet: the filter starts after " + std::to_string(p_.rest_frames) + " frames at rest, " +
-             std::to_string(frames_) + " so far",
-         vpException::notInitialized);
+  requireEstimate("getPoseCovariance");
   return filter_->covariance();
 }
 
 std::vector<double> ReachTask::getDepths() const
 {
-  if (!hasPoseEstimate())
-    fail("getDepths",
-         "no estimate yet: the filter starts after " + std::to_string(p_.rest_frames) + " frames at rest, " +
-             std::to_string(frames_) + " so far",
-         vpException::notInitialized);
+  requireEstimate("getDepths");
   return filter_->depths();
 }
 

@@ -15,7 +15,8 @@ ReachController::ReachController(const Scenario &sc, const ReachParams &p, std::
 {
   if (sc.target != TargetKind::Points)
     throw Exception(vpException::badValue, "hvs::ReachController: needs a point target, got circle");
-  task_.setTarget(targetPoints(sc));
+  const std::vector<vpPoint> target = targetPoints(sc);
+  task_.setTarget(target);
   task_.setCameraParameters(cameraParameters(sc));
   task_.setImageNoise(std::max(sc.noise.sigma_px, 0.01));
   task_.setSamplingTime(sc.servo.sampling_time);
@@ -27,7 +28,6 @@ ReachController::ReachController(const Scenario &sc, const ReachParams &p, std::
   }
   task_.setVelocityLimits(v_max);
   cwMo_ = task_.getWaypoint();
-  const std::vector<vpPoint> target = targetPoints(sc);
   for (std::size_t i = 0; i < target.size(); ++i) { // a waypoint the camera can servo on
     vpPoint q = target[i];
     q.track(cwMo_);
