@@ -4,8 +4,8 @@
 # the summary tables, the noise study (results/noise/), then the centered circle (./apps/reproduce-circle.sh,
 # results/circle*/), then the paper's measurement chain (rendered frames tracked by vpDot2, results/fig2-image/),
 # then Reach beside C and Ki in the Fig. 2 layout (issue 13, results/fig2-reach/; docs/reach-figure.md).
-# About 25 minutes on 2 cores once built. It writes only under results/; --refresh-docs also copies the figures
-# into docs/ (the tracked figures the README and docs/ pages show).
+# About 6 minutes on 2 cores once built (367 s measured on 2026-12-17, idle machine; README). It writes only under
+# results/; --refresh-docs also copies the figures into docs/ (the tracked figures the README and docs/ pages show).
 #   ./apps/reproduce-paper.sh [--refresh-docs] [extra hvs-fig2 options, e.g. --noise-px 0.5]
 set -euo pipefail
 cd "$(dirname "$0")/.."
