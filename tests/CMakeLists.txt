@@ -32,9 +32,11 @@ halleyvs_add_test(test_image_sensor test_image_sensor.cpp)
 halleyvs_add_test(test_servo test_servo.cpp)
 halleyvs_add_test(test_teach_by_showing test_teach_by_showing.cpp)
 # hvs::ReachTask in a user's loop: linked with halleyvs::core alone, as a robot program is.
-add_executable(test_reach_task test_reach_task.cpp)
-target_link_libraries(test_reach_task PRIVATE halleyvs::core GTest::gtest GTest::gtest_main halleyvs_warnings)
-gtest_discover_tests(test_reach_task DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+foreach(core_test test_reach_task test_goal_prediction)
+  add_executable(${core_test} ${core_test}.cpp)
+  target_link_libraries(${core_test} PRIVATE halleyvs::core GTest::gtest GTest::gtest_main halleyvs_warnings)
+  gtest_discover_tests(${core_test} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endforeach()
 
 # Projects outside the repository link the installed library via find_package: halleyvs::halleyvs (the laws and a
 # simulation header), and halleyvs::core alone (a ReachTask loop, as a robot program).
@@ -63,10 +65,10 @@ endif()
 if(TARGET hvs-reach-robot-example)
   add_test(NAME app.reach-robot-example COMMAND hvs-reach-robot-example)
   set_tests_properties(app.reach-robot-example PROPERTIES LABELS app TIMEOUT 300
-                       PASS_REGULAR_EXPRESSION "robot camera after 1500 iterations \\(to-goal\\): .*: converged")
+                       PASS_REGULAR_EXPRESSION "robot camera after [0-9]+ iterations \\(reached\\): .*: converged")
   add_test(NAME robot.reach-viper850 COMMAND hvs-reach-robot-example --robot viper850)
   set_tests_properties(robot.reach-viper850 PROPERTIES LABELS robot TIMEOUT 600
-                       PASS_REGULAR_EXPRESSION "robot viper850 after 1500 iterations \\(to-goal\\): .*: converged")
+                       PASS_REGULAR_EXPRESSION "robot viper850 after [0-9]+ iterations \\(reached\\): .*: converged")
 endif()
 
 # The apps: smoke runs (help, short runs, same seed same CSV) and bad input (exit 2, one line, nothing lost).

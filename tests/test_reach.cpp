@@ -2,8 +2,10 @@
 // the applied twist), repeatability; and makeController() (controllers.h).
 #include <gtest/gtest.h>
 
-#include <cmath>
+#include <algorithm>
 #include <array>
+#include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,17 +49,110 @@ hvs::Scenario noiseFree()
 
 } // namespace
 
-// Noise-free, perfect odometry: Reach goes through its waypoint and ends at the singular goal within 1e-3 mm.
+// Noise-free, perfect odometry: Reach goes through its waypoint to the singular goal, and the run ends when the task
+// reports it reached: the estimate held within a tenth of the tolerance for `hold` frames, so the camera is within
+// 0.1 mm and 0.01 deg; its filter is exact there (within 1e-3 mm of the true pose).
 TEST(Reach, NoiseFreeEndsAtTheGoal)
 {
   const hvs::Scenario sc = noiseFree();
   hvs::ReachController reach(sc);
-  const hvs::RunSummary m = hvs::runServo(sc, reach);
+  vpHomogeneousMatrix last;
+  const hvs::RunSummary m = hvs::runServo(sc, reach, {}, [&](const hvs::IterationRow &r) { last = r.cMo; });
   EXPECT_EQ(m.status, hvs::RunStatus::Converged) << m.reason;
-  EXPECT_EQ(m.iterations, sc.servo.iterations);
-  EXPECT_LT(m.t_err_mm, 1e-3);
-  EXPECT_LT(m.r_err_deg, 1e-4);
-  EXPECT_EQ(reach.stage(), 3);
+  EXPECT_LT(m.iterations, sc.servo.iterations);
+  EXPECT_NE(m.reason.find("the task reported the goal reached"), std::string::npos) << m.reason;
+  EXPECT_LT(m.t_err_mm, 0.1);
+  EXPECT_LT(m.r_err_deg, 0.01);
+  EXPECT_EQ(reach.stage(), static_cast<int>(hvs::ReachStage::Reached));
+  const vpHomogeneousMatrix d = reach.estimate() * last.inverse();
+  EXPECT_LT(1e3 * d.getTranslationVector().frobeniusNorm(), 1e-3);
+  EXPECT_GT(m.time_to_goal_s, 0.0);
+  EXPECT_LT(m.time_to_goal_s, m.iterations * sc.servo.sampling_time);
+}
+
+// The CSV of a Reach run ends with the task's predicted 1 sigma at the goal, pred_t_mm and pred_r_deg: NaN while it
+// rests (no estimate yet), then finite and positive; the laws' CSVs have no such columns.
+TEST(Reach, CsvHasThePredictedErrors)
+{
+  hvs::Scenario sc;
+  sc.servo.iterations = 200;
+  const auto reach = hvs::makeController("Reach", sc);
+  const auto c = hvs::makeController("C", sc);
+  ASSERT_TRUE(reach->predicts());
+  ASSERT_FALSE(c->predicts());
+  const std::string h = hvs::csvHeader(sc, reach->predicts());
+  const std::string tail = ",pred_t_mm,pred_r_deg";
+  EXPECT_EQ(h.substr(h.size() - tail.size()), tail);
+  EXPECT_EQ(hvs::csvHeader(sc, c->predicts()), hvs::csvHeader(sc));
+  std::vector<hvs::IterationRow> rows;
+  hvs::runServo(sc, *reach, {}, [&](const hvs::IterationRow &r) { rows.push_back(r); });
+  const unsigned int rest = hvs::ReachParams{}.rest_frames;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    ASSERT_TRUE(rows[k].predicted.has_value());
+    const std::vector<double> v = hvs::csvValues(rows[k]);
+    ASSERT_EQ(v.size(), static_cast<std::size_t>(std::count(h.begin(), h.end(), ',') + 1));
+    for (const double x : {v[v.size() - 2], v.back()})
+      if (k + 1 < rest)
+        EXPECT_TRUE(std::isnan(x)) << "row " << k;
+      else
+        EXPECT_GT(x, 0.0) << "row " << k;
+  }
+}
+
+// A controller that reports the goal reached ends the run, and the truth decides: converged only if the tolerances
+// held for the last `hold` rows, else wrong-pose with the controller's reason and the true errors.
+TEST(Reach, AGoalReportedReachedIsJudgedByTheTruth)
+{
+  struct Claims final : hvs::Controller {
+    unsigned int at, n = 0;
+    explicit Claims(unsigned int at_iteration) : at(at_iteration) {}
+    hvs::LawResult step(const hvs::ServoState &) override
+    {
+      ++n;
+      hvs::LawResult r;
+      r.v = vpColVector(6, 0.0);
+      return r;
+    }
+    bool usesHessians() const override { return false; }
+    std::string name() const override { return "Claims"; }
+    std::optional<hvs::Stop> finished() const override
+    {
+      return n > at ? std::optional<hvs::Stop>(hvs::Stop{hvs::RunStatus::Converged, "claimed"}) : std::nullopt;
+    }
+  };
+  hvs::Scenario at_goal;
+  at_goal.initial_pose = at_goal.desired_pose; // at rest at the goal: within the tolerances from the start
+  Claims c1(60);
+  hvs::RunSummary m = hvs::runServo(at_goal, c1);
+  EXPECT_EQ(m.status, hvs::RunStatus::Converged) << m.reason;
+  EXPECT_EQ(m.iterations, 61U);
+  EXPECT_EQ(m.reason, "claimed at iteration 60");
+  const hvs::Scenario away; // the paper's initial pose, 8.1 mm away
+  Claims c2(60);
+  m = hvs::runServo(away, c2);
+  EXPECT_EQ(m.status, hvs::RunStatus::WrongPose);
+  EXPECT_EQ(m.reason.rfind("claimed; the true error is 8.1", 0), 0U) << m.reason;
+}
+
+// A dwell that cannot end on the covariance (noise-free frames, which the task takes for 0.01 px, and a filter that
+// forgets as fast as it learns, a random walk of 1 mm and 1 mrad per frame; test_reach_task) ends the run at dwell_max
+// frames with its own status, `dwell-limit`, naming the limit and the prediction; the camera is at the waypoint, not at
+// the goal.
+TEST(Reach, TheDwellLimitEndsTheRunWithItsOwnStatus)
+{
+  const hvs::Scenario sc = noiseFree();
+  hvs::ReachParams p;
+  p.process_noise_t = 1e-3;
+  p.process_noise_r = 1e-3;
+  p.dwell_max = 300;
+  hvs::ReachController reach(sc, p);
+  const hvs::RunSummary m = hvs::runServo(sc, reach);
+  EXPECT_EQ(m.status, hvs::RunStatus::DwellLimit) << m.reason;
+  EXPECT_EQ(hvs::toString(m.status), "dwell-limit");
+  EXPECT_EQ(m.reason.rfind("the dwell reached its limit of 300 frames with the goal predicted to 3 sigma ", 0), 0U)
+      << m.reason;
+  EXPECT_EQ(reach.task().getDwellFrames(), 300U);
+  EXPECT_GT(m.t_err_mm, 100.0); // at the waypoint, 0.2 m from the goal
 }
 
 // Reach starts at rest: for its first rest_frames iterations it commands exactly zero, so the camera does not move,
@@ -220,7 +315,7 @@ TEST(Reach, ReachTaskInAUserLoopGivesTheSimulationsTwists)
   Recording rec(reach);
   hvs::runServo(sc, rec);
   ASSERT_EQ(rec.states.size(), sc.servo.iterations);
-  ASSERT_EQ(reach.stage(), 3); // the run went through every stage
+  ASSERT_EQ(reach.stage(), static_cast<int>(hvs::ReachStage::Reached)); // the run went through every stage
 
   hvs::ReachTask task;
   task.setTarget({vpPoint(0, 0, 0), vpPoint(0.06, 0, 0), vpPoint(0, 0.06, 0)});
@@ -238,6 +333,6 @@ TEST(Reach, ReachTaskInAUserLoopGivesTheSimulationsTwists)
     for (unsigned int k = 0; k < 6; ++k)
       ASSERT_EQ(v[k], rec.twists[n][k]) << "iteration " << n << ", component " << k;
   }
-  EXPECT_EQ(task.getStage(), hvs::ReachStage::ToGoal);
+  EXPECT_EQ(task.getStage(), hvs::ReachStage::Reached);
   EXPECT_EQ(task.getPoseEstimate(), reach.estimate());
 }

@@ -126,7 +126,7 @@ TEST(ReachTask, ReachesTheSingularGoalOfAnEquilateralTarget)
   ASSERT_EQ(rankAt(pts, cdMo), 5U); // the goal is singular
   hvs::ReachTask task = configured(pts, cdMo);
   const LoopEnd end = runLoop(task, pts, nearby(cdMo), cdMo, 2000);
-  EXPECT_EQ(end.stage, hvs::ReachStage::ToGoal);
+  EXPECT_EQ(end.stage, hvs::ReachStage::Reached);
   EXPECT_LT(end.t_mm, 1e-3);
   EXPECT_LT(end.r_deg, 1e-4);
   EXPECT_TRUE(task.hasPoseEstimate());
@@ -149,7 +149,7 @@ TEST(ReachTask, ReachesTheGoalOfFourCoplanarPoints)
   task.setDesiredPose(cdMo);
   const vpHomogeneousMatrix cMo0(0.05, -0.05, 0.8, vpMath::rad(3), vpMath::rad(-3), vpMath::rad(10));
   const LoopEnd end = runLoop(task, pts, cMo0, cdMo, 3000);
-  EXPECT_EQ(end.stage, hvs::ReachStage::ToGoal);
+  EXPECT_EQ(end.stage, hvs::ReachStage::Reached);
   EXPECT_LT(end.t_mm, 1e-3);
   EXPECT_LT(end.r_deg, 1e-4);
   EXPECT_EQ(task.getDepths().size(), 4U);
@@ -185,7 +185,8 @@ TEST(ReachTask, RestsThenGoesThroughItsStagesInOrder)
     robot.setVelocity(vpRobot::CAMERA_FRAME, v);
   }
   const std::vector<hvs::ReachStage> order = {hvs::ReachStage::Rest, hvs::ReachStage::ToWaypoint,
-                                              hvs::ReachStage::Dwell, hvs::ReachStage::ToGoal};
+                                              hvs::ReachStage::Dwell, hvs::ReachStage::ToGoal,
+                                              hvs::ReachStage::Reached};
   EXPECT_EQ(seen, order);
   const vpMatrix P = task.getPoseCovariance();
   ASSERT_EQ(P.getRows(), 6U);
@@ -197,6 +198,96 @@ TEST(ReachTask, RestsThenGoesThroughItsStagesInOrder)
   }
   EXPECT_EQ(task.getFrames(), 2000U);
   EXPECT_EQ(hvs::toString(hvs::ReachStage::Dwell), "dwell");
+  EXPECT_EQ(hvs::toString(hvs::ReachStage::Reached), "reached");
+  EXPECT_EQ(hvs::toString(hvs::ReachStage::DwellLimit), "dwell-limit");
+}
+
+namespace {
+
+// The frames the task dwells at the waypoint in the user's loop, noise-free images, until it leaves (or `limit`).
+struct Dwell {
+  unsigned int frames = 0;
+  hvs::ReachStage stage = hvs::ReachStage::Rest;
+  hvs::PoseSigma predicted;
+  double waypoint_mm = 0.0; // distance of the true camera to the waypoint at the end
+};
+
+Dwell dwellOf(const hvs::ReachParams &p, double sigma_px, unsigned int limit)
+{
+  // The paper's target, goal and initial pose (Section V).
+  const std::vector<vpPoint> pts = {vpPoint(0, 0, 0), vpPoint(0.06, 0, 0), vpPoint(0, 0.06, 0)};
+  const vpHomogeneousMatrix cdMo(0, 0, 0.5, 0, 0, 0);
+  hvs::ReachTask task(p);
+  task.setTarget(pts);
+  task.setCameraParameters(kCam);
+  task.setImageNoise(sigma_px);
+  task.setDesiredPose(cdMo);
+  vpHomogeneousMatrix cMo = nearby(cdMo);
+  Dwell d;
+  for (unsigned int it = 0; it < limit; ++it) {
+    std::vector<vpFeaturePoint> fp(pts.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      vpPoint q = pts[i];
+      q.track(cMo);
+      fp[i].set_x(q.get_x());
+      fp[i].set_y(q.get_y());
+    }
+    const vpColVector v = task.computeControlLaw(fp);
+    if (task.getStage() == hvs::ReachStage::ToGoal || task.getStage() == hvs::ReachStage::DwellLimit)
+      break;
+    cMo = vpExponentialMap::direct(v, 0.04).inverse() * cMo;
+  }
+  d.frames = task.getDwellFrames();
+  d.stage = task.getStage();
+  d.predicted = task.getPredictedError();
+  d.waypoint_mm = 1e3 * (task.getWaypoint() * cMo.inverse()).getTranslationVector().frobeniusNorm();
+  return d;
+}
+
+} // namespace
+
+// The dwell ends on the covariance: the information of N frames at noise sigma is N / sigma^2, so with the noise
+// halved the filter predicts the goal as well after about a quarter of the frames. The frames at rest and on the way
+// count too, so the dwell is F (sigma / 0.1 px)^2 - E frames (measured: F = 649, E = 205 equivalent frames; 462,
+// 2391 and 10181 frames at 0.1, 0.2 and 0.4 px): at 0.4 and 0.2 px, where E is small, the ratio is about 4. The
+// task leaves when 3 sigma is within the tolerance, not before.
+TEST(ReachTask, TheDwellEndsOnTheCovarianceFourTimesSoonerWithHalfTheNoise)
+{
+  for (const double odometry : {0.0, 0.005}) {
+    hvs::ReachParams p;
+    p.odometry_error = odometry;
+    const Dwell a = dwellOf(p, 0.4, 40000), b = dwellOf(p, 0.2, 40000);
+    ASSERT_EQ(a.stage, hvs::ReachStage::ToGoal);
+    ASSERT_EQ(b.stage, hvs::ReachStage::ToGoal);
+    const double ratio = static_cast<double>(a.frames) / b.frames;
+    std::cout << "odometry " << odometry << ": dwell " << a.frames << " frames at 0.4 px, " << b.frames
+              << " at 0.2 px (ratio " << ratio << "); predicted 1 sigma at the goal " << a.predicted.t_mm << " mm, "
+              << a.predicted.r_deg << " deg\n";
+    EXPECT_GT(ratio, 3.6);
+    EXPECT_LT(ratio, 4.4);
+    for (const Dwell &d : {a, b}) {
+      EXPECT_LE(3.0 * d.predicted.t_mm, 1.0);
+      EXPECT_LE(3.0 * d.predicted.r_deg, 0.1);
+      EXPECT_GT(3.0 * std::max(d.predicted.t_mm / 1.0, d.predicted.r_deg / 0.1), 0.9); // left as soon as it could
+    }
+  }
+}
+
+// A covariance that never shrinks to the tolerance (noise-free frames, but a filter that forgets as fast as it
+// learns: a random walk of 0.1 mm and 0.1 mrad per frame) ends the dwell at dwell_max, in a stage of its own, the
+// camera held at the waypoint. (An odometry error cannot do it on the paper's trip back, which has no rotation: its
+// scale errors move the camera by pure translations, which the goal's image sees entirely; test_goal_prediction.)
+TEST(ReachTask, ACovarianceThatNeverShrinksEndsAtTheDwellLimit)
+{
+  hvs::ReachParams p;
+  p.process_noise_t = 1e-4;
+  p.process_noise_r = 1e-4;
+  p.dwell_max = 3000;
+  const Dwell d = dwellOf(p, 0.1, 5000);
+  EXPECT_EQ(d.stage, hvs::ReachStage::DwellLimit);
+  EXPECT_EQ(d.frames, 3000U);
+  EXPECT_GT(3.0 * std::max(d.predicted.t_mm / 1.0, d.predicted.r_deg / 0.1), 1.0);
+  EXPECT_LT(d.waypoint_mm, 0.5);
 }
 
 // The centroids in pixels and the same points in normalized coordinates give the same twists (to the rounding of
@@ -265,10 +356,25 @@ TEST(ReachTask, BadInputNamesTheValue)
             "hvs::ReachTask::setCameraParameters: px and py must be finite and > 0, u0 and v0 finite, got px -800, py "
             "800, u0 320, v0 240");
   hvs::ReachParams bad;
-  bad.dwell = 10;
+  bad.dwell_min = 10;
   bad.process_noise_r = -1.0;
   EXPECT_EQ(exceptionMessage([&] { t.setParams(bad); }),
             "hvs::ReachTask::setParams: process_noise_r must be a finite number >= 0, got -1");
+  bad = {};
+  bad.dwell_max = 5;
+  EXPECT_EQ(exceptionMessage([&] { t.setParams(bad); }),
+            "hvs::ReachTask::setParams: dwell_max must be >= dwell_min, got 5 < 25");
+  bad = {};
+  bad.sigmas = 0.0;
+  EXPECT_EQ(exceptionMessage([&] { t.setParams(bad); }),
+            "hvs::ReachTask::setParams: sigmas must be finite and > 0, got 0");
+  bad = {};
+  bad.goal_frames = 0;
+  EXPECT_EQ(exceptionMessage([&] { t.setParams(bad); }), "hvs::ReachTask::setParams: goal_frames must be >= 1, got 0");
+  bad = {};
+  bad.odometry_error = NAN;
+  EXPECT_EQ(exceptionMessage([&] { t.setParams(bad); }),
+            "hvs::ReachTask::setParams: odometry_error must be a finite number >= 0, got nan");
 
   // computeControlLaw before the target, the camera or the goal.
   const std::vector<vpImagePoint> cogs(3, vpImagePoint(240, 320));

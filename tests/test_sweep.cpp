@@ -455,9 +455,10 @@ TEST(SweepStatus, CConvergesToAGenericGoal)
 
 TEST(Sweep, SummaryCountsAndRates)
 {
-  std::vector<hvs::SweepRow> rows(6);
+  std::vector<hvs::SweepRow> rows(7);
   const hvs::RunStatus st[] = {hvs::RunStatus::Converged, hvs::RunStatus::Converged, hvs::RunStatus::WrongPose,
-                               hvs::RunStatus::Diverged,  hvs::RunStatus::Converged, hvs::RunStatus::LostTracking};
+                               hvs::RunStatus::Diverged,  hvs::RunStatus::Converged, hvs::RunStatus::LostTracking,
+                               hvs::RunStatus::DwellLimit};
   for (std::size_t i = 0; i < rows.size(); ++i) {
     rows[i].run = i;
     rows[i].law = i < 4 ? "C" : "D";
@@ -469,12 +470,12 @@ TEST(Sweep, SummaryCountsAndRates)
   }
   const std::string sum = hvs::sweepSummaryCsv(rows);
   const hvs::Interval ci = hvs::wilsonInterval(2, 4), im = hvs::wilsonInterval(3, 4);
-  const std::string c_row = "C,0,2,1,4,2,0,1,1,0,0,0.5," + hvs::formatNumber(ci.lo) + "," + hvs::formatNumber(ci.hi) +
+  const std::string c_row = "C,0,2,1,4,2,0,1,1,0,0,0,0.5," + hvs::formatNumber(ci.lo) + "," + hvs::formatNumber(ci.hi) +
                             ",0.75," + hvs::formatNumber(im.lo) + "," + hvs::formatNumber(im.hi) +
                             ",2.5,3.7,0.25,0.37\n";
   EXPECT_NE(sum.find("\n" + c_row), std::string::npos) << sum;
-  // D: one run converged, one lost a dot (the lost-tracking column, issue 22).
-  EXPECT_NE(sum.find("\nD,0,2,1,2,1,0,0,0,0,1,0.5,"), std::string::npos) << sum;
+  // D: one run converged, one lost a dot (the lost-tracking column, issue 22), one dwelt its longest (issue 21).
+  EXPECT_NE(sum.find("\nD,0,2,1,3,1,0,0,0,0,1,1,"), std::string::npos) << sum;
 }
 
 TEST(Sweep, MergeChecksTheNumberOfPartsGiven)

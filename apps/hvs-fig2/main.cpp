@@ -169,7 +169,7 @@ int main(int argc, char **argv)
       const auto controller = hvs::makeController(laws[i], sc);
       hvs::AtomicFile file(dir + laws[i] + ".csv");
       std::ofstream csv(file.tempPath(), std::ios::binary | std::ios::trunc);
-      csv << hvs::csvHeader(sc) << '\n';
+      csv << hvs::csvHeader(sc, controller->predicts()) << '\n';
       sums[i] = hvs::runServo(sc, *controller, {}, [&](const hvs::IterationRow &row) {
         hvs_apps::throwIfInterrupted();
         csv << hvs::csvRow(row) << '\n';
@@ -223,7 +223,8 @@ int main(int argc, char **argv)
       }
       hvs::writeFileAtomically(dir + "seeds.csv", rows.str());
       const std::string table =
-          hvs_apps::seedSummaryCsv(groups, sc.noise.sigma_px, sc.measurement == hvs::MeasurementMode::Image);
+          hvs_apps::seedSummaryCsv(groups, sc.noise.sigma_px, sc.measurement == hvs::MeasurementMode::Image,
+                                   std::find(laws.begin(), laws.end(), "Reach") != laws.end());
       hvs::writeFileAtomically(dir + "seeds-summary.csv", table);
       std::cout << "\n" << table << std::flush;
     }

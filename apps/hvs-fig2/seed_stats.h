@@ -20,16 +20,18 @@ struct SeedGroup {
 using hvs::percentile; // R's type 7, in the library (halleyvs/sweep.h) with the sweep's other statistics
 
 // One row per group: median, 10th and 90th percentiles of the final errors and of the peaks, the fraction
-// of iterations at rank 6, and the count of each status; with lost_tracking (image measurement), a last column
-// counts the runs that lost a dot (kept out of the Gaussian tables, which stay as they were).
-inline std::string seedSummaryCsv(const std::vector<SeedGroup> &groups, double sigma_px, bool lost_tracking = false)
+// of iterations at rank 6, and the count of each status; with lost_tracking (image measurement), a column counts
+// the runs that lost a dot, and with dwell_limit (Reach among the laws) a last one those that dwelt their longest
+// (kept out of the other tables, which stay as they were).
+inline std::string seedSummaryCsv(const std::vector<SeedGroup> &groups, double sigma_px, bool lost_tracking = false,
+                                  bool dwell_limit = false)
 {
   std::ostringstream os;
   os << "law,depth,sigma_px,runs";
   for (const char *m : {"t_err_mm", "r_err_deg", "e_px", "rank6_fraction", "peak_v_mps", "peak_w_dps"})
     os << ',' << m << "_median," << m << "_p10," << m << "_p90";
   os << ",converged,local-minimum,wrong-pose,diverged,max-iterations" << (lost_tracking ? ",lost-tracking" : "")
-     << '\n';
+     << (dwell_limit ? ",dwell-limit" : "") << '\n';
   for (const auto &g : groups) {
     os << g.law << ',' << g.depth << ',' << hvs::formatNumber(sigma_px) << ',' << g.runs.size();
     auto stat = [&](auto get) {
@@ -47,9 +49,8 @@ inline std::string seedSummaryCsv(const std::vector<SeedGroup> &groups, double s
     });
     stat([](const hvs::RunSummary &r) { return r.peak_v_mps; });
     stat([](const hvs::RunSummary &r) { return r.peak_w_dps; });
-    for (auto s : {hvs::RunStatus::Converged, hvs::RunStatus::LocalMinimum, hvs::RunStatus::WrongPose,
-                   hvs::RunStatus::Diverged, hvs::RunStatus::MaxIterations, hvs::RunStatus::LostTracking})
-      if (s != hvs::RunStatus::LostTracking || lost_tracking)
+    for (auto s : hvs::kRunStatuses)
+      if ((s != hvs::RunStatus::LostTracking || lost_tracking) && (s != hvs::RunStatus::DwellLimit || dwell_limit))
         os << ','
            << std::count_if(g.runs.begin(), g.runs.end(), [&](const hvs::RunSummary &r) { return r.status == s; });
     os << '\n';

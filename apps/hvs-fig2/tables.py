@@ -10,17 +10,20 @@ import sys
 def seeds(path):
     rows = list(csv.DictReader(open(path, newline="")))
     lost = bool(rows) and "lost-tracking" in rows[0]  # image measurement: one more status
+    dwell = bool(rows) and "dwell-limit" in rows[0]  # Reach among the laws: one more status
     print("| law | depth | t_err (mm) | r_err (deg) | rank-6 fraction | peak rot. speed (deg/s) "
-          "| conv / loc-min / wrong-pose / div / max-it%s |" % (" / lost" if lost else ""))
+          "| conv / loc-min / wrong-pose / div / max-it%s%s |" % (" / lost" if lost else "",
+                                                                   " / dwell-limit" if dwell else ""))
     print("|---|---|---|---|---|---|---|")
     for r in rows:
         def f(k):
             return float(r[k])
-        print("| %s | %s | %.2f [%.2f, %.2f] | %.3f [%.3f, %.3f] | %.2f | %.1f [%.1f, %.1f] | %s / %s / %s / %s / %s%s |" % (
+        print("| %s | %s | %.2f [%.2f, %.2f] | %.3f [%.3f, %.3f] | %.2f | %.1f [%.1f, %.1f] | %s / %s / %s / %s / %s%s%s |" % (
             r["law"], r["depth"], f("t_err_mm_median"), f("t_err_mm_p10"), f("t_err_mm_p90"),
             f("r_err_deg_median"), f("r_err_deg_p10"), f("r_err_deg_p90"), f("rank6_fraction_median"),
             f("peak_w_dps_median"), f("peak_w_dps_p10"), f("peak_w_dps_p90"), r["converged"], r["local-minimum"],
-            r["wrong-pose"], r["diverged"], r["max-iterations"], (" / " + r["lost-tracking"]) if lost else ""))
+            r["wrong-pose"], r["diverged"], r["max-iterations"], (" / " + r["lost-tracking"]) if lost else "",
+            (" / " + r["dwell-limit"]) if dwell else ""))
 
 
 def noise(path):

@@ -11,6 +11,7 @@
 
 #include <halleyvs/exception.h>
 #include <halleyvs/simulation/controllers.h>
+#include <halleyvs/simulation/reach.h>
 #include <halleyvs/simulation/simulation.h>
 
 #include "../common/interrupt.h"
@@ -36,7 +37,7 @@ int main(int argc, char **argv)
         throw hvs::Exception(vpException::ioError, output + ": is a folder, not a file");
       file = std::make_unique<hvs::AtomicFile>(output);
       csv.open(file->tempPath(), std::ios::binary | std::ios::trunc);
-      csv << hvs::csvHeader(sc) << '\n';
+      csv << hvs::csvHeader(sc, law->predicts()) << '\n';
     }
     const auto t0 = std::chrono::steady_clock::now();
     auto last = t0;
@@ -84,6 +85,20 @@ int main(int argc, char **argv)
       std::cout << "final: t_err " << m.t_err_mm << " mm, r_err " << m.r_err_deg << " deg, |e| " << m.e_norm << " ("
                 << m.e_px << " px RMS); rank 6 at " << m.rank6_iterations << " iterations; peak |v| " << m.peak_v_mps
                 << " m/s, |w| " << m.peak_w_dps << " deg/s; max depth error " << m.max_depth_err_mm << " mm\n";
+    if (const auto *reach = dynamic_cast<const hvs::ReachController *>(law); reach && m.iterations > 0) {
+      const hvs::ReachTask &task = reach->task();
+      std::cout << "reach: stage " << hvs::toString(task.getStage()) << ", dwelt " << task.getDwellFrames()
+                << " frames; time to goal ";
+      if (m.time_to_goal_s < 0.0)
+        std::cout << "- (not within the tolerances at the end)";
+      else
+        std::cout << m.time_to_goal_s << " s";
+      if (task.hasPoseEstimate()) {
+        const hvs::PoseSigma s = task.getPredictedError();
+        std::cout << "; predicted 1 sigma " << s.t_mm << " mm, " << s.r_deg << " deg";
+      }
+      std::cout << "\n";
+    }
     if (!output.empty())
       std::cout << "wrote " << output << "\n";
   } catch (const hvs_apps::Interrupted &e) {

@@ -5,7 +5,8 @@ exponential map, numpy), projects the three points and adds its own Gaussian noi
 
     PYTHONPATH=build/python /usr/bin/python3 apps/python/reach_loop.py [--seed S] [--noise-px 0.1] [--iterations N]
 
-prints the frame at which each stage starts and the final pose error.
+prints the frame at which each stage starts and the final pose error. The loop ends when the task reports the goal
+reached (its covariance within the tolerance), or stops at its dwell limit, or after N frames (default 40000).
 """
 import argparse
 
@@ -16,7 +17,7 @@ import halleyvs
 parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 parser.add_argument("--seed", type=int, default=1)
 parser.add_argument("--noise-px", type=float, default=0.1)
-parser.add_argument("--iterations", type=int, default=1500)
+parser.add_argument("--iterations", type=int, default=40000)
 args = parser.parse_args()
 
 sc = halleyvs.paper_scenario()  # the scene: three points, the singular goal cdMo, the initial pose p_i, the camera
@@ -41,15 +42,18 @@ def exp_se3(v, t):
 
 
 rng = np.random.default_rng(args.seed)
-cMo, stage = sc.initial_pose.matrix(), None
+cMo, stage, frames = sc.initial_pose.matrix(), None, 0
 for k in range(args.iterations):
     Q = points @ cMo[:3, :3].T + cMo[:3, 3]  # the points in the camera frame
     cogs = np.column_stack([cam.u0 + cam.px * Q[:, 0] / Q[:, 2], cam.v0 + cam.py * Q[:, 1] / Q[:, 2]])
     v = task.compute_control_law(cogs + rng.normal(0.0, args.noise_px, cogs.shape))
+    frames = k + 1
     if task.stage != stage:
         stage = task.stage
         print(f"frame {k}: {stage}")
+    if stage in ("reached", "dwell-limit"):
+        break
     cMo = np.linalg.inv(exp_se3(v, dt)) @ cMo  # the robot moves the camera by exp(v dt)
 cdMc = sc.desired_pose.matrix() @ np.linalg.inv(cMo)
 angle = np.degrees(np.arccos(np.clip((np.trace(cdMc[:3, :3]) - 1) / 2, -1, 1)))
-print(f"after {args.iterations} frames: {1000 * np.linalg.norm(cdMc[:3, 3]):.3f} mm and {angle:.4f} deg from the goal")
+print(f"after {frames} frames: {1000 * np.linalg.norm(cdMc[:3, 3]):.3f} mm and {angle:.4f} deg from the goal")

@@ -5,7 +5,8 @@
 //   --robot viper850  vpSimulatorViper850(false), headless: the model of a real 6-dof arm, with its joints and their
 //                     limits, driven through the same setVelocity(vpRobot::CAMERA_FRAME, v) as the real one; its
 //                     thread integrates the joints in real time, so the loop is paced by vpTime::wait.
-// Options: --iterations N (default 1500, 0.04 s each), --robot camera|viper850. Prints the stage changes, the final
+// Options: --iterations N (at most, default 5000, 0.04 s each), --robot camera|viper850. The loop ends when the task
+// reports the goal reached (or stops at its dwell limit), and the robot stops. Prints the stage changes, the final
 // pose error against the project's tolerance (1 mm, 0.1 deg) and, for the arm, each joint's excursion against its
 // limits. Exits 1 if a dot is lost or the arm cannot reach the initial pose. Writes nothing.
 #include <algorithm>
@@ -132,10 +133,10 @@ private:
 
 int main(int argc, char **argv)
 {
-  unsigned int iterations = 1500;
+  unsigned int iterations = 5000;
   std::string robot_name = "camera";
   CLI::App app{"Reach the paper's singular goal with hvs::ReachTask, rendered frames, vpDot2 and a vpRobot"};
-  app.add_option("--iterations", iterations, "number of iterations (0.04 s each)")->check(CLI::PositiveNumber);
+  app.add_option("--iterations", iterations, "largest number of iterations (0.04 s each)")->check(CLI::PositiveNumber);
   app.add_option("--robot", robot_name, "camera (vpSimulatorCamera) or viper850 (vpSimulatorViper850, headless)")
       ->check(CLI::IsMember({"camera", "viper850"}));
   CLI11_PARSE(app, argc, argv);
@@ -192,6 +193,7 @@ int main(int argc, char **argv)
 
     std::vector<vpImagePoint> cogs(points.size());
     hvs::ReachStage stage = task.getStage();
+    unsigned int done = 0;
     for (unsigned int it = 0; it < iterations; ++it) {
       render(robot->cMo());
       for (std::size_t i = 0; i < dots.size(); ++i) {
@@ -199,19 +201,24 @@ int main(int argc, char **argv)
         cogs[i] = dots[i].getCog();
       }
       const vpColVector v = task.computeControlLaw(cogs);
-      robot->setVelocity(v);
-      robot->endIteration();
+      done = it + 1;
       if (task.getStage() != stage) {
         stage = task.getStage();
         std::cout << "iteration " << it << ": " << hvs::toString(stage) << std::endl;
       }
+      if (stage == hvs::ReachStage::Reached || stage == hvs::ReachStage::DwellLimit) {
+        robot->setVelocity(vpColVector(6, 0.0)); // the task is done: the robot stops
+        break;
+      }
+      robot->setVelocity(v);
+      robot->endIteration();
     }
 
     const vpHomogeneousMatrix cdMc = cdMo * robot->cMo().inverse();
     const vpColVector e = vpExponentialMap::inverse(cdMc, 1.0);
     const double t_mm = 1e3 * cdMc.getTranslationVector().frobeniusNorm();
     const double r_deg = vpMath::deg(std::sqrt(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]));
-    std::cout << "robot " << robot_name << " after " << iterations << " iterations (" << hvs::toString(stage)
+    std::cout << "robot " << robot_name << " after " << done << " iterations (" << hvs::toString(stage)
               << "): translation error = " << t_mm << " mm, rotation error = " << r_deg
               << " deg: " << (t_mm <= 1.0 && r_deg <= 0.1 ? "converged" : "not converged")
               << " (tolerance 1 mm and 0.1 deg)" << std::endl;

@@ -9,6 +9,7 @@ endfunction()
 
 halleyvs_add_study(bound_study)    # the Cramer-Rao bound at the goal (docs/reach.md)
 halleyvs_add_study(reach_study)    # Reach against the paper's laws over seeds and conditions (docs/reach.md)
+halleyvs_add_study(reach_noise_study) # Reach deciding from its covariance, per noise level: NEES, efficiency (docs/reach.md)
 halleyvs_add_study(waypoint_study) # the predicted tilt error of a waypoint, which chose Reach's (docs/reach.md)
 halleyvs_add_study(sstar_study)    # how precisely s* taught from N frames defines the goal (docs/teach-by-showing.md)
 halleyvs_add_study(pose_study)     # the pose estimators in closed loop (options in its header)

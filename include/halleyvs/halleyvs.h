@@ -12,6 +12,7 @@
 #include <halleyvs/exception.h>
 #include <halleyvs/feature_stack.h>
 #include <halleyvs/format_number.h>
+#include <halleyvs/goal_prediction.h>
 #include <halleyvs/information_bound.h>
 #include <halleyvs/laws.h>
 #include <halleyvs/numerical_features.h>

@@ -157,6 +157,13 @@ public:
    */
   vpHomogeneousMatrix update(const vpColVector &v_applied, double dt, const std::vector<std::array<double, 2>> &xy);
 
+  /**
+   * @brief Adds the variances q (m^2, rad^2, each finite and >= 0) to the diagonal of the covariance: an execution
+   *        error the caller models beyond the params' (e.g. ReachTask's constant odometry scale error). The next
+   *        update() carries it with the motion.
+   */
+  void addProcessNoise(const std::array<double, 6> &q);
+
   const vpHomogeneousMatrix &cMo() const { return cMo_; }           ///< current estimate (object to camera)
   vpMatrix covariance() const;                                      ///< 6 x 6 covariance of the error twist (m, rad)
   std::vector<double> depths() const;                               ///< estimated Z of each target point (m)

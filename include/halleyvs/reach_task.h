@@ -15,10 +15,16 @@
  *   1. ToWaypoint: to the waypoint, the desired pose cdMo with its optical centre moved parallel to the plane of the
  *      first three points by `waypoint_fraction` of the way to the axis of their danger cylinder (the line through
  *      their circumcentre along the plane's normal), then along the normal to `waypoint_depth` from the plane;
- *   2. Dwell: `dwell` frames there once the estimate is within `arrive_mm` (and arrive_mm / 10 deg) of it: every
- *      direction is observable at first order;
+ *   2. Dwell: there, once the estimate is within `arrive_mm` (and arrive_mm / 10 deg) of it, until the filter predicts
+ *      the goal well enough: `sigmas` times the predicted sigma at the goal within `tolerance_mm` and `tolerance_deg`
+ *      (goal_prediction.h: the covariance carried to the goal, the trip's odometry error `odometry_error`, and the
+ *      image of `goal_frames` frames at the goal), after at least `dwell_min` frames. Every direction is observable at
+ * first order there, so the predicted variance shrinks as 1 / frames. After `dwell_max` frames without it the task
+ * stops there: stage DwellLimit, the camera held at the waypoint, since going on would not reach the tolerance;
  *   3. ToGoal: to cdMo, where the filter keeps along the null twist what it learnt at the waypoint, carried by the
- *      commanded twists, and the image corrects the other five.
+ *      commanded twists, and the image corrects the other five;
+ *   4. Reached: once, for `hold` frames in a row, the estimate is within a tenth of the tolerance of cdMo and
+ *      `sigmas` times the filter's own sigma within the tolerance. The task keeps holding the goal.
  *
  * Each stage is pose-based (the equation of the task):
  *
@@ -49,6 +55,8 @@
 #include <visp3/core/vpPoint.h>
 #include <visp3/visual_features/vpFeaturePoint.h>
 
+#include <halleyvs/goal_prediction.h>
+
 namespace hvs {
 
 class ThreePointPoseEstimator;
@@ -57,12 +65,23 @@ class ThreePointPoseEstimator;
 struct ReachParams {
   double lambda = 1.0;                  ///< gain of each pose-based stage (1/s), > 0
   double waypoint_fraction = 2.0 / 3.0; ///< 1: the optical centre over the circumcentre; 0 with depth 0: none
-  double waypoint_depth = 0.3;   ///< distance of the waypoint's optical centre to the target plane (m); 0: the goal's
-  unsigned int rest_frames = 25; ///< frames at rest at the start (>= 1): the filter starts from their mean
-  unsigned int dwell = 500;      ///< frames at the waypoint once reached
-  double arrive_mm = 0.5;        ///< the waypoint is reached when the estimate is within this (mm, and deg / 10)
-  double max_speed = 0.03;       ///< largest translation speed commanded (m/s), > 0
-  double max_rot_deg = 2.0;      ///< largest rotation speed commanded (deg/s), > 0
+  double waypoint_depth = 0.3;    ///< distance of the waypoint's optical centre to the target plane (m); 0: the goal's
+  unsigned int rest_frames = 25;  ///< frames at rest at the start (>= 1): the filter starts from their mean
+  double arrive_mm = 0.5;         ///< the waypoint is reached when the estimate is within this (mm, and deg / 10), > 0
+  double tolerance_mm = 1.0;      ///< the goal's translation tolerance (mm), > 0
+  double tolerance_deg = 0.1;     ///< the goal's rotation tolerance (deg), > 0
+  double sigmas = 3.0;            ///< the margin: sigmas times the predicted sigma within the tolerance, > 0
+  unsigned int dwell_min = 25;    ///< frames at the waypoint at least, once reached
+  unsigned int dwell_max = 25000; ///< frames at the waypoint at most (1000 s at 25 Hz), >= dwell_min
+  /// Frames at the goal the prediction counts on (>= 1): the final stage averages them for the five directions the
+  /// goal's image sees (at 0.5 px, 50 frames would leave 0.4 mm of depth, 500 leave 0.1 mm).
+  unsigned int goal_frames = 500;
+  unsigned int hold = 50; ///< frames in a row the final stage's rule must hold (>= 1)
+  /// The robot's odometry error the prediction assumes: 1 sigma of a constant relative error of each component
+  /// of the commanded motion (0.005: 0.5 %), finite and >= 0.
+  double odometry_error = 0.005;
+  double max_speed = 0.03;  ///< largest translation speed commanded (m/s), > 0
+  double max_rot_deg = 2.0; ///< largest rotation speed commanded (deg/s), > 0
   // The filter's random walk per step (see pose_estimator.h). The robot does not move when it is not commanded to,
   // so these are far below the loop's PoseFilterDepth (1e-5 m, 5e-5 rad): at rest the filter keeps averaging frames
   // instead of forgetting them.
@@ -76,10 +95,12 @@ enum class ReachStage {
   Rest = 0,       ///< collecting the first frames at rest
   ToWaypoint = 1, ///< on the way to the waypoint
   Dwell = 2,      ///< at the waypoint
-  ToGoal = 3      ///< on the way to the goal, and holding it
+  ToGoal = 3,     ///< on the way to the goal, and holding it until the rule of Reached holds
+  Reached = 4,    ///< the goal reached by the task's rule (the file comment); it keeps holding it
+  DwellLimit = 5  ///< the dwell reached dwell_max before the prediction did: the camera is held at the waypoint
 };
 
-/// "rest", "to-waypoint", "dwell" or "to-goal".
+/// "rest", "to-waypoint", "dwell", "to-goal", "reached" or "dwell-limit".
 std::string toString(ReachStage stage);
 
 /**
@@ -102,8 +123,9 @@ public:
   ReachTask(const ReachTask &) = delete;
   ReachTask &operator=(const ReachTask &) = delete;
 
-  /// Precondition: lambda, max_speed, max_rot_deg, arrive_mm finite and > 0; rest_frames >= 1; waypoint_fraction
-  /// finite; waypoint_depth finite and >= 0; process noises finite and >= 0.
+  /// Precondition: lambda, max_speed, max_rot_deg, arrive_mm, tolerance_mm, tolerance_deg, sigmas finite and > 0;
+  /// rest_frames, goal_frames, hold >= 1; dwell_max >= dwell_min; waypoint_fraction finite; waypoint_depth,
+  /// odometry_error and the process noises finite and >= 0.
   void setParams(const ReachParams &params);
   const ReachParams &getParams() const { return p_; } ///< the parameters in use
 
@@ -147,6 +169,14 @@ public:
   vpMatrix getPoseCovariance() const;
   /// The estimated depth Z of each target point (m). Throws as getPoseEstimate().
   std::vector<double> getDepths() const;
+  /**
+   * @brief The predicted one sigma of the error at the goal (goal_prediction.h), after the last frame: until the
+   *        camera leaves for the goal, of the filter's covariance carried there, the trip's odometry and
+   *        `goal_frames` frames at the goal (the dwell's rule); from ToGoal on, of the filter's own covariance. Throws
+   * as getPoseEstimate().
+   */
+  PoseSigma getPredictedError() const;
+  unsigned int getDwellFrames() const { return dwelt_; } ///< frames dwelt at the waypoint so far
   /// The waypoint cMo (the goal when waypoint_fraction and waypoint_depth are 0). Precondition: target and goal set.
   vpHomogeneousMatrix getWaypoint() const;
   /// The goal cdMo given to setDesiredPose(). Precondition: set.
@@ -154,6 +184,7 @@ public:
 
 private:
   vpColVector step();
+  PoseSigma predictAtGoal() const; // goal_prediction.h from the filter's estimate and covariance
   void requireNotStarted(const char *who) const;
   void requireEstimate(const char *who) const;
 
@@ -169,7 +200,9 @@ private:
   std::unique_ptr<ThreePointPoseEstimator> filter_;
   vpHomogeneousMatrix cwMo_;
   vpColVector v_prev_;
-  unsigned int frames_ = 0, dwelt_ = 0;
+  unsigned int frames_ = 0, dwelt_ = 0, held_ = 0;
+  PoseSigma predicted_;
+  std::array<double, 6> trip_{}; // the motion commanded since the stage began (m, rad), each component
   ReachStage stage_ = ReachStage::Rest, stage_after_rest_ = ReachStage::ToWaypoint;
   std::vector<std::array<double, 2>> xy_;
   std::vector<std::vector<std::array<double, 2>>> rest_;

@@ -25,6 +25,7 @@ add_library(halleyvs_core
   pose/pose_estimator.cpp
   pose/information_bound.cpp
   pose/teach_by_showing.cpp
+  pose/goal_prediction.cpp
   tasks/reach_task.cpp
   tasks/servo.cpp
 )

@@ -28,9 +28,20 @@ void bindReachTask(py::module_ &m)
                      "distance of the waypoint's optical centre to the target plane (m); 0: the goal's")
       .def_readwrite("rest_frames", &hvs::ReachParams::rest_frames,
                      "frames at rest at the start (>= 1): the filter starts from their mean")
-      .def_readwrite("dwell", &hvs::ReachParams::dwell, "frames at the waypoint once reached")
       .def_readwrite("arrive_mm", &hvs::ReachParams::arrive_mm,
-                     "the waypoint is reached when the estimate is within this (mm, and deg / 10)")
+                     "the waypoint is reached when the estimate is within this (mm, and deg / 10), > 0")
+      .def_readwrite("tolerance_mm", &hvs::ReachParams::tolerance_mm, "the goal's translation tolerance (mm), > 0")
+      .def_readwrite("tolerance_deg", &hvs::ReachParams::tolerance_deg, "the goal's rotation tolerance (deg), > 0")
+      .def_readwrite("sigmas", &hvs::ReachParams::sigmas,
+                     "the margin: sigmas times the predicted sigma within the tolerance, > 0")
+      .def_readwrite("dwell_min", &hvs::ReachParams::dwell_min, "frames at the waypoint at least, once reached")
+      .def_readwrite("dwell_max", &hvs::ReachParams::dwell_max, "frames at the waypoint at most, >= dwell_min")
+      .def_readwrite("goal_frames", &hvs::ReachParams::goal_frames,
+                     "frames at the goal the prediction counts on (>= 1), for the directions the goal's image sees")
+      .def_readwrite("hold", &hvs::ReachParams::hold, "frames in a row the final stage's rule must hold (>= 1)")
+      .def_readwrite("odometry_error", &hvs::ReachParams::odometry_error,
+                     "the robot's odometry error the prediction assumes: 1 sigma of a constant relative error of\n"
+                     "each component of the commanded motion, >= 0")
       .def_readwrite("max_speed", &hvs::ReachParams::max_speed, "largest translation speed commanded (m/s), > 0")
       .def_readwrite("max_rot_deg", &hvs::ReachParams::max_rot_deg, "largest rotation speed commanded (deg/s), > 0")
       .def_readwrite("process_noise_t", &hvs::ReachParams::process_noise_t,
@@ -48,15 +59,18 @@ once (set_target, set_camera_parameters, set_image_noise, set_sampling_time, set
 call compute_control_law(cogs) once per frame and send the twist to the robot.
 
 Stages: rest (frames at rest, the filter starts from their mean), to-waypoint (a pose where the
-image sees every direction), dwell, to-goal. Each stage is pose-based, v = lambda log(cMo_est cgMo^-1),
+image sees every direction), dwell (until the covariance predicts the goal within the tolerance, or
+dwell-limit after dwell_max frames), to-goal, reached (held within the tolerance). Each stage is pose-based, v = lambda log(cMo_est cgMo^-1),
 scaled within the task's speed caps. It reads the target model, the camera, the image noise, the
 sampling time, the goal, the measured points and its own commanded twists; never the true pose.
 The setters raise once the run is under way, until reset(). Bad input raises ValueError naming it.)doc")
       .def(py::init<>(), "With the default ReachParams, noise 0.1 px and sampling time 0.04 s.")
       .def(py::init<const hvs::ReachParams &>(), py::arg("params"), "With `params` (validated as set_params()).")
       .def("set_params", &hvs::ReachTask::setParams, py::arg("params"),
-           "Precondition: lambda_, max_speed, max_rot_deg, arrive_mm finite and > 0; rest_frames >= 1; "
-           "waypoint_fraction\nfinite; waypoint_depth finite and >= 0; process noises finite and >= 0.")
+           "Precondition: lambda_, max_speed, max_rot_deg, arrive_mm, tolerance_mm, tolerance_deg, sigmas finite and\n"
+           "> 0; rest_frames, goal_frames, hold >= 1; dwell_max >= dwell_min; waypoint_fraction finite; "
+           "waypoint_depth,\n"
+           "odometry_error and the process noises finite and >= 0.")
       .def_property_readonly("params", &hvs::ReachTask::getParams, "The parameters in use.")
       .def(
           "set_target",
@@ -124,7 +138,16 @@ The setters raise once the run is under way, until reset(). Bad input raises Val
           "compute_control_law() from the points in normalized coordinates, an (N, 2) array of (x, y) (x = X/Z).")
       .def_property_readonly(
           "stage", [](const hvs::ReachTask &self) { return hvs::toString(self.getStage()); },
-          "The stage after the last frame: 'rest', 'to-waypoint', 'dwell' or 'to-goal'.")
+          "The stage after the last frame: 'rest', 'to-waypoint', 'dwell', 'to-goal', 'reached' or 'dwell-limit'.")
+      .def_property_readonly(
+          "predicted_error",
+          [](const hvs::ReachTask &self) {
+            const hvs::PoseSigma s = self.getPredictedError();
+            return py::make_tuple(s.t_mm, s.r_deg);
+          },
+          "The predicted 1 sigma of the error at the goal, (t_mm, r_deg): until to-goal, of the covariance carried\n"
+          "to the goal (the dwell's rule); from to-goal on, of the filter's own. Raises as pose_estimate.")
+      .def_property_readonly("dwell_frames", &hvs::ReachTask::getDwellFrames, "Frames dwelt at the waypoint so far.")
       .def_property_readonly("frames", &hvs::ReachTask::getFrames, "Frames processed since the start (or reset()).")
       .def_property_readonly("has_pose_estimate", &hvs::ReachTask::hasPoseEstimate,
                              "Whether the filter has started (after the rest frames).")

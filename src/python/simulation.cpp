@@ -126,7 +126,7 @@ ServoResult runServo(const hvs::Scenario &scenario, const std::string &law, cons
 {
   const hvs::Scenario sc = withOverrides(scenario, o);
   std::unique_ptr<hvs::Controller> controller = hvs::makeController(law, sc);
-  const std::vector<std::string> names = splitCommas(hvs::csvHeader(sc));
+  const std::vector<std::string> names = splitCommas(hvs::csvHeader(sc, controller->predicts()));
   const std::size_t cols = names.size(), cap = sc.servo.iterations;
   auto buffer = std::make_unique<std::vector<double>>(cols * cap); // column j at [j * cap, (j + 1) * cap)
   std::vector<double> &b = *buffer;
@@ -353,8 +353,11 @@ and by every run (ValueError naming the key and the value).)doc")
            "Checks every field; raises ValueError naming the key and the bad value.")
       .def("to_json", &hvs::scenarioToJson, "The scenario as JSON text with every key (what load_scenario() reads).")
       .def(
-          "csv_header", [](const hvs::Scenario &s) { return splitCommas(hvs::csvHeader(s)); },
-          "The names of the per-iteration columns (hvs-servo's CSV header, hvs::csvHeader()).");
+          "csv_header",
+          [](const hvs::Scenario &s, bool predictions) { return splitCommas(hvs::csvHeader(s, predictions)); },
+          py::arg("predictions") = false,
+          "The names of the per-iteration columns (hvs-servo's CSV header, hvs::csvHeader()); with predictions\n"
+          "(Reach and PBVS) the last two are pred_t_mm and pred_r_deg.");
 
   m.def(
       "paper_scenario", [] { return hvs::Scenario{}; },
@@ -369,9 +372,11 @@ and by every run (ValueError naming the key and the value).)doc")
   py::class_<hvs::RunSummary>(m, "RunSummary", "How a run went (hvs::RunSummary).")
       .def_property_readonly(
           "status", [](const hvs::RunSummary &s) { return hvs::toString(s.status); },
-          "converged, local-minimum, wrong-pose, diverged, max-iterations or lost-tracking")
+          "converged, local-minimum, wrong-pose, diverged, max-iterations, lost-tracking or dwell-limit")
       .def_readonly("reason", &hvs::RunSummary::reason, "one line: why diverged / stopped (empty if max-iterations)")
       .def_readonly("iterations", &hvs::RunSummary::iterations, "rows delivered")
+      .def_readonly("time_to_goal_s", &hvs::RunSummary::time_to_goal_s,
+                    "time of the first row from which the pose tolerances held to the end (s); < 0 if not within")
       .def_readonly("t_err_mm", &hvs::RunSummary::t_err_mm, "final translation error (mm)")
       .def_readonly("r_err_deg", &hvs::RunSummary::r_err_deg, "final rotation error (deg)")
       .def_readonly("e_norm", &hvs::RunSummary::e_norm, "final |e| (normalized units)")

@@ -173,6 +173,7 @@ RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions
     }
     // 5. Control.
     const LawResult res = controller.step(state);
+    recorder.notePrediction(controller.predictedError());
     bool finite = res.v.size() == 6;
     for (unsigned int k = 0; k < res.v.size() && finite; ++k)
       finite = std::isfinite(res.v[k]);
@@ -184,6 +185,10 @@ RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions
     const SaturatedTwist sent = robot.saturate(res.v);
     if (recorder.record(it, res, state, cMo, d, sent.saturated))
       break;
+    if (const std::optional<Stop> end = controller.finished()) {
+      recorder.finish(*end, it, cMo);
+      break;
+    }
     robot.apply(sent.v);
     v_sent = sent.v;
   }
@@ -197,7 +202,7 @@ RunSummary runServo(const Scenario &sc, const ControlLaw &law, const RunOptions 
 }
 
 // ---------------------------------------------------------------------------------------------------
-std::string csvHeader(const Scenario &sc)
+std::string csvHeader(const Scenario &sc, bool predictions)
 {
   const std::size_t n_features = featureCount(sc), n_points = depthCount(sc);
   std::string h = "iter,vx,vy,vz,wx,wy,wz";
@@ -213,6 +218,8 @@ std::string csvHeader(const Scenario &sc)
   h += ",saturated,e_norm,e_px";
   if (sc.measurement == MeasurementMode::Image && sc.target == TargetKind::Points)
     h += ",recoveries";
+  if (predictions)
+    h += ",pred_t_mm,pred_r_deg";
   return h;
 }
 
@@ -234,6 +241,8 @@ std::vector<double> csvValues(const IterationRow &r)
   out.push_back(r.e_px);
   if (r.recoveries)
     out.push_back(static_cast<double>(*r.recoveries));
+  if (r.predicted)
+    out.insert(out.end(), r.predicted->begin(), r.predicted->end());
   return out;
 }
 

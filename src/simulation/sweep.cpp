@@ -92,8 +92,7 @@ struct Grid {
 
 RunStatus statusFromString(const std::string &s, const std::string &where)
 {
-  for (auto st : {RunStatus::Converged, RunStatus::LocalMinimum, RunStatus::WrongPose, RunStatus::Diverged,
-                  RunStatus::MaxIterations, RunStatus::LostTracking})
+  for (auto st : kRunStatuses)
     if (toString(st) == s)
       return st;
   throw Exception(where + ": unknown status '" + excerpt(s) + "'");
@@ -653,7 +652,8 @@ std::string sweepSummaryCsv(const std::vector<SweepRow> &rows)
   }
   std::ostringstream os;
   os << "law,shell,radius_mm,angle_deg,runs,converged,local-minimum,wrong-pose,diverged,max-iterations,lost-tracking,"
-        "convergence_rate,rate_lo95,rate_hi95,image_rate,image_lo95,image_hi95,t_err_mm_median,t_err_mm_p90,"
+        "dwell-limit,convergence_rate,rate_lo95,rate_hi95,image_rate,image_lo95,image_hi95,t_err_mm_median,t_err_mm_"
+        "p90,"
         "r_err_deg_median,r_err_deg_p90\n";
   for (const auto &law : laws)
     for (const auto &[shell, sh] : shells) {
@@ -672,8 +672,7 @@ std::string sweepSummaryCsv(const std::vector<SweepRow> &rows)
       const std::size_t k_image = k + count[RunStatus::WrongPose];
       const Interval ci = wilsonInterval(k, n), ci_image = wilsonInterval(k_image, n);
       os << law << ',' << shell << ',' << formatNumber(sh.radius_mm) << ',' << formatNumber(sh.angle_deg) << ',' << n;
-      for (auto st : {RunStatus::Converged, RunStatus::LocalMinimum, RunStatus::WrongPose, RunStatus::Diverged,
-                      RunStatus::MaxIterations, RunStatus::LostTracking})
+      for (auto st : kRunStatuses)
         os << ',' << count[st];
       os << ',' << formatNumber(static_cast<double>(k) / static_cast<double>(n)) << ',' << formatNumber(ci.lo) << ','
          << formatNumber(ci.hi) << ',' << formatNumber(static_cast<double>(k_image) / static_cast<double>(n)) << ','

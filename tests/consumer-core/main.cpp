@@ -44,5 +44,5 @@ int main()
   const double r_deg = vpMath::deg(vpThetaUVector(cdMc.getRotationMatrix()).getTheta());
   std::cout << "ReachTask from halleyvs::core: " << hvs::toString(task.getStage()) << ", " << t_mm << " mm, " << r_deg
             << " deg from the goal" << std::endl;
-  return task.getStage() == hvs::ReachStage::ToGoal && t_mm < 1e-3 && r_deg < 1e-4 ? 0 : 1;
+  return task.getStage() == hvs::ReachStage::Reached && t_mm < 1e-3 && r_deg < 1e-4 ? 0 : 1;
 }

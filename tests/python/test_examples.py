@@ -33,8 +33,10 @@ def test_reach_loop_reaches_the_singular_goal():
     0.1 px noise on the centroids."""
     out = run_example("reach_loop.py", "--seed", "1")
     lines = out.splitlines()
-    assert [line.split(": ")[1] for line in lines[:-1]] == ["rest", "to-waypoint", "dwell", "to-goal"], lines
+    stages = ["rest", "to-waypoint", "dwell", "to-goal", "reached"]
+    assert [line.split(": ")[1] for line in lines[:-1]] == stages, lines
     last = lines[-1].split()
-    assert last[:3] == ["after", "1500", "frames:"], lines[-1]
+    assert last[0] == "after" and last[2] == "frames:", lines[-1]
+    assert int(lines[-2].split()[1].rstrip(":")) + 1 == int(last[1]), lines  # it stopped where the task reported it
     t_mm, r_deg = float(last[3]), float(last[6])
     assert t_mm < 1.0 and r_deg < 0.1, lines[-1]

@@ -26,25 +26,29 @@ def configured(sc, sigma_px):
 
 def test_a_python_loop_gives_the_simulations_twists():
     """Noise-free (the adapter then gives the task 0.01 px): the Python loop projects the points exactly and moves the
-    camera with its own exponential map, the simulation with ViSP's; 700 frames cover rest, the trip to the waypoint
-    and the dwell there."""
+    camera with its own exponential map, the simulation with ViSP's; the frames of rest, the trip to the waypoint and
+    the dwell there (short: the task takes the exact frames for 0.01 px) are compared. (On the way back to the singular
+    goal the filter's weak direction amplifies the two roundings 750 times more: 5.0e-10 of the largest component.)"""
     sc = halleyvs.paper_scenario()
     n = 700
     run = halleyvs.run_servo(sc, "Reach", noise_px=0.0, iterations=n)
     task = configured(sc, 0.01)
     cMo = sc.initial_pose.matrix()
     P = sc.target_points
-    twists, stages = [], set()
-    for _ in range(n):
+    twists, stages, back = [], set(), None
+    for k in range(n):
         Q = P @ cMo[:3, :3].T + cMo[:3, 3]
         v = task.compute_control_law_normalized(np.column_stack([Q[:, 0] / Q[:, 2], Q[:, 1] / Q[:, 2]]))
         twists.append(v)
         stages.add(task.stage)
+        if task.stage == "to-goal" and back is None:
+            back = k
         R, p = camera_motion(v, sc.servo.sampling_time)
         cMo = np.linalg.inv(pose(p, R)) @ cMo
-    assert stages == {"rest", "to-waypoint", "dwell"}, stages
+    assert {"rest", "to-waypoint", "dwell", "to-goal"} <= stages, stages
     sim = np.column_stack([run.rows[c] for c in ["vx", "vy", "vz", "wx", "wy", "wz"]])
-    twists = np.array(twists)
+    assert run.summary.status == "converged" and len(sim) < n  # the simulation ends where the task reports reached
+    twists, sim = np.array(twists)[:back], sim[:back]
     # Two implementations of the same motion (numpy's and ViSP's exponential map and projection) round differently:
     # the difference stays at the level of the rounding of the poses, amplified by the filter (6.6e-13 of the largest
     # component measured; the bound is 15 times that).

@@ -7,9 +7,12 @@
  */
 #pragma once
 
+#include <array>
+#include <optional>
 #include <string>
 
 #include <halleyvs/control_law.h>
+#include <halleyvs/simulation/run_status.h>
 
 namespace hvs {
 
@@ -24,6 +27,17 @@ public:
   virtual bool usesHessians() const = 0;
   /// The name the apps print ("C", "Ki", ...).
   virtual std::string name() const = 0;
+  /// Whether predictedError() gives a value (the CSV's pred_t_mm and pred_r_deg columns). Default: no.
+  virtual bool predicts() const { return false; }
+  /// After step(): the controller's predicted 1 sigma of its error at the goal, translation (mm) and rotation (deg),
+  /// NaN while it cannot tell yet; none when it does not predict (the default).
+  virtual std::optional<std::array<double, 2>> predictedError() const { return std::nullopt; }
+  /**
+   * @brief After step(): whether the controller ends the run here. None to go on (the default). A Stop with
+   *        status Converged means that the controller says the goal is reached: the loop ends the run and the truth
+   *        decides (converged if the tolerances held, wrong-pose otherwise). Any other status ends the run with it.
+   */
+  virtual std::optional<Stop> finished() const { return std::nullopt; }
 };
 
 /// A stateless law as a controller: step(state) = law.compute(state).

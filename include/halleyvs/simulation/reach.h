@@ -4,10 +4,14 @@
  *        loop, configured from a Scenario and fed, each iteration, with the sensor's measured points (ServoState::s).
  *
  * What the task reads from the scenario: the point target, the camera's intrinsics, the image noise (floored at
- * 0.01 px for the noise-free scenarios, since the filter needs a noise > 0), the sampling time, the desired pose and
+ * 0.01 px for the noise-free scenarios, since the filter needs a noise > 0), the sampling time, the desired pose,
  * the robot's saturation (so that the filter predicts with the twist the simulator executes). Never the true pose,
- * nor the applied twist. The waypoint must be servoable: every target point in front of the camera and inside the
- * scenario's image there (the core task checks the first only; it does not know the image size).
+ * nor the applied twist, nor the odometry error drawn for the run. (makeController() sets ReachParams::odometry_error
+ * to the scenario's robot.odometry.scale_error: the robot's specification, which the task's odometry model assumes.)
+ *
+ * The run ends when the task does: stage Reached ends it (the truth then says converged or wrong-pose), stage
+ * DwellLimit ends it `dwell-limit`. The waypoint must be servoable: every target point in front of the camera and
+ * inside the scenario's image there (the core task checks the first only; it does not know the image size).
  */
 #pragma once
 
@@ -30,9 +34,14 @@ public:
   LawResult step(const ServoState &state) override;
   bool usesHessians() const override { return false; }
   std::string name() const override { return name_; }
+  bool predicts() const override { return true; }
+  /// The task's getPredictedError() (NaN during the rest frames).
+  std::optional<std::array<double, 2>> predictedError() const override;
+  /// Reached: a Stop of status Converged; DwellLimit: `dwell-limit`; none otherwise.
+  std::optional<Stop> finished() const override;
   /// The waypoint pose cMo (the desired pose when waypoint_fraction and waypoint_depth are 0: no waypoint).
   const vpHomogeneousMatrix &waypoint() const { return cwMo_; }
-  /// The stage: 0 at rest, 1 to the waypoint, 2 dwelling, 3 to the goal (ReachStage).
+  /// The stage: 0 at rest, 1 to the waypoint, 2 dwelling, 3 to the goal, 4 reached, 5 dwell limit (ReachStage).
   int stage() const { return static_cast<int>(task_.getStage()); }
   /// The filter's estimate of cMo after the last step.
   vpHomogeneousMatrix estimate() const { return task_.getPoseEstimate(); }

@@ -26,6 +26,14 @@ public:
               const DepthEstimate &depths, bool saturated);
   /// The sensor's recoveries so far (Measurement::recoveries), for the next record() and the summary.
   void noteRecoveries(std::optional<unsigned int> recoveries);
+  /// The controller's prediction for the next record() (Controller::predictedError()).
+  void notePrediction(std::optional<std::array<double, 2>> predicted) { row_.predicted = predicted; }
+  /**
+   * @brief The controller ended the run after the row of iteration `it` (Controller::finished()). With a Stop of
+   *        status Converged, the run is converged if the pose tolerances held for the last `hold` rows, else
+   *        wrong-pose with the controller's reason and the true errors; any other status ends it as stop() does.
+   */
+  void finish(const Stop &stop, unsigned int it, const vpHomogeneousMatrix &cMo);
   /// Ends the run at iteration `it`, the camera at cMo, with `stop` (its reason gets " at iteration it"). When no
   /// row was recorded, the summary's pose errors are those of cMo (the simulator's truth), never a 0 nobody measured.
   void stop(const Stop &stop, unsigned int it, const vpHomogeneousMatrix &cMo);
@@ -44,6 +52,7 @@ private:
   RunSummary sum_;
   bool stopped_ = false;
   double e_px_initial_ = -1.0;
+  long long first_within_ = -1; // first row of the last stretch within the pose tolerances
 };
 
 } // namespace hvs

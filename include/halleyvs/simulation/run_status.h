@@ -25,11 +25,17 @@ enum class RunStatus {
   WrongPose,     ///< "wrong-pose": image error at the noise level, pose error above tolerance and no longer decreasing
   Diverged,      ///< "diverged": non-finite twist, a point behind the camera / out of the image, error blow-up
   MaxIterations, ///< "max-iterations": none of the above when the iterations ran out (still moving)
-  LostTracking   ///< "lost-tracking": the image sensor lost a dot (left the image, merged with another, vpDot2 threw)
+  LostTracking,  ///< "lost-tracking": the image sensor lost a dot (left the image, merged with another, vpDot2 threw)
+  DwellLimit     ///< "dwell-limit": Reach dwelt its longest at the waypoint before its filter predicted the goal
 };
 
-/// "converged", "local-minimum", "wrong-pose", "diverged", "max-iterations" or "lost-tracking".
+/// "converged", "local-minimum", "wrong-pose", "diverged", "max-iterations", "lost-tracking" or "dwell-limit".
 std::string toString(RunStatus status);
+
+/// Every status, in the order of the tables' columns.
+inline constexpr std::array<RunStatus, 7> kRunStatuses = {
+    RunStatus::Converged,     RunStatus::LocalMinimum, RunStatus::WrongPose, RunStatus::Diverged,
+    RunStatus::MaxIterations, RunStatus::LostTracking, RunStatus::DwellLimit};
 
 /// A part of the loop cannot go on: the run ends with `status`; `reason` is one line, without the iteration.
 struct Stop {
@@ -110,6 +116,9 @@ struct IterationRow {
   vpHomogeneousMatrix cMo; ///< the true pose at this iteration (for the path metrics; not a CSV column)
   /// Dots the image sensor re-detected so far (Measurement::recoveries); a CSV column in image mode only
   std::optional<unsigned int> recoveries;
+  /// The controller's predicted 1 sigma of its error at the goal (Controller::predictedError(), mm and deg; NaN
+  /// before its filter starts): the CSV columns pred_t_mm, pred_r_deg, for the controllers that predict only
+  std::optional<std::array<double, 2>> predicted;
 };
 
 /// How a run went.
@@ -127,6 +136,9 @@ struct RunSummary {
   double peak_w_dps = 0.0;                ///< max over rows of |(wx, wy, wz)| before saturation (deg/s)
   double max_depth_err_mm = 0.0;          ///< max over rows and points of |Z used - Z true| (mm)
   std::optional<unsigned int> recoveries; ///< dots re-detected by the image sensor (image mode), last row
+  /// Time of the first row from which the pose tolerances (StatusCriteria) held to the last row (s, from row 0);
+  /// < 0 when the last row is not within them
+  double time_to_goal_s = -1.0;
 };
 
 /// Options of one run that are not part of the scenario.

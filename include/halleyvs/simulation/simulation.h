@@ -111,10 +111,12 @@ vpImage<unsigned char> renderDots(const Scenario &scenario, const vpHomogeneousM
 
 /// Header of the per-iteration CSV: iter,vx..wz,e1..ek,rank,t_err_mm,r_err_deg,sv1..sv6,Z1..Zn,
 /// Zerr1..Zerrn (m),saturated,e_norm,e_px, for k = featureCount() and n = depthCount(); in image mode
-/// (measurement "image") a last column, recoveries (IterationRow::recoveries).
-std::string csvHeader(const Scenario &scenario);
+/// (measurement "image") then recoveries (IterationRow::recoveries); with `predictions` (a controller that
+/// predicts, Controller::predicts(): Reach, PBVS) last pred_t_mm,pred_r_deg (IterationRow::predicted).
+std::string csvHeader(const Scenario &scenario, bool predictions = false);
 /// The values of one row in the order of csvHeader(): what csvRow() formats and the Python module's run_servo()
-/// returns as columns (iter, rank, saturated and recoveries as whole numbers; recoveries when the row has it).
+/// returns as columns (iter, rank, saturated and recoveries as whole numbers; recoveries and the predictions when
+/// the row has them).
 std::vector<double> csvValues(const IterationRow &row);
 /// One row of that CSV (no trailing newline): formatNumber() of each of csvValues().
 std::string csvRow(const IterationRow &row);

@@ -16,6 +16,7 @@
 #include <visp3/core/vpTranslationVector.h>
 
 #include <halleyvs/exception.h>
+#include <halleyvs/format_number.h>
 
 namespace hvs {
 namespace {
@@ -512,6 +513,18 @@ vpMatrix ThreePointPoseEstimator::covariance() const
     for (unsigned int j = 0; j < 6; ++j)
       C[i][j] = P_[6 * i + j];
   return C;
+}
+
+void ThreePointPoseEstimator::addProcessNoise(const std::array<double, 6> &q)
+{
+  if (!initialized_)
+    fail("addProcessNoise", "not initialized", vpException::notInitialized);
+  for (unsigned int j = 0; j < 6; ++j)
+    if (!std::isfinite(q[j]) || q[j] < 0.0)
+      fail("addProcessNoise",
+           "variance " + std::to_string(j + 1) + " must be finite and >= 0, got " + formatNumber(q[j]));
+  for (unsigned int j = 0; j < 6; ++j)
+    P_[7 * j] += q[j];
 }
 
 std::vector<double> ThreePointPoseEstimator::depths() const

@@ -82,6 +82,18 @@ std::size_t firstBehind(const std::vector<vpPoint> &target, const vpHomogeneousM
   return 0;
 }
 
+// Whether the estimate cMo is within t_mm and r_deg of cgMo (the twist between them).
+bool withinOf(const vpHomogeneousMatrix &cMo, const vpHomogeneousMatrix &cgMo, double t_mm, double r_deg)
+{
+  const vpColVector e = vpExponentialMap::inverse(cMo * cgMo.inverse(), 1.0);
+  double t2 = 0.0, r2 = 0.0;
+  for (unsigned int k = 0; k < 3; ++k) {
+    t2 += e[k] * e[k];
+    r2 += e[k + 3] * e[k + 3];
+  }
+  return 1e3 * std::sqrt(t2) <= t_mm && vpMath::deg(std::sqrt(r2)) <= r_deg;
+}
+
 } // namespace
 
 std::string toString(ReachStage stage)
@@ -95,6 +107,10 @@ std::string toString(ReachStage stage)
     return "dwell";
   case ReachStage::ToGoal:
     return "to-goal";
+  case ReachStage::Reached:
+    return "reached";
+  case ReachStage::DwellLimit:
+    return "dwell-limit";
   }
   return "unknown";
 }
@@ -122,16 +138,28 @@ void ReachTask::setParams(const ReachParams &p)
   if (!positive(p.lambda) || !positive(p.max_speed) || !positive(p.max_rot_deg))
     fail("setParams", "lambda, max_speed and max_rot_deg must be > 0, got " + formatNumber(p.lambda) + ", " +
                           formatNumber(p.max_speed) + ", " + formatNumber(p.max_rot_deg));
-  if (!positive(p.arrive_mm))
-    fail("setParams", "arrive_mm must be finite and > 0, got " + formatNumber(p.arrive_mm));
-  if (p.rest_frames == 0)
-    fail("setParams", "rest_frames must be >= 1, got 0");
+  const std::pair<const char *, double> positives[] = {{"arrive_mm", p.arrive_mm},
+                                                       {"tolerance_mm", p.tolerance_mm},
+                                                       {"tolerance_deg", p.tolerance_deg},
+                                                       {"sigmas", p.sigmas}};
+  for (const auto &[name, value] : positives)
+    if (!positive(value))
+      fail("setParams", std::string(name) + " must be finite and > 0, got " + formatNumber(value));
+  const std::pair<const char *, unsigned int> counts[] = {
+      {"rest_frames", p.rest_frames}, {"goal_frames", p.goal_frames}, {"hold", p.hold}};
+  for (const auto &[name, value] : counts)
+    if (value == 0)
+      fail("setParams", std::string(name) + " must be >= 1, got 0");
+  if (p.dwell_max < p.dwell_min)
+    fail("setParams",
+         "dwell_max must be >= dwell_min, got " + std::to_string(p.dwell_max) + " < " + std::to_string(p.dwell_min));
   if (!std::isfinite(p.waypoint_fraction) || !std::isfinite(p.waypoint_depth) || p.waypoint_depth < 0.0)
     fail("setParams", "waypoint_fraction must be finite and waypoint_depth finite and >= 0, got " +
                           formatNumber(p.waypoint_fraction) + ", " + formatNumber(p.waypoint_depth));
   const std::pair<const char *, double> noises[] = {{"process_noise_t", p.process_noise_t},
                                                     {"process_noise_r", p.process_noise_r},
-                                                    {"process_noise_rel", p.process_noise_rel}};
+                                                    {"process_noise_rel", p.process_noise_rel},
+                                                    {"odometry_error", p.odometry_error}};
   for (const auto &[name, value] : noises)
     if (!std::isfinite(value) || value < 0.0)
       fail("setParams", std::string(name) + " must be a finite number >= 0, got " + formatNumber(value));
@@ -222,7 +250,9 @@ void ReachTask::reset()
 {
   filter_.reset();
   v_prev_ = vpColVector(6, 0.0);
-  frames_ = dwelt_ = 0;
+  frames_ = dwelt_ = held_ = 0;
+  predicted_ = {};
+  trip_.fill(0.0);
   stage_ = ReachStage::Rest;
   rest_.clear();
 }
@@ -270,6 +300,12 @@ vpMatrix ReachTask::getPoseCovariance() const
 {
   requireEstimate("getPoseCovariance");
   return filter_->covariance();
+}
+
+PoseSigma ReachTask::getPredictedError() const
+{
+  requireEstimate("getPredictedError");
+  return predicted_;
 }
 
 std::vector<double> ReachTask::getDepths() const
@@ -340,6 +376,13 @@ vpColVector ReachTask::computeControlLaw(const std::vector<vpFeaturePoint> &poin
   return step();
 }
 
+PoseSigma ReachTask::predictAtGoal() const
+{
+  const double sigma = sigma_px_ / std::sqrt(cam_.get_px() * cam_.get_py());
+  return poseSigma(fuseGoalImage(carryToGoal(filter_->covariance(), filter_->cMo(), cdMo_, p_.odometry_error), target_,
+                                 cdMo_, sigma, p_.goal_frames));
+}
+
 vpColVector ReachTask::step()
 {
   vpColVector v(6, 0.0);          // (vpColVector::resize(6, 0.0) would not nullify: its second argument is a bool)
@@ -349,28 +392,55 @@ vpColVector ReachTask::step()
       filter_->initialize(rest_, cdMo_);
       rest_.clear();
       stage_ = stage_after_rest_;
+      predicted_ = predictAtGoal();
     }
     v_prev_ = 0.0;
     return v;
   }
+  // The odometry error of this step: a constant relative error s of each component of the commanded motion makes
+  // the error of a stage's trip s X_j on component j, X the motion commanded since the stage began; its variance
+  // grows by s^2 (X_j'^2 - X_j^2) over the step (ReachParams::odometry_error; the filter's own model is white).
+  if (p_.odometry_error > 0.0) {
+    std::array<double, 6> q{};
+    for (unsigned int j = 0; j < 6; ++j) {
+      const double x = trip_[j] + v_prev_[j] * dt_;
+      q[j] = std::max(0.0, p_.odometry_error * p_.odometry_error * (x * x - trip_[j] * trip_[j]));
+      trip_[j] = x;
+    }
+    filter_->addProcessNoise(q);
+  }
   filter_->update(v_prev_, dt_, xy_);
+  const ReachStage stage_before = stage_;
   ++frames_;
   const vpHomogeneousMatrix &cMo = filter_->cMo();
 
   // The stage's goal, and the switch from one stage to the next.
-  if (stage_ == ReachStage::ToWaypoint) {
-    const vpColVector e = vpExponentialMap::inverse(cMo * cwMo_.inverse(), 1.0);
-    double t2 = 0.0, r2 = 0.0;
-    for (unsigned int k = 0; k < 3; ++k) {
-      t2 += e[k] * e[k];
-      r2 += e[k + 3] * e[k + 3];
+  const auto within = [this](const PoseSigma &s) {
+    return p_.sigmas * s.t_mm <= p_.tolerance_mm && p_.sigmas * s.r_deg <= p_.tolerance_deg;
+  };
+  if (stage_ == ReachStage::ToWaypoint && withinOf(cMo, cwMo_, p_.arrive_mm, p_.arrive_mm / 10.0))
+    stage_ = ReachStage::Dwell;
+  if (stage_ == ReachStage::ToGoal || stage_ == ReachStage::Reached) { // the filter's own covariance, here
+    predicted_ = poseSigma(filter_->covariance());
+    if (stage_ == ReachStage::ToGoal) {
+      const bool there = withinOf(cMo, cdMo_, p_.tolerance_mm / 10.0, p_.tolerance_deg / 10.0) && within(predicted_);
+      held_ = there ? held_ + 1 : 0;
+      if (held_ >= p_.hold)
+        stage_ = ReachStage::Reached;
     }
-    if (1e3 * std::sqrt(t2) <= p_.arrive_mm && vpMath::deg(std::sqrt(r2)) <= p_.arrive_mm / 10.0)
-      stage_ = ReachStage::Dwell;
+  } else { // what the covariance predicts at the goal, from here (goal_prediction.h)
+    predicted_ = predictAtGoal();
+    if (stage_ == ReachStage::Dwell) {
+      ++dwelt_;
+      if (dwelt_ >= p_.dwell_min && within(predicted_))
+        stage_ = ReachStage::ToGoal;
+      else if (dwelt_ >= p_.dwell_max)
+        stage_ = ReachStage::DwellLimit;
+    }
   }
-  if (stage_ == ReachStage::Dwell && ++dwelt_ > p_.dwell)
-    stage_ = ReachStage::ToGoal;
-  const vpHomogeneousMatrix &cgMo = stage_ == ReachStage::ToGoal ? cdMo_ : cwMo_;
+  if (stage_ != stage_before)
+    trip_.fill(0.0); // a new trip
+  const vpHomogeneousMatrix &cgMo = stage_ == ReachStage::ToGoal || stage_ == ReachStage::Reached ? cdMo_ : cwMo_;
 
   v = p_.lambda * vpExponentialMap::inverse(cMo * cgMo.inverse(), 1.0);
   double vn = 0.0, wn = 0.0;

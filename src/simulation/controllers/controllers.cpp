@@ -36,8 +36,9 @@ std::vector<std::string> controllerNames()
 std::unique_ptr<Controller> makeController(const std::string &name, const Scenario &sc)
 {
   if (name == "Reach" || name == "PBVS") {
-    ReachParams p;        // its own gains (reach.h): the scenario's lambda is the image-based laws'
-    if (name == "PBVS") { // no waypoint
+    ReachParams p; // its own gains (reach.h): the scenario's lambda is the image-based laws'
+    p.odometry_error = sc.robot.odometry.scale_error; // the robot's specification (reach_task.h)
+    if (name == "PBVS") {                             // no waypoint
       p.waypoint_fraction = 0.0;
       p.waypoint_depth = 0.0;
     }

@@ -1,6 +1,7 @@
 #include <halleyvs/simulation/reach.h>
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 
 #include <visp3/core/vpMath.h>
@@ -66,6 +67,32 @@ LawResult ReachController::step(const ServoState &state)
   for (unsigned int i = 0; i < res.singular_values.size(); ++i)
     res.rank += res.singular_values[i] > 1e-4 * s_max ? 1 : 0;
   return res;
+}
+
+std::optional<std::array<double, 2>> ReachController::predictedError() const
+{
+  if (!task_.hasPoseEstimate())
+    return std::array<double, 2>{std::nan(""), std::nan("")};
+  const PoseSigma s = task_.getPredictedError();
+  return std::array<double, 2>{s.t_mm, s.r_deg};
+}
+
+std::optional<Stop> ReachController::finished() const
+{
+  const ReachParams &p = task_.getParams();
+  const auto sigmas = [&p](const PoseSigma &s) {
+    return formatNumber(p.sigmas * s.t_mm) + " mm, " + formatNumber(p.sigmas * s.r_deg) + " deg";
+  };
+  if (task_.getStage() == ReachStage::Reached)
+    return Stop{RunStatus::Converged, "the task reported the goal reached (" + formatNumber(p.sigmas) + " sigma " +
+                                          sigmas(task_.getPredictedError()) + ")"};
+  if (task_.getStage() == ReachStage::DwellLimit)
+    return Stop{RunStatus::DwellLimit, "the dwell reached its limit of " + std::to_string(p.dwell_max) +
+                                           " frames with the goal predicted to " + formatNumber(p.sigmas) + " sigma " +
+                                           sigmas(task_.getPredictedError()) + " (tolerance " +
+                                           formatNumber(p.tolerance_mm) + " mm, " + formatNumber(p.tolerance_deg) +
+                                           " deg)"};
+  return std::nullopt;
 }
 
 } // namespace hvs

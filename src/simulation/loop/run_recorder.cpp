@@ -27,6 +27,19 @@ void RunRecorder::stop(const Stop &stop, unsigned int it, const vpHomogeneousMat
   stopped_ = true;
 }
 
+void RunRecorder::finish(const Stop &stop, unsigned int it, const vpHomogeneousMatrix &cMo)
+{
+  if (stop.status != RunStatus::Converged) {
+    this->stop(stop, it, cMo);
+    return;
+  }
+  const RunStatus s = tracker_.decided() == RunStatus::Converged ? RunStatus::Converged : RunStatus::WrongPose;
+  this->stop({s, stop.reason + (s == RunStatus::Converged ? std::string()
+                                                          : "; the true error is " + formatNumber(sum_.t_err_mm) +
+                                                                " mm, " + formatNumber(sum_.r_err_deg) + " deg")},
+             it, cMo);
+}
+
 bool RunRecorder::record(unsigned int it, const LawResult &res, const ServoState &state, const vpHomogeneousMatrix &cMo,
                          const DepthEstimate &d, bool saturated)
 {
@@ -64,6 +77,9 @@ bool RunRecorder::record(unsigned int it, const LawResult &res, const ServoState
   sum_.e_norm = row.e_norm;
   sum_.e_px = row.e_px;
   sum_.rank6_iterations += row.rank == 6 ? 1 : 0;
+  const bool within = row.t_err_mm <= options_.criteria.t_tol_mm && row.r_err_deg <= options_.criteria.r_tol_deg;
+  first_within_ = within ? (first_within_ < 0 ? static_cast<long long>(it) : first_within_) : -1;
+  sum_.time_to_goal_s = first_within_ < 0 ? -1.0 : static_cast<double>(first_within_) * sc_.servo.sampling_time;
   sum_.saturated_iterations += row.saturated ? 1 : 0;
   sum_.peak_v_mps =
       std::max(sum_.peak_v_mps, std::sqrt(row.v[0] * row.v[0] + row.v[1] * row.v[1] + row.v[2] * row.v[2]));

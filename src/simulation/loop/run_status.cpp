@@ -23,6 +23,8 @@ std::string toString(RunStatus status)
     return "max-iterations";
   case RunStatus::LostTracking:
     return "lost-tracking";
+  case RunStatus::DwellLimit:
+    return "dwell-limit";
   }
   return "?";
 }
