@@ -144,6 +144,10 @@ if(HALLEYVS_BUILD_APPS)
                 "--odometry-error,nan")
   hvs_bad_input(fig2.odometry hvs-fig2 "^hvs-fig2: --odometry-error: must be a finite number >= 0, got -1$"
                 "--odometry-error,-1")
+  hvs_bad_input(servo.goal hvs-servo "^hvs-servo: --goal: expected model, image or taught, got 'cad'$" "--goal,cad")
+  hvs_bad_input(servo.goal_circle hvs-servo
+                "^hvs-servo: --goal: 'image' needs a point target .Reach learns a goal from points.; this scenario's target is a circle: use model$"
+                "--scenario,${PROJECT_SOURCE_DIR}/data/centered-circle.json,--goal,image")
   hvs_bad_input(servo.rest_frames hvs-servo "^hvs-servo: --rest-frames: must be an integer in .1, 100000., got 0$"
                 "--rest-frames,0")
   hvs_bad_input(servo.rest_frames_text hvs-servo "--rest-frames: must be an integer in .1, 100000., got 2.5$"
@@ -189,6 +193,10 @@ if(HALLEYVS_BUILD_APPS)
     "image_radius|{\"measurement\": \"image\", \"image\": {\"dot_radius\": 0}}|image.dot_radius: must be a finite number > 0, got 0"
     "image_overlap|{\"measurement\": \"image\", \"image\": {\"dot_radius\": 0.03}}|image.dot_radius: the dots of points 1 and 2 overlap in the desired frame .*got 0.03"
     "image_noise|{\"image\": {\"intensity_sigma\": -1}}|image.intensity_sigma: must be a finite number >= 0, got -1"
+    "goal_unknown|{\"reach\": {\"goal\": \"cad\"}}|reach.goal: expected model, image or taught, got 'cad'"
+    "goal_type|{\"reach\": {\"goal\": 1}}|reach.goal: expected a string \\(model, image or taught\\), got 1"
+    "goal_circle|{\"target\": {\"circle\": {}}, \"depth\": \"true\", \"reach\": {\"goal\": \"taught\"}}|reach.goal: 'taught' needs a point target"
+    "teach_frames_zero|{\"reach\": {\"teach_frames\": 0}}|reach.teach_frames: must be an integer >= 1, got 0"
     "odometry_scale|{\"robot\": {\"odometry\": {\"scale_error\": -0.5}}}|robot.odometry.scale_error: must be a finite number >= 0, got -0.5"
     "odometry_hand_eye|{\"robot\": {\"odometry\": {\"hand_eye_deg\": -1}}}|robot.odometry.hand_eye_deg: must be a finite number in \\[0, 180\\] \\(deg\\), got -1"
     "measurement_unknown|{\"measurement\": \"camera\"}|measurement: unknown measurement 'camera' \\(expected gaussian or image\\)"

@@ -336,3 +336,34 @@ TEST(Reach, ReachTaskInAUserLoopGivesTheSimulationsTwists)
   EXPECT_EQ(task.getStage(), hvs::ReachStage::Reached);
   EXPECT_EQ(task.getPoseEstimate(), reach.estimate());
 }
+
+// The goal taught by showing in the simulation (reach.goal taught, goal_teaching.h): noise-free frames and perfect
+// odometry, the learnt goal is the desired pose to 1e-6 mm, and the run from the paper's initial pose converges to the
+// true desired pose. From the image alone (reach.goal image) exact frames give the goal too (1.7e-4 mm measured: the
+// image sees the null twist at second order, and the fit of exact frames converges from the rough guess 17 mm away);
+// with noise the image alone fixes the null twist only to sigma^1/2 N^-1/4 (teach_by_showing.h; docs/reach.md's table).
+TEST(Reach, ATaughtGoalNoiseFreeWithPerfectOdometryIsTheDesiredPose)
+{
+  hvs::Scenario sc = noiseFree();
+  sc.reach.goal = hvs::GoalSource::Taught;
+  hvs::ReachController taught(sc);
+  ASSERT_TRUE(taught.teaching().has_value());
+  const hvs::GoalTeaching &g = *taught.teaching();
+  EXPECT_TRUE(g.done) << g.stage;
+  EXPECT_EQ(g.stage, "taught");
+  EXPECT_LT(g.t_err_mm, 1e-6);
+  EXPECT_LT(g.r_err_deg, 1e-7);
+  EXPECT_LT(g.iterations, sc.reach.teach_iterations);
+  const hvs::RunSummary m = hvs::runServo(sc, taught);
+  EXPECT_EQ(m.status, hvs::RunStatus::Converged) << m.reason;
+  EXPECT_LT(m.t_err_mm, 0.1);
+
+  sc.reach.goal = hvs::GoalSource::Image;
+  const hvs::ReachController image(sc);
+  ASSERT_TRUE(image.teaching().has_value());
+  EXPECT_TRUE(image.teaching()->done);
+  EXPECT_EQ(image.teaching()->iterations, sc.reach.teach_frames);
+  std::cout << "noise-free: taught goal " << g.t_err_mm << " mm, image-only goal " << image.teaching()->t_err_mm
+            << " mm, " << image.teaching()->r_err_deg << " deg from the desired pose\n";
+  EXPECT_LT(image.teaching()->t_err_mm, 1e-3);
+}

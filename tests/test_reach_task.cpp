@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -385,7 +386,7 @@ TEST(ReachTask, BadInputNamesTheValue)
             "hvs::ReachTask::computeControlLaw: no target: call setTarget() first");
   t.setTarget(pts);
   EXPECT_EQ(exceptionMessage([&] { t.computeControlLaw(cogs); }),
-            "hvs::ReachTask::computeControlLaw: no desired pose: call setDesiredPose() first");
+            "hvs::ReachTask::computeControlLaw: no desired pose: call setDesiredPose() (or teachDesiredPose()) first");
   EXPECT_EQ(exceptionMessage([&] { t.getWaypoint(); }),
             "hvs::ReachTask::getWaypoint: no desired pose: call setDesiredPose() first");
   t.setDesiredPose(cdMo);
@@ -416,4 +417,108 @@ TEST(ReachTask, BadInputNamesTheValue)
   t.reset();
   EXPECT_EQ(exceptionMessage([&] { t.setVelocityLimits(vpColVector(5, 1.0)); }),
             "hvs::ReachTask::setVelocityLimits: expected 6 limits, got 5");
+}
+
+// Teaching by showing in the user's loop (teachDesiredPose()): the camera stands at the paper's singular goal, the
+// task rests there, goes to its waypoint, dwells and comes back. Noise-free frames and a camera that executes the
+// twists exactly: the learnt goal equals cdMo to 1e-6 mm (its null twist learnt at the waypoint and carried back by
+// the exact odometry); saved and loaded, it is the same to the last bit; reset() then reaches it from the paper's
+// initial pose.
+TEST(ReachTask, ATaughtGoalNoiseFreeWithPerfectOdometryIsTheDesiredPose)
+{
+  const std::vector<vpPoint> pts = {vpPoint(0, 0, 0), vpPoint(0.06, 0, 0), vpPoint(0, 0.06, 0)};
+  const vpHomogeneousMatrix cdMo(0, 0, 0.5, 0, 0, 0);
+  ASSERT_EQ(rankAt(pts, cdMo), 5U);
+  hvs::ReachTask task;
+  task.setTarget(pts);
+  task.setCameraParameters(kCam);
+  task.setImageNoise(0.1);
+  // A rough guess, 17 mm and 3.7 deg off: the prior that picks among the image's P3P roots (taught_goal.h).
+  task.teachDesiredPose(vpHomogeneousMatrix(0.01, -0.01, 0.01, vpMath::rad(3), vpMath::rad(-2), vpMath::rad(1)) * cdMo);
+  EXPECT_TRUE(task.isTeaching());
+  EXPECT_EQ(hvs_test::exceptionMessage([&] { task.getDesiredPose(); }),
+            "hvs::ReachTask::getDesiredPose: the goal is not learnt yet (stage rest)");
+  vpSimulatorCamera robot;
+  robot.setSamplingTime(0.04);
+  robot.setPosition(cdMo.inverse());
+  std::vector<hvs::ReachStage> seen;
+  for (unsigned int it = 0; it < 20000 && task.getStage() != hvs::ReachStage::Taught; ++it) {
+    const vpHomogeneousMatrix cMo = robot.getPosition().inverse();
+    std::vector<vpFeaturePoint> fp(pts.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      vpPoint q = pts[i];
+      q.track(cMo);
+      fp[i].set_x(q.get_x());
+      fp[i].set_y(q.get_y());
+    }
+    robot.setVelocity(vpRobot::CAMERA_FRAME, task.computeControlLaw(fp));
+    if (seen.empty() || seen.back() != task.getStage())
+      seen.push_back(task.getStage());
+  }
+  const std::vector<hvs::ReachStage> order = {hvs::ReachStage::Rest, hvs::ReachStage::ToWaypoint,
+                                              hvs::ReachStage::Dwell, hvs::ReachStage::ToGoal, hvs::ReachStage::Taught};
+  ASSERT_EQ(seen, order);
+  const hvs::TaughtGoal g = task.getTaughtGoal();
+  const vpHomogeneousMatrix d = g.cdMo * cdMo.inverse();
+  const vpColVector e = vpExponentialMap::inverse(d, 1.0);
+  const double t_mm = 1e3 * d.getTranslationVector().frobeniusNorm();
+  const double r_deg = vpMath::deg(std::sqrt(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]));
+  std::cout << "taught in " << task.getFrames() << " frames: " << t_mm << " mm, " << r_deg << " deg from cdMo\n";
+  EXPECT_LT(t_mm, 1e-6);
+  EXPECT_LT(r_deg, 1e-7);
+  EXPECT_EQ(g.frames, task.getParams().teach_frames);
+  const hvs::PoseSigma s = hvs::poseSigma(g.covariance); // what it claims: within the teaching's margin
+  EXPECT_LE(3.0 * s.t_mm, 0.5);
+  EXPECT_LE(3.0 * s.r_deg, 0.05);
+
+  const std::string path = ::testing::TempDir() + "taught-goal.json";
+  hvs::saveTaughtGoal(path, g);
+  const hvs::TaughtGoal back = hvs::loadTaughtGoal(path);
+  for (unsigned int i = 0; i < 4; ++i)
+    for (unsigned int j = 0; j < 4; ++j)
+      EXPECT_EQ(back.cdMo[i][j], g.cdMo[i][j]);
+  for (unsigned int i = 0; i < 6; ++i)
+    for (unsigned int j = 0; j < 6; ++j)
+      EXPECT_EQ(back.covariance[i][j], g.covariance[i][j]);
+  EXPECT_EQ(back.frames, g.frames);
+
+  task.reset(); // now a run to the learnt goal
+  EXPECT_FALSE(task.isTeaching());
+  const LoopEnd end = runLoop(task, pts, nearby(cdMo), cdMo, 3000);
+  EXPECT_EQ(end.stage, hvs::ReachStage::Reached);
+  EXPECT_LT(end.t_mm, 1e-3);
+  EXPECT_LT(end.r_deg, 1e-4);
+}
+
+// A taught goal's file: what is wrong in it is named, with the path and the key; nothing is written half.
+TEST(ReachTask, ATaughtGoalFileNamesWhatIsWrong)
+{
+  const std::string dir = ::testing::TempDir();
+  const auto write = [&](const std::string &name, const std::string &text) {
+    const std::string path = dir + name;
+    std::FILE *f = std::fopen(path.c_str(), "w");
+    std::fputs(text.c_str(), f);
+    std::fclose(f);
+    return path;
+  };
+  using hvs_test::exceptionMessage;
+  const std::string missing = dir + "no-such-goal.json";
+  EXPECT_EQ(exceptionMessage([&] { hvs::loadTaughtGoal(missing); }),
+            "hvs::loadTaughtGoal: " + missing + ": cannot be read");
+  const std::string no_cov =
+      write("no-cov.json", "{\"cdMo\": {\"type_id\": \"opencv-matrix\", \"rows\": 4, \"cols\": 4, \"dt\": \"d\", "
+                           "\"data\": [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0.5, 0, 0, 0, 1]}}");
+  EXPECT_EQ(exceptionMessage([&] { hvs::loadTaughtGoal(no_cov); }),
+            "hvs::loadTaughtGoal: " + no_cov + ": key 'covariance' is missing");
+  const std::string skew =
+      write("skew.json", "{\"cdMo\": {\"type_id\": \"opencv-matrix\", \"rows\": 4, \"cols\": 4, \"dt\": \"d\", "
+                         "\"data\": [1, 0.1, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0.5, 0, 0, 0, 1]}}");
+  EXPECT_EQ(exceptionMessage([&] {
+              hvs::loadTaughtGoal(skew);
+            }).rfind("hvs::loadTaughtGoal: " + skew + ": key 'cdMo' is not a rigid transformation", 0),
+            0U);
+  hvs::TaughtGoal g;
+  g.cdMo = vpHomogeneousMatrix(0, 0, 0.5, 0, 0, 0);
+  EXPECT_EQ(exceptionMessage([&] { hvs::saveTaughtGoal(dir + "no-such-folder/goal.json", g); }),
+            "hvs::saveTaughtGoal: " + dir + "no-such-folder/goal.json: cannot be written");
 }

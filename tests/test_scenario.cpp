@@ -240,7 +240,7 @@ TEST(Scenario, EachErrorNamesKeyAndValue)
       {R"({"servo": {"lamda": 0.5}})", "unknown key 'servo.lamda' (known keys of servo: lambda, lambda1, "
                                        "svd_threshold, damping, sampling_time, iterations, rest_frames)"},
       {R"({"nosie": {}})", "unknown key 'nosie' (known keys: description, target, desired_pose, initial_pose, camera, "
-                           "servo, saturation, noise, depth, measurement, image, robot)"},
+                           "servo, saturation, noise, depth, measurement, image, robot, reach)"},
       {R"([1, 2])", "expected a JSON object at the top, got [1,2]"},
       {R"({"servo": {"damping": -0.003}})", "servo.damping: must be a finite number >= 0, got -0.003"},
       {R"({"target": {"points": [[0, 0, 0], [0.06, 0, 0], [0, 0.06, 0]], "circle": {}}})",
@@ -344,6 +344,16 @@ TEST(Scenario, OverridesNameTheOption)
   EXPECT_EQ(bad([](auto &o) { o.damping = -1; }), "--damping: must be a finite number >= 0, got -1");
   EXPECT_EQ(bad([](auto &o) { o.rest_frames = 0; }), "--rest-frames: must be an integer in [1, 100000], got 0");
   EXPECT_EQ(bad([](auto &o) { o.odometry_error = -0.5; }), "--odometry-error: must be a finite number >= 0, got -0.5");
+  EXPECT_EQ(bad([](auto &o) { o.goal = "cad"; }), "--goal: expected model, image or taught, got 'cad'");
+  for (const char *goal : {"image", "taught"}) {
+    hvs::Scenario c = hvs::loadScenario(HVS_DATA_DIR "/centered-circle.json");
+    hvs::ScenarioOverrides o;
+    o.goal = goal;
+    EXPECT_EQ(hvs_test::exceptionMessage([&] { hvs::applyOverrides(c, o); }),
+              std::string("--goal: '") + goal +
+                  "' needs a point target (Reach learns a goal from points); this scenario's target is a circle: use "
+                  "model");
+  }
   {
     hvs::Scenario c = hvs::loadScenario(HVS_DATA_DIR "/centered-circle.json");
     hvs::ScenarioOverrides o;

@@ -42,8 +42,8 @@ struct ScenarioOptions {
   std::string scenario_file;                 // empty: the built-in defaults, which equal data/paper-fig2.json
   std::string iterations, seed, rest_frames; // integers, parsed by parseDecimal()
   double noise_px = 0.0, odometry_error = 0.0, lambda = 0.0, lambda1 = 0.0, threshold = 0.0, damping = 0.0;
-  std::string depth, measurement;
-  CLI::Option *o_measurement = nullptr, *o_odometry = nullptr, *o_rest = nullptr;
+  std::string depth, measurement, goal;
+  CLI::Option *o_measurement = nullptr, *o_odometry = nullptr, *o_rest = nullptr, *o_goal = nullptr;
   CLI::Option *o_iterations = nullptr, *o_noise = nullptr, *o_seed = nullptr, *o_depth = nullptr, *o_lambda = nullptr,
               *o_lambda1 = nullptr, *o_threshold = nullptr, *o_damping = nullptr;
 
@@ -66,6 +66,9 @@ struct ScenarioOptions {
                             "servo.rest_frames: frames at rest before the servo, the pose filter initialised from "
                             "their mean (>= 1; 1: the first frame alone)")
                  ->type_name("INT");
+    o_goal = app.add_option("--goal", goal,
+                            "reach.goal: Reach's goal: model (cdMo given) | image (from s* alone, frames at rest at "
+                            "the goal) | taught (ReachTask::teachDesiredPose() at the goal)");
     o_lambda = app.add_option("--lambda", lambda, "servo.lambda: gain of every law (> 0)");
     o_lambda1 = app.add_option("--lambda1", lambda1, "servo.lambda1: inner gain of K, Ks, Ki (> 0)");
     o_threshold = app.add_option("--threshold", threshold, "servo.svd_threshold: relative SVD threshold, in (0, 1)");
@@ -93,6 +96,8 @@ struct ScenarioOptions {
       o.rest_frames = parseDecimal<long long>(rest_frames, "--rest-frames", "an integer in [1, 100000]");
     if (o_odometry->count())
       o.odometry_error = odometry_error;
+    if (o_goal->count())
+      o.goal = goal;
     if (o_lambda->count())
       o.lambda = lambda;
     if (o_lambda1->count())

@@ -99,6 +99,17 @@ int main(int argc, char **argv)
       }
       std::cout << "\n";
     }
+    if (const auto *reach = dynamic_cast<const hvs::ReachController *>(law); reach && reach->teaching()) {
+      const hvs::GoalTeaching &g = *reach->teaching();
+      std::cout << "goal " << hvs::toString(g.source) << ": " << (g.done ? "learnt" : "not learnt")
+                << " at the desired "
+                << "pose in " << g.iterations << " iterations (" << g.stage << ")";
+      if (g.done)
+        std::cout << "; the learnt goal is " << g.t_err_mm << " mm, " << g.r_err_deg
+                  << " deg from the true desired pose (its own 1 sigma " << g.sigma.t_mm << " mm, " << g.sigma.r_deg
+                  << " deg)";
+      std::cout << "\n";
+    }
     if (!output.empty())
       std::cout << "wrote " << output << "\n";
   } catch (const hvs_apps::Interrupted &e) {

@@ -9,8 +9,11 @@
 //   - whether the filter's numbers are honest: the mean NEES e^T P^-1 e (e the filter's true error twist, P its
 //     covariance; chi-square with 6 degrees of freedom if honest) when it leaves the waypoint and at the end, with the
 //     95 % band of a mean of N such, and the RMS over the runs of the final true error over the predicted 1 sigma
-//     (t_err / pred_t, r_err / pred_r: 1 if honest).
-//   reach_noise_study [SEEDS [FIRST [NOISES [ITERATIONS [ODOMETRY]]]]]   (default 20 1 0.1,0.25,0.5 40000 0.005)
+//     (t_err / pred_t, r_err / pred_r: 1 if honest);
+//   - with GOAL image or taught (reach.goal, goal_teaching.h): the learnt goal's error against the true desired pose
+//     (median and largest), the teaching's iterations; every final error is against the true desired pose.
+//   reach_noise_study [SEEDS [FIRST [NOISES [ITERATIONS [ODOMETRY [GOAL]]]]]]
+//   (default 20 1 0.1,0.25,0.5 40000 0.005 model)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -91,14 +94,17 @@ int main(int argc, char **argv)
   const std::vector<double> noises = parseList(argc > 3 ? argv[3] : "0.1,0.25,0.5");
   const unsigned int iterations = argc > 4 ? static_cast<unsigned int>(std::atoi(argv[4])) : 40000;
   const double odometry = argc > 5 ? std::atof(argv[5]) : 0.005;
-  std::printf("seeds %u..%u; paper's initial pose, pose depth, %g %% odometry, at most %u iterations\n\n", first,
-              first + seeds - 1, 100.0 * odometry, iterations);
-  std::printf("| noise (px) | converged [95 %% Wilson] | other statuses | iterations: median, max | dwell frames: "
-              "median, max | time to goal (s): median, max | median t / r (mm / deg) | efficiency t / r | mean NEES "
-              "leaving the waypoint / at the end [95 %% band] | RMS t_err / pred_t, r_err / pred_r |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+  const hvs::GoalSource goal = hvs::goalSourceFromString(argc > 6 ? argv[6] : "model", "GOAL");
+  std::printf("seeds %u..%u; paper's initial pose, pose depth, %g %% odometry, at most %u iterations, goal %s\n\n",
+              first, first + seeds - 1, 100.0 * odometry, iterations, hvs::toString(goal).c_str());
+  std::printf(
+      "| noise (px) | converged [95 %% Wilson] | other statuses | iterations: median, max | dwell frames: "
+      "median, max | time to goal (s): median, max | median t / r (mm / deg) | efficiency t / r | mean NEES "
+      "leaving the waypoint / at the end [95 %% band] | RMS t_err / pred_t, r_err / pred_r | learnt goal t (mm): "
+      "median, max | learnt goal r (deg): median, max | teaching iterations: median |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const double noise : noises) {
-    std::vector<double> t, r, its, dwell, ttg, eff_t, eff_r, nees_w, nees_g, zt, zr;
+    std::vector<double> t, r, its, dwell, ttg, eff_t, eff_r, nees_w, nees_g, zt, zr, goal_t, goal_r, teach_its;
     std::map<std::string, unsigned int> others;
     std::size_t converged = 0;
     for (unsigned int k = first; k < first + seeds; ++k) {
@@ -108,6 +114,7 @@ int main(int argc, char **argv)
       sc.noise.seed = k;
       sc.robot.odometry.scale_error = odometry;
       sc.servo.iterations = iterations;
+      sc.reach.goal = goal;
       const std::unique_ptr<hvs::Controller> ctl = hvs::makeController("Reach", sc);
       auto &reach = dynamic_cast<hvs::ReachController &>(*ctl);
       int stage = reach.stage();
@@ -119,6 +126,11 @@ int main(int argc, char **argv)
           nees_w.push_back(nees(reach.estimate(), row.cMo, reach.task().getPoseCovariance()));
         stage = reach.stage();
       });
+      if (const auto &g = reach.teaching(); g && g->done) {
+        goal_t.push_back(g->t_err_mm);
+        goal_r.push_back(g->r_err_deg);
+        teach_its.push_back(g->iterations);
+      }
       t.push_back(s.t_err_mm);
       r.push_back(s.r_err_deg);
       its.push_back(s.iterations);
@@ -154,11 +166,12 @@ int main(int argc, char **argv)
       return std::string(buf);
     };
     std::printf("| %g | %zu/%u [%.2f, %.2f] | %s | %.0f, %.0f | %.0f, %.0f | %.1f, %.1f | %.3g / %.3g | %.2f / %.2f | "
-                "%.2f (%zu runs) %s / %.2f %s | %.2f, %.2f |\n",
+                "%.2f (%zu runs) %s / %.2f %s | %.2f, %.2f | %.3g, %.3g | %.3g, %.3g | %.0f |\n",
                 noise, converged, seeds, ci.lo, ci.hi, other.empty() ? "-" : other.c_str(), median(its), largest(its),
                 median(dwell), largest(dwell), median(ttg), largest(ttg), median(t), median(r), median(eff_t),
                 median(eff_r), mean(nees_w), nees_w.size(), band(nees_w.size()).c_str(), mean(nees_g),
-                band(nees_g.size()).c_str(), rms(zt), rms(zr));
+                band(nees_g.size()).c_str(), rms(zt), rms(zr), median(goal_t), largest(goal_t), median(goal_r),
+                largest(goal_r), median(teach_its));
     std::fflush(stdout);
   }
   return 0;

@@ -19,6 +19,7 @@
 #include <halleyvs/point_features.h>
 #include <halleyvs/pose_estimator.h>
 #include <halleyvs/servo.h>
+#include <halleyvs/taught_goal.h>
 #include <halleyvs/reach_task.h>
 #include <halleyvs/teach_by_showing.h>
 #include <halleyvs/version.h>

@@ -26,6 +26,16 @@
  *   4. Reached: once, for `hold` frames in a row, the estimate is within a tenth of the tolerance of cdMo and
  *      `sigmas` times the filter's own sigma within the tolerance. The task keeps holding the goal.
  *
+ * Teaching the goal by showing (teachDesiredPose(rough), instead of setDesiredPose()): the camera stands at the goal.
+ * Rest there for `teach_frames` frames (the filter starts from the first `rest_frames`, with a rough guess of the
+ * goal as its prior, taught_goal.h; s*_N is the mean of all of them); to the waypoint of that first estimate; dwell
+ * until the goal is predicted within `teach_margin` of the tolerance: the filter's estimate carried back by the
+ * odometry commanded since the start (c0Mc cMo_est, goal_prediction.h's equation (1)) corrected by s*_N
+ * (taught_goal.h); then that is the goal (getDesiredPose(), getDesiredPoseCovariance()), the camera goes back to it,
+ * and the stage is Taught once the estimate has held within a tenth of the tolerance for `hold` frames. reset() then
+ * starts a run to the learned goal. A goal given with its covariance (setDesiredPose(TaughtGoal)) adds it to every
+ * prediction and to the final rule.
+ *
  * Each stage is pose-based (the equation of the task):
  *
  *     v = lambda log(cMo_est cgMo^-1),  then  v <- v min(1, max_speed / |v_t|, max_rot / |v_w|),
@@ -56,6 +66,7 @@
 #include <visp3/visual_features/vpFeaturePoint.h>
 
 #include <halleyvs/goal_prediction.h>
+#include <halleyvs/taught_goal.h>
 
 namespace hvs {
 
@@ -80,8 +91,10 @@ struct ReachParams {
   /// The robot's odometry error the prediction assumes: 1 sigma of a constant relative error of each component
   /// of the commanded motion (0.005: 0.5 %), finite and >= 0.
   double odometry_error = 0.005;
-  double max_speed = 0.03;  ///< largest translation speed commanded (m/s), > 0
-  double max_rot_deg = 2.0; ///< largest rotation speed commanded (deg/s), > 0
+  unsigned int teach_frames = 500; ///< teaching: frames at rest at the goal for s* (>= rest_frames)
+  double teach_margin = 0.5; ///< teaching: sigmas times the learned goal's sigma within this part of the tolerance
+  double max_speed = 0.03;   ///< largest translation speed commanded (m/s), > 0
+  double max_rot_deg = 2.0;  ///< largest rotation speed commanded (deg/s), > 0
   // The filter's random walk per step (see pose_estimator.h). The robot does not move when it is not commanded to,
   // so these are far below the loop's PoseFilterDepth (1e-5 m, 5e-5 rad): at rest the filter keeps averaging frames
   // instead of forgetting them.
@@ -97,10 +110,11 @@ enum class ReachStage {
   Dwell = 2,      ///< at the waypoint
   ToGoal = 3,     ///< on the way to the goal, and holding it until the rule of Reached holds
   Reached = 4,    ///< the goal reached by the task's rule (the file comment); it keeps holding it
-  DwellLimit = 5  ///< the dwell reached dwell_max before the prediction did: the camera is held at the waypoint
+  DwellLimit = 5, ///< the dwell reached dwell_max before the prediction did: the camera is held at the waypoint
+  Taught = 6      ///< teaching: the goal learnt and the camera back at it (teachDesiredPose())
 };
 
-/// "rest", "to-waypoint", "dwell", "to-goal", "reached" or "dwell-limit".
+/// "rest", "to-waypoint", "dwell", "to-goal", "reached", "dwell-limit" or "taught".
 std::string toString(ReachStage stage);
 
 /**
@@ -125,7 +139,7 @@ public:
 
   /// Precondition: lambda, max_speed, max_rot_deg, arrive_mm, tolerance_mm, tolerance_deg, sigmas finite and > 0;
   /// rest_frames, goal_frames, hold >= 1; dwell_max >= dwell_min; waypoint_fraction finite; waypoint_depth,
-  /// odometry_error and the process noises finite and >= 0.
+  /// odometry_error and the process noises finite and >= 0; teach_frames >= rest_frames; teach_margin in (0, 1].
   void setParams(const ReachParams &params);
   const ReachParams &getParams() const { return p_; } ///< the parameters in use
 
@@ -139,8 +153,19 @@ public:
   void setImageNoise(double sigma_px);
   /// The time between two calls of computeControlLaw() (s), finite and > 0. Default 0.04 s.
   void setSamplingTime(double dt);
-  /// The goal cMo (cdMo), finite; every target point in front of the camera there.
+  /// The goal cMo (cdMo), finite; every target point in front of the camera there. Known exactly: its covariance is
+  /// zero.
   void setDesiredPose(const vpHomogeneousMatrix &cdMo);
+  /// A goal known to its covariance (a taught one, loadTaughtGoal()): the covariance counts in the dwell's prediction
+  /// and in the final rule. Precondition: as above; the covariance 6 x 6, finite, symmetric, its diagonal >= 0.
+  void setDesiredPose(const TaughtGoal &goal);
+  /// Teach the goal by showing (see the file comment): the camera stands at the goal now; the frames that follow
+  /// learn it. `rough`: where the goal roughly is (some centimetres and degrees), the prior of the filter's first
+  /// frames (it picks among the image's P3P roots, taught_goal.h). Precondition: the target and the camera are set,
+  /// `rough` finite.
+  /// Replaces any desired pose.
+  void teachDesiredPose(const vpHomogeneousMatrix &rough);
+  bool isTeaching() const { return teaching_; } ///< whether the run is a teaching (teachDesiredPose(), until reset())
   /**
    * @brief Optional: the robot's velocity limits (6, m/s and rad/s, each > 0), if it scales a faster twist down
    *        as vpRobot::saturateVelocities does; the filter then predicts with the twist the robot will execute.
@@ -179,12 +204,20 @@ public:
   unsigned int getDwellFrames() const { return dwelt_; } ///< frames dwelt at the waypoint so far
   /// The waypoint cMo (the goal when waypoint_fraction and waypoint_depth are 0). Precondition: target and goal set.
   vpHomogeneousMatrix getWaypoint() const;
-  /// The goal cdMo given to setDesiredPose(). Precondition: set.
+  /// The goal cdMo given to setDesiredPose(), or learnt by the teaching. Precondition: set, or learnt.
   const vpHomogeneousMatrix &getDesiredPose() const;
+  /// The covariance of the goal's error twist (6 x 6; zero for a goal given exactly). Precondition: as
+  /// getDesiredPose().
+  const vpMatrix &getDesiredPoseCovariance() const;
+  /// The goal learnt by the teaching (cdMo, covariance, frames), for saveTaughtGoal(). Precondition: stage Taught.
+  TaughtGoal getTaughtGoal() const;
 
 private:
   vpColVector step();
-  PoseSigma predictAtGoal() const; // goal_prediction.h from the filter's estimate and covariance
+  PoseSigma predictAtGoal() const;   // goal_prediction.h from the filter's estimate and covariance
+  TaughtGoal carriedGoal() const;    // teaching: the estimate carried back to the start, corrected by s*
+  void setWaypoint(const char *who); // cwMo_ from cdMo_; throws (naming `who`) if a point is behind the camera
+  double normalizedSigma() const;    // the image noise in normalized coordinates
   void requireNotStarted(const char *who) const;
   void requireEstimate(const char *who) const;
 
@@ -193,7 +226,8 @@ private:
   vpCameraParameters cam_;
   double sigma_px_ = 0.1, dt_ = 0.04;
   vpHomogeneousMatrix cdMo_;
-  vpColVector v_max_; // empty: no limits
+  vpMatrix goal_cov_{6, 6, 0.0}; // the goal's covariance (zero: given exactly)
+  vpColVector v_max_;            // empty: no limits
   bool has_target_ = false, has_camera_ = false, has_goal_ = false;
 
   // The run.
@@ -203,6 +237,12 @@ private:
   unsigned int frames_ = 0, dwelt_ = 0, held_ = 0;
   PoseSigma predicted_;
   std::array<double, 6> trip_{}; // the motion commanded since the stage began (m, rad), each component
+  // The teaching.
+  bool teaching_ = false;
+  vpHomogeneousMatrix c0Mc_;                 // the camera's commanded displacement since the start
+  vpHomogeneousMatrix rough_;                // the teaching's rough guess of the goal
+  std::vector<std::array<double, 2>> sstar_; // sum, then mean, of the teach frames
+  unsigned int taught_frames_ = 0;
   ReachStage stage_ = ReachStage::Rest, stage_after_rest_ = ReachStage::ToWaypoint;
   std::vector<std::array<double, 2>> xy_;
   std::vector<std::vector<std::array<double, 2>>> rest_;

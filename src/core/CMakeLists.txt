@@ -26,6 +26,7 @@ add_library(halleyvs_core
   pose/information_bound.cpp
   pose/teach_by_showing.cpp
   pose/goal_prediction.cpp
+  pose/taught_goal.cpp
   tasks/reach_task.cpp
   tasks/servo.cpp
 )

@@ -10,6 +10,7 @@
 #include <visp3/visual_features/vpFeaturePoint.h>
 
 #include <halleyvs/reach_task.h>
+#include <halleyvs/taught_goal.h>
 
 #include "bindings.h"
 #include "convert.h"
@@ -138,7 +139,39 @@ The setters raise once the run is under way, until reset(). Bad input raises Val
           "compute_control_law() from the points in normalized coordinates, an (N, 2) array of (x, y) (x = X/Z).")
       .def_property_readonly(
           "stage", [](const hvs::ReachTask &self) { return hvs::toString(self.getStage()); },
-          "The stage after the last frame: 'rest', 'to-waypoint', 'dwell', 'to-goal', 'reached' or 'dwell-limit'.")
+          "The stage after the last frame: 'rest', 'to-waypoint', 'dwell', 'to-goal', 'reached', 'dwell-limit' or\n"
+          "'taught'.")
+      .def(
+          "teach_desired_pose",
+          [](hvs::ReachTask &self, const Array &rough) { self.teachDesiredPose(toPose(rough, "rough")); },
+          py::arg("rough"),
+          "Teach the goal by showing: the camera stands at the goal now, and the frames that follow learn it (rest,\n"
+          "waypoint, dwell, back; stage 'taught' when done). `rough` ((4, 4)): where the goal roughly is, the prior\n"
+          "that picks among the image's P3P roots. Then taught_goal, and reset() to go to it.")
+      .def(
+          "set_taught_goal",
+          [](hvs::ReachTask &self, const Array &cdMo, const Array &covariance) {
+            hvs::TaughtGoal g;
+            g.cdMo = toPose(cdMo, "cdMo");
+            g.covariance = toMatrix(covariance, "covariance", 6, 6);
+            self.setDesiredPose(g);
+          },
+          py::arg("cdMo"), py::arg("covariance"),
+          "A goal known to its covariance (cdMo (4, 4), covariance (6, 6)), as load_taught_goal() returns it: the\n"
+          "covariance counts in the dwell's prediction and in the final rule.")
+      .def_property_readonly("is_teaching", &hvs::ReachTask::isTeaching,
+                             "Whether the run is a teaching (teach_desired_pose(), until reset() after 'taught').")
+      .def_property_readonly(
+          "taught_goal",
+          [](const hvs::ReachTask &self) {
+            const hvs::TaughtGoal g = self.getTaughtGoal();
+            return py::make_tuple(fromPose(g.cdMo), fromMatrix(g.covariance), g.frames);
+          },
+          "The learnt goal (cdMo (4, 4), covariance (6, 6), frames of s*). Raises before the stage 'taught'.")
+      .def_property_readonly(
+          "desired_pose_covariance",
+          [](const hvs::ReachTask &self) { return fromMatrix(self.getDesiredPoseCovariance()); },
+          "The (6, 6) covariance of the goal's error twist: zero for a goal given exactly.")
       .def_property_readonly(
           "predicted_error",
           [](const hvs::ReachTask &self) {
@@ -165,7 +198,27 @@ The setters raise once the run is under way, until reset(). Bad input raises Val
           "The waypoint cMo, (4, 4) (the goal when waypoint_fraction and waypoint_depth are 0).")
       .def_property_readonly(
           "desired_pose", [](const hvs::ReachTask &self) { return fromPose(self.getDesiredPose()); },
-          "The goal cdMo given to set_desired_pose(), (4, 4).");
+          "The goal cdMo given to set_desired_pose(), or learnt by the teaching, (4, 4).");
+
+  m.def(
+      "save_taught_goal",
+      [](const std::string &path, const Array &cdMo, const Array &covariance, unsigned int frames) {
+        hvs::TaughtGoal g;
+        g.cdMo = toPose(cdMo, "cdMo");
+        g.covariance = toMatrix(covariance, "covariance", 6, 6);
+        g.frames = frames;
+        hvs::saveTaughtGoal(path, g);
+      },
+      py::arg("path"), py::arg("cdMo"), py::arg("covariance"), py::arg("frames"),
+      "Writes a taught goal to `path` (hvs::saveTaughtGoal(): a small JSON file, replaced only once complete).");
+  m.def(
+      "load_taught_goal",
+      [](const std::string &path) {
+        const hvs::TaughtGoal g = hvs::loadTaughtGoal(path);
+        return py::make_tuple(fromPose(g.cdMo), fromMatrix(g.covariance), g.frames);
+      },
+      py::arg("path"),
+      "Reads a taught goal: (cdMo (4, 4), covariance (6, 6), frames). Raises ValueError naming the path and the key.");
 }
 
 } // namespace hvs_py

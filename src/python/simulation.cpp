@@ -315,6 +315,14 @@ void bindSimulation(py::module_ &m)
   py::class_<hvs::RobotSpec>(m, "RobotSpec", "The robot (vpSimulatorCamera) beyond its saturation.")
       .def(py::init<>())
       .def_readwrite("odometry", &hvs::RobotSpec::odometry, "its odometry error");
+  py::class_<hvs::ReachSpec>(m, "ReachSpec", "How Reach learns its goal (scenario key reach).")
+      .def(py::init<>())
+      .def_property(
+          "goal", [](const hvs::ReachSpec &r) { return hvs::toString(r.goal); },
+          [](hvs::ReachSpec &r, const std::string &g) { r.goal = hvs::goalSourceFromString(g, "reach.goal"); },
+          "'model' (cdMo given), 'image' (from s* alone) or 'taught' (ReachTask.teach_desired_pose())")
+      .def_readwrite("teach_frames", &hvs::ReachSpec::teach_frames, "frames at rest at the desired pose for s*")
+      .def_readwrite("teach_iterations", &hvs::ReachSpec::teach_iterations, "the teaching's limit of iterations");
 
   py::class_<hvs::Scenario>(
       m, "Scenario",
@@ -349,6 +357,7 @@ and by every run (ValueError naming the key and the value).)doc")
           "'gaussian' (exact projection + noise) or 'image' (rendered frames tracked by vpDot2)")
       .def_readwrite("image", &hvs::Scenario::image, "the image sensor, when measurement is 'image'")
       .def_readwrite("robot", &hvs::Scenario::robot, "the robot's odometry error")
+      .def_readwrite("reach", &hvs::Scenario::reach, "how Reach learns its goal")
       .def("validate", &hvs::validateScenario,
            "Checks every field; raises ValueError naming the key and the bad value.")
       .def("to_json", &hvs::scenarioToJson, "The scenario as JSON text with every key (what load_scenario() reads).")

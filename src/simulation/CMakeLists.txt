@@ -2,6 +2,7 @@
 add_library(halleyvs_simulation
   scenario.cpp
   controllers/reach.cpp
+  controllers/goal_teaching.cpp
   controllers/controllers.cpp
   targets/target.cpp
   targets/point_target.cpp

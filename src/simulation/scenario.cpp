@@ -210,6 +210,22 @@ void validateCircle(const CircleSpec &c)
 
 // The image sensor: its values, a point target, and at the desired pose dots that do not overlap (their discs,
 // imaged with radius px * dot_radius / Z, at least 2 px apart) so that vpDot2 can tell them apart.
+void validateReach(const Scenario &sc, const std::string &key)
+{
+  if (sc.reach.goal != GoalSource::Model && sc.reach.goal != GoalSource::Image && sc.reach.goal != GoalSource::Taught)
+    fail(key, "unknown goal source " + std::to_string(static_cast<int>(sc.reach.goal)));
+  if (sc.reach.goal != GoalSource::Model && sc.target == TargetKind::Circle)
+    fail(key, "'" + toString(sc.reach.goal) +
+                  "' needs a point target (Reach learns a goal from points); this "
+                  "scenario's target is a circle: use model");
+  if (sc.reach.teach_frames < 1 || sc.reach.teach_frames > kMaxFrames)
+    fail("reach.teach_frames",
+         "must be an integer in [1, " + std::to_string(kMaxFrames) + "], got " + std::to_string(sc.reach.teach_frames));
+  if (sc.reach.teach_iterations < 1 || sc.reach.teach_iterations > kMaxIterations)
+    fail("reach.teach_iterations", "must be an integer in [1, " + std::to_string(kMaxIterations) + "], got " +
+                                       std::to_string(sc.reach.teach_iterations));
+}
+
 void validateImage(const Scenario &sc)
 {
   const ImageSpec &im = sc.image;
@@ -480,6 +496,27 @@ MeasurementMode measurementModeFromString(const std::string &text, const std::st
                   who + ": unknown measurement '" + excerpt(text) + "' (expected gaussian or image)");
 }
 
+std::string toString(GoalSource source)
+{
+  switch (source) {
+  case GoalSource::Model:
+    return "model";
+  case GoalSource::Image:
+    return "image";
+  case GoalSource::Taught:
+    return "taught";
+  }
+  return "?";
+}
+
+GoalSource goalSourceFromString(const std::string &name, const std::string &key)
+{
+  for (auto g : {GoalSource::Model, GoalSource::Image, GoalSource::Taught})
+    if (toString(g) == name)
+      return g;
+  throw Exception(vpException::badValue, key + ": expected model, image or taught, got '" + excerpt(name) + "'");
+}
+
 std::string toString(DesiredSource source)
 {
   return source == DesiredSource::Exact ? "exact" : "image";
@@ -549,6 +586,7 @@ void validateScenario(const Scenario &sc)
   checkInFront(sc, sc.initial_pose, "initial_pose");
   checkInFront(sc, sc.desired_pose, "desired_pose");
   validateImage(sc);
+  validateReach(sc, "reach.goal");
 }
 
 Scenario parseScenario(const std::string &json_text, const std::string &source)
@@ -559,7 +597,7 @@ Scenario parseScenario(const std::string &json_text, const std::string &source)
     throw Exception(vpException::badValue, source + ": expected a JSON object at the top, got " + shown(root));
   r.onlyKeys(root, "",
              {"description", "target", "desired_pose", "initial_pose", "camera", "servo", "saturation", "noise",
-              "depth", "measurement", "image", "robot"});
+              "depth", "measurement", "image", "robot", "reach"});
 
   Scenario sc;
   if (root.contains("description") && !root.at("description").is_string())
@@ -655,6 +693,21 @@ Scenario parseScenario(const std::string &json_text, const std::string &source)
       sc.image.desired = d.get<std::string>() == "exact" ? DesiredSource::Exact : DesiredSource::Image;
     }
   }
+  if (const json *o = r.object(root, "reach", "reach")) {
+    r.onlyKeys(*o, "reach.", {"goal", "teach_frames", "teach_iterations"});
+    if (o->contains("goal")) {
+      const json &g = o->at("goal");
+      if (!g.is_string())
+        r.error("reach.goal", "expected a string (model, image or taught), got " + shown(g));
+      try {
+        sc.reach.goal = goalSourceFromString(g.get<std::string>(), "reach.goal");
+      } catch (const Exception &e) {
+        throw Exception(vpException::badValue, source + ": " + e.getStringMessage());
+      }
+    }
+    r.readUnsigned(*o, "teach_frames", "reach.teach_frames", sc.reach.teach_frames, 1);
+    r.readUnsigned(*o, "teach_iterations", "reach.teach_iterations", sc.reach.teach_iterations, 1);
+  }
   if (const json *o = r.object(root, "robot", "robot")) {
     r.onlyKeys(*o, "robot.", {"odometry"});
     if (const json *od = r.object(*o, "odometry", "robot.odometry")) {
@@ -732,6 +785,13 @@ std::string scenarioToJson(const Scenario &sc)
                      {"desired_frames", sc.image.desired_frames},
                      {"desired", toString(sc.image.desired)}};
   }
+  // Written only when not the default, for the same reason.
+  const ReachSpec reach_default;
+  if (sc.reach.goal != reach_default.goal || sc.reach.teach_frames != reach_default.teach_frames ||
+      sc.reach.teach_iterations != reach_default.teach_iterations)
+    root["reach"] = {{"goal", toString(sc.reach.goal)},
+                     {"teach_frames", sc.reach.teach_frames},
+                     {"teach_iterations", sc.reach.teach_iterations}};
   // Written only when not perfect, for the same reason.
   if (sc.robot.odometry.scale_error != 0.0 || sc.robot.odometry.hand_eye_deg != 0.0)
     root["robot"]["odometry"] = {{"scale_error", sc.robot.odometry.scale_error},
@@ -771,6 +831,10 @@ void applyOverrides(Scenario &sc, const ScenarioOverrides &o)
   if (o.odometry_error) {
     checkNonNegative("--odometry-error", *o.odometry_error);
     sc.robot.odometry.scale_error = *o.odometry_error;
+  }
+  if (o.goal) {
+    sc.reach.goal = goalSourceFromString(*o.goal, "--goal");
+    validateReach(sc, "--goal");
   }
   if (o.lambda) {
     checkPositive("--lambda", *o.lambda);

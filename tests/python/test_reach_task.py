@@ -94,3 +94,38 @@ def test_reach_task_raises_the_cpp_messages():
         task.set_sampling_time(0.02)
     task.reset()
     task.set_sampling_time(0.02)
+
+
+def test_a_goal_taught_in_a_python_loop_is_the_desired_pose(tmp_path):
+    """teach_desired_pose() in a Python loop at the paper's singular goal, exact projections and exact motion: the
+    learnt goal is the desired pose to 1e-6 mm; save_taught_goal() and load_taught_goal() give it back bit for bit;
+    a broken file raises ValueError naming the path and the key."""
+    sc = halleyvs.paper_scenario()
+    cam, cdMo = sc.camera, sc.desired_pose.matrix()
+    task = halleyvs.ReachTask()
+    task.set_target(sc.target_points)
+    task.set_camera_parameters(cam.px, cam.py, cam.u0, cam.v0)
+    task.set_image_noise(0.1)
+    rough = pose([0.01, -0.01, 0.01], np.eye(3)) @ cdMo  # 17 mm off: only picks among the P3P roots
+    task.teach_desired_pose(rough)
+    assert task.is_teaching
+    cMo = cdMo.copy()
+    for _ in range(20000):
+        Q = sc.target_points @ cMo[:3, :3].T + cMo[:3, 3]
+        v = task.compute_control_law_normalized(np.column_stack([Q[:, 0] / Q[:, 2], Q[:, 1] / Q[:, 2]]))
+        if task.stage == "taught":
+            break
+        R, p = camera_motion(v, sc.servo.sampling_time)
+        cMo = np.linalg.inv(pose(p, R)) @ cMo
+    assert task.stage == "taught", task.stage
+    goal, cov, frames = task.taught_goal
+    assert np.linalg.norm(goal[:3, 3] - cdMo[:3, 3]) < 1e-9 and np.abs(goal[:3, :3] - cdMo[:3, :3]).max() < 1e-9
+    assert cov.shape == (6, 6) and frames == 500
+    path = str(tmp_path / "goal.json")
+    halleyvs.save_taught_goal(path, goal, cov, frames)
+    back, back_cov, back_frames = halleyvs.load_taught_goal(path)
+    assert np.array_equal(back, goal) and np.array_equal(back_cov, cov) and back_frames == frames
+    with open(path, "w") as f:
+        f.write('{"cdMo": {"type_id": "opencv-matrix", "rows": 3, "cols": 3, "dt": "d", "data": [1,0,0,0,1,0,0,0,1]}}')
+    with pytest.raises(ValueError, match=r"^hvs::loadTaughtGoal: .*goal.json: key 'cdMo' must be 4 x 4, got 3 x 3$"):
+        halleyvs.load_taught_goal(path)

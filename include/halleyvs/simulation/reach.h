@@ -9,6 +9,11 @@
  * nor the applied twist, nor the odometry error drawn for the run. (makeController() sets ReachParams::odometry_error
  * to the scenario's robot.odometry.scale_error: the robot's specification, which the task's odometry model assumes.)
  *
+ * The goal (scenario key reach.goal, goal_teaching.h): model, the desired pose given; image, the goal from s* alone,
+ * given to the task as exact (as a classical system believes it); taught, ReachTask::teachDesiredPose() at the
+ * desired pose, the learnt goal given with its covariance. The constructor does the teaching. If it did not learn a
+ * goal, the run ends at its first iteration, `dwell-limit`, with the teaching's stage.
+ *
  * The run ends when the task does: stage Reached ends it (the truth then says converged or wrong-pose), stage
  * DwellLimit ends it `dwell-limit`. The waypoint must be servoable: every target point in front of the camera and
  * inside the scenario's image there (the core task checks the first only; it does not know the image size).
@@ -21,6 +26,7 @@
 
 #include <halleyvs/reach_task.h>
 #include <halleyvs/simulation/controller.h>
+#include <halleyvs/simulation/goal_teaching.h>
 #include <halleyvs/simulation/scenario.h>
 
 namespace hvs {
@@ -47,12 +53,15 @@ public:
   vpHomogeneousMatrix estimate() const { return task_.getPoseEstimate(); }
   /// The task itself, for its covariance and depths.
   const ReachTask &task() const { return task_; }
+  /// What the teaching gave (reach.goal image or taught); none for model.
+  const std::optional<GoalTeaching> &teaching() const { return teaching_; }
 
 private:
   std::string name_;
   ReachTask task_;
   vpHomogeneousMatrix cwMo_;
   std::vector<vpFeaturePoint> points_;
+  std::optional<GoalTeaching> teaching_;
 };
 
 } // namespace hvs

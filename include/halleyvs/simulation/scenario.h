@@ -70,8 +70,19 @@ enum class DesiredSource {
   Exact  ///< "exact": the exact projection at the desired pose
 };
 
+/// Where Reach's goal comes from (scenario key reach.goal, option --goal).
+enum class GoalSource {
+  Model, ///< "model": the desired pose cdMo, given (the default)
+  Image, ///< "image": estimated from s* alone, taught from frames at rest at the desired pose (goalFromImage())
+  Taught ///< "taught": ReachTask::teachDesiredPose() at the desired pose, then the servo from the initial pose
+};
+
 /// "true", "desired" or "pose".
 std::string toString(DepthMode mode);
+/// "model", "image" or "taught".
+std::string toString(GoalSource source);
+/// The GoalSource named `name`; throws hvs::Exception naming `key` ("reach.goal", "--goal") otherwise.
+GoalSource goalSourceFromString(const std::string &name, const std::string &key);
 
 /// "gaussian" or "image".
 std::string toString(MeasurementMode mode);
@@ -171,6 +182,17 @@ struct OdometrySpec {
   double hand_eye_deg = 0.0; ///< angle of the hand-eye rotation error (deg), finite, in [0, 180]
 };
 
+/**
+ * @brief How Reach (and PBVS) learn their goal (reach_task.h, taught_goal.h). The teaching happens at the desired pose
+ *        before the run, with its own noise stream and its own draw of the odometry error; the run's iterations
+ *        count the servo from the initial pose only. Every error is measured against the true desired pose.
+ */
+struct ReachSpec {
+  GoalSource goal = GoalSource::Model;   ///< where the goal comes from
+  unsigned int teach_frames = 500;       ///< frames at rest at the desired pose for s* (image, taught), >= rest_frames
+  unsigned int teach_iterations = 40000; ///< the teaching's own limit of iterations (taught), >= 1
+};
+
 /// The robot (vpSimulatorCamera) beyond its saturation.
 struct RobotSpec {
   OdometrySpec odometry; ///< its odometry error
@@ -194,6 +216,7 @@ struct Scenario {
   MeasurementMode measurement = MeasurementMode::Gaussian;
   ImageSpec image; ///< the image sensor, when measurement is "image"
   RobotSpec robot; ///< the robot's odometry error (perfect by default)
+  ReachSpec reach; ///< how Reach learns its goal
 };
 
 /**
@@ -239,6 +262,7 @@ struct ScenarioOverrides {
   std::optional<std::string> measurement; ///< --measurement: measurement
   std::optional<double> odometry_error;   ///< --odometry-error: robot.odometry.scale_error
   std::optional<long long> rest_frames;   ///< --rest-frames: servo.rest_frames
+  std::optional<std::string> goal;        ///< --goal: reach.goal
 };
 
 /**

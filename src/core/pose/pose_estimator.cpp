@@ -523,8 +523,8 @@ void ThreePointPoseEstimator::addProcessNoise(const std::array<double, 6> &q)
     if (!std::isfinite(q[j]) || q[j] < 0.0)
       fail("addProcessNoise",
            "variance " + std::to_string(j + 1) + " must be finite and >= 0, got " + formatNumber(q[j]));
-  for (unsigned int j = 0; j < 6; ++j)
-    P_[7 * j] += q[j];
+  for (std::size_t j = 0; j < 6; ++j)
+    P_[7 * j] += q[j]; // the diagonal of the row-major 6 x 6
 }
 
 std::vector<double> ThreePointPoseEstimator::depths() const

@@ -111,6 +111,8 @@ std::string toString(ReachStage stage)
     return "reached";
   case ReachStage::DwellLimit:
     return "dwell-limit";
+  case ReachStage::Taught:
+    return "taught";
   }
   return "unknown";
 }
@@ -150,6 +152,11 @@ void ReachTask::setParams(const ReachParams &p)
   for (const auto &[name, value] : counts)
     if (value == 0)
       fail("setParams", std::string(name) + " must be >= 1, got 0");
+  if (p.teach_frames < p.rest_frames)
+    fail("setParams", "teach_frames must be >= rest_frames, got " + std::to_string(p.teach_frames) + " < " +
+                          std::to_string(p.rest_frames));
+  if (!(p.teach_margin > 0.0 && p.teach_margin <= 1.0))
+    fail("setParams", "teach_margin must be in (0, 1], got " + formatNumber(p.teach_margin));
   if (p.dwell_max < p.dwell_min)
     fail("setParams",
          "dwell_max must be >= dwell_min, got " + std::to_string(p.dwell_max) + " < " + std::to_string(p.dwell_min));
@@ -231,7 +238,45 @@ void ReachTask::setDesiredPose(const vpHomogeneousMatrix &cdMo)
   if (!finitePose(cdMo))
     fail("setDesiredPose", "the pose is not finite");
   cdMo_ = cdMo;
+  goal_cov_ = vpMatrix(6, 6, 0.0);
   has_goal_ = true;
+  teaching_ = false;
+}
+
+void ReachTask::setDesiredPose(const TaughtGoal &goal)
+{
+  requireNotStarted("setDesiredPose");
+  const vpMatrix &C = goal.covariance;
+  if (C.getRows() != 6 || C.getCols() != 6)
+    fail("setDesiredPose",
+         "expected a 6 x 6 covariance, got " + std::to_string(C.getRows()) + " x " + std::to_string(C.getCols()),
+         vpException::dimensionError);
+  for (unsigned int i = 0; i < 6; ++i)
+    for (unsigned int j = 0; j < 6; ++j)
+      if (!std::isfinite(C[i][j]) || (i == j && C[i][i] < 0.0) ||
+          std::fabs(C[i][j] - C[j][i]) > 1e-9 * (std::fabs(C[i][i]) + std::fabs(C[j][j])))
+        fail("setDesiredPose", "the covariance must be finite and symmetric with a diagonal >= 0; entry (" +
+                                   std::to_string(i) + ", " + std::to_string(j) + ") is " + formatNumber(C[i][j]));
+  setDesiredPose(goal.cdMo);
+  goal_cov_ = C;
+}
+
+void ReachTask::teachDesiredPose(const vpHomogeneousMatrix &rough)
+{
+  requireNotStarted("teachDesiredPose");
+  if (!finitePose(rough))
+    fail("teachDesiredPose", "the rough guess of the goal is not finite");
+  rough_ = rough;
+  if (!has_target_ || !has_camera_)
+    fail("teachDesiredPose",
+         std::string("no ") + (has_target_ ? "camera parameters" : "target") + ": call " +
+             (has_target_ ? "setCameraParameters()" : "setTarget()") + " first",
+         vpException::notInitialized);
+  if (p_.waypoint_fraction == 0.0 && p_.waypoint_depth == 0.0)
+    fail("teachDesiredPose", "the teaching needs a waypoint (waypoint_fraction and waypoint_depth are 0)");
+  teaching_ = true;
+  has_goal_ = false;
+  goal_cov_ = vpMatrix(6, 6, 0.0);
 }
 
 void ReachTask::setVelocityLimits(const vpColVector &v_max)
@@ -248,6 +293,13 @@ void ReachTask::setVelocityLimits(const vpColVector &v_max)
 
 void ReachTask::reset()
 {
+  if (teaching_ && stage_ == ReachStage::Taught)
+    teaching_ = false; // the next run goes to the learnt goal (cdMo_, goal_cov_)
+  else if (teaching_)
+    has_goal_ = false; // the teaching starts again
+  c0Mc_.eye();
+  sstar_.clear();
+  taught_frames_ = 0;
   filter_.reset();
   v_prev_ = vpColVector(6, 0.0);
   frames_ = dwelt_ = held_ = 0;
@@ -260,12 +312,37 @@ void ReachTask::reset()
 const vpHomogeneousMatrix &ReachTask::getDesiredPose() const
 {
   if (!has_goal_)
-    fail("getDesiredPose", "no desired pose: call setDesiredPose() first", vpException::notInitialized);
+    fail("getDesiredPose",
+         teaching_ ? "the goal is not learnt yet (stage " + toString(stage_) + ")"
+                   : std::string("no desired pose: call setDesiredPose() first"),
+         vpException::notInitialized);
   return cdMo_;
+}
+
+const vpMatrix &ReachTask::getDesiredPoseCovariance() const
+{
+  (void)getDesiredPose(); // the same precondition
+  return goal_cov_;
+}
+
+TaughtGoal ReachTask::getTaughtGoal() const
+{
+  if (!teaching_ || stage_ != ReachStage::Taught)
+    fail("getTaughtGoal",
+         teaching_ ? "the teaching is not done (stage " + toString(stage_) + ")"
+                   : "no teaching: call teachDesiredPose()",
+         vpException::notInitialized);
+  TaughtGoal g;
+  g.cdMo = cdMo_;
+  g.covariance = goal_cov_;
+  g.frames = taught_frames_;
+  return g;
 }
 
 vpHomogeneousMatrix ReachTask::getWaypoint() const
 {
+  if (teaching_ && hasPoseEstimate())
+    return cwMo_; // from the first estimate of the goal being taught
   if (!has_target_ || !has_goal_)
     fail("getWaypoint",
          std::string("no ") + (has_target_ ? "desired pose" : "target") + ": call " +
@@ -338,8 +415,8 @@ vpColVector ReachTask::computeControlLaw(const std::vector<vpFeaturePoint> &poin
     fail(who, "no target: call setTarget() first", vpException::notInitialized);
   if (!has_camera_)
     fail(who, "no camera parameters: call setCameraParameters() first", vpException::notInitialized);
-  if (!has_goal_)
-    fail(who, "no desired pose: call setDesiredPose() first", vpException::notInitialized);
+  if (!has_goal_ && !teaching_)
+    fail(who, "no desired pose: call setDesiredPose() (or teachDesiredPose()) first", vpException::notInitialized);
   if (points.size() != target_.size())
     fail(who,
          "expected " + std::to_string(target_.size()) + " points (one per target point), got " +
@@ -353,14 +430,12 @@ vpColVector ReachTask::computeControlLaw(const std::vector<vpFeaturePoint> &poin
   }
   if (frames_ == 0) { // the first frame: the run's filter and waypoint from the settings
     double Z = 0.0;
-    if (const std::size_t i = firstBehind(target_, cdMo_, Z))
-      fail(who, "target point " + std::to_string(i) +
-                    " is behind the camera at the desired pose (Z = " + formatNumber(Z) + " m)");
-    cwMo_ = getWaypoint();
-    if (const std::size_t i = firstBehind(target_, cwMo_, Z))
-      fail(who, "target point " + std::to_string(i) + " is behind the camera at the waypoint (Z = " + formatNumber(Z) +
-                    " m): waypoint_fraction " + formatNumber(p_.waypoint_fraction) + ", waypoint_depth " +
-                    formatNumber(p_.waypoint_depth));
+    if (!teaching_) { // teaching: the waypoint once the goal is first estimated (step())
+      if (const std::size_t i = firstBehind(target_, cdMo_, Z))
+        fail(who, "target point " + std::to_string(i) +
+                      " is behind the camera at the desired pose (Z = " + formatNumber(Z) + " m)");
+      setWaypoint(who);
+    }
     PoseEstimatorParams ep;
     ep.process_noise_t = p_.process_noise_t;
     ep.process_noise_r = p_.process_noise_r;
@@ -370,33 +445,86 @@ vpColVector ReachTask::computeControlLaw(const std::vector<vpFeaturePoint> &poin
     stage_after_rest_ =
         p_.waypoint_fraction == 0.0 && p_.waypoint_depth == 0.0 ? ReachStage::ToGoal : ReachStage::ToWaypoint;
     xy_.resize(target_.size());
+    sstar_.assign(target_.size(), {0.0, 0.0});
   }
   for (std::size_t i = 0; i < points.size(); ++i)
     xy_[i] = {points[i].get_x(), points[i].get_y()};
   return step();
 }
 
+void ReachTask::setWaypoint(const char *who)
+{
+  cwMo_ = waypointOf(cdMo_, target_, p_.waypoint_fraction, p_.waypoint_depth);
+  if (p_.waypoint_fraction == 0.0 && p_.waypoint_depth == 0.0)
+    cwMo_ = cdMo_;
+  double Z = 0.0;
+  if (const std::size_t i = firstBehind(target_, cwMo_, Z))
+    fail(who, "target point " + std::to_string(i) + " is behind the camera at the waypoint (Z = " + formatNumber(Z) +
+                  " m): waypoint_fraction " + formatNumber(p_.waypoint_fraction) + ", waypoint_depth " +
+                  formatNumber(p_.waypoint_depth));
+}
+
+double ReachTask::normalizedSigma() const
+{
+  return sigma_px_ / std::sqrt(cam_.get_px() * cam_.get_py());
+}
+
 PoseSigma ReachTask::predictAtGoal() const
 {
-  const double sigma = sigma_px_ / std::sqrt(cam_.get_px() * cam_.get_py());
+  if (teaching_) { // the goal the teaching would learn now, carried back and corrected by s*
+    const vpHomogeneousMatrix cdMo_A = c0Mc_ * filter_->cMo();
+    return poseSigma(fuseGoalImage(carryToGoal(filter_->covariance(), filter_->cMo(), cdMo_A, p_.odometry_error),
+                                   target_, cdMo_A, normalizedSigma(), p_.teach_frames));
+  }
   return poseSigma(fuseGoalImage(carryToGoal(filter_->covariance(), filter_->cMo(), cdMo_, p_.odometry_error), target_,
-                                 cdMo_, sigma, p_.goal_frames));
+                                 cdMo_, normalizedSigma(), p_.goal_frames) +
+                   goal_cov_);
+}
+
+TaughtGoal ReachTask::carriedGoal() const
+{
+  const vpHomogeneousMatrix cdMo_A = c0Mc_ * filter_->cMo();
+  return fuseTaughtImage(cdMo_A, carryToGoal(filter_->covariance(), filter_->cMo(), cdMo_A, p_.odometry_error), target_,
+                         sstar_, normalizedSigma(), taught_frames_);
 }
 
 vpColVector ReachTask::step()
 {
-  vpColVector v(6, 0.0);          // (vpColVector::resize(6, 0.0) would not nullify: its second argument is a bool)
-  if (frames_ < p_.rest_frames) { // at rest: collect the first frames, start the filter from their mean
-    rest_.push_back(xy_);
+  vpColVector v(6, 0.0); // (vpColVector::resize(6, 0.0) would not nullify: its second argument is a bool)
+  const unsigned int at_rest = teaching_ ? p_.teach_frames : p_.rest_frames;
+  if (frames_ < at_rest) { // at rest: collect the first frames, start the filter from their mean
+    if (teaching_) {
+      for (std::size_t i = 0; i < xy_.size(); ++i)
+        for (int c = 0; c < 2; ++c)
+          sstar_[i][c] += xy_[i][c];
+    }
+    if (frames_ < p_.rest_frames)
+      rest_.push_back(xy_);
     if (++frames_ == p_.rest_frames) {
-      filter_->initialize(rest_, cdMo_);
+      if (teaching_) { // the prior: the rough guess (the goal is what is being learnt; taught_goal.h)
+        filter_->initialize(rest_, rough_);
+        cdMo_ = filter_->cMo(); // a first estimate of the goal, for the waypoint
+        setWaypoint("computeControlLaw");
+      } else {
+        filter_->initialize(rest_, cdMo_);
+      }
       rest_.clear();
-      stage_ = stage_after_rest_;
+      if (!teaching_)
+        stage_ = stage_after_rest_;
       predicted_ = predictAtGoal();
+    }
+    if (teaching_ && frames_ == at_rest) {
+      taught_frames_ = at_rest;
+      for (auto &m : sstar_)
+        for (double &c : m)
+          c /= static_cast<double>(at_rest);
+      stage_ = stage_after_rest_;
     }
     v_prev_ = 0.0;
     return v;
   }
+  if (teaching_)
+    c0Mc_ = c0Mc_ * vpExponentialMap::direct(v_prev_, dt_); // the commanded displacement since the start
   // The odometry error of this step: a constant relative error s of each component of the commanded motion makes
   // the error of a stage's trip s X_j on component j, X the motion commanded since the stage began; its variance
   // grows by s^2 (X_j'^2 - X_j^2) over the step (ReachParams::odometry_error; the filter's own model is white).
@@ -415,32 +543,42 @@ vpColVector ReachTask::step()
   const vpHomogeneousMatrix &cMo = filter_->cMo();
 
   // The stage's goal, and the switch from one stage to the next.
-  const auto within = [this](const PoseSigma &s) {
-    return p_.sigmas * s.t_mm <= p_.tolerance_mm && p_.sigmas * s.r_deg <= p_.tolerance_deg;
+  const auto within = [this](const PoseSigma &s, double margin) {
+    return p_.sigmas * s.t_mm <= margin * p_.tolerance_mm && p_.sigmas * s.r_deg <= margin * p_.tolerance_deg;
   };
   if (stage_ == ReachStage::ToWaypoint && withinOf(cMo, cwMo_, p_.arrive_mm, p_.arrive_mm / 10.0))
     stage_ = ReachStage::Dwell;
-  if (stage_ == ReachStage::ToGoal || stage_ == ReachStage::Reached) { // the filter's own covariance, here
-    predicted_ = poseSigma(filter_->covariance());
+  const bool at_goal = stage_ == ReachStage::ToGoal || stage_ == ReachStage::Reached || stage_ == ReachStage::Taught;
+  if (at_goal) { // the filter's own covariance, here (and the goal's)
+    predicted_ = poseSigma(filter_->covariance() + goal_cov_);
     if (stage_ == ReachStage::ToGoal) {
-      const bool there = withinOf(cMo, cdMo_, p_.tolerance_mm / 10.0, p_.tolerance_deg / 10.0) && within(predicted_);
+      // Teaching: back at the learnt goal. Else: there, and known to be there.
+      const bool there = withinOf(cMo, cdMo_, p_.tolerance_mm / 10.0, p_.tolerance_deg / 10.0) &&
+                         (teaching_ || within(predicted_, 1.0));
       held_ = there ? held_ + 1 : 0;
       if (held_ >= p_.hold)
-        stage_ = ReachStage::Reached;
+        stage_ = teaching_ ? ReachStage::Taught : ReachStage::Reached;
     }
   } else { // what the covariance predicts at the goal, from here (goal_prediction.h)
     predicted_ = predictAtGoal();
     if (stage_ == ReachStage::Dwell) {
       ++dwelt_;
-      if (dwelt_ >= p_.dwell_min && within(predicted_))
+      if (dwelt_ >= p_.dwell_min && within(predicted_, teaching_ ? p_.teach_margin : 1.0)) {
         stage_ = ReachStage::ToGoal;
-      else if (dwelt_ >= p_.dwell_max)
+        if (teaching_) { // the goal learnt: the estimate carried back to the start, corrected by s*
+          const TaughtGoal g = carriedGoal();
+          cdMo_ = g.cdMo;
+          goal_cov_ = g.covariance;
+          has_goal_ = true;
+        }
+      } else if (dwelt_ >= p_.dwell_max) {
         stage_ = ReachStage::DwellLimit;
+      }
     }
   }
   if (stage_ != stage_before)
     trip_.fill(0.0); // a new trip
-  const vpHomogeneousMatrix &cgMo = stage_ == ReachStage::ToGoal || stage_ == ReachStage::Reached ? cdMo_ : cwMo_;
+  const vpHomogeneousMatrix &cgMo = at_goal || stage_ == ReachStage::ToGoal ? cdMo_ : cwMo_;
 
   v = p_.lambda * vpExponentialMap::inverse(cMo * cgMo.inverse(), 1.0);
   double vn = 0.0, wn = 0.0;

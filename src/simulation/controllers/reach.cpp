@@ -21,7 +21,17 @@ ReachController::ReachController(const Scenario &sc, const ReachParams &p, std::
   task_.setCameraParameters(cameraParameters(sc));
   task_.setImageNoise(std::max(sc.noise.sigma_px, 0.01));
   task_.setSamplingTime(sc.servo.sampling_time);
-  task_.setDesiredPose(sc.desired_pose.matrix());
+  if (sc.reach.goal == GoalSource::Model) {
+    task_.setDesiredPose(sc.desired_pose.matrix());
+  } else {
+    teaching_ = teachGoal(sc, p);
+    if (!teaching_->done) // the run ends at its first iteration (finished()); a goal for the constructor's checks
+      task_.setDesiredPose(roughGuess(sc.desired_pose.matrix()));
+    else if (sc.reach.goal == GoalSource::Image)
+      task_.setDesiredPose(teaching_->goal.cdMo); // believed exact, as a classical system does
+    else
+      task_.setDesiredPose(teaching_->goal);
+  }
   vpColVector v_max(6);
   for (unsigned int i = 0; i < 3; ++i) {
     v_max[i] = sc.saturation.max_translation;
@@ -79,6 +89,9 @@ std::optional<std::array<double, 2>> ReachController::predictedError() const
 
 std::optional<Stop> ReachController::finished() const
 {
+  if (teaching_ && !teaching_->done)
+    return Stop{RunStatus::DwellLimit, "the teaching learnt no goal (" + teaching_->stage + " after " +
+                                           std::to_string(teaching_->iterations) + " iterations)"};
   const ReachParams &p = task_.getParams();
   const auto sigmas = [&p](const PoseSigma &s) {
     return formatNumber(p.sigmas * s.t_mm) + " mm, " + formatNumber(p.sigmas * s.r_deg) + " deg";

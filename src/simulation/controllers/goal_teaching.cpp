@@ -1,0 +1,98 @@
+#include <halleyvs/simulation/goal_teaching.h>
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include <visp3/core/vpMath.h>
+
+#include <halleyvs/exception.h>
+#include <halleyvs/simulation/robot.h>
+#include <halleyvs/simulation/sensor.h>
+#include <halleyvs/simulation/target.h>
+
+namespace hvs {
+
+vpHomogeneousMatrix roughGuess(const vpHomogeneousMatrix &cdMo)
+{
+  return vpHomogeneousMatrix(0.01, -0.01, 0.01, vpMath::rad(3), vpMath::rad(-2), vpMath::rad(1)) * cdMo;
+}
+
+GoalTeaching teachGoal(const Scenario &scenario, const ReachParams &params)
+{
+  if (scenario.target != TargetKind::Points || scenario.reach.goal == GoalSource::Model)
+    throw Exception(vpException::badValue, "hvs::teachGoal: needs a point target and reach.goal image or taught");
+  Scenario sc = scenario;
+  sc.initial_pose = sc.desired_pose; // the camera is shown the goal
+  const vpHomogeneousMatrix cdMo = sc.desired_pose.matrix();
+  const std::unique_ptr<Target> target = makeTarget(sc);
+  const std::unique_ptr<Sensor> sensor = makeSensor(sc, *target, kTeachingStream);
+  (void)sensor->teach(cdMo);   // the sensor's protocol: s* first (its own, unused here)
+  SimulatedRobot robot(sc, 0); // the robot of a run on stream 0 (hvs-servo's, hvs-fig2's): its odometry error
+  const std::vector<vpPoint> points = targetPoints(sc);
+  const double sigma_px = std::max(sc.noise.sigma_px, 0.01); // as the Reach adapter (reach.h)
+  const vpCameraParameters cam = cameraParameters(sc);
+
+  GoalTeaching out;
+  out.source = sc.reach.goal;
+  Measurement m;
+  if (sc.reach.goal == GoalSource::Image) {
+    std::vector<std::vector<std::array<double, 2>>> frames;
+    for (unsigned int k = 0; k < sc.reach.teach_frames; ++k) {
+      if (const auto stop = sensor->measure(robot.cMo(), m))
+        throw Exception(vpException::badValue, "hvs::teachGoal: no frame at the desired pose: " + stop->reason);
+      frames.push_back(m.xy);
+    }
+    out.goal = goalFromImage(points, frames, sigma_px / std::sqrt(cam.get_px() * cam.get_py()), roughGuess(cdMo));
+    out.done = true;
+    out.stage = "image";
+    out.iterations = sc.reach.teach_frames;
+  } else {
+    ReachParams p = params;
+    if (p.waypoint_fraction == 0.0 && p.waypoint_depth == 0.0) { // PBVS: the teaching needs Reach's waypoint
+      p.waypoint_fraction = ReachParams{}.waypoint_fraction;
+      p.waypoint_depth = ReachParams{}.waypoint_depth;
+    }
+    p.teach_frames = std::max(sc.reach.teach_frames, p.rest_frames);
+    ReachTask task(p);
+    task.setTarget(points);
+    task.setCameraParameters(cam);
+    task.setImageNoise(sigma_px);
+    task.setSamplingTime(sc.servo.sampling_time);
+    vpColVector v_max(6);
+    for (unsigned int i = 0; i < 3; ++i) {
+      v_max[i] = sc.saturation.max_translation;
+      v_max[i + 3] = vpMath::rad(sc.saturation.max_rotation_deg);
+    }
+    task.setVelocityLimits(v_max);
+    task.teachDesiredPose(roughGuess(cdMo));
+    std::vector<vpFeaturePoint> fp(points.size());
+    for (unsigned int it = 0; it < sc.reach.teach_iterations; ++it) {
+      if (const auto stop = sensor->measure(robot.cMo(), m)) {
+        out.stage = "stopped: " + stop->reason;
+        break;
+      }
+      for (std::size_t i = 0; i < fp.size(); ++i) {
+        fp[i].set_x(m.xy[i][0]);
+        fp[i].set_y(m.xy[i][1]);
+      }
+      const vpColVector v = task.computeControlLaw(fp);
+      out.iterations = it + 1;
+      if (task.getStage() == ReachStage::Taught || task.getStage() == ReachStage::DwellLimit)
+        break;
+      robot.apply(robot.saturate(v).v);
+    }
+    if (out.stage.empty())
+      out.stage = toString(task.getStage());
+    out.done = task.getStage() == ReachStage::Taught;
+    if (out.done)
+      out.goal = task.getTaughtGoal();
+  }
+  if (out.done) {
+    target->poseErrors(cdMo, out.goal.cdMo, out.t_err_mm, out.r_err_deg);
+    out.sigma = poseSigma(out.goal.covariance);
+  }
+  return out;
+}
+
+} // namespace hvs
