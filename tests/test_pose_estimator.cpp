@@ -169,6 +169,49 @@ TEST(PoseFilter, NoiseFreeGenericTrajectoryWithLargeMotion)
   EXPECT_LT(hvs_pose::quantile(r.r_err, 1.0), 1e-6);
 }
 
+// With the scale errors in the state (scale_prior > 0): a robot that applies diag(1 + eps) v, eps known here but not
+// to the filter, exact images of a generic target seen from a well-conditioned pose, every twist component excited
+// in turn, no other process noise: the filter's scale estimate converges to eps (to 1e-6), and its pose to the truth.
+// (With the default random walks, 1e-5 m and 5e-5 rad per step, part of the error goes to them: eps to 3e-3 of
+// itself after the same 1200 steps.)
+TEST(PoseFilter, ScaleErrorsInTheStateAreRecoveredFromExactImages)
+{
+  const std::vector<vpPoint> target = {vpPoint(0, 0, 0), vpPoint(0.1, 0, 0), vpPoint(0, 0.08, 0.02),
+                                       vpPoint(0.07, 0.09, -0.01)};
+  const std::array<double, 6> eps = {0.02, -0.01, 0.015, -0.02, 0.01, 0.005};
+  vpHomogeneousMatrix cMo(0.02, -0.03, 0.5, vpMath::rad(10), vpMath::rad(-15), vpMath::rad(5));
+  hvs::PoseEstimatorParams p;
+  p.sigma_image = 1e-7;
+  p.init_samples = 20;
+  p.scale_prior = 0.05;
+  p.process_noise_t = p.process_noise_r = p.process_noise_rel = 0.0; // the motion's only error is the scale
+  hvs::ThreePointPoseEstimator filter(target, p);
+  const auto project = [&](const vpHomogeneousMatrix &M) {
+    Points2 xy;
+    for (vpPoint q : target) {
+      q.track(M);
+      xy.push_back({q.get_x(), q.get_y()});
+    }
+    return xy;
+  };
+  filter.initialize(project(cMo), cMo);
+  const double dt = 0.04;
+  for (int k = 0; k < 1200; ++k) {
+    vpColVector v(6, 0.0); // each component in turn, back and forth: the camera stays near its start
+    const int j = (k / 50) % 6, sign = (k / 300) % 2 == 0 ? 1 : -1;
+    v[static_cast<unsigned int>(j)] = sign * (j < 3 ? 0.02 : vpMath::rad(2.0)) * ((k / 25) % 2 == 0 ? 1 : -1);
+    vpColVector applied = v;
+    for (unsigned int c = 0; c < 6; ++c)
+      applied[c] *= 1.0 + eps[c];
+    cMo = vpExponentialMap::direct(applied, dt).inverse() * cMo;
+    filter.update(v, dt, project(cMo));
+  }
+  const std::array<double, 6> est = filter.scaleEstimate();
+  for (unsigned int c = 0; c < 6; ++c)
+    EXPECT_NEAR(est[c], eps[c], 1e-6) << "component " << c;
+  expectPoseNear(filter.cMo(), cMo, 1e-8, 1e-8);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Noise: bounded depth errors at the singular goal, better than re-solving each frame
 

@@ -12,8 +12,10 @@
 //     (t_err / pred_t, r_err / pred_r: 1 if honest);
 //   - with GOAL image or taught (reach.goal, goal_teaching.h): the learnt goal's error against the true desired pose
 //     (median and largest), the teaching's iterations; every final error is against the true desired pose.
-//   reach_noise_study [SEEDS [FIRST [NOISES [ITERATIONS [ODOMETRY [GOAL]]]]]]
-//   (default 20 1 0.1,0.25,0.5 40000 0.005 model)
+//   - with FILTER scale, the filter estimates the odometry's scale errors in its state (ReachParams::estimate_scale)
+//     instead of adding their variance per trip (trip, the default).
+//   reach_noise_study [SEEDS [FIRST [NOISES [ITERATIONS [ODOMETRY [GOAL [FILTER]]]]]]]
+//   (default 20 1 0.1,0.25,0.5 40000 0.005 model trip)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -95,8 +97,11 @@ int main(int argc, char **argv)
   const unsigned int iterations = argc > 4 ? static_cast<unsigned int>(std::atoi(argv[4])) : 40000;
   const double odometry = argc > 5 ? std::atof(argv[5]) : 0.005;
   const hvs::GoalSource goal = hvs::goalSourceFromString(argc > 6 ? argv[6] : "model", "GOAL");
-  std::printf("seeds %u..%u; paper's initial pose, pose depth, %g %% odometry, at most %u iterations, goal %s\n\n",
-              first, first + seeds - 1, 100.0 * odometry, iterations, hvs::toString(goal).c_str());
+  const bool scale = argc > 7 && std::string(argv[7]) == "scale";
+  std::printf("seeds %u..%u; paper's initial pose, pose depth, %g %% odometry, at most %u iterations, goal %s, "
+              "odometry %s\n\n",
+              first, first + seeds - 1, 100.0 * odometry, iterations, hvs::toString(goal).c_str(),
+              scale ? "scale errors in the filter's state" : "variance added per trip");
   std::printf(
       "| noise (px) | converged [95 %% Wilson] | other statuses | iterations: median, max | dwell frames: "
       "median, max | time to goal (s): median, max | median t / r (mm / deg) | efficiency t / r | mean NEES "
@@ -115,11 +120,13 @@ int main(int argc, char **argv)
       sc.robot.odometry.scale_error = odometry;
       sc.servo.iterations = iterations;
       sc.reach.goal = goal;
-      const std::unique_ptr<hvs::Controller> ctl = hvs::makeController("Reach", sc);
-      auto &reach = dynamic_cast<hvs::ReachController &>(*ctl);
+      hvs::ReachParams params; // as makeController("Reach", sc), with the filter's odometry model chosen
+      params.odometry_error = sc.robot.odometry.scale_error;
+      params.estimate_scale = scale;
+      hvs::ReachController reach(sc, params);
       int stage = reach.stage();
       vpHomogeneousMatrix last;
-      const hvs::RunSummary s = hvs::runServo(sc, *ctl, {}, [&](const hvs::IterationRow &row) {
+      const hvs::RunSummary s = hvs::runServo(sc, reach, {}, [&](const hvs::IterationRow &row) {
         last = row.cMo;
         if (stage == static_cast<int>(hvs::ReachStage::Dwell) &&
             reach.stage() == static_cast<int>(hvs::ReachStage::ToGoal))

@@ -34,6 +34,14 @@
  * with R = sigma_image^2 I and Q = diag(qt^2 I3, qr^2 I3), qt^2 = process_noise_t^2 +
  * (process_noise_rel |v_t| dt)^2 and the same for the rotation.
  *
+ * With the odometry's scale errors in the state (PoseEstimatorParams::scale_prior > 0): the robot applies
+ * diag(1 + eps) v, eps constant (6). The state is (cMo, eps), its error x = (e, deps), and
+ *
+ *     predict:  cMo- = exp(diag(1 + eps) v dt)^-1 cMo,   P- = F P F^T + diag(Q, 0),   F = [Ad  diag(v dt); 0  I]
+ *     correct:  as above with H = [L 0] (the image sees the pose only), eps += the scale part of the step,
+ *
+ * the prior of eps being N(0, scale_prior^2 I), uncorrelated with the first pose.
+ *
  * Measured (apps/studies/pose_study.cpp, paper's scenario, 1000 steps of 0.04 s ending at the singular pose,
  * 20 seeds, 25 frames at rest for the initialization): depth error |Z_est - Z_true| median / p95 / max
  * 0.05 / 0.58 / 1.8 mm at 0.1 px and 0.16 / 1.4 / 5.0 mm at 0.5 px, mean NEES 5.7 and 6.6. The
@@ -70,6 +78,9 @@ struct PoseEstimatorParams {
   /// consistency_gate * sigma_image (dimensionless).
   double consistency_gate = 4.0;
   unsigned int seed = 1; ///< seed of the Monte-Carlo initial covariance (deterministic)
+  /// The odometry's scale errors in the state: > 0 adds eps (6, the relative error of each twist component, the
+  /// robot applying diag(1 + eps) v) to the state, prior N(0, scale_prior^2), constant; 0: not estimated.
+  double scale_prior = 0.0;
 };
 
 /// What the last update did (an expected outcome, not an error).
@@ -163,6 +174,8 @@ public:
    *        update() carries it with the motion.
    */
   void addProcessNoise(const std::array<double, 6> &q);
+  /// The estimated scale errors eps (6; zero when PoseEstimatorParams::scale_prior is 0).
+  std::array<double, 6> scaleEstimate() const { return eps_; }
 
   const vpHomogeneousMatrix &cMo() const { return cMo_; }           ///< current estimate (object to camera)
   vpMatrix covariance() const;                                      ///< 6 x 6 covariance of the error twist (m, rad)
@@ -173,13 +186,17 @@ public:
   const PoseEstimatorParams &params() const { return params_; }     ///< the parameters in use
 
 private:
+  vpHomogeneousMatrix updateWithScale(const vpColVector &v_applied, double dt,
+                                      const std::vector<std::array<double, 2>> &xy);
   vpHomogeneousMatrix initializeWithSigma(const std::vector<std::array<double, 2>> &xy,
                                           const vpHomogeneousMatrix &cMo_prior, double sigma);
 
   std::vector<vpPoint> target_;
   PoseEstimatorParams params_;
   vpHomogeneousMatrix cMo_;
-  std::array<double, 36> P_{}; // row-major covariance of the error twist
+  std::array<double, 36> P_{};  // row-major covariance of the error twist
+  std::array<double, 6> eps_{}; // the scale errors' estimate (scale_prior > 0)
+  std::vector<double> Pa_;      // row-major 12 x 12 covariance of (error twist, scale error) when scale_prior > 0
   bool initialized_ = false;
   PoseUpdateInfo last_update_;
   PoseInitInfo init_info_;

@@ -93,8 +93,13 @@ struct ReachParams {
   double odometry_error = 0.005;
   unsigned int teach_frames = 500; ///< teaching: frames at rest at the goal for s* (>= rest_frames)
   double teach_margin = 0.5; ///< teaching: sigmas times the learned goal's sigma within this part of the tolerance
-  double max_speed = 0.03;   ///< largest translation speed commanded (m/s), > 0
-  double max_rot_deg = 2.0;  ///< largest rotation speed commanded (deg/s), > 0
+  /// true: the filter estimates the odometry's six scale errors in its state (PoseEstimatorParams::scale_prior =
+  /// odometry_error). false (the default): it adds their variance per trip instead, s^2 (X'^2 - X^2). The state
+  /// brought the efficiency 0.02-0.12 nearer 1 in 5 of 6 conditions, but in the sweep at 0.25 px it reported one
+  /// run of 640 reached 2.7 mm from the goal (docs/reach.md), where the default ended it 0.83 mm away, unreported.
+  bool estimate_scale = false;
+  double max_speed = 0.03;  ///< largest translation speed commanded (m/s), > 0
+  double max_rot_deg = 2.0; ///< largest rotation speed commanded (deg/s), > 0
   // The filter's random walk per step (see pose_estimator.h). The robot does not move when it is not commanded to,
   // so these are far below the loop's PoseFilterDepth (1e-5 m, 5e-5 rad): at rest the filter keeps averaging frames
   // instead of forgetting them.

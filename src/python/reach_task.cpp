@@ -43,6 +43,13 @@ void bindReachTask(py::module_ &m)
       .def_readwrite("odometry_error", &hvs::ReachParams::odometry_error,
                      "the robot's odometry error the prediction assumes: 1 sigma of a constant relative error of\n"
                      "each component of the commanded motion, >= 0")
+      .def_readwrite("teach_frames", &hvs::ReachParams::teach_frames,
+                     "teaching: frames at rest at the goal for s* (>= rest_frames)")
+      .def_readwrite("teach_margin", &hvs::ReachParams::teach_margin,
+                     "teaching: sigmas times the learnt goal's sigma within this part of the tolerance, in (0, 1]")
+      .def_readwrite("estimate_scale", &hvs::ReachParams::estimate_scale,
+                     "the filter estimates the odometry's scale errors in its state (default False: their variance\n"
+                     "is added per trip)")
       .def_readwrite("max_speed", &hvs::ReachParams::max_speed, "largest translation speed commanded (m/s), > 0")
       .def_readwrite("max_rot_deg", &hvs::ReachParams::max_rot_deg, "largest rotation speed commanded (deg/s), > 0")
       .def_readwrite("process_noise_t", &hvs::ReachParams::process_noise_t,

@@ -75,6 +75,12 @@ vpColVector toVp(const Vec6 &e)
   return v;
 }
 
+/// Index of entry (i, j) of a row-major 12 x 12 matrix.
+std::size_t at12(int i, int j)
+{
+  return 12 * static_cast<std::size_t>(i) + static_cast<std::size_t>(j);
+}
+
 /// exp(d)^-1 * M: the pose seen from the camera displaced by the twist d.
 vpHomogeneousMatrix displace(const vpHomogeneousMatrix &M, const Vec6 &d)
 {
@@ -431,6 +437,15 @@ vpHomogeneousMatrix ThreePointPoseEstimator::initializeWithSigma(const Points2 &
   }
   cMo_ = chosen.M;
   storeP(P, P_);
+  if (params_.scale_prior > 0.0) { // the pose block, and the scales' prior
+    Pa_.assign(144, 0.0);
+    for (int i = 0; i < 6; ++i) {
+      for (int j = 0; j < 6; ++j)
+        Pa_[at12(i, j)] = P(i, j);
+      Pa_[at12(i + 6, i + 6)] = params_.scale_prior * params_.scale_prior;
+    }
+    eps_.fill(0.0);
+  }
   init_info_ = chosen.info;
   last_update_ = PoseUpdateInfo{};
   last_update_.residual_rms = chosen.info.residual_rms;
@@ -452,6 +467,8 @@ vpHomogeneousMatrix ThreePointPoseEstimator::update(const vpColVector &v_applied
     fail("update", "dt must be finite and > 0 (s), got " + str(dt));
   checkPoints2(xy, target_.size(), "update");
 
+  if (params_.scale_prior > 0.0)
+    return updateWithScale(v_applied, dt, xy);
   // Prediction with the applied twist; the error twist is transported to the new camera frame.
   const vpHomogeneousMatrix E = vpExponentialMap::direct(v_applied, dt);
   const vpHomogeneousMatrix Einv = E.inverse();
@@ -506,6 +523,82 @@ vpHomogeneousMatrix ThreePointPoseEstimator::update(const vpColVector &v_applied
   return cMo_;
 }
 
+// The same filter with the scale errors eps in the state, x = (e, deps): the robot applies diag(1 + eps) v, so
+//   cMo- = exp(diag(1 + eps) v dt)^-1 cMo,  e' = Ad e + diag(v dt) deps,  F = [Ad diag(v dt); 0 I],
+// the image sees the pose only (H = [L 0]), and eps is constant (no process noise).
+vpHomogeneousMatrix ThreePointPoseEstimator::updateWithScale(const vpColVector &v_applied, double dt, const Points2 &xy)
+{
+  using Mat12 = Eigen::Matrix<double, 12, 12>;
+  using Vec12 = Eigen::Matrix<double, 12, 1>;
+  vpColVector v(6);
+  for (unsigned int k = 0; k < 6; ++k)
+    v[k] = (1.0 + eps_[k]) * v_applied[k];
+  const vpHomogeneousMatrix Einv = vpExponentialMap::direct(v, dt).inverse();
+  const vpHomogeneousMatrix cMo_pred = Einv * cMo_;
+  Mat12 F = Mat12::Identity();
+  F.topLeftCorner<6, 6>() = adjoint(Einv);
+  for (int k = 0; k < 6; ++k)
+    F(k, 6 + k) = v_applied[static_cast<unsigned int>(k)] * dt;
+  const double dtr = std::hypot(std::hypot(v[0], v[1]), v[2]) * dt;
+  const double drr = std::hypot(std::hypot(v[3], v[4]), v[5]) * dt;
+  const double qt = params_.process_noise_t * params_.process_noise_t + std::pow(params_.process_noise_rel * dtr, 2);
+  const double qr = params_.process_noise_r * params_.process_noise_r + std::pow(params_.process_noise_rel * drr, 2);
+  Mat12 P0;
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 12; ++j)
+      P0(i, j) = Pa_[at12(i, j)];
+  Mat12 Pp = F * P0 * F.transpose();
+  for (int k = 0; k < 3; ++k) {
+    Pp(k, k) += qt;
+    Pp(k + 3, k + 3) += qr;
+  }
+  const std::vector<Eigen::Vector3d> oP = objectPoints(target_);
+  const VecX z = stack(xy);
+  const double r2 = params_.sigma_image * params_.sigma_image;
+  const auto m = static_cast<Eigen::Index>(z.size());
+  Vec12 d = Vec12::Zero();
+  MatX K, H;
+  VecX h;
+  PoseUpdateInfo info;
+  for (unsigned int it = 0; it < params_.iterations; ++it) {
+    MatX L;
+    if (project(displace(cMo_pred, d.head<6>()), oP, h, L) <= 0.0)
+      fail("update", "the estimate puts a target point behind the camera (the filter diverged; re-initialize)",
+           vpException::fatalError);
+    H = MatX::Zero(m, 12);
+    H.leftCols(6) = L;
+    MatX S = H * Pp * H.transpose();
+    S.diagonal().array() += r2;
+    const Eigen::LDLT<MatX> Sf(S);
+    K = Pp * H.transpose() * Sf.solve(MatX::Identity(m, m));
+    if (it == 0) {
+      const VecX innov = z - h;
+      info.nis = innov.dot(Sf.solve(innov));
+    }
+    const Vec12 dn = K * (z - h + H * d);
+    const double step = (dn - d).norm();
+    d = dn;
+    info.iterations = it + 1;
+    if (step < 1e-12)
+      break;
+  }
+  cMo_ = displace(cMo_pred, d.head<6>());
+  for (int k = 0; k < 6; ++k)
+    eps_[static_cast<std::size_t>(k)] += d(6 + k);
+  const Mat12 IKH = Mat12::Identity() - K * H;
+  const Mat12 P = IKH * Pp * IKH.transpose() + r2 * K * K.transpose();
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 12; ++j)
+      Pa_[at12(i, j)] = 0.5 * (P(i, j) + P(j, i));
+  storeP(Mat6(P.topLeftCorner<6, 6>()), P_);
+  VecX hf;
+  MatX Lf;
+  project(cMo_, oP, hf, Lf);
+  info.residual_rms = std::sqrt((z - hf).squaredNorm() / static_cast<double>(m));
+  last_update_ = info;
+  return cMo_;
+}
+
 vpMatrix ThreePointPoseEstimator::covariance() const
 {
   vpMatrix C(6, 6);
@@ -523,8 +616,11 @@ void ThreePointPoseEstimator::addProcessNoise(const std::array<double, 6> &q)
     if (!std::isfinite(q[j]) || q[j] < 0.0)
       fail("addProcessNoise",
            "variance " + std::to_string(j + 1) + " must be finite and >= 0, got " + formatNumber(q[j]));
-  for (std::size_t j = 0; j < 6; ++j)
+  for (std::size_t j = 0; j < 6; ++j) {
     P_[7 * j] += q[j]; // the diagonal of the row-major 6 x 6
+    if (!Pa_.empty())
+      Pa_[13 * j] += q[j];
+  }
 }
 
 std::vector<double> ThreePointPoseEstimator::depths() const

@@ -441,6 +441,7 @@ vpColVector ReachTask::computeControlLaw(const std::vector<vpFeaturePoint> &poin
     ep.process_noise_r = p_.process_noise_r;
     ep.process_noise_rel = p_.process_noise_rel;
     ep.sigma_image = sigma_px_ / std::sqrt(cam_.get_px() * cam_.get_py());
+    ep.scale_prior = p_.estimate_scale ? p_.odometry_error : 0.0;
     filter_ = std::make_unique<ThreePointPoseEstimator>(target_, ep);
     stage_after_rest_ =
         p_.waypoint_fraction == 0.0 && p_.waypoint_depth == 0.0 ? ReachStage::ToGoal : ReachStage::ToWaypoint;
@@ -528,7 +529,8 @@ vpColVector ReachTask::step()
   // The odometry error of this step: a constant relative error s of each component of the commanded motion makes
   // the error of a stage's trip s X_j on component j, X the motion commanded since the stage began; its variance
   // grows by s^2 (X_j'^2 - X_j^2) over the step (ReachParams::odometry_error; the filter's own model is white).
-  if (p_.odometry_error > 0.0) {
+  // With estimate_scale the filter has the scale errors in its state instead (pose_estimator.h).
+  if (p_.odometry_error > 0.0 && !p_.estimate_scale) {
     std::array<double, 6> q{};
     for (unsigned int j = 0; j < 6; ++j) {
       const double x = trip_[j] + v_prev_[j] * dt_;
