@@ -141,6 +141,15 @@ VecX stack(const Points2 &xy)
   return z;
 }
 
+/// The random walk of one step (the file comment's Q): the variance of each translation and each rotation axis.
+std::array<double, 2> stepNoise(const PoseEstimatorParams &p, const vpColVector &v, double dt)
+{
+  const double dtr = std::hypot(std::hypot(v[0], v[1]), v[2]) * dt;
+  const double drr = std::hypot(std::hypot(v[3], v[4]), v[5]) * dt;
+  return {p.process_noise_t * p.process_noise_t + std::pow(p.process_noise_rel * dtr, 2),
+          p.process_noise_r * p.process_noise_r + std::pow(p.process_noise_rel * drr, 2)};
+}
+
 /// Levenberg-Marquardt on |z - h(M)|^2 (no prior). Returns the refined pose; `rms` its RMS residual.
 vpHomogeneousMatrix refine(vpHomogeneousMatrix M, const std::vector<Eigen::Vector3d> &oP, const VecX &z,
                            unsigned int iterations, double &rms)
@@ -474,12 +483,9 @@ vpHomogeneousMatrix ThreePointPoseEstimator::update(const vpColVector &v_applied
   const vpHomogeneousMatrix Einv = E.inverse();
   const vpHomogeneousMatrix cMo_pred = Einv * cMo_;
   const Mat6 Ad = adjoint(Einv);
-  const double dtr = std::hypot(std::hypot(v_applied[0], v_applied[1]), v_applied[2]) * dt;
-  const double drr = std::hypot(std::hypot(v_applied[3], v_applied[4]), v_applied[5]) * dt;
-  const double qt = params_.process_noise_t * params_.process_noise_t + std::pow(params_.process_noise_rel * dtr, 2);
-  const double qr = params_.process_noise_r * params_.process_noise_r + std::pow(params_.process_noise_rel * drr, 2);
+  const std::array<double, 2> q = stepNoise(params_, v_applied, dt);
   Vec6 qd;
-  qd << qt, qt, qt, qr, qr, qr;
+  qd << q[0], q[0], q[0], q[1], q[1], q[1];
   const Mat6 Pp = Ad * loadP(P_) * Ad.transpose() + Mat6(qd.asDiagonal());
 
   // Iterated correction: Gauss-Newton on the MAP cost, linearised at each iterate.
@@ -539,18 +545,15 @@ vpHomogeneousMatrix ThreePointPoseEstimator::updateWithScale(const vpColVector &
   F.topLeftCorner<6, 6>() = adjoint(Einv);
   for (int k = 0; k < 6; ++k)
     F(k, 6 + k) = v_applied[static_cast<unsigned int>(k)] * dt;
-  const double dtr = std::hypot(std::hypot(v[0], v[1]), v[2]) * dt;
-  const double drr = std::hypot(std::hypot(v[3], v[4]), v[5]) * dt;
-  const double qt = params_.process_noise_t * params_.process_noise_t + std::pow(params_.process_noise_rel * dtr, 2);
-  const double qr = params_.process_noise_r * params_.process_noise_r + std::pow(params_.process_noise_rel * drr, 2);
+  const std::array<double, 2> q = stepNoise(params_, v, dt);
   Mat12 P0;
   for (int i = 0; i < 12; ++i)
     for (int j = 0; j < 12; ++j)
       P0(i, j) = Pa_[at12(i, j)];
   Mat12 Pp = F * P0 * F.transpose();
   for (int k = 0; k < 3; ++k) {
-    Pp(k, k) += qt;
-    Pp(k + 3, k + 3) += qr;
+    Pp(k, k) += q[0];
+    Pp(k + 3, k + 3) += q[1];
   }
   const std::vector<Eigen::Vector3d> oP = objectPoints(target_);
   const VecX z = stack(xy);
