@@ -51,12 +51,19 @@ PoseSigma poseSigma(const vpMatrix &P);
 vpMatrix carryToGoal(const vpMatrix &P, const vpHomogeneousMatrix &cMo, const vpHomogeneousMatrix &cdMo,
                      double odometry_error);
 
+/// The stacked interaction matrix L (2N x 6, pointInteractionMatrix() of each point) of the target at cdMo.
+/// Precondition: at least one target point, all in front of the camera at cdMo.
+vpMatrix goalInteractionMatrix(const std::vector<vpPoint> &target, const vpHomogeneousMatrix &cdMo);
+
 /**
- * @brief Equation (2): P (6 x 6, at cdMo) after `frames` frames of the target at cdMo, each coordinate of each point
- *        measured with noise sigma (normalized coordinates). With frames = 0, P itself.
- * Precondition: P 6 x 6 symmetric positive semi-definite; at least one target point, all in front of the camera at
- * cdMo; sigma finite and > 0.
+ * @brief Equation (2): P (6 x 6, at the goal) after `frames` frames of the goal's image, whose interaction matrix is L
+ *        (k x 6, goalInteractionMatrix()), each feature measured with noise sigma (normalized coordinates). With
+ *        frames = 0, P itself.
+ * Precondition: P 6 x 6 symmetric positive semi-definite; L k x 6 with k >= 1; sigma finite and > 0.
  */
+vpMatrix fuseGoalImage(const vpMatrix &P, const vpMatrix &L, double sigma, unsigned int frames);
+
+/// Equation (2) for the target's image at cdMo: fuseGoalImage(P, goalInteractionMatrix(target, cdMo), sigma, frames).
 vpMatrix fuseGoalImage(const vpMatrix &P, const std::vector<vpPoint> &target, const vpHomogeneousMatrix &cdMo,
                        double sigma, unsigned int frames);
 

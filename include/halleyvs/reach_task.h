@@ -219,10 +219,11 @@ public:
 
 private:
   vpColVector step();
-  PoseSigma predictAtGoal() const;   // goal_prediction.h from the filter's estimate and covariance
-  TaughtGoal carriedGoal() const;    // teaching: the estimate carried back to the start, corrected by s*
-  void setWaypoint(const char *who); // cwMo_ from cdMo_; throws (naming `who`) if a point is behind the camera
-  double normalizedSigma() const;    // the image noise in normalized coordinates
+  PoseSigma predictAtGoal() const;            // goal_prediction.h from the filter's estimate and covariance
+  TaughtGoal carriedGoal() const;             // teaching: the estimate carried back to the start, corrected by s*
+  vpHomogeneousMatrix waypointOfGoal() const; // the waypoint of cdMo_ (cdMo_ itself without one)
+  void setWaypoint(const char *who);          // cwMo_ from cdMo_; throws (naming `who`) if a point is behind the camera
+  double normalizedSigma() const;             // the image noise in normalized coordinates
   void requireNotStarted(const char *who) const;
   void requireEstimate(const char *who) const;
 
@@ -232,6 +233,7 @@ private:
   double sigma_px_ = 0.1, dt_ = 0.04;
   vpHomogeneousMatrix cdMo_;
   vpMatrix goal_cov_{6, 6, 0.0}; // the goal's covariance (zero: given exactly)
+  vpMatrix L_goal_;              // the interaction matrix at the goal (the run's first frame; not while teaching)
   vpColVector v_max_;            // empty: no limits
   bool has_target_ = false, has_camera_ = false, has_goal_ = false;
 

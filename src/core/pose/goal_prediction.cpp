@@ -22,6 +22,24 @@ void requireSquare6(const vpMatrix &P, const char *who)
                                                      std::to_string(P.getRows()) + " x " + std::to_string(P.getCols()));
 }
 
+// L of the target at cdMo; `who` names the caller in the messages.
+vpMatrix interactionAt(const std::vector<vpPoint> &target, const vpHomogeneousMatrix &cdMo, const char *who)
+{
+  if (target.empty())
+    throw Exception(vpException::dimensionError, std::string("hvs::") + who + ": no target point");
+  vpMatrix L(0, 6);
+  for (std::size_t i = 0; i < target.size(); ++i) {
+    vpPoint q = target[i];
+    q.track(cdMo);
+    if (!(q.get_Z() > 0.0))
+      throw Exception(vpException::badValue, std::string("hvs::") + who + ": target point " + std::to_string(i + 1) +
+                                                 " is behind the camera at the goal (Z = " + formatNumber(q.get_Z()) +
+                                                 " m)");
+    L.stack(pointInteractionMatrix(q.get_x(), q.get_y(), q.get_Z()));
+  }
+  return L;
+}
+
 vpMatrix symmetric(const vpMatrix &P)
 {
   return 0.5 * (P + P.t());
@@ -52,6 +70,29 @@ vpMatrix carryToGoal(const vpMatrix &P, const vpHomogeneousMatrix &cMo, const vp
   return symmetric(out);
 }
 
+vpMatrix goalInteractionMatrix(const std::vector<vpPoint> &target, const vpHomogeneousMatrix &cdMo)
+{
+  return interactionAt(target, cdMo, "goalInteractionMatrix");
+}
+
+vpMatrix fuseGoalImage(const vpMatrix &P, const vpMatrix &L, double sigma, unsigned int frames)
+{
+  requireSquare6(P, "fuseGoalImage");
+  if (!(std::isfinite(sigma) && sigma > 0.0))
+    throw Exception(vpException::badValue,
+                    "hvs::fuseGoalImage: sigma must be finite and > 0, got " + formatNumber(sigma));
+  if (L.getRows() == 0 || L.getCols() != 6)
+    throw Exception(vpException::dimensionError, "hvs::fuseGoalImage: expected a k x 6 interaction matrix, got " +
+                                                     std::to_string(L.getRows()) + " x " + std::to_string(L.getCols()));
+  if (frames == 0)
+    return P;
+  vpMatrix S = L * P * L.t();
+  for (unsigned int k = 0; k < S.getRows(); ++k)
+    S[k][k] += sigma * sigma / frames;
+  const vpMatrix K = P * L.t() * S.inverseByLU();
+  return symmetric(P - K * L * P);
+}
+
 vpMatrix fuseGoalImage(const vpMatrix &P, const std::vector<vpPoint> &target, const vpHomogeneousMatrix &cdMo,
                        double sigma, unsigned int frames)
 {
@@ -63,22 +104,7 @@ vpMatrix fuseGoalImage(const vpMatrix &P, const std::vector<vpPoint> &target, co
     throw Exception(vpException::dimensionError, "hvs::fuseGoalImage: no target point");
   if (frames == 0)
     return P;
-  std::vector<ImagePoint> points;
-  for (std::size_t i = 0; i < target.size(); ++i) {
-    vpPoint q = target[i];
-    q.track(cdMo);
-    if (!(q.get_Z() > 0.0))
-      throw Exception(vpException::badValue, "hvs::fuseGoalImage: target point " + std::to_string(i + 1) +
-                                                 " is behind the camera at the goal (Z = " + formatNumber(q.get_Z()) +
-                                                 " m)");
-    points.push_back({q.get_x(), q.get_y(), q.get_Z()});
-  }
-  const vpMatrix L = stackPointFeatures(points).L;
-  vpMatrix S = L * P * L.t();
-  for (unsigned int k = 0; k < S.getRows(); ++k)
-    S[k][k] += sigma * sigma / frames;
-  const vpMatrix K = P * L.t() * S.inverseByLU();
-  return symmetric(P - K * L * P);
+  return fuseGoalImage(P, interactionAt(target, cdMo, "fuseGoalImage"), sigma, frames);
 }
 
 } // namespace hvs

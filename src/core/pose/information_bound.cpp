@@ -9,6 +9,7 @@
 #include <halleyvs/exception.h>
 #include <halleyvs/point_features.h>
 #include <halleyvs/format_number.h>
+#include <halleyvs/goal_prediction.h>
 
 namespace hvs {
 
@@ -44,13 +45,9 @@ InformationBound informationBound(const vpMatrix &L, double sigma, unsigned int 
       for (unsigned int c = 0; c < 6; ++c)
         b.covariance[r][c] += scale * V[r][i] * V[c][i] / (s[i] * s[i]);
   }
-  double tt = 0.0, ww = 0.0;
-  for (unsigned int k = 0; k < 3; ++k) {
-    tt += b.covariance[k][k];
-    ww += b.covariance[k + 3][k + 3];
-  }
-  b.t_mm = 1e3 * std::sqrt(tt);
-  b.r_deg = vpMath::deg(std::sqrt(ww));
+  const PoseSigma one = poseSigma(b.covariance); // sqrt(trace) of each block
+  b.t_mm = one.t_mm;
+  b.r_deg = one.r_deg;
   return b;
 }
 

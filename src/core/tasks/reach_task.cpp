@@ -348,6 +348,11 @@ vpHomogeneousMatrix ReachTask::getWaypoint() const
          std::string("no ") + (has_target_ ? "desired pose" : "target") + ": call " +
              (has_target_ ? "setDesiredPose()" : "setTarget()") + " first",
          vpException::notInitialized);
+  return waypointOfGoal();
+}
+
+vpHomogeneousMatrix ReachTask::waypointOfGoal() const
+{
   if (p_.waypoint_fraction == 0.0 && p_.waypoint_depth == 0.0)
     return cdMo_;
   return waypointOf(cdMo_, target_, p_.waypoint_fraction, p_.waypoint_depth);
@@ -435,6 +440,7 @@ vpColVector ReachTask::computeControlLaw(const std::vector<vpFeaturePoint> &poin
         fail(who, "target point " + std::to_string(i) +
                       " is behind the camera at the desired pose (Z = " + formatNumber(Z) + " m)");
       setWaypoint(who);
+      L_goal_ = goalInteractionMatrix(target_, cdMo_); // the goal's image, for every prediction of the run
     }
     PoseEstimatorParams ep;
     ep.process_noise_t = p_.process_noise_t;
@@ -455,9 +461,7 @@ vpColVector ReachTask::computeControlLaw(const std::vector<vpFeaturePoint> &poin
 
 void ReachTask::setWaypoint(const char *who)
 {
-  cwMo_ = waypointOf(cdMo_, target_, p_.waypoint_fraction, p_.waypoint_depth);
-  if (p_.waypoint_fraction == 0.0 && p_.waypoint_depth == 0.0)
-    cwMo_ = cdMo_;
+  cwMo_ = waypointOfGoal();
   double Z = 0.0;
   if (const std::size_t i = firstBehind(target_, cwMo_, Z))
     fail(who, "target point " + std::to_string(i) + " is behind the camera at the waypoint (Z = " + formatNumber(Z) +
@@ -477,8 +481,8 @@ PoseSigma ReachTask::predictAtGoal() const
     return poseSigma(fuseGoalImage(carryToGoal(filter_->covariance(), filter_->cMo(), cdMo_A, p_.odometry_error),
                                    target_, cdMo_A, normalizedSigma(), p_.teach_frames));
   }
-  return poseSigma(fuseGoalImage(carryToGoal(filter_->covariance(), filter_->cMo(), cdMo_, p_.odometry_error), target_,
-                                 cdMo_, normalizedSigma(), p_.goal_frames) +
+  return poseSigma(fuseGoalImage(carryToGoal(filter_->covariance(), filter_->cMo(), cdMo_, p_.odometry_error), L_goal_,
+                                 normalizedSigma(), p_.goal_frames) +
                    goal_cov_);
 }
 
