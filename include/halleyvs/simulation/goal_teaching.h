@@ -30,6 +30,13 @@ inline constexpr std::uint64_t kTeachingStream = 0x7EAC000000000000ULL;
 /// (3, -2, 1) deg (17 mm and 3.7 deg).
 vpHomogeneousMatrix roughGuess(const vpHomogeneousMatrix &cdMo);
 
+/**
+ * @brief Configures `task` from the scenario as the simulation's Reach does (reach.h): the point target, the camera,
+ *        the image noise (floored at 0.01 px: the filter needs a noise > 0), the sampling time and the robot's
+ *        saturation as its velocity limits. The goal is the caller's. Precondition: a valid scenario, point target.
+ */
+void configureTask(ReachTask &task, const Scenario &sc);
+
 /// What the teaching gave.
 struct GoalTeaching {
   GoalSource source = GoalSource::Image; ///< image or taught

@@ -18,6 +18,30 @@ vpHomogeneousMatrix roughGuess(const vpHomogeneousMatrix &cdMo)
   return vpHomogeneousMatrix(0.01, -0.01, 0.01, vpMath::rad(3), vpMath::rad(-2), vpMath::rad(1)) * cdMo;
 }
 
+namespace {
+
+// The noise the filter is told (px): the scenario's, floored at 0.01 px (the filter needs a noise > 0).
+double filterNoisePx(const Scenario &sc)
+{
+  return std::max(sc.noise.sigma_px, 0.01);
+}
+
+} // namespace
+
+void configureTask(ReachTask &task, const Scenario &sc)
+{
+  task.setTarget(targetPoints(sc));
+  task.setCameraParameters(cameraParameters(sc));
+  task.setImageNoise(filterNoisePx(sc));
+  task.setSamplingTime(sc.servo.sampling_time);
+  vpColVector v_max(6);
+  for (unsigned int i = 0; i < 3; ++i) {
+    v_max[i] = sc.saturation.max_translation;
+    v_max[i + 3] = vpMath::rad(sc.saturation.max_rotation_deg);
+  }
+  task.setVelocityLimits(v_max);
+}
+
 GoalTeaching teachGoal(const Scenario &scenario, const ReachParams &params)
 {
   if (scenario.target != TargetKind::Points || scenario.reach.goal == GoalSource::Model)
@@ -30,7 +54,6 @@ GoalTeaching teachGoal(const Scenario &scenario, const ReachParams &params)
   (void)sensor->teach(cdMo);   // the sensor's protocol: s* first (its own, unused here)
   SimulatedRobot robot(sc, 0); // the robot of a run on stream 0 (hvs-servo's, hvs-fig2's): its odometry error
   const std::vector<vpPoint> points = targetPoints(sc);
-  const double sigma_px = std::max(sc.noise.sigma_px, 0.01); // as the Reach adapter (reach.h)
   const vpCameraParameters cam = cameraParameters(sc);
 
   GoalTeaching out;
@@ -43,7 +66,8 @@ GoalTeaching teachGoal(const Scenario &scenario, const ReachParams &params)
         throw Exception(vpException::badValue, "hvs::teachGoal: no frame at the desired pose: " + stop->reason);
       frames.push_back(m.xy);
     }
-    out.goal = goalFromImage(points, frames, sigma_px / std::sqrt(cam.get_px() * cam.get_py()), roughGuess(cdMo));
+    out.goal =
+        goalFromImage(points, frames, filterNoisePx(sc) / std::sqrt(cam.get_px() * cam.get_py()), roughGuess(cdMo));
     out.done = true;
     out.stage = "image";
     out.iterations = sc.reach.teach_frames;
@@ -55,16 +79,7 @@ GoalTeaching teachGoal(const Scenario &scenario, const ReachParams &params)
     }
     p.teach_frames = std::max(sc.reach.teach_frames, p.rest_frames);
     ReachTask task(p);
-    task.setTarget(points);
-    task.setCameraParameters(cam);
-    task.setImageNoise(sigma_px);
-    task.setSamplingTime(sc.servo.sampling_time);
-    vpColVector v_max(6);
-    for (unsigned int i = 0; i < 3; ++i) {
-      v_max[i] = sc.saturation.max_translation;
-      v_max[i + 3] = vpMath::rad(sc.saturation.max_rotation_deg);
-    }
-    task.setVelocityLimits(v_max);
+    configureTask(task, sc);
     task.teachDesiredPose(roughGuess(cdMo));
     std::vector<vpFeaturePoint> fp(points.size());
     for (unsigned int it = 0; it < sc.reach.teach_iterations; ++it) {

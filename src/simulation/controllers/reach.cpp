@@ -17,10 +17,7 @@ ReachController::ReachController(const Scenario &sc, const ReachParams &p, std::
   if (sc.target != TargetKind::Points)
     throw Exception(vpException::badValue, "hvs::ReachController: needs a point target, got circle");
   const std::vector<vpPoint> target = targetPoints(sc);
-  task_.setTarget(target);
-  task_.setCameraParameters(cameraParameters(sc));
-  task_.setImageNoise(std::max(sc.noise.sigma_px, 0.01));
-  task_.setSamplingTime(sc.servo.sampling_time);
+  configureTask(task_, sc);
   if (sc.reach.goal == GoalSource::Model) {
     task_.setDesiredPose(sc.desired_pose.matrix());
   } else {
@@ -32,12 +29,6 @@ ReachController::ReachController(const Scenario &sc, const ReachParams &p, std::
     else
       task_.setDesiredPose(teaching_->goal);
   }
-  vpColVector v_max(6);
-  for (unsigned int i = 0; i < 3; ++i) {
-    v_max[i] = sc.saturation.max_translation;
-    v_max[i + 3] = vpMath::rad(sc.saturation.max_rotation_deg);
-  }
-  task_.setVelocityLimits(v_max);
   cwMo_ = task_.getWaypoint();
   for (std::size_t i = 0; i < target.size(); ++i) { // a waypoint the camera can servo on
     vpPoint q = target[i];
