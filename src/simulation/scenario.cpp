@@ -30,9 +30,9 @@ using json = nlohmann::json;
 
 constexpr unsigned int kMaxImageSide = 4096; // camera.width, camera.height (px)
 // The bounds of the keys that scale the work of one frame or of one run (issue 24): each refusal names its bound.
-constexpr long long kMaxIterations = 10000000;    // servo.iterations: some minutes at 10-20 us an iteration (Gaussian)
-constexpr unsigned int kMaxFrames = 100000;       // servo.rest_frames, image.desired_frames: frames before iteration 0
-constexpr std::size_t kMaxPoints = 1000;          // target.points: measured every frame, their pairs checked once
+constexpr long long kMaxIterations = 10000000; // servo.iterations, reach.teach_iterations: minutes at 10-20 us each
+constexpr unsigned int kMaxFrames = 100000;    // servo.rest_frames, image.desired_frames, reach.teach_frames: at rest
+constexpr std::size_t kMaxPoints = 1000;       // target.points: measured every frame, their pairs checked once
 constexpr unsigned int kMaxContourPoints = 10000; // target.circle.contour_points: fitted every frame
 constexpr double kMaxBlurPx = 20.0; // image.blur_sigma_px: a 121-px kernel over windows grown by 3 sigmas a frame
 
@@ -91,6 +91,13 @@ void checkIterations(const std::string &key, long long value)
   if (value > kMaxIterations)
     fail(key,
          "must be at most " + std::to_string(kMaxIterations) + " (the work of one run), got " + std::to_string(value));
+}
+
+// A count of frames before the servo or the teaching: an integer in [1, kMaxFrames].
+void checkFrames(const std::string &key, unsigned int value)
+{
+  if (value < 1 || value > kMaxFrames)
+    fail(key, "must be an integer in [1, " + std::to_string(kMaxFrames) + "], got " + std::to_string(value));
 }
 
 void checkVector(const std::string &key, const std::array<double, 3> &v)
@@ -208,8 +215,7 @@ void validateCircle(const CircleSpec &c)
                                              "] (the work of one frame), got " + std::to_string(c.contour_points));
 }
 
-// The image sensor: its values, a point target, and at the desired pose dots that do not overlap (their discs,
-// imaged with radius px * dot_radius / Z, at least 2 px apart) so that vpDot2 can tell them apart.
+// Reach's goal source (`key` names it: reach.goal or --goal) and the teaching's counts.
 void validateReach(const Scenario &sc, const std::string &key)
 {
   if (sc.reach.goal != GoalSource::Model && sc.reach.goal != GoalSource::Image && sc.reach.goal != GoalSource::Taught)
@@ -218,14 +224,12 @@ void validateReach(const Scenario &sc, const std::string &key)
     fail(key, "'" + toString(sc.reach.goal) +
                   "' needs a point target (Reach learns a goal from points); this "
                   "scenario's target is a circle: use model");
-  if (sc.reach.teach_frames < 1 || sc.reach.teach_frames > kMaxFrames)
-    fail("reach.teach_frames",
-         "must be an integer in [1, " + std::to_string(kMaxFrames) + "], got " + std::to_string(sc.reach.teach_frames));
-  if (sc.reach.teach_iterations < 1 || sc.reach.teach_iterations > kMaxIterations)
-    fail("reach.teach_iterations", "must be an integer in [1, " + std::to_string(kMaxIterations) + "], got " +
-                                       std::to_string(sc.reach.teach_iterations));
+  checkFrames("reach.teach_frames", sc.reach.teach_frames);
+  checkIterations("reach.teach_iterations", sc.reach.teach_iterations);
 }
 
+// The image sensor: its values, a point target, and at the desired pose dots that do not overlap (their discs,
+// imaged with radius px * dot_radius / Z, at least 2 px apart) so that vpDot2 can tell them apart.
 void validateImage(const Scenario &sc)
 {
   const ImageSpec &im = sc.image;
@@ -234,9 +238,7 @@ void validateImage(const Scenario &sc)
   if (!std::isfinite(im.blur_sigma_px) || im.blur_sigma_px < 0.0 || im.blur_sigma_px > kMaxBlurPx)
     fail("image.blur_sigma_px", "must be a finite number in [0, " + num(kMaxBlurPx) +
                                     "] (px; the work of one frame), got " + num(im.blur_sigma_px));
-  if (im.desired_frames < 1 || im.desired_frames > kMaxFrames)
-    fail("image.desired_frames",
-         "must be an integer in [1, " + std::to_string(kMaxFrames) + "], got " + std::to_string(im.desired_frames));
+  checkFrames("image.desired_frames", im.desired_frames);
   if (sc.measurement != MeasurementMode::Image)
     return;
   if (sc.target != TargetKind::Points)
@@ -564,9 +566,7 @@ void validateScenario(const Scenario &sc)
   checkNonNegative("servo.damping", sc.servo.damping);
   checkPositive("servo.sampling_time", sc.servo.sampling_time);
   checkIterations("servo.iterations", sc.servo.iterations);
-  if (sc.servo.rest_frames < 1 || sc.servo.rest_frames > kMaxFrames)
-    fail("servo.rest_frames",
-         "must be an integer in [1, " + std::to_string(kMaxFrames) + "], got " + std::to_string(sc.servo.rest_frames));
+  checkFrames("servo.rest_frames", sc.servo.rest_frames);
 
   checkPositive("saturation.max_translation", sc.saturation.max_translation);
   checkPositive("saturation.max_rotation_deg", sc.saturation.max_rotation_deg);
