@@ -64,6 +64,19 @@ unsigned int rankAt(const std::vector<vpPoint> &pts, const vpHomogeneousMatrix &
   return rank;
 }
 
+// The exact projection of the points at cMo, normalized (vpPoint::track), as the task's vpFeaturePoint input.
+std::vector<vpFeaturePoint> projected(const std::vector<vpPoint> &pts, const vpHomogeneousMatrix &cMo)
+{
+  std::vector<vpFeaturePoint> fp(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    vpPoint q = pts[i];
+    q.track(cMo);
+    fp[i].set_x(q.get_x());
+    fp[i].set_y(q.get_y());
+  }
+  return fp;
+}
+
 struct LoopEnd {
   double t_mm = 0.0, r_deg = 0.0;
   hvs::ReachStage stage = hvs::ReachStage::Rest;
@@ -169,13 +182,7 @@ TEST(ReachTask, RestsThenGoesThroughItsStagesInOrder)
   std::vector<hvs::ReachStage> seen;
   for (unsigned int it = 0; it < 2000; ++it) {
     const vpHomogeneousMatrix cMo = robot.getPosition().inverse();
-    std::vector<vpFeaturePoint> fp(pts.size());
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      vpPoint q = pts[i];
-      q.track(cMo);
-      fp[i].set_x(q.get_x());
-      fp[i].set_y(q.get_y());
-    }
+    const std::vector<vpFeaturePoint> fp = projected(pts, cMo);
     EXPECT_EQ(task.hasPoseEstimate(), it >= task.getParams().rest_frames);
     const vpColVector v = task.computeControlLaw(fp);
     if (it + 1 < task.getParams().rest_frames) {
@@ -226,13 +233,7 @@ Dwell dwellOf(const hvs::ReachParams &p, double sigma_px, unsigned int limit)
   vpHomogeneousMatrix cMo = nearby(cdMo);
   Dwell d;
   for (unsigned int it = 0; it < limit; ++it) {
-    std::vector<vpFeaturePoint> fp(pts.size());
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      vpPoint q = pts[i];
-      q.track(cMo);
-      fp[i].set_x(q.get_x());
-      fp[i].set_y(q.get_y());
-    }
+    const std::vector<vpFeaturePoint> fp = projected(pts, cMo);
     const vpColVector v = task.computeControlLaw(fp);
     if (task.getStage() == hvs::ReachStage::ToGoal || task.getStage() == hvs::ReachStage::DwellLimit)
       break;
@@ -444,13 +445,7 @@ TEST(ReachTask, ATaughtGoalNoiseFreeWithPerfectOdometryIsTheDesiredPose)
   std::vector<hvs::ReachStage> seen;
   for (unsigned int it = 0; it < 20000 && task.getStage() != hvs::ReachStage::Taught; ++it) {
     const vpHomogeneousMatrix cMo = robot.getPosition().inverse();
-    std::vector<vpFeaturePoint> fp(pts.size());
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      vpPoint q = pts[i];
-      q.track(cMo);
-      fp[i].set_x(q.get_x());
-      fp[i].set_y(q.get_y());
-    }
+    const std::vector<vpFeaturePoint> fp = projected(pts, cMo);
     robot.setVelocity(vpRobot::CAMERA_FRAME, task.computeControlLaw(fp));
     if (seen.empty() || seen.back() != task.getStage())
       seen.push_back(task.getStage());
