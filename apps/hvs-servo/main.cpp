@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include <sys/stat.h>
 
@@ -85,30 +86,30 @@ int main(int argc, char **argv)
       std::cout << "final: t_err " << m.t_err_mm << " mm, r_err " << m.r_err_deg << " deg, |e| " << m.e_norm << " ("
                 << m.e_px << " px RMS); rank 6 at " << m.rank6_iterations << " iterations; peak |v| " << m.peak_v_mps
                 << " m/s, |w| " << m.peak_w_dps << " deg/s; max depth error " << m.max_depth_err_mm << " mm\n";
-    if (const auto *reach = dynamic_cast<const hvs::ReachController *>(law); reach && m.iterations > 0) {
-      const hvs::ReachTask &task = reach->task();
-      std::cout << "reach: stage " << hvs::toString(task.getStage()) << ", dwelt " << task.getDwellFrames()
-                << " frames; time to goal ";
-      if (m.time_to_goal_s < 0.0)
-        std::cout << "- (not within the tolerances at the end)";
-      else
-        std::cout << m.time_to_goal_s << " s";
-      if (task.hasPoseEstimate()) {
-        const hvs::PoseSigma s = task.getPredictedError();
-        std::cout << "; predicted 1 sigma " << s.t_mm << " mm, " << s.r_deg << " deg";
+    if (const auto *reach = dynamic_cast<const hvs::ReachController *>(law)) {
+      if (m.iterations > 0) {
+        const hvs::ReachTask &task = reach->task();
+        std::cout << "reach: stage " << hvs::toString(task.getStage()) << ", dwelt " << task.getDwellFrames()
+                  << " frames; time to goal ";
+        if (m.time_to_goal_s < 0.0)
+          std::cout << "- (not within the tolerances at the end)";
+        else
+          std::cout << m.time_to_goal_s << " s";
+        if (task.hasPoseEstimate()) {
+          const hvs::PoseSigma s = task.getPredictedError();
+          std::cout << "; predicted 1 sigma " << s.t_mm << " mm, " << s.r_deg << " deg";
+        }
+        std::cout << "\n";
       }
-      std::cout << "\n";
-    }
-    if (const auto *reach = dynamic_cast<const hvs::ReachController *>(law); reach && reach->teaching()) {
-      const hvs::GoalTeaching &g = *reach->teaching();
-      std::cout << "goal " << hvs::toString(g.source) << ": " << (g.done ? "learnt" : "not learnt")
-                << " at the desired "
-                << "pose in " << g.iterations << " iterations (" << g.stage << ")";
-      if (g.done)
-        std::cout << "; the learnt goal is " << g.t_err_mm << " mm, " << g.r_err_deg
-                  << " deg from the true desired pose (its own 1 sigma " << g.sigma.t_mm << " mm, " << g.sigma.r_deg
-                  << " deg)";
-      std::cout << "\n";
+      if (const std::optional<hvs::GoalTeaching> &g = reach->teaching()) {
+        std::cout << "goal " << hvs::toString(g->source) << ": " << (g->done ? "learnt" : "not learnt")
+                  << " at the desired pose in " << g->iterations << " iterations (" << g->stage << ")";
+        if (g->done)
+          std::cout << "; the learnt goal is " << g->t_err_mm << " mm, " << g->r_err_deg
+                    << " deg from the true desired pose (its own 1 sigma " << g->sigma.t_mm << " mm, " << g->sigma.r_deg
+                    << " deg)";
+        std::cout << "\n";
+      }
     }
     if (!output.empty())
       std::cout << "wrote " << output << "\n";

@@ -34,7 +34,12 @@
 #include <halleyvs/simulation/simulation.h>
 #include <halleyvs/simulation/sweep.h>
 
+#include "study_lists.h"
+
 namespace {
+
+using hvs_studies::parseList;
+using hvs_studies::rms;
 
 double median(const std::vector<double> &v)
 {
@@ -54,14 +59,6 @@ double mean(const std::vector<double> &v)
   return v.empty() ? NAN : s / static_cast<double>(v.size());
 }
 
-double rms(const std::vector<double> &v)
-{
-  double s = 0.0;
-  for (double x : v)
-    s += x * x;
-  return v.empty() ? NAN : std::sqrt(s / static_cast<double>(v.size()));
-}
-
 // The filter's NEES: e^T P^-1 e, e = log(cMo_est cMo_true^-1) (pose_estimator.h's error twist).
 double nees(const vpHomogeneousMatrix &est, const vpHomogeneousMatrix &truth, const vpMatrix &P)
 {
@@ -75,16 +72,6 @@ double chi2Quantile(double k, double z)
 {
   const double a = 2.0 / (9.0 * k);
   return k * std::pow(1.0 - a + z * std::sqrt(a), 3.0);
-}
-
-std::vector<double> parseList(const std::string &s)
-{
-  std::vector<double> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    out.push_back(std::atof(item.c_str()));
-  return out;
 }
 
 } // namespace

@@ -25,9 +25,13 @@
 #include <halleyvs/simulation/sweep.h>
 #include <halleyvs/teach_by_showing.h>
 
+#include "study_lists.h"
 #include "teach_fit.h"
 
 namespace {
+
+using hvs_studies::parseList;
+using hvs_studies::rms;
 
 double mean(const std::vector<double> &v)
 {
@@ -35,24 +39,6 @@ double mean(const std::vector<double> &v)
   for (double x : v)
     s += x;
   return s / static_cast<double>(v.size());
-}
-
-double rms(const std::vector<double> &v)
-{
-  double s = 0.0;
-  for (double x : v)
-    s += x * x;
-  return std::sqrt(s / static_cast<double>(v.size()));
-}
-
-std::vector<double> parseList(const char *text)
-{
-  std::vector<double> v;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    v.push_back(std::atof(item.c_str()));
-  return v;
 }
 
 // The search range along n: 4 c, but at most 0.1 (5.1 deg of tilt). Beyond alpha ~ -0.135 the goal's valley of
