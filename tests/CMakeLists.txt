@@ -32,7 +32,7 @@ halleyvs_add_test(test_image_sensor test_image_sensor.cpp)
 halleyvs_add_test(test_servo test_servo.cpp)
 halleyvs_add_test(test_teach_by_showing test_teach_by_showing.cpp)
 # hvs::ReachTask in a user's loop: linked with halleyvs::core alone, as a robot program is.
-foreach(core_test test_reach_task test_goal_prediction)
+foreach(core_test test_reach_task test_goal_prediction test_robot_dynamics)
   add_executable(${core_test} ${core_test}.cpp)
   target_link_libraries(${core_test} PRIVATE halleyvs::core GTest::gtest GTest::gtest_main halleyvs_warnings)
   gtest_discover_tests(${core_test} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
@@ -65,10 +65,10 @@ endif()
 if(TARGET hvs-reach-robot-example)
   add_test(NAME app.reach-robot-example COMMAND hvs-reach-robot-example)
   set_tests_properties(app.reach-robot-example PROPERTIES LABELS app TIMEOUT 300
-                       PASS_REGULAR_EXPRESSION "robot camera after [0-9]+ iterations \\(reached\\): .*: converged")
+                       PASS_REGULAR_EXPRESSION "robot camera \\(odometry commanded\\) after [0-9]+ iterations \\(reached\\): .*: converged")
   add_test(NAME robot.reach-viper850 COMMAND hvs-reach-robot-example --robot viper850)
   set_tests_properties(robot.reach-viper850 PROPERTIES LABELS robot TIMEOUT 600
-                       PASS_REGULAR_EXPRESSION "robot viper850 after [0-9]+ iterations \\(reached\\): .*: converged")
+                       PASS_REGULAR_EXPRESSION "robot viper850 \\(odometry measured\\) after [0-9]+ iterations \\(reached\\): .*: converged")
 endif()
 
 # The apps: smoke runs (help, short runs, same seed same CSV) and bad input (exit 2, one line, nothing lost).
@@ -152,9 +152,24 @@ if(HALLEYVS_BUILD_APPS)
                 "--rest-frames,0")
   hvs_bad_input(servo.rest_frames_text hvs-servo "--rest-frames: must be an integer in .1, 100000., got 2.5$"
                 "--rest-frames,2.5")
+  # The robot's dynamics and Reach's odometry (issue 28), in every app that reads a scenario.
+  hvs_bad_input(servo.latency hvs-servo "^hvs-servo: --latency-frames: must be an integer in .0, 1000., got 1001$"
+                "--latency-frames,1001")
+  hvs_bad_input(servo.latency_text hvs-servo "^hvs-servo: --latency-frames: must be an integer in .0, 1000., got 2.5$"
+                "--latency-frames,2.5")
+  hvs_bad_input(servo.time_constant hvs-servo
+                "^hvs-servo: --time-constant: must be a finite number in .0, 10. .s., got -0.1$" "--time-constant,-0.1")
+  hvs_bad_input(servo.odometry_source hvs-servo
+                "^hvs-servo: --odometry: expected commanded, declared or measured, got 'wheels'$" "--odometry,wheels")
+  hvs_bad_input(fig2.latency hvs-fig2 "^hvs-fig2: --latency-frames: must be an integer in .0, 1000., got -1$"
+                "--latency-frames,-1")
+  hvs_bad_input(fig2.kinematic hvs-fig2 "^hvs-fig2: --kinematic-error: must be a finite number in .0, 0.5., got 1$"
+                "--kinematic-error,1")
   if(TARGET hvs-sweep)
     hvs_bad_input(sweep.odometry hvs-sweep "^hvs-sweep: --odometry-error: must be a finite number >= 0, got inf$"
                   "--odometry-error,inf")
+    hvs_bad_input(sweep.time_constant hvs-sweep "^hvs-sweep: --time-constant: must be a finite number in .0, 10. .s., got nan$"
+                  "--time-constant,nan")
   endif()
   # A scenario file with an unknown key and one with a wrong type, through the app.
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/apps_bad_unknown_key.json "{\"servo\": {\"lamda\": 0.5}}")

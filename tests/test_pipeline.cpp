@@ -2,9 +2,12 @@
 // reference: ViSP's own projection, interaction matrix and saturation, and the laws themselves.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
+#include <visp3/core/vpExponentialMap.h>
 #include <visp3/core/vpPoint.h>
 #include <visp3/robot/vpRobot.h>
 #include <visp3/robot/vpSimulatorCamera.h>
@@ -291,6 +294,65 @@ TEST(Pipeline, RobotAppliesItsOdometryError)
   for (unsigned int i = 0; i < 4; ++i)
     for (unsigned int j = 0; j < 4; ++j)
       EXPECT_NEAR(m1[i][j], m2[i][j], 1e-15);
+}
+
+// The robot's dynamics (robot.latency_frames, robot.time_constant_s): a constant translation command from rest is not
+// executed for L periods, then the camera travels u (s - tau (1 - exp(-s / tau))) (the closed form of the delayed
+// first-order lag, s the time since execution began) to 1e-13 m; at 0 and 0 it moves exactly as vpSimulatorCamera.
+TEST(Pipeline, RobotExecutesLateThroughItsLag)
+{
+  hvs::Scenario sc;
+  sc.robot.latency_frames = 2;
+  sc.robot.time_constant_s = 0.1;
+  hvs::SimulatedRobot robot(sc);
+  const vpHomogeneousMatrix wMc0 = sc.initial_pose.matrix().inverse();
+  const vpColVector u({0.02, -0.01, 0.015, 0, 0, 0});
+  for (int n = 0; n < 20; ++n) {
+    robot.apply(u);
+    const vpHomogeneousMatrix c0Mc = wMc0.inverse() * robot.cMo().inverse(); // the displacement in the first frame
+    const double s = std::max(0.0, (n + 1 - 2) * sc.servo.sampling_time), tau = 0.1;
+    for (unsigned int k = 0; k < 3; ++k)
+      EXPECT_NEAR(c0Mc[k][3], u[k] * (s - tau * (1.0 - std::exp(-s / tau))), 1e-13) << "period " << n;
+  }
+}
+
+// The encoders (measuredPose()): without a kinematic error the reading is fMw wMc exactly (in the base frame, not the
+// world); with one, each increment's twist is read scaled by a constant diag(1 + kappa), |kappa_j| of the order of
+// kinematic_error, the same at every frame, from its own stream (the executed motion is unchanged by it).
+TEST(Pipeline, RobotEncodersReportThePoseWithTheirKinematicError)
+{
+  hvs::Scenario sc;
+  const vpColVector v({0.01, -0.02, 0.005, 0.03, -0.01, 0.02});
+  hvs::SimulatedRobot exact(sc);
+  for (int n = 0; n < 5; ++n) {
+    exact.apply(v);
+    const vpHomogeneousMatrix a = exact.measuredPose(), b = hvs::baseFrame() * exact.cMo().inverse();
+    for (unsigned int i = 0; i < 4; ++i)
+      for (unsigned int j = 0; j < 4; ++j)
+        EXPECT_NEAR(a[i][j], b[i][j], 1e-15);
+  }
+  sc.robot.odometry.kinematic_error = 0.01;
+  hvs::SimulatedRobot robot(sc, 0), same(sc, 0);
+  hvs::SimulatedRobot ideal(hvs::Scenario{}, 0);
+  std::vector<double> ratio(6, 0.0);
+  for (int n = 0; n < 4; ++n) {
+    const vpHomogeneousMatrix f0 = robot.measuredPose(), c0 = robot.cMo();
+    robot.apply(v);
+    same.apply(v);
+    ideal.apply(v);
+    const vpColVector measured = vpExponentialMap::inverse(f0.inverse() * robot.measuredPose(), 1.0);
+    const vpColVector truth = vpExponentialMap::inverse(c0 * robot.cMo().inverse(), 1.0);
+    for (unsigned int k = 0; k < 6; ++k) {
+      const double r = measured[k] / truth[k];
+      EXPECT_LT(std::fabs(r - 1.0), 6 * 0.01) << k; // a 6-sigma bound on kappa_j
+      EXPECT_NE(r, 1.0) << k;
+      if (n > 0)
+        EXPECT_NEAR(r, ratio[k], 1e-9) << "kappa_" << k + 1 << " is constant";
+      ratio[k] = r;
+    }
+    EXPECT_EQ(robot.measuredPose(), same.measuredPose());
+    EXPECT_EQ(robot.cMo(), ideal.cMo()); // the reading's error is not the motion's
+  }
 }
 
 // CircleTarget: the image does not change with a turn about the axis, and its pose errors ignore that turn.

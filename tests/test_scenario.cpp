@@ -400,12 +400,80 @@ TEST(Scenario, OdometryKeys)
   EXPECT_EQ(back.robot.odometry.scale_error, 0.02);
   EXPECT_EQ(back.robot.odometry.hand_eye_deg, 0.5);
   EXPECT_EQ(hvs_test::exceptionMessage([] { hvs::parseScenario(R"({"robot": {"odometry": {"scale": 1}}})"); }),
-            "scenario: unknown key 'robot.odometry.scale' (known keys of robot.odometry: scale_error, hand_eye_deg)");
+            "scenario: unknown key 'robot.odometry.scale' (known keys of robot.odometry: scale_error, hand_eye_deg, "
+            "kinematic_error)");
   hvs::Scenario o = def;
   hvs::ScenarioOverrides ov;
   ov.odometry_error = 0.005;
   hvs::applyOverrides(o, ov);
   EXPECT_EQ(o.robot.odometry.scale_error, 0.005);
+}
+
+// The robot's dynamics and encoders, and what Reach is told (issue 28): the defaults are the ideal robot and leave the
+// text unchanged; every key is read, written back, and its bad values named, as are the options'.
+TEST(Scenario, RobotDynamicsAndTaskKeys)
+{
+  const hvs::Scenario def;
+  EXPECT_EQ(def.robot.latency_frames, 0u);
+  EXPECT_EQ(def.robot.time_constant_s, 0.0);
+  EXPECT_EQ(def.robot.odometry.kinematic_error, 0.0);
+  EXPECT_EQ(def.reach.odometry, hvs::OdometrySource::Commanded);
+  EXPECT_FALSE(def.reach.camera.has_value());
+  const hvs::Scenario s = hvs::parseScenario(
+      R"({"robot": {"latency_frames": 3, "time_constant_s": 0.1, "odometry": {"kinematic_error": 0.002}},
+          "reach": {"odometry": "measured", "camera": {"px": 808}}})");
+  EXPECT_EQ(s.robot.latency_frames, 3u);
+  EXPECT_EQ(s.robot.time_constant_s, 0.1);
+  EXPECT_EQ(s.robot.odometry.kinematic_error, 0.002);
+  EXPECT_EQ(s.reach.odometry, hvs::OdometrySource::Measured);
+  ASSERT_TRUE(s.reach.camera.has_value());
+  EXPECT_EQ(s.reach.camera->px, 808.0);
+  EXPECT_EQ(s.reach.camera->py, 800.0); // a missing key: the camera's own
+  EXPECT_EQ(hvs::taskCameraParameters(s).get_px(), 808.0);
+  EXPECT_EQ(hvs::cameraParameters(s).get_px(), 800.0); // the simulation's camera is apart from the task's
+  const hvs::Scenario back = hvs::parseScenario(hvs::scenarioToJson(s));
+  EXPECT_EQ(hvs::scenarioToJson(back), hvs::scenarioToJson(s));
+  EXPECT_EQ(back.robot.latency_frames, 3u);
+  EXPECT_EQ(back.reach.camera->px, 808.0);
+  const auto msg = [](const char *text) { return hvs_test::exceptionMessage([&] { hvs::parseScenario(text); }); };
+  EXPECT_EQ(msg(R"({"robot": {"latency_frames": 1001}})"),
+            "scenario: robot.latency_frames: must be an integer in [0, 1000], got 1001");
+  EXPECT_EQ(msg(R"({"robot": {"latency_frames": -1}})"),
+            "scenario: robot.latency_frames: must be an integer >= 0, got -1");
+  EXPECT_EQ(msg(R"({"robot": {"time_constant_s": -0.1}})"),
+            "scenario: robot.time_constant_s: must be a finite number in [0, 10] (s), got -0.1");
+  EXPECT_EQ(msg(R"({"robot": {"odometry": {"kinematic_error": 0.7}}})"),
+            "scenario: robot.odometry.kinematic_error: must be a finite number in [0, 0.5], got 0.7");
+  EXPECT_EQ(msg(R"({"reach": {"odometry": "encoders"}})"),
+            "scenario: reach.odometry: expected commanded, declared or measured, got 'encoders'");
+  EXPECT_EQ(msg(R"({"reach": {"camera": {"px": 0}}})"),
+            "scenario: reach.camera.px: must be a finite number > 0, got 0");
+  EXPECT_EQ(msg(R"({"reach": {"camera": {"fx": 800}}})"),
+            "scenario: unknown key 'reach.camera.fx' (known keys of reach.camera: px, py, u0, v0)");
+  hvs::Scenario o = def;
+  hvs::ScenarioOverrides ov;
+  ov.latency_frames = 2;
+  ov.time_constant = 0.08;
+  ov.odometry = "declared";
+  ov.kinematic_error = 0.001;
+  hvs::applyOverrides(o, ov);
+  EXPECT_EQ(o.robot.latency_frames, 2u);
+  EXPECT_EQ(o.robot.time_constant_s, 0.08);
+  EXPECT_EQ(o.reach.odometry, hvs::OdometrySource::Declared);
+  EXPECT_EQ(o.robot.odometry.kinematic_error, 0.001);
+  const auto bad = [&def](hvs::ScenarioOverrides b) {
+    hvs::Scenario x = def;
+    return hvs_test::exceptionMessage([&] { hvs::applyOverrides(x, b); });
+  };
+  hvs::ScenarioOverrides b1;
+  b1.latency_frames = -1;
+  EXPECT_EQ(bad(b1), "--latency-frames: must be an integer in [0, 1000], got -1");
+  hvs::ScenarioOverrides b2;
+  b2.time_constant = std::nan("");
+  EXPECT_EQ(bad(b2), "--time-constant: must be a finite number in [0, 10] (s), got nan");
+  hvs::ScenarioOverrides b3;
+  b3.odometry = "odo";
+  EXPECT_EQ(bad(b3), "--odometry: expected commanded, declared or measured, got 'odo'");
 }
 
 // servo.rest_frames: 1 by default (the first frame alone), read, written back only when set.

@@ -39,11 +39,13 @@ inline long long parseDecimalIn(const std::string &text, const std::string &opti
 }
 
 struct ScenarioOptions {
-  std::string scenario_file;                 // empty: the built-in defaults, which equal data/paper-fig2.json
-  std::string iterations, seed, rest_frames; // integers, parsed by parseDecimal()
+  std::string scenario_file;                          // empty: the built-in defaults, which equal data/paper-fig2.json
+  std::string iterations, seed, rest_frames, latency; // integers, parsed by parseDecimal()
   double noise_px = 0.0, odometry_error = 0.0, lambda = 0.0, lambda1 = 0.0, threshold = 0.0, damping = 0.0;
-  std::string depth, measurement, goal;
+  double time_constant = 0.0, kinematic_error = 0.0;
+  std::string depth, measurement, goal, odometry;
   CLI::Option *o_measurement = nullptr, *o_odometry = nullptr, *o_rest = nullptr, *o_goal = nullptr;
+  CLI::Option *o_latency = nullptr, *o_time_constant = nullptr, *o_odometry_source = nullptr, *o_kinematic = nullptr;
   CLI::Option *o_iterations = nullptr, *o_noise = nullptr, *o_seed = nullptr, *o_depth = nullptr, *o_lambda = nullptr,
               *o_lambda1 = nullptr, *o_threshold = nullptr, *o_damping = nullptr;
 
@@ -69,6 +71,20 @@ struct ScenarioOptions {
     o_goal = app.add_option("--goal", goal,
                             "reach.goal: Reach's goal: model (cdMo given) | image (from s* alone, frames at rest at "
                             "the goal) | taught (ReachTask::teachDesiredPose() at the goal)");
+    o_latency = app.add_option("--latency-frames", latency,
+                               "robot.latency_frames: a command is executed this many frames after it was computed "
+                               "(0 .. 1000)")
+                    ->type_name("INT");
+    o_time_constant =
+        app.add_option("--time-constant", time_constant,
+                       "robot.time_constant_s: first-order lag of the executed twist (s, 0 .. 10; 0: none)");
+    o_kinematic = app.add_option("--kinematic-error", kinematic_error,
+                                 "robot.odometry.kinematic_error: std of the relative error of each component of the "
+                                 "increments the encoders measure (fraction, 0 .. 0.5)");
+    o_odometry_source =
+        app.add_option("--odometry", odometry,
+                       "reach.odometry: what Reach and PBVS predict the motion with: commanded (their "
+                       "twists) | declared (with the robot's latency and lag) | measured (its encoders)");
     o_lambda = app.add_option("--lambda", lambda, "servo.lambda: gain of every law (> 0)");
     o_lambda1 = app.add_option("--lambda1", lambda1, "servo.lambda1: inner gain of K, Ks, Ki (> 0)");
     o_threshold = app.add_option("--threshold", threshold, "servo.svd_threshold: relative SVD threshold, in (0, 1)");
@@ -98,6 +114,14 @@ struct ScenarioOptions {
       o.odometry_error = odometry_error;
     if (o_goal->count())
       o.goal = goal;
+    if (o_latency->count()) // any integer: applyOverrides() checks the range
+      o.latency_frames = parseDecimal<long long>(latency, "--latency-frames", "an integer in [0, 1000]");
+    if (o_time_constant->count())
+      o.time_constant = time_constant;
+    if (o_kinematic->count())
+      o.kinematic_error = kinematic_error;
+    if (o_odometry_source->count())
+      o.odometry = odometry;
     if (o_lambda->count())
       o.lambda = lambda;
     if (o_lambda1->count())

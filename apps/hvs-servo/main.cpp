@@ -11,6 +11,7 @@
 #include <sys/stat.h>
 
 #include <halleyvs/exception.h>
+#include <halleyvs/format_number.h>
 #include <halleyvs/simulation/controllers.h>
 #include <halleyvs/simulation/reach.h>
 #include <halleyvs/simulation/simulation.h>
@@ -78,6 +79,13 @@ int main(int argc, char **argv)
     std::cout << "saturation (vpSimulatorCamera, whole twist scaled): " << sc.saturation.max_translation << " m/s, "
               << sc.saturation.max_rotation_deg << " deg/s per axis; saturated iterations: " << m.saturated_iterations
               << "\n"
+              << (sc.robot.latency_frames == 0 && sc.robot.time_constant_s == 0.0 &&
+                          sc.robot.odometry.kinematic_error == 0.0
+                      ? std::string()
+                      : "robot dynamics: latency " + std::to_string(sc.robot.latency_frames) + " frames, lag " +
+                            hvs::formatNumber(sc.robot.time_constant_s) + " s, encoders' kinematic error " +
+                            hvs::formatNumber(sc.robot.odometry.kinematic_error) + "; Reach's odometry " +
+                            hvs::toString(sc.reach.odometry) + "\n")
               << "status " << hvs::toString(m.status) << (m.reason.empty() ? "" : " (" + m.reason + ")") << " after "
               << m.iterations << " iterations\n";
     if (m.iterations == 0) // nothing was measured: no errors to report (never "t_err 0 mm")
@@ -99,6 +107,10 @@ int main(int argc, char **argv)
           const hvs::PoseSigma s = task.getPredictedError();
           std::cout << "; predicted 1 sigma " << s.t_mm << " mm, " << s.r_deg << " deg";
         }
+        const hvs::MotionConsistency &c = task.getConsistency();
+        if (!c.consistent)
+          std::cout << "; motion model inconsistent with the image from frame " << c.flagged_at
+                    << " (worst window's NIS " << c.worst_ratio << " times its bound)";
         std::cout << "\n";
       }
       if (const std::optional<hvs::GoalTeaching> &g = reach->teaching()) {

@@ -51,7 +51,7 @@ for k in range(args.iterations):
     if task.stage != stage:
         stage = task.stage
         print(f"frame {k}: {stage}")
-    if stage in ("reached", "dwell-limit"):
+    if stage in ("reached", "dwell-limit", "unconfirmed"):
         break
     cMo = np.linalg.inv(exp_se3(v, dt)) @ cMo  # the robot moves the camera by exp(v dt)
 cdMc = sc.desired_pose.matrix() @ np.linalg.inv(cMo)

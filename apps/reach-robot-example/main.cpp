@@ -5,10 +5,15 @@
 //   --robot viper850  vpSimulatorViper850(false), headless: the model of a real 6-dof arm, with its joints and their
 //                     limits, driven through the same setVelocity(vpRobot::CAMERA_FRAME, v) as the real one; its
 //                     thread integrates the joints in real time, so the loop is paced by vpTime::wait.
-// Options: --iterations N (at most, default 5000, 0.04 s each), --robot camera|viper850. The loop ends when the task
-// reports the goal reached (or stops at its dwell limit), and the robot stops. Prints the stage changes, the final
-// pose error against the project's tolerance (1 mm, 0.1 deg) and, for the arm, each joint's excursion against its
-// limits. Exits 1 if a dot is lost or the arm cannot reach the initial pose. Writes nothing.
+// What the task's filter predicts the motion with (--odometry): measured, the robot's own pose read at each frame's
+// exposure and given to computeControlLaw(cogs, fMc) (the arm: its joints' getPosition(ARTICULAR_FRAME), the forward
+// kinematics get_fMe() and the hand-eye get_eMc(); the free camera: its getPosition()), whatever the robot's latency
+// and lag; or commanded, the task's own twists (the ideal robot). Default: measured on the arm, commanded on the
+// camera. Options: --iterations N (at most, default 5000, 0.04 s each), --robot camera|viper850, --odometry
+// measured|commanded. The loop ends when the task reports the goal reached (or stops at its dwell limit), and the robot
+// stops. Prints the stage changes, the final pose error against the project's tolerance (1 mm, 0.1 deg) and, for the
+// arm, each joint's excursion against its limits. Exits 1 if a dot is lost or the arm cannot reach the initial pose.
+// Writes nothing.
 #include <algorithm>
 #include <cmath>
 #include <iostream>
@@ -63,6 +68,8 @@ class Robot
 public:
   virtual ~Robot() = default;
   virtual vpHomogeneousMatrix cMo() = 0;
+  /// What the robot reports of the camera's pose in its base frame, fMc (vpRobot::getPosition() and the hand-eye eMc).
+  virtual vpHomogeneousMatrix fMc() = 0;
   virtual void setVelocity(const vpColVector &v) = 0;
   virtual void endIteration() {}
 };
@@ -76,6 +83,7 @@ public:
     robot_.setPosition(cMo0.inverse()); // the object at the world's origin
   }
   vpHomogeneousMatrix cMo() override { return robot_.getPosition().inverse(); }
+  vpHomogeneousMatrix fMc() override { return robot_.getPosition(); } // wMc: its world is its base
   void setVelocity(const vpColVector &v) override { robot_.setVelocity(vpRobot::CAMERA_FRAME, v); }
 
 private:
@@ -103,6 +111,15 @@ public:
     t_ = vpTime::measureTimeMs();
   }
   vpHomogeneousMatrix cMo() override { return robot_.get_cMo(); }
+  vpHomogeneousMatrix fMc() override
+  {
+    vpColVector q; // the joints' encoders, then the arm's forward kinematics and its hand-eye transform
+    robot_.getPosition(vpRobot::ARTICULAR_FRAME, q);
+    vpHomogeneousMatrix fMe, eMc;
+    robot_.get_fMe(q, fMe);
+    robot_.get_eMc(eMc);
+    return fMe * eMc;
+  }
   void setVelocity(const vpColVector &v) override { robot_.setVelocity(vpRobot::CAMERA_FRAME, v); }
   void endIteration() override
   {
@@ -134,12 +151,18 @@ private:
 int main(int argc, char **argv)
 {
   unsigned int iterations = 5000;
-  std::string robot_name = "camera";
+  std::string robot_name = "camera", odometry;
   CLI::App app{"Reach the paper's singular goal with hvs::ReachTask, rendered frames, vpDot2 and a vpRobot"};
   app.add_option("--iterations", iterations, "largest number of iterations (0.04 s each)")->check(CLI::PositiveNumber);
   app.add_option("--robot", robot_name, "camera (vpSimulatorCamera) or viper850 (vpSimulatorViper850, headless)")
       ->check(CLI::IsMember({"camera", "viper850"}));
+  app.add_option("--odometry", odometry,
+                 "measured (the robot's pose given to the task each frame) or commanded (the task's own twists); "
+                 "default: measured on viper850, commanded on camera")
+      ->check(CLI::IsMember({"measured", "commanded"}));
   CLI11_PARSE(app, argc, argv);
+  if (odometry.empty())
+    odometry = robot_name == "viper850" ? "measured" : "commanded";
 
   try {
     const double dt = 0.04;
@@ -195,18 +218,22 @@ int main(int argc, char **argv)
     hvs::ReachStage stage = task.getStage();
     unsigned int done = 0;
     for (unsigned int it = 0; it < iterations; ++it) {
+      // The frame's exposure: the robot's pose read with it (the arm's thread moves on while the frame is rendered and
+      // tracked: a pose read after that, 0.03 m/s times some milliseconds later, is not the frame's).
+      const vpHomogeneousMatrix fMc = robot->fMc();
       render(robot->cMo());
       for (std::size_t i = 0; i < dots.size(); ++i) {
         dots[i].track(I);
         cogs[i] = dots[i].getCog();
       }
-      const vpColVector v = task.computeControlLaw(cogs);
+      const vpColVector v = odometry == "measured" ? task.computeControlLaw(cogs, fMc) : task.computeControlLaw(cogs);
       done = it + 1;
       if (task.getStage() != stage) {
         stage = task.getStage();
         std::cout << "iteration " << it << ": " << hvs::toString(stage) << std::endl;
       }
-      if (stage == hvs::ReachStage::Reached || stage == hvs::ReachStage::DwellLimit) {
+      if (stage == hvs::ReachStage::Reached || stage == hvs::ReachStage::DwellLimit ||
+          stage == hvs::ReachStage::Unconfirmed) {
         robot->setVelocity(vpColVector(6, 0.0)); // the task is done: the robot stops
         break;
       }
@@ -218,10 +245,14 @@ int main(int argc, char **argv)
     const vpColVector e = vpExponentialMap::inverse(cdMc, 1.0);
     const double t_mm = 1e3 * cdMc.getTranslationVector().frobeniusNorm();
     const double r_deg = vpMath::deg(std::sqrt(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]));
-    std::cout << "robot " << robot_name << " after " << done << " iterations (" << hvs::toString(stage)
-              << "): translation error = " << t_mm << " mm, rotation error = " << r_deg
+    std::cout << "robot " << robot_name << " (odometry " << odometry << ") after " << done << " iterations ("
+              << hvs::toString(stage) << "): translation error = " << t_mm << " mm, rotation error = " << r_deg
               << " deg: " << (t_mm <= 1.0 && r_deg <= 0.1 ? "converged" : "not converged")
               << " (tolerance 1 mm and 0.1 deg)" << std::endl;
+    const hvs::MotionConsistency &mc = task.getConsistency();
+    if (!mc.consistent) // why the task did not report reached (reach_task.h's innovation monitor)
+      std::cout << "the motion model was inconsistent with the image from frame " << mc.flagged_at
+                << " (the worst window's NIS " << mc.worst_ratio << " times its bound)" << std::endl;
     if (arm)
       arm->printExcursions();
   } catch (const vpException &e) {

@@ -22,4 +22,5 @@
 #include <halleyvs/taught_goal.h>
 #include <halleyvs/reach_task.h>
 #include <halleyvs/teach_by_showing.h>
+#include <halleyvs/velocity_loop.h>
 #include <halleyvs/version.h>

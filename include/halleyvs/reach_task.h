@@ -49,6 +49,24 @@
  * goal cdMo, the measured points of each frame and its own commanded twists. It never needs the true pose, nor the
  * twist the robot actually applied. With more than three points the filter uses them all; the waypoint avoids the
  * danger cylinder of the first three.
+ *
+ * The motion between two frames, with which the filter predicts (first that available):
+ *   - measured: computeControlLaw(points, fMc), fMc the camera's pose in a fixed frame read from the robot at the
+ *     frame's exposure (vpRobot::getPosition() of the end-effector times the hand-eye eMc). The filter predicts with
+ *     the measured increment fMc_{n-1}^-1 fMc_n, whatever the robot's latency and lag; `odometry_error` is then the
+ *     relative error of each component of the measured increments (the arm's kinematic calibration). Once a run has
+ *     given fMc, every later frame must give one;
+ *   - declared: ReachParams::latency_frames and time_constant (velocity_loop.h): the filter predicts with the twist
+ *     the robot executes, its command delayed and lagged;
+ *   - commanded: the ideal robot, each twist executed at once for one sampling period.
+ *
+ * The innovation monitor. When the robot does not move as the filter predicts, the image says so: the innovations
+ * come out biased. Under a consistent model the normalized innovation squared (NIS, pose_estimator.h) of a frame is
+ * chi-square with 2N degrees of freedom, and its sum over `consistency_window` frames with 2N W. The task compares
+ * every window with the chi-square quantile at `consistency_z` standard normal deviates (Wilson-Hilferty); once a
+ * window exceeds it, the motion model is inconsistent for the rest of the run (getConsistency()), and where the rule
+ * of Reached (or Taught) then holds the task does not report it: stage Unconfirmed, the camera held at the goal as
+ * estimated. It refuses rather than identifies the latency online: docs/reach.md gives the numbers.
  */
 #pragma once
 
@@ -67,6 +85,7 @@
 
 #include <halleyvs/goal_prediction.h>
 #include <halleyvs/taught_goal.h>
+#include <halleyvs/velocity_loop.h>
 
 namespace hvs {
 
@@ -89,8 +108,16 @@ struct ReachParams {
   unsigned int goal_frames = 500;
   unsigned int hold = 50; ///< frames in a row the final stage's rule must hold (>= 1)
   /// The robot's odometry error the prediction assumes: 1 sigma of a constant relative error of each component
-  /// of the commanded motion (0.005: 0.5 %), finite and >= 0.
+  /// of the commanded motion (0.005: 0.5 %), or of the measured increments when fMc is given (the arm's kinematic
+  /// error), finite and >= 0.
   double odometry_error = 0.005;
+  /// The robot's dynamics, declared (the file comment; velocity_loop.h): a command is executed latency_frames
+  /// frames after it was computed, through a first-order lag of time_constant (s). Used when fMc is not given.
+  unsigned int latency_frames = 0;
+  double time_constant = 0.0; ///< the lag's time constant (s), finite and >= 0; 0 with latency 0: the ideal robot
+  unsigned int consistency_window = 25; ///< frames of the innovation monitor's window (>= 1)
+  /// The monitor's bound in standard normal deviates (> 0): 5 is a false alarm of 2.9e-7 per window.
+  double consistency_z = 5.0;
   unsigned int teach_frames = 500; ///< teaching: frames at rest at the goal for s* (>= rest_frames)
   double teach_margin = 0.5; ///< teaching: sigmas times the learned goal's sigma within this part of the tolerance
   /// true: the filter estimates the odometry's six scale errors in its state (PoseEstimatorParams::scale_prior =
@@ -116,10 +143,23 @@ enum class ReachStage {
   ToGoal = 3,     ///< on the way to the goal, and holding it until the rule of Reached holds
   Reached = 4,    ///< the goal reached by the task's rule (the file comment); it keeps holding it
   DwellLimit = 5, ///< the dwell reached dwell_max before the prediction did: the camera is held at the waypoint
-  Taught = 6      ///< teaching: the goal learnt and the camera back at it (teachDesiredPose())
+  Taught = 6,     ///< teaching: the goal learnt and the camera back at it (teachDesiredPose())
+  /// The rule of Reached (or Taught) held, but the motion model was inconsistent with the image during the run
+  /// (getConsistency()): not reported; the task keeps holding the goal as estimated
+  Unconfirmed = 7
 };
 
-/// "rest", "to-waypoint", "dwell", "to-goal", "reached", "dwell-limit" or "taught".
+/// What the innovation monitor saw (the file comment).
+struct MotionConsistency {
+  bool consistent = true;      ///< false once a window's NIS exceeded its bound (for the rest of the run)
+  double window_nis = 0.0;     ///< the sum of the NIS over the last window (chi-square, 2N W dof when consistent)
+  double bound = 0.0;          ///< its bound: the chi-square quantile at consistency_z deviates
+  unsigned int frames = 0;     ///< frames in the window so far (at most consistency_window)
+  double worst_ratio = 0.0;    ///< the largest window_nis / bound of the run
+  unsigned int flagged_at = 0; ///< the frame (getFrames()) whose window first exceeded the bound; 0: none
+};
+
+/// "rest", "to-waypoint", "dwell", "to-goal", "reached", "dwell-limit", "taught" or "unconfirmed".
 std::string toString(ReachStage stage);
 
 /**
@@ -142,9 +182,10 @@ public:
   ReachTask(const ReachTask &) = delete;
   ReachTask &operator=(const ReachTask &) = delete;
 
-  /// Precondition: lambda, max_speed, max_rot_deg, arrive_mm, tolerance_mm, tolerance_deg, sigmas finite and > 0;
-  /// rest_frames, goal_frames, hold >= 1; dwell_max >= dwell_min; waypoint_fraction finite; waypoint_depth,
-  /// odometry_error and the process noises finite and >= 0; teach_frames >= rest_frames; teach_margin in (0, 1].
+  /// Precondition: lambda, max_speed, max_rot_deg, arrive_mm, tolerance_mm, tolerance_deg, sigmas, consistency_z
+  /// finite and > 0; rest_frames, goal_frames, hold, consistency_window >= 1; dwell_max >= dwell_min;
+  /// waypoint_fraction finite; waypoint_depth, odometry_error, time_constant and the process noises finite and >= 0;
+  /// teach_frames >= rest_frames; teach_margin in (0, 1]; latency_frames <= 1000.
   void setParams(const ReachParams &params);
   const ReachParams &getParams() const { return p_; } ///< the parameters in use
 
@@ -188,6 +229,19 @@ public:
   vpColVector computeControlLaw(const std::vector<vpImagePoint> &cogs);
   /// computeControlLaw() from the points in normalized coordinates (vpFeaturePoint::get_x(), get_y(); Z unused).
   vpColVector computeControlLaw(const std::vector<vpFeaturePoint> &points);
+  /**
+   * @brief computeControlLaw(cogs) with the robot's measured pose: fMc, the camera's pose in any fixed frame (the
+   *        robot's base: vpRobot::getPosition() times the hand-eye eMc), read at this frame's exposure. The filter
+   *        predicts with the measured increments (the file comment). Precondition: fMc a finite homogeneous matrix
+   *        (its rotation orthonormal within 1e-6); once a run has given fMc, every later frame gives one.
+   */
+  vpColVector computeControlLaw(const std::vector<vpImagePoint> &cogs, const vpHomogeneousMatrix &fMc);
+  /// computeControlLaw(points) with the robot's measured pose fMc (as above).
+  vpColVector computeControlLaw(const std::vector<vpFeaturePoint> &points, const vpHomogeneousMatrix &fMc);
+  /// Whether this run has been given the robot's measured pose (computeControlLaw(..., fMc)).
+  bool usesMeasuredPose() const { return measured_; }
+  /// The innovation monitor after the last frame (the file comment).
+  const MotionConsistency &getConsistency() const { return consistency_; }
 
   ReachStage getStage() const { return stage_; }     ///< the stage after the last frame
   unsigned int getFrames() const { return frames_; } ///< frames processed since the start (or reset())
@@ -218,7 +272,11 @@ public:
   TaughtGoal getTaughtGoal() const;
 
 private:
-  vpColVector step();
+  vpColVector run(const std::vector<vpFeaturePoint> &points, const vpHomogeneousMatrix *fMc);
+  std::vector<vpFeaturePoint> normalized(const std::vector<vpImagePoint> &cogs) const;
+  vpColVector motion(const vpHomogeneousMatrix *fMc); // the twist of the motion since the last frame (over dt)
+  void monitor(double nis);                           // the innovation monitor (the file comment)
+  vpColVector step(const vpHomogeneousMatrix *fMc);
   PoseSigma predictAtGoal() const;            // goal_prediction.h from the filter's estimate and covariance
   TaughtGoal carriedGoal() const;             // teaching: the estimate carried back to the start, corrected by s*
   vpHomogeneousMatrix waypointOfGoal() const; // the waypoint of cdMo_ (cdMo_ itself without one)
@@ -243,7 +301,14 @@ private:
   vpColVector v_prev_;
   unsigned int frames_ = 0, dwelt_ = 0, held_ = 0;
   PoseSigma predicted_;
-  std::array<double, 6> trip_{}; // the motion commanded since the stage began (m, rad), each component
+  std::array<double, 6> trip_{};   // the motion predicted since the stage began (m, rad), each component
+  VelocityLoop dynamics_;          // the declared dynamics (ideal: the commanded twists)
+  bool measured_ = false;          // the run gives fMc
+  unsigned int measured_from_ = 0; // the frame (from 0) that first gave it
+  vpHomogeneousMatrix fMc_prev_;   // the last fMc given
+  MotionConsistency consistency_;
+  std::vector<double> nis_;     // the monitor's window (a ring of consistency_window NIS)
+  unsigned long monitored_ = 0; // frames monitored in the run
   // The teaching.
   bool teaching_ = false;
   vpHomogeneousMatrix c0Mc_;                 // the camera's commanded displacement since the start

@@ -27,6 +27,7 @@ add_library(halleyvs_core
   pose/teach_by_showing.cpp
   pose/goal_prediction.cpp
   pose/taught_goal.cpp
+  robot/velocity_loop.cpp
   tasks/reach_task.cpp
   tasks/servo.cpp
 )

@@ -1,4 +1,5 @@
 // halleyvs.ReachTask, ReachParams (reach_task.h): Reach in a user's own loop, measurements as arrays.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,15 @@ void bindReachTask(py::module_ &m)
                      "teaching: frames at rest at the goal for s* (>= rest_frames)")
       .def_readwrite("teach_margin", &hvs::ReachParams::teach_margin,
                      "teaching: sigmas times the learnt goal's sigma within this part of the tolerance, in (0, 1]")
+      .def_readwrite("latency_frames", &hvs::ReachParams::latency_frames,
+                     "the robot's declared latency: a command is executed this many frames after it was computed\n"
+                     "(used without fMc; <= 1000)")
+      .def_readwrite("time_constant", &hvs::ReachParams::time_constant,
+                     "the robot's declared first-order lag of the executed twist (s), finite and >= 0")
+      .def_readwrite("consistency_window", &hvs::ReachParams::consistency_window,
+                     "frames of the innovation monitor's window (>= 1)")
+      .def_readwrite("consistency_z", &hvs::ReachParams::consistency_z,
+                     "the innovation monitor's bound in standard normal deviates (> 0)")
       .def_readwrite("estimate_scale", &hvs::ReachParams::estimate_scale,
                      "the filter estimates the odometry's scale errors in its state (default False: their variance\n"
                      "is added per trip)")
@@ -117,37 +127,63 @@ The setters raise once the run is under way, until reset(). Bad input raises Val
            "Forgets the run (stage, frames, filter) and keeps the settings: the next frame starts at rest.")
       .def(
           "compute_control_law",
-          [](hvs::ReachTask &self, const Array &cogs) {
+          [](hvs::ReachTask &self, const Array &cogs, const std::optional<Array> &fMc) {
             std::vector<vpImagePoint> pts;
             for (const auto &uv : toXY(cogs, "cogs")) {
               vpImagePoint p;
               p.set_uv(uv[0], uv[1]);
               pts.push_back(p);
             }
+            if (fMc)
+              return fromColVector(self.computeControlLaw(pts, toPose(*fMc, "fMc")));
             return fromColVector(self.computeControlLaw(pts));
           },
-          py::arg("cogs"),
+          py::arg("cogs"), py::arg("fMc") = py::none(),
           "The twist of this frame ((6,), camera frame, m/s and rad/s) from the measured centroids, an (N, 2) array "
           "of\n"
           "(u, v) pixels in the order of the target's points (vpDot2::getCog()'s get_u(), get_v()).\n"
+          "fMc: the robot's measured camera pose at this frame's exposure, (4, 4), in any fixed frame (the robot's\n"
+          "base: get_position() times the hand-eye eMc); the filter then predicts with the measured increments.\n"
+          "Once a run has given fMc, every later frame must give it.\n"
           "Precondition: the target, the camera and the goal are set; one finite centroid per target point.")
       .def(
           "compute_control_law_normalized",
-          [](hvs::ReachTask &self, const Array &xy) {
+          [](hvs::ReachTask &self, const Array &xy, const std::optional<Array> &fMc) {
             std::vector<vpFeaturePoint> pts;
             for (const auto &p : toXY(xy, "xy")) {
               pts.emplace_back();
               pts.back().set_x(p[0]);
               pts.back().set_y(p[1]);
             }
+            if (fMc)
+              return fromColVector(self.computeControlLaw(pts, toPose(*fMc, "fMc")));
             return fromColVector(self.computeControlLaw(pts));
           },
-          py::arg("xy"),
-          "compute_control_law() from the points in normalized coordinates, an (N, 2) array of (x, y) (x = X/Z).")
+          py::arg("xy"), py::arg("fMc") = py::none(),
+          "compute_control_law() from the points in normalized coordinates, an (N, 2) array of (x, y) (x = X/Z),\n"
+          "with the robot's measured pose fMc as there.")
+      .def_property_readonly("uses_measured_pose", &hvs::ReachTask::usesMeasuredPose,
+                             "Whether this run has been given the robot's measured pose fMc.")
+      .def_property_readonly(
+          "consistency",
+          [](const hvs::ReachTask &self) {
+            const hvs::MotionConsistency &c = self.getConsistency();
+            py::dict d;
+            d["consistent"] = c.consistent;
+            d["window_nis"] = c.window_nis;
+            d["bound"] = c.bound;
+            d["frames"] = c.frames;
+            d["worst_ratio"] = c.worst_ratio;
+            d["flagged_at"] = c.flagged_at;
+            return d;
+          },
+          "The innovation monitor after the last frame: a dict of consistent (False once a window's NIS exceeded\n"
+          "its bound, for the rest of the run), window_nis, bound, frames, worst_ratio and flagged_at (the frame\n"
+          "that first exceeded it, 0 if none). Where it is False the task does not report 'reached': 'unconfirmed'.")
       .def_property_readonly(
           "stage", [](const hvs::ReachTask &self) { return hvs::toString(self.getStage()); },
-          "The stage after the last frame: 'rest', 'to-waypoint', 'dwell', 'to-goal', 'reached', 'dwell-limit' or\n"
-          "'taught'.")
+          "The stage after the last frame: 'rest', 'to-waypoint', 'dwell', 'to-goal', 'reached', 'dwell-limit',\n"
+          "'taught' or 'unconfirmed'.")
       .def(
           "teach_desired_pose",
           [](hvs::ReachTask &self, const Array &rough) { self.teachDesiredPose(toPose(rough, "rough")); },

@@ -2,6 +2,7 @@
 add_library(halleyvs_simulation
   scenario.cpp
   controllers/reach.cpp
+  controllers/task_view.cpp
   controllers/goal_teaching.cpp
   controllers/controllers.cpp
   targets/target.cpp

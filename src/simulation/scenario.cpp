@@ -226,6 +226,30 @@ void validateReach(const Scenario &sc, const std::string &key)
                   "scenario's target is a circle: use model");
   checkFrames("reach.teach_frames", sc.reach.teach_frames);
   checkIterations("reach.teach_iterations", sc.reach.teach_iterations);
+  if (sc.reach.odometry != OdometrySource::Commanded && sc.reach.odometry != OdometrySource::Declared &&
+      sc.reach.odometry != OdometrySource::Measured)
+    fail("reach.odometry", "unknown odometry source " + std::to_string(static_cast<int>(sc.reach.odometry)));
+  if (const std::optional<TaskCameraSpec> &c = sc.reach.camera) {
+    checkPositive("reach.camera.px", c->px);
+    checkPositive("reach.camera.py", c->py);
+    checkFinite("reach.camera.u0", c->u0);
+    checkFinite("reach.camera.v0", c->v0);
+  }
+}
+
+// The robot's dynamics and odometry.
+void validateRobot(const RobotSpec &r)
+{
+  checkNonNegative("robot.odometry.scale_error", r.odometry.scale_error);
+  checkHandEye("robot.odometry.hand_eye_deg", r.odometry.hand_eye_deg);
+  if (!std::isfinite(r.odometry.kinematic_error) || r.odometry.kinematic_error < 0.0 ||
+      r.odometry.kinematic_error > 0.5)
+    fail("robot.odometry.kinematic_error",
+         "must be a finite number in [0, 0.5], got " + num(r.odometry.kinematic_error));
+  if (r.latency_frames > 1000)
+    fail("robot.latency_frames", "must be an integer in [0, 1000], got " + std::to_string(r.latency_frames));
+  if (!std::isfinite(r.time_constant_s) || r.time_constant_s < 0.0 || r.time_constant_s > 10.0)
+    fail("robot.time_constant_s", "must be a finite number in [0, 10] (s), got " + num(r.time_constant_s));
 }
 
 // The image sensor: its values, a point target, and at the desired pose dots that do not overlap (their discs,
@@ -519,6 +543,28 @@ GoalSource goalSourceFromString(const std::string &name, const std::string &key)
   throw Exception(vpException::badValue, key + ": expected model, image or taught, got '" + excerpt(name) + "'");
 }
 
+std::string toString(OdometrySource source)
+{
+  switch (source) {
+  case OdometrySource::Commanded:
+    return "commanded";
+  case OdometrySource::Declared:
+    return "declared";
+  case OdometrySource::Measured:
+    return "measured";
+  }
+  return "?";
+}
+
+OdometrySource odometrySourceFromString(const std::string &name, const std::string &key)
+{
+  for (auto o : {OdometrySource::Commanded, OdometrySource::Declared, OdometrySource::Measured})
+    if (toString(o) == name)
+      return o;
+  throw Exception(vpException::badValue,
+                  key + ": expected commanded, declared or measured, got '" + excerpt(name) + "'");
+}
+
 std::string toString(DesiredSource source)
 {
   return source == DesiredSource::Exact ? "exact" : "image";
@@ -581,8 +627,7 @@ void validateScenario(const Scenario &sc)
 
   if (sc.measurement != MeasurementMode::Gaussian && sc.measurement != MeasurementMode::Image)
     fail("measurement", "unknown measurement " + std::to_string(static_cast<int>(sc.measurement)));
-  checkNonNegative("robot.odometry.scale_error", sc.robot.odometry.scale_error);
-  checkHandEye("robot.odometry.hand_eye_deg", sc.robot.odometry.hand_eye_deg);
+  validateRobot(sc.robot);
   checkInFront(sc, sc.initial_pose, "initial_pose");
   checkInFront(sc, sc.desired_pose, "desired_pose");
   validateImage(sc);
@@ -694,7 +739,26 @@ Scenario parseScenario(const std::string &json_text, const std::string &source)
     }
   }
   if (const json *o = r.object(root, "reach", "reach")) {
-    r.onlyKeys(*o, "reach.", {"goal", "teach_frames", "teach_iterations"});
+    r.onlyKeys(*o, "reach.", {"goal", "teach_frames", "teach_iterations", "odometry", "camera"});
+    if (o->contains("odometry")) {
+      const json &g = o->at("odometry");
+      if (!g.is_string())
+        r.error("reach.odometry", "expected a string (commanded, declared or measured), got " + shown(g));
+      try {
+        sc.reach.odometry = odometrySourceFromString(g.get<std::string>(), "reach.odometry");
+      } catch (const Exception &e) {
+        throw Exception(vpException::badValue, source + ": " + e.getStringMessage());
+      }
+    }
+    if (const json *c = r.object(*o, "camera", "reach.camera")) {
+      r.onlyKeys(*c, "reach.camera.", {"px", "py", "u0", "v0"});
+      TaskCameraSpec tc{sc.camera.px, sc.camera.py, sc.camera.u0, sc.camera.v0}; // a missing key: the camera's
+      r.read(*c, "px", "reach.camera.px", tc.px);
+      r.read(*c, "py", "reach.camera.py", tc.py);
+      r.read(*c, "u0", "reach.camera.u0", tc.u0);
+      r.read(*c, "v0", "reach.camera.v0", tc.v0);
+      sc.reach.camera = tc;
+    }
     if (o->contains("goal")) {
       const json &g = o->at("goal");
       if (!g.is_string())
@@ -709,12 +773,15 @@ Scenario parseScenario(const std::string &json_text, const std::string &source)
     r.readUnsigned(*o, "teach_iterations", "reach.teach_iterations", sc.reach.teach_iterations, 1);
   }
   if (const json *o = r.object(root, "robot", "robot")) {
-    r.onlyKeys(*o, "robot.", {"odometry"});
+    r.onlyKeys(*o, "robot.", {"odometry", "latency_frames", "time_constant_s"});
     if (const json *od = r.object(*o, "odometry", "robot.odometry")) {
-      r.onlyKeys(*od, "robot.odometry.", {"scale_error", "hand_eye_deg"});
+      r.onlyKeys(*od, "robot.odometry.", {"scale_error", "hand_eye_deg", "kinematic_error"});
       r.read(*od, "scale_error", "robot.odometry.scale_error", sc.robot.odometry.scale_error);
       r.read(*od, "hand_eye_deg", "robot.odometry.hand_eye_deg", sc.robot.odometry.hand_eye_deg);
+      r.read(*od, "kinematic_error", "robot.odometry.kinematic_error", sc.robot.odometry.kinematic_error);
     }
+    r.readUnsigned(*o, "latency_frames", "robot.latency_frames", sc.robot.latency_frames, 0);
+    r.read(*o, "time_constant_s", "robot.time_constant_s", sc.robot.time_constant_s);
   }
   try {
     validateScenario(sc);
@@ -792,10 +859,20 @@ std::string scenarioToJson(const Scenario &sc)
     root["reach"] = {{"goal", toString(sc.reach.goal)},
                      {"teach_frames", sc.reach.teach_frames},
                      {"teach_iterations", sc.reach.teach_iterations}};
+  if (sc.reach.odometry != reach_default.odometry)
+    root["reach"]["odometry"] = toString(sc.reach.odometry);
+  if (const std::optional<TaskCameraSpec> &c = sc.reach.camera)
+    root["reach"]["camera"] = {{"px", c->px}, {"py", c->py}, {"u0", c->u0}, {"v0", c->v0}};
   // Written only when not perfect, for the same reason.
   if (sc.robot.odometry.scale_error != 0.0 || sc.robot.odometry.hand_eye_deg != 0.0)
     root["robot"]["odometry"] = {{"scale_error", sc.robot.odometry.scale_error},
                                  {"hand_eye_deg", sc.robot.odometry.hand_eye_deg}};
+  if (sc.robot.odometry.kinematic_error != 0.0)
+    root["robot"]["odometry"]["kinematic_error"] = sc.robot.odometry.kinematic_error;
+  if (sc.robot.latency_frames != 0)
+    root["robot"]["latency_frames"] = sc.robot.latency_frames;
+  if (sc.robot.time_constant_s != 0.0)
+    root["robot"]["time_constant_s"] = sc.robot.time_constant_s;
   return root.dump(2) + "\n";
 }
 
@@ -836,6 +913,23 @@ void applyOverrides(Scenario &sc, const ScenarioOverrides &o)
     sc.reach.goal = goalSourceFromString(*o.goal, "--goal");
     validateReach(sc, "--goal");
   }
+  if (o.latency_frames) {
+    if (*o.latency_frames < 0 || *o.latency_frames > 1000)
+      fail("--latency-frames", "must be an integer in [0, 1000], got " + std::to_string(*o.latency_frames));
+    sc.robot.latency_frames = static_cast<unsigned int>(*o.latency_frames);
+  }
+  if (o.time_constant) {
+    if (!std::isfinite(*o.time_constant) || *o.time_constant < 0.0 || *o.time_constant > 10.0)
+      fail("--time-constant", "must be a finite number in [0, 10] (s), got " + num(*o.time_constant));
+    sc.robot.time_constant_s = *o.time_constant;
+  }
+  if (o.odometry)
+    sc.reach.odometry = odometrySourceFromString(*o.odometry, "--odometry");
+  if (o.kinematic_error) {
+    if (!std::isfinite(*o.kinematic_error) || *o.kinematic_error < 0.0 || *o.kinematic_error > 0.5)
+      fail("--kinematic-error", "must be a finite number in [0, 0.5], got " + num(*o.kinematic_error));
+    sc.robot.odometry.kinematic_error = *o.kinematic_error;
+  }
   if (o.lambda) {
     checkPositive("--lambda", *o.lambda);
     sc.servo.lambda = *o.lambda;
@@ -866,6 +960,13 @@ std::vector<vpPoint> targetPoints(const Scenario &sc)
 vpCameraParameters cameraParameters(const Scenario &sc)
 {
   return vpCameraParameters(sc.camera.px, sc.camera.py, sc.camera.u0, sc.camera.v0);
+}
+
+vpCameraParameters taskCameraParameters(const Scenario &sc)
+{
+  if (!sc.reach.camera)
+    return cameraParameters(sc);
+  return vpCameraParameters(sc.reach.camera->px, sc.reach.camera->py, sc.reach.camera->u0, sc.reach.camera->v0);
 }
 
 } // namespace hvs

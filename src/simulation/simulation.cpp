@@ -171,7 +171,9 @@ RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions
       recorder.stop(*stop, it, cMo);
       break;
     }
-    // 5. Control.
+    // 5. Control (with the robot's encoders read at this frame's exposure, for a controller that takes them).
+    if (controller.usesMeasuredPose())
+      controller.measurePose(robot.measuredPose());
     const LawResult res = controller.step(state);
     recorder.notePrediction(controller.predictedError());
     bool finite = res.v.size() == 6;

@@ -129,3 +129,34 @@ def test_a_goal_taught_in_a_python_loop_is_the_desired_pose(tmp_path):
         f.write('{"cdMo": {"type_id": "opencv-matrix", "rows": 3, "cols": 3, "dt": "d", "data": [1,0,0,0,1,0,0,0,1]}}')
     with pytest.raises(ValueError, match=r"^hvs::loadTaughtGoal: .*goal.json: key 'cdMo' must be 4 x 4, got 3 x 3$"):
         halleyvs.load_taught_goal(path)
+
+
+def test_the_measured_pose_is_taken_positional_or_keyword():
+    """compute_control_law(cogs, fMc) with fMc positional or keyword gives the same twists: a camera that stands still
+    and reports the same pose each frame, in a base frame of its own; then a frame without fMc raises, naming the
+    frames, until reset(). The declared dynamics and the monitor's settings are ReachParams fields."""
+    sc = halleyvs.paper_scenario()
+    cMo = sc.desired_pose.matrix()
+    P = sc.target_points
+    Q = P @ cMo[:3, :3].T + cMo[:3, 3]
+    cogs = np.column_stack([320 + 800 * Q[:, 0] / Q[:, 2], 240 + 800 * Q[:, 1] / Q[:, 2]])
+    fMc = pose([0.4, -0.1, 0.7], np.eye(3)) @ np.linalg.inv(cMo)
+    a, b = configured(sc, 0.1), configured(sc, 0.1)
+    for _ in range(30):
+        np.testing.assert_array_equal(a.compute_control_law(cogs, fMc), b.compute_control_law(cogs, fMc=fMc))
+    assert a.uses_measured_pose and b.uses_measured_pose and a.stage == b.stage
+    with pytest.raises(ValueError, match=r"every later frame must give it too \(frame 31 did not\)"):
+        a.compute_control_law(cogs)
+    with pytest.raises(ValueError, match=r"^fMc: expected shape \(4, 4\), got \(3, 4\)$"):
+        a.compute_control_law(cogs, fMc[:3])
+    a.reset()
+    assert not a.uses_measured_pose
+    a.compute_control_law(cogs)
+    c = a.consistency
+    assert c["consistent"] and c["frames"] == 0 and c["flagged_at"] == 0
+    p = halleyvs.ReachParams()
+    p.latency_frames, p.time_constant, p.consistency_window, p.consistency_z = 2, 0.08, 25, 5.0
+    assert halleyvs.ReachTask(p).params.latency_frames == 2
+    p.time_constant = -1.0
+    with pytest.raises(ValueError, match=r"time_constant must be a finite number >= 0, got -1$"):
+        halleyvs.ReachTask(p)

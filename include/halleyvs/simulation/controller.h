@@ -11,6 +11,8 @@
 #include <optional>
 #include <string>
 
+#include <visp3/core/vpHomogeneousMatrix.h>
+
 #include <halleyvs/control_law.h>
 #include <halleyvs/simulation/run_status.h>
 
@@ -38,6 +40,11 @@ public:
    *        decides (converged if the tolerances held, wrong-pose otherwise). Any other status ends the run with it.
    */
   virtual std::optional<Stop> finished() const { return std::nullopt; }
+  /// Whether the controller reads the robot's measured pose (measurePose()). Default: no.
+  virtual bool usesMeasuredPose() const { return false; }
+  /// Before step(), when usesMeasuredPose(): what the robot's encoders report at this frame's exposure, fMc (the
+  /// camera in the robot's base frame, robot.h). Default: ignored.
+  virtual void measurePose(const vpHomogeneousMatrix &fMc) { (void)fMc; }
 };
 
 /// A stateless law as a controller: step(state) = law.compute(state).

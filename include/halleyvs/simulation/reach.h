@@ -14,9 +14,17 @@
  * desired pose, the learnt goal given with its covariance. The constructor does the teaching. If it did not learn a
  * goal, the run ends at its first iteration, `dwell-limit`, with the teaching's stage.
  *
+ * What the filter predicts with (scenario key reach.odometry): commanded, the task's own twists; declared, the same
+ * with robot.latency_frames and robot.time_constant_s declared (ReachParams::latency_frames, time_constant); measured,
+ * the robot's encoders (SimulatedRobot::measuredPose(), computeControlLaw(points, fMc)), whose kinematic error
+ * robot.odometry.kinematic_error is then the task's odometry_error. The measured points are given to the task in the
+ * intrinsics it is told (reach.camera; the camera's own by default): a calibration error is its to bear.
+ *
  * The run ends when the task does: stage Reached ends it (the truth then says converged or wrong-pose), stage
- * DwellLimit ends it `dwell-limit`. The waypoint must be servoable: every target point in front of the camera and
- * inside the scenario's image there (the core task checks the first only; it does not know the image size).
+ * DwellLimit ends it `dwell-limit`, stage Unconfirmed (the goal held but the motion model inconsistent) ends it with
+ * the truth's status and a reason that says the task did not report it. The waypoint must be servoable: every target
+ * point in front of the camera and inside the scenario's image there (the core task checks the first only; it does not
+ * know the image size).
  */
 #pragma once
 
@@ -27,6 +35,7 @@
 #include <halleyvs/reach_task.h>
 #include <halleyvs/simulation/controller.h>
 #include <halleyvs/simulation/goal_teaching.h>
+#include <halleyvs/simulation/task_view.h>
 #include <halleyvs/simulation/scenario.h>
 
 namespace hvs {
@@ -45,6 +54,8 @@ public:
   std::optional<std::array<double, 2>> predictedError() const override;
   /// Reached: a Stop of status Converged; DwellLimit: `dwell-limit`; none otherwise.
   std::optional<Stop> finished() const override;
+  bool usesMeasuredPose() const override { return measured_; }
+  void measurePose(const vpHomogeneousMatrix &fMc) override { fMc_ = fMc; }
   /// The waypoint pose cMo (the desired pose when waypoint_fraction and waypoint_depth are 0: no waypoint).
   const vpHomogeneousMatrix &waypoint() const { return cwMo_; }
   /// The stage: 0 at rest, 1 to the waypoint, 2 dwelling, 3 to the goal, 4 reached, 5 dwell limit (ReachStage).
@@ -61,7 +72,11 @@ private:
   ReachTask task_;
   vpHomogeneousMatrix cwMo_;
   std::vector<vpFeaturePoint> points_;
+  std::vector<std::array<double, 2>> xy_;
   std::optional<GoalTeaching> teaching_;
+  TaskView view_;           // the camera as the task is told it
+  bool measured_ = false;   // reach.odometry measured
+  vpHomogeneousMatrix fMc_; // the robot's measured pose of this frame
 };
 
 } // namespace hvs

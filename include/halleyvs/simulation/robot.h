@@ -12,6 +12,19 @@
  *        a stream of the run's seed independent of the image noise's. Perfect odometry (both 0) applies
  *        v_commanded itself. Only the robot knows v_applied: the loop gives the depth source and the controller
  *        the commanded twist.
+ *
+ * Its dynamics (robot.latency_frames L, robot.time_constant_s tau): v_applied goes through hvs::VelocityLoop
+ * (velocity_loop.h, 20 substeps a period): it is executed L periods after it was commanded, through a first-order lag,
+ * and the camera moves by the loop's displacement D (wMc <- wMc D, vpSimulatorCamera::setPosition()). With L = 0 and
+ * tau = 0 the simulator integrates v_applied itself, as before (vpSimulatorCamera::setVelocity()).
+ *
+ * Its encoders (measuredPose()): what a real arm reports, vpRobot::getPosition() of its end-effector in its base
+ * frame f times the hand-eye eMc, read at each frame's exposure (the start of a period, when the loop measures the
+ * image). The base is a fixed frame apart from the world (kBaseFrame: wMo = identity is not where a robot stands).
+ * The reading's error is its kinematic calibration's: each increment between two exposures, as the twist
+ * xi = log(wMc_n^-1 wMc_{n+1}), is read as diag(1 + kappa) xi, kappa_j = kinematic_error m_j, m_1..m_6 standard
+ * normals drawn once per run from GaussianPairs(noise.seed, noise_stream ^ kKinematicStream), then chained:
+ * fMc_{n+1} = fMc_n exp(diag(1 + kappa) xi). Only with kinematic_error = 0 is the reading exact (fMw wMc).
  */
 #pragma once
 
@@ -24,6 +37,7 @@
 #include <visp3/robot/vpSimulatorCamera.h>
 
 #include <halleyvs/simulation/scenario.h>
+#include <halleyvs/velocity_loop.h>
 
 namespace hvs {
 
@@ -35,6 +49,10 @@ struct SaturatedTwist {
 
 /// The stream index (xored with RunOptions::noise_stream) of the odometry error's draws: "odometry" in ASCII.
 constexpr std::uint64_t kOdometryStream = 0x6f646f6d65747279ull;
+/// The stream index of the encoders' kinematic error's draws: "kinemati" in ASCII.
+constexpr std::uint64_t kKinematicStream = 0x6b696e656d617469ull;
+/// The robot's base frame f in the world (fMw): 0.4 m, -0.1 m, 0.7 m and theta-u (20, -10, 35) deg.
+vpHomogeneousMatrix baseFrame();
 
 /// vpSimulatorCamera at the scenario's sampling time, limits and initial pose (wMo = identity).
 class SimulatedRobot
@@ -55,13 +73,20 @@ public:
   void apply(const vpColVector &v);
   /// The twist the robot applies for a commanded v (before the second saturation): v itself with perfect odometry.
   vpColVector distort(const vpColVector &v) const;
+  /// What its encoders report now (the file comment): fMc, the camera in the base frame, with its kinematic error.
+  const vpHomogeneousMatrix &measuredPose() const { return fMc_; }
 
 private:
+  void readEncoders(); // fMc_ after a motion
   vpSimulatorCamera robot_;
   vpColVector v_max_;
   bool perfect_ = true;
   std::array<double, 6> scale_{1, 1, 1, 1, 1, 1}; // 1 + eps_j
   vpRotationMatrix R_;                            // the hand-eye rotation error
+  VelocityLoop loop_;                             // latency and lag (ideal: none)
+  std::array<double, 6> kappa_{1, 1, 1, 1, 1, 1}; // 1 + kappa_j: the encoders' kinematic error
+  bool exact_encoders_ = true;
+  vpHomogeneousMatrix wMc_read_, fMc_; // the pose at the last reading, and what the encoders reported
 };
 
 } // namespace hvs

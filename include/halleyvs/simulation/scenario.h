@@ -77,6 +77,19 @@ enum class GoalSource {
   Taught ///< "taught": ReachTask::teachDesiredPose() at the desired pose, then the servo from the initial pose
 };
 
+/// What Reach's filter predicts the motion between two frames with (scenario key reach.odometry, option --odometry;
+/// reach_task.h).
+enum class OdometrySource {
+  Commanded, ///< "commanded": its own commanded twists, as if the robot executed each at once (the default)
+  Declared,  ///< "declared": its commanded twists, with the robot's latency and lag declared (ReachParams)
+  Measured   ///< "measured": the robot's measured pose fMc at each frame's exposure (its encoders; robot.h)
+};
+
+/// "commanded", "declared" or "measured".
+std::string toString(OdometrySource source);
+/// The OdometrySource named `name`; throws hvs::Exception naming `key` ("reach.odometry", "--odometry") otherwise.
+OdometrySource odometrySourceFromString(const std::string &name, const std::string &key);
+
 /// "true", "desired" or "pose".
 std::string toString(DepthMode mode);
 /// "model", "image" or "taught".
@@ -180,6 +193,9 @@ struct ImageSpec {
 struct OdometrySpec {
   double scale_error = 0.0;  ///< std of the relative scale error of each twist component (fraction), finite, >= 0
   double hand_eye_deg = 0.0; ///< angle of the hand-eye rotation error (deg), finite, in [0, 180]
+  /// std of the encoders' kinematic error (fraction, finite, in [0, 0.5]): the measured pose's increments carry a
+  /// constant relative error kappa_j ~ N(0, kinematic_error) on each component (robot.h)
+  double kinematic_error = 0.0;
 };
 
 /**
@@ -187,15 +203,29 @@ struct OdometrySpec {
  *        before the run, with its own noise stream and its own draw of the odometry error; the run's iterations
  *        count the servo from the initial pose only. Every error is measured against the true desired pose.
  */
+/// The intrinsics a task is told (its calibration), apart from the camera's own (CameraSpec).
+struct TaskCameraSpec {
+  double px = 800.0; ///< focal length over pixel width (px), > 0
+  double py = 800.0; ///< focal length over pixel height (px), > 0
+  double u0 = 320.0; ///< principal point, column (px), finite
+  double v0 = 240.0; ///< principal point, row (px), finite
+};
+
 struct ReachSpec {
-  GoalSource goal = GoalSource::Model;   ///< where the goal comes from
+  GoalSource goal = GoalSource::Model;                 ///< where the goal comes from
+  OdometrySource odometry = OdometrySource::Commanded; ///< what the filter predicts the motion with
+  /// The camera's intrinsics as the task is told them (reach.camera); none: the camera's own (a perfect calibration).
+  /// The task converts the measured pixels with these.
+  std::optional<TaskCameraSpec> camera;
   unsigned int teach_frames = 500;       ///< frames at rest at the desired pose for s* (image, taught), >= rest_frames
   unsigned int teach_iterations = 40000; ///< the teaching's own limit of iterations (taught), >= 1
 };
 
-/// The robot (vpSimulatorCamera) beyond its saturation.
+/// The robot (vpSimulatorCamera) beyond its saturation: its dynamics (velocity_loop.h) and its odometry.
 struct RobotSpec {
-  OdometrySpec odometry; ///< its odometry error
+  OdometrySpec odometry;           ///< its odometry error
+  unsigned int latency_frames = 0; ///< a command is executed this many frames after it was computed, in [0, 1000]
+  double time_constant_s = 0.0;    ///< the first-order lag of the executed twist (s), finite, in [0, 10]; 0: none
 };
 
 /// One experiment. The defaults are the paper's (Section V; noise level and iterations chosen, see above).
@@ -242,6 +272,8 @@ std::vector<vpPoint> targetPoints(const Scenario &scenario);
 
 /// The scenario's camera as ViSP's vpCameraParameters (px, py, u0, v0, no distortion).
 vpCameraParameters cameraParameters(const Scenario &scenario);
+/// The intrinsics Reach is told (reach.camera), or the camera's own when none are given.
+vpCameraParameters taskCameraParameters(const Scenario &scenario);
 
 /// Reads and parses a scenario file. Throws hvs::Exception if the file cannot be read, or as parseScenario().
 Scenario loadScenario(const std::string &path);
@@ -251,18 +283,22 @@ std::string scenarioToJson(const Scenario &scenario);
 
 /// Command-line overrides of a scenario; each set field replaces the scenario's value.
 struct ScenarioOverrides {
-  std::optional<long long> iterations;    ///< --iterations: servo.iterations
-  std::optional<double> noise_px;         ///< --noise-px: noise.sigma_px
-  std::optional<std::uint64_t> seed;      ///< --seed: noise.seed
-  std::optional<std::string> depth;       ///< --depth: depth
-  std::optional<double> lambda;           ///< --lambda: servo.lambda
-  std::optional<double> lambda1;          ///< --lambda1: servo.lambda1
-  std::optional<double> threshold;        ///< --threshold: servo.svd_threshold
-  std::optional<double> damping;          ///< --damping: servo.damping
-  std::optional<std::string> measurement; ///< --measurement: measurement
-  std::optional<double> odometry_error;   ///< --odometry-error: robot.odometry.scale_error
-  std::optional<long long> rest_frames;   ///< --rest-frames: servo.rest_frames
-  std::optional<std::string> goal;        ///< --goal: reach.goal
+  std::optional<long long> iterations;     ///< --iterations: servo.iterations
+  std::optional<double> noise_px;          ///< --noise-px: noise.sigma_px
+  std::optional<std::uint64_t> seed;       ///< --seed: noise.seed
+  std::optional<std::string> depth;        ///< --depth: depth
+  std::optional<double> lambda;            ///< --lambda: servo.lambda
+  std::optional<double> lambda1;           ///< --lambda1: servo.lambda1
+  std::optional<double> threshold;         ///< --threshold: servo.svd_threshold
+  std::optional<double> damping;           ///< --damping: servo.damping
+  std::optional<std::string> measurement;  ///< --measurement: measurement
+  std::optional<double> odometry_error;    ///< --odometry-error: robot.odometry.scale_error
+  std::optional<long long> rest_frames;    ///< --rest-frames: servo.rest_frames
+  std::optional<std::string> goal;         ///< --goal: reach.goal
+  std::optional<long long> latency_frames; ///< --latency-frames: robot.latency_frames
+  std::optional<double> time_constant;     ///< --time-constant: robot.time_constant_s
+  std::optional<std::string> odometry;     ///< --odometry: reach.odometry
+  std::optional<double> kinematic_error;   ///< --kinematic-error: robot.odometry.kinematic_error
 };
 
 /**

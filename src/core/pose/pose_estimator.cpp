@@ -325,6 +325,66 @@ void checkParam(double value, const char *name, bool strictly_positive)
          std::string(name) + " must be finite and " + (strictly_positive ? "> 0" : ">= 0") + ", got " + str(value));
 }
 
+/// The iterated correction of one update (the file comment), written once for the pose alone (N = 6) and for the pose
+/// with the odometry's scale errors (N = 12): Gauss-Newton on the MAP cost, linearised at each iterate d_i,
+///   d_{i+1} = K_i (z - h(exp(d_i)^-1 cMo-) + H_i d_i),  K_i = P- H_i^T (H_i P- H_i^T + R)^-1,  H = [L 0],
+/// then the Joseph form P = (I - K H) P- (I - K H)^T + K R K^T. The image sees the pose, the first six states, only.
+template <int N> struct Correction {
+  Eigen::Matrix<double, N, 1> d = Eigen::Matrix<double, N, 1>::Zero(); ///< the step from the prediction
+  Eigen::Matrix<double, N, N> P;                                       ///< the corrected covariance
+  PoseUpdateInfo info;                                                 ///< nis (at the prediction) and iterations
+};
+
+template <int N>
+Correction<N> correct(const vpHomogeneousMatrix &cMo_pred, const Eigen::Matrix<double, N, N> &Pp,
+                      const std::vector<Eigen::Vector3d> &oP, const VecX &z, double r2, unsigned int iterations)
+{
+  using MatN = Eigen::Matrix<double, N, N>;
+  const auto m = static_cast<Eigen::Index>(z.size());
+  Correction<N> c;
+  MatX K, H;
+  VecX h;
+  for (unsigned int it = 0; it < iterations; ++it) {
+    MatX L;
+    if (project(displace(cMo_pred, c.d.template head<6>()), oP, h, L) <= 0.0)
+      fail("update", "the estimate puts a target point behind the camera (the filter diverged; re-initialize)",
+           vpException::fatalError);
+    if constexpr (N == 6) {
+      H = L;
+    } else {
+      H = MatX::Zero(m, N);
+      H.leftCols(6) = L;
+    }
+    MatX S = H * Pp * H.transpose();
+    S.diagonal().array() += r2;
+    const Eigen::LDLT<MatX> Sf(S);
+    K = Pp * H.transpose() * Sf.solve(MatX::Identity(m, m));
+    if (it == 0) {
+      const VecX innov = z - h;
+      c.info.nis = innov.dot(Sf.solve(innov));
+    }
+    const Eigen::Matrix<double, N, 1> dn = K * (z - h + H * c.d);
+    const double step = (dn - c.d).norm();
+    c.d = dn;
+    c.info.iterations = it + 1;
+    if (step < 1e-12)
+      break;
+  }
+  const MatN IKH = MatN::Identity() - K * H;
+  const MatN P = IKH * Pp * IKH.transpose() + r2 * K * K.transpose(); // constructed: Eigen then evaluates it as before
+  c.P = P;
+  return c;
+}
+
+/// RMS of z - h(cMo) (normalized coordinates).
+double residualRms(const vpHomogeneousMatrix &cMo, const std::vector<Eigen::Vector3d> &oP, const VecX &z)
+{
+  VecX hf;
+  MatX Lf;
+  project(cMo, oP, hf, Lf);
+  return std::sqrt((z - hf).squaredNorm() / static_cast<double>(z.size()));
+}
+
 } // namespace
 
 std::vector<vpHomogeneousMatrix> p3pSolutions(const std::vector<vpPoint> &target, const Points2 &xy)
@@ -489,43 +549,12 @@ vpHomogeneousMatrix ThreePointPoseEstimator::update(const vpColVector &v_applied
   const Mat6 Pp = Ad * loadP(P_) * Ad.transpose() + Mat6(qd.asDiagonal());
 
   // Iterated correction: Gauss-Newton on the MAP cost, linearised at each iterate.
-  const std::vector<Eigen::Vector3d> oP = objectPoints(target_);
-  const VecX z = stack(xy);
-  const double r2 = params_.sigma_image * params_.sigma_image;
-  const auto m = static_cast<Eigen::Index>(z.size());
-  Vec6 d = Vec6::Zero();
-  MatX K, L;
-  VecX h;
-  PoseUpdateInfo info;
-  for (unsigned int it = 0; it < params_.iterations; ++it) {
-    const vpHomogeneousMatrix Mi = displace(cMo_pred, d);
-    if (project(Mi, oP, h, L) <= 0.0)
-      fail("update", "the estimate puts a target point behind the camera (the filter diverged; re-initialize)",
-           vpException::fatalError);
-    MatX S = L * Pp * L.transpose();
-    S.diagonal().array() += r2;
-    const Eigen::LDLT<MatX> Sf(S);
-    K = Pp * L.transpose() * Sf.solve(MatX::Identity(m, m));
-    if (it == 0) {
-      const VecX innov = z - h;
-      info.nis = innov.dot(Sf.solve(innov));
-    }
-    const Vec6 dn = K * (z - h + L * d);
-    const double step = (dn - d).norm();
-    d = dn;
-    info.iterations = it + 1;
-    if (step < 1e-12)
-      break;
-  }
-  cMo_ = displace(cMo_pred, d);
-  const Mat6 IKL = Mat6::Identity() - K * L;
-  const Mat6 P = IKL * Pp * IKL.transpose() + r2 * K * K.transpose();
-  storeP(P, P_);
-  VecX hf;
-  MatX Lf;
-  project(cMo_, oP, hf, Lf);
-  info.residual_rms = std::sqrt((z - hf).squaredNorm() / static_cast<double>(m));
-  last_update_ = info;
+  const Correction<6> c = correct<6>(cMo_pred, Pp, objectPoints(target_), stack(xy),
+                                     params_.sigma_image * params_.sigma_image, params_.iterations);
+  cMo_ = displace(cMo_pred, c.d);
+  storeP(c.P, P_);
+  last_update_ = c.info;
+  last_update_.residual_rms = residualRms(cMo_, objectPoints(target_), stack(xy));
   return cMo_;
 }
 
@@ -535,7 +564,6 @@ vpHomogeneousMatrix ThreePointPoseEstimator::update(const vpColVector &v_applied
 vpHomogeneousMatrix ThreePointPoseEstimator::updateWithScale(const vpColVector &v_applied, double dt, const Points2 &xy)
 {
   using Mat12 = Eigen::Matrix<double, 12, 12>;
-  using Vec12 = Eigen::Matrix<double, 12, 1>;
   vpColVector v(6);
   for (unsigned int k = 0; k < 6; ++k)
     v[k] = (1.0 + eps_[k]) * v_applied[k];
@@ -555,50 +583,17 @@ vpHomogeneousMatrix ThreePointPoseEstimator::updateWithScale(const vpColVector &
     Pp(k, k) += q[0];
     Pp(k + 3, k + 3) += q[1];
   }
-  const std::vector<Eigen::Vector3d> oP = objectPoints(target_);
-  const VecX z = stack(xy);
-  const double r2 = params_.sigma_image * params_.sigma_image;
-  const auto m = static_cast<Eigen::Index>(z.size());
-  Vec12 d = Vec12::Zero();
-  MatX K, H;
-  VecX h;
-  PoseUpdateInfo info;
-  for (unsigned int it = 0; it < params_.iterations; ++it) {
-    MatX L;
-    if (project(displace(cMo_pred, d.head<6>()), oP, h, L) <= 0.0)
-      fail("update", "the estimate puts a target point behind the camera (the filter diverged; re-initialize)",
-           vpException::fatalError);
-    H = MatX::Zero(m, 12);
-    H.leftCols(6) = L;
-    MatX S = H * Pp * H.transpose();
-    S.diagonal().array() += r2;
-    const Eigen::LDLT<MatX> Sf(S);
-    K = Pp * H.transpose() * Sf.solve(MatX::Identity(m, m));
-    if (it == 0) {
-      const VecX innov = z - h;
-      info.nis = innov.dot(Sf.solve(innov));
-    }
-    const Vec12 dn = K * (z - h + H * d);
-    const double step = (dn - d).norm();
-    d = dn;
-    info.iterations = it + 1;
-    if (step < 1e-12)
-      break;
-  }
-  cMo_ = displace(cMo_pred, d.head<6>());
+  const Correction<12> c = correct<12>(cMo_pred, Pp, objectPoints(target_), stack(xy),
+                                       params_.sigma_image * params_.sigma_image, params_.iterations);
+  cMo_ = displace(cMo_pred, c.d.head<6>());
   for (int k = 0; k < 6; ++k)
-    eps_[static_cast<std::size_t>(k)] += d(6 + k);
-  const Mat12 IKH = Mat12::Identity() - K * H;
-  const Mat12 P = IKH * Pp * IKH.transpose() + r2 * K * K.transpose();
+    eps_[static_cast<std::size_t>(k)] += c.d(6 + k);
   for (int i = 0; i < 12; ++i)
     for (int j = 0; j < 12; ++j)
-      Pa_[at12(i, j)] = 0.5 * (P(i, j) + P(j, i));
-  storeP(Mat6(P.topLeftCorner<6, 6>()), P_);
-  VecX hf;
-  MatX Lf;
-  project(cMo_, oP, hf, Lf);
-  info.residual_rms = std::sqrt((z - hf).squaredNorm() / static_cast<double>(m));
-  last_update_ = info;
+      Pa_[at12(i, j)] = 0.5 * (c.P(i, j) + c.P(j, i));
+  storeP(Mat6(c.P.topLeftCorner<6, 6>()), P_);
+  last_update_ = c.info;
+  last_update_.residual_rms = residualRms(cMo_, objectPoints(target_), stack(xy));
   return cMo_;
 }
 

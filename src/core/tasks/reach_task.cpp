@@ -113,6 +113,8 @@ std::string toString(ReachStage stage)
     return "dwell-limit";
   case ReachStage::Taught:
     return "taught";
+  case ReachStage::Unconfirmed:
+    return "unconfirmed";
   }
   return "unknown";
 }
@@ -143,12 +145,15 @@ void ReachTask::setParams(const ReachParams &p)
   const std::pair<const char *, double> positives[] = {{"arrive_mm", p.arrive_mm},
                                                        {"tolerance_mm", p.tolerance_mm},
                                                        {"tolerance_deg", p.tolerance_deg},
-                                                       {"sigmas", p.sigmas}};
+                                                       {"sigmas", p.sigmas},
+                                                       {"consistency_z", p.consistency_z}};
   for (const auto &[name, value] : positives)
     if (!positive(value))
       fail("setParams", std::string(name) + " must be finite and > 0, got " + formatNumber(value));
-  const std::pair<const char *, unsigned int> counts[] = {
-      {"rest_frames", p.rest_frames}, {"goal_frames", p.goal_frames}, {"hold", p.hold}};
+  const std::pair<const char *, unsigned int> counts[] = {{"rest_frames", p.rest_frames},
+                                                          {"goal_frames", p.goal_frames},
+                                                          {"hold", p.hold},
+                                                          {"consistency_window", p.consistency_window}};
   for (const auto &[name, value] : counts)
     if (value == 0)
       fail("setParams", std::string(name) + " must be >= 1, got 0");
@@ -166,10 +171,13 @@ void ReachTask::setParams(const ReachParams &p)
   const std::pair<const char *, double> noises[] = {{"process_noise_t", p.process_noise_t},
                                                     {"process_noise_r", p.process_noise_r},
                                                     {"process_noise_rel", p.process_noise_rel},
-                                                    {"odometry_error", p.odometry_error}};
+                                                    {"odometry_error", p.odometry_error},
+                                                    {"time_constant", p.time_constant}};
   for (const auto &[name, value] : noises)
     if (!std::isfinite(value) || value < 0.0)
       fail("setParams", std::string(name) + " must be a finite number >= 0, got " + formatNumber(value));
+  if (p.latency_frames > 1000)
+    fail("setParams", "latency_frames must be <= 1000, got " + std::to_string(p.latency_frames));
   p_ = p;
 }
 
@@ -305,6 +313,10 @@ void ReachTask::reset()
   frames_ = dwelt_ = held_ = 0;
   predicted_ = {};
   trip_.fill(0.0);
+  measured_ = false;
+  consistency_ = {};
+  nis_.clear();
+  monitored_ = 0;
   stage_ = ReachStage::Rest;
   rest_.clear();
 }
@@ -396,7 +408,7 @@ std::vector<double> ReachTask::getDepths() const
   return filter_->depths();
 }
 
-vpColVector ReachTask::computeControlLaw(const std::vector<vpImagePoint> &cogs)
+std::vector<vpFeaturePoint> ReachTask::normalized(const std::vector<vpImagePoint> &cogs) const
 {
   if (!has_camera_)
     fail("computeControlLaw", "no camera parameters: call setCameraParameters() first", vpException::notInitialized);
@@ -410,10 +422,30 @@ vpColVector ReachTask::computeControlLaw(const std::vector<vpImagePoint> &cogs)
     points[i].set_x(x);
     points[i].set_y(y);
   }
-  return computeControlLaw(points);
+  return points;
+}
+
+vpColVector ReachTask::computeControlLaw(const std::vector<vpImagePoint> &cogs)
+{
+  return run(normalized(cogs), nullptr);
+}
+
+vpColVector ReachTask::computeControlLaw(const std::vector<vpImagePoint> &cogs, const vpHomogeneousMatrix &fMc)
+{
+  return run(normalized(cogs), &fMc);
 }
 
 vpColVector ReachTask::computeControlLaw(const std::vector<vpFeaturePoint> &points)
+{
+  return run(points, nullptr);
+}
+
+vpColVector ReachTask::computeControlLaw(const std::vector<vpFeaturePoint> &points, const vpHomogeneousMatrix &fMc)
+{
+  return run(points, &fMc);
+}
+
+vpColVector ReachTask::run(const std::vector<vpFeaturePoint> &points, const vpHomogeneousMatrix *fMc)
 {
   const char *who = "computeControlLaw";
   if (!has_target_)
@@ -433,6 +465,16 @@ vpColVector ReachTask::computeControlLaw(const std::vector<vpFeaturePoint> &poin
       fail(who,
            "point " + std::to_string(i + 1) + " is not finite, got (" + formatNumber(x) + ", " + formatNumber(y) + ")");
   }
+  if (fMc && (!finitePose(*fMc) || !fMc->isAnHomogeneousMatrix(1e-6)))
+    fail(who, "fMc is not a finite homogeneous matrix (its rotation orthonormal within 1e-6), got rows [" +
+                  formatNumber((*fMc)[0][0]) + " " + formatNumber((*fMc)[0][1]) + " " + formatNumber((*fMc)[0][2]) +
+                  " " + formatNumber((*fMc)[0][3]) + "] ...");
+  if (!fMc && measured_)
+    fail(who,
+         "this run has given the robot's measured pose fMc (from frame " + std::to_string(measured_from_ + 1) +
+             " on): every later frame must give it too (frame " + std::to_string(frames_ + 1) +
+             " did not); call reset() to start a run without it",
+         vpException::notInitialized);
   if (frames_ == 0) { // the first frame: the run's filter and waypoint from the settings
     double Z = 0.0;
     if (!teaching_) { // teaching: the waypoint once the goal is first estimated (step())
@@ -453,10 +495,51 @@ vpColVector ReachTask::computeControlLaw(const std::vector<vpFeaturePoint> &poin
         p_.waypoint_fraction == 0.0 && p_.waypoint_depth == 0.0 ? ReachStage::ToGoal : ReachStage::ToWaypoint;
     xy_.resize(target_.size());
     sstar_.assign(target_.size(), {0.0, 0.0});
+    dynamics_ = VelocityLoop(p_.latency_frames, p_.time_constant, dt_);
   }
   for (std::size_t i = 0; i < points.size(); ++i)
     xy_[i] = {points[i].get_x(), points[i].get_y()};
-  return step();
+  const vpColVector v = step(fMc);
+  if (fMc) {
+    if (!measured_)
+      measured_from_ = frames_ - 1;
+    measured_ = true;
+    fMc_prev_ = *fMc;
+  }
+  return v;
+}
+
+vpColVector ReachTask::motion(const vpHomogeneousMatrix *fMc)
+{
+  if (fMc && measured_) // measured: the increment between the two exposures
+    return vpExponentialMap::inverse(fMc_prev_.inverse() * *fMc, dt_);
+  if (!dynamics_.ideal()) // declared: what the robot executed of the commands
+    return vpExponentialMap::inverse(dynamics_.step(v_prev_), dt_);
+  return v_prev_; // commanded: the ideal robot
+}
+
+void ReachTask::monitor(double nis)
+{
+  MotionConsistency &c = consistency_;
+  const unsigned int w = p_.consistency_window;
+  if (nis_.size() != w) {
+    nis_.assign(w, 0.0);
+    const double k = 2.0 * static_cast<double>(target_.size()) * w, a = 2.0 / (9.0 * k); // Wilson-Hilferty
+    c.bound = k * std::pow(1.0 - a + p_.consistency_z * std::sqrt(a), 3);
+  }
+  nis_[monitored_ % w] = nis; // a ring over the frames monitored
+  ++monitored_;
+  c.frames = static_cast<unsigned int>(std::min<unsigned long>(monitored_, w));
+  if (c.frames < w)
+    return;
+  c.window_nis = 0.0;
+  for (double x : nis_)
+    c.window_nis += x;
+  c.worst_ratio = std::max(c.worst_ratio, c.window_nis / c.bound);
+  if (c.consistent && c.window_nis > c.bound) {
+    c.consistent = false;
+    c.flagged_at = frames_;
+  }
 }
 
 void ReachTask::setWaypoint(const char *who)
@@ -493,7 +576,7 @@ TaughtGoal ReachTask::carriedGoal() const
                          sstar_, normalizedSigma(), taught_frames_);
 }
 
-vpColVector ReachTask::step()
+vpColVector ReachTask::step(const vpHomogeneousMatrix *fMc)
 {
   vpColVector v(6, 0.0); // (vpColVector::resize(6, 0.0) would not nullify: its second argument is a bool)
   const unsigned int at_rest = teaching_ ? p_.teach_frames : p_.rest_frames;
@@ -528,8 +611,9 @@ vpColVector ReachTask::step()
     v_prev_ = 0.0;
     return v;
   }
+  const vpColVector moved = motion(fMc); // the camera's motion since the last frame (over dt_)
   if (teaching_)
-    c0Mc_ = c0Mc_ * vpExponentialMap::direct(v_prev_, dt_); // the commanded displacement since the start
+    c0Mc_ = c0Mc_ * vpExponentialMap::direct(moved, dt_); // the displacement since the start
   // The odometry error of this step: a constant relative error s of each component of the commanded motion makes
   // the error of a stage's trip s X_j on component j, X the motion commanded since the stage began; its variance
   // grows by s^2 (X_j'^2 - X_j^2) over the step (ReachParams::odometry_error; the filter's own model is white).
@@ -537,15 +621,16 @@ vpColVector ReachTask::step()
   if (p_.odometry_error > 0.0 && !p_.estimate_scale) {
     std::array<double, 6> q{};
     for (unsigned int j = 0; j < 6; ++j) {
-      const double x = trip_[j] + v_prev_[j] * dt_;
+      const double x = trip_[j] + moved[j] * dt_;
       q[j] = std::max(0.0, p_.odometry_error * p_.odometry_error * (x * x - trip_[j] * trip_[j]));
       trip_[j] = x;
     }
     filter_->addProcessNoise(q);
   }
-  filter_->update(v_prev_, dt_, xy_);
+  filter_->update(moved, dt_, xy_);
   const ReachStage stage_before = stage_;
   ++frames_;
+  monitor(filter_->lastUpdate().nis);
   const vpHomogeneousMatrix &cMo = filter_->cMo();
 
   // The stage's goal, and the switch from one stage to the next.
@@ -554,7 +639,8 @@ vpColVector ReachTask::step()
   };
   if (stage_ == ReachStage::ToWaypoint && withinOf(cMo, cwMo_, p_.arrive_mm, p_.arrive_mm / 10.0))
     stage_ = ReachStage::Dwell;
-  const bool at_goal = stage_ == ReachStage::ToGoal || stage_ == ReachStage::Reached || stage_ == ReachStage::Taught;
+  const bool at_goal = stage_ == ReachStage::ToGoal || stage_ == ReachStage::Reached || stage_ == ReachStage::Taught ||
+                       stage_ == ReachStage::Unconfirmed;
   if (at_goal) { // the filter's own covariance, here (and the goal's)
     predicted_ = poseSigma(filter_->covariance() + goal_cov_);
     if (stage_ == ReachStage::ToGoal) {
@@ -562,8 +648,9 @@ vpColVector ReachTask::step()
       const bool there = withinOf(cMo, cdMo_, p_.tolerance_mm / 10.0, p_.tolerance_deg / 10.0) &&
                          (teaching_ || within(predicted_, 1.0));
       held_ = there ? held_ + 1 : 0;
-      if (held_ >= p_.hold)
-        stage_ = teaching_ ? ReachStage::Taught : ReachStage::Reached;
+      if (held_ >= p_.hold) // not reported where the motion model was inconsistent (the file comment)
+        stage_ =
+            !consistency_.consistent ? ReachStage::Unconfirmed : (teaching_ ? ReachStage::Taught : ReachStage::Reached);
     }
   } else { // what the covariance predicts at the goal, from here (goal_prediction.h)
     predicted_ = predictAtGoal();

@@ -4,6 +4,7 @@
 #include <halleyvs/excerpt.h>
 #include <halleyvs/simulation/reach.h>
 #include <halleyvs/simulation/simulation.h>
+#include <halleyvs/simulation/task_view.h>
 
 namespace hvs {
 
@@ -36,9 +37,10 @@ std::vector<std::string> controllerNames()
 std::unique_ptr<Controller> makeController(const std::string &name, const Scenario &sc)
 {
   if (name == "Reach" || name == "PBVS") {
-    ReachParams p; // its own gains (reach.h): the scenario's lambda is the image-based laws'
-    p.odometry_error = sc.robot.odometry.scale_error; // the robot's specification (reach_task.h)
-    if (name == "PBVS") {                             // no waypoint
+    // Its own gains (reach.h): the scenario's lambda is the image-based laws'. The odometry error and the declared
+    // dynamics are the robot's specification (task_view.h).
+    ReachParams p = robotReachParams(sc, ReachParams{});
+    if (name == "PBVS") { // no waypoint
       p.waypoint_fraction = 0.0;
       p.waypoint_depth = 0.0;
     }

@@ -10,6 +10,7 @@
 #include <halleyvs/simulation/robot.h>
 #include <halleyvs/simulation/sensor.h>
 #include <halleyvs/simulation/target.h>
+#include <halleyvs/simulation/task_view.h>
 
 namespace hvs {
 
@@ -31,7 +32,7 @@ double filterNoisePx(const Scenario &sc)
 void configureTask(ReachTask &task, const Scenario &sc)
 {
   task.setTarget(targetPoints(sc));
-  task.setCameraParameters(cameraParameters(sc));
+  task.setCameraParameters(taskCameraParameters(sc)); // as the task is told them (reach.camera)
   task.setImageNoise(filterNoisePx(sc));
   task.setSamplingTime(sc.servo.sampling_time);
   vpColVector v_max(6);
@@ -54,7 +55,7 @@ GoalTeaching teachGoal(const Scenario &scenario, const ReachParams &params)
   (void)sensor->teach(cdMo);   // the sensor's protocol: s* first (its own, unused here)
   SimulatedRobot robot(sc, 0); // the robot of a run on stream 0 (hvs-servo's, hvs-fig2's): its odometry error
   const std::vector<vpPoint> points = targetPoints(sc);
-  const vpCameraParameters cam = cameraParameters(sc);
+  const vpCameraParameters cam = taskCameraParameters(sc); // the goal is the task's, in its own calibration
 
   GoalTeaching out;
   out.source = sc.reach.goal;
@@ -64,7 +65,7 @@ GoalTeaching teachGoal(const Scenario &scenario, const ReachParams &params)
     for (unsigned int k = 0; k < sc.reach.teach_frames; ++k) {
       if (const auto stop = sensor->measure(robot.cMo(), m))
         throw Exception(vpException::badValue, "hvs::teachGoal: no frame at the desired pose: " + stop->reason);
-      frames.push_back(m.xy);
+      frames.push_back(TaskView(sc).read(m.xy));
     }
     out.goal =
         goalFromImage(points, frames, filterNoisePx(sc) / std::sqrt(cam.get_px() * cam.get_py()), roughGuess(cdMo));
@@ -81,19 +82,16 @@ GoalTeaching teachGoal(const Scenario &scenario, const ReachParams &params)
     ReachTask task(p);
     configureTask(task, sc);
     task.teachDesiredPose(roughGuess(cdMo));
-    std::vector<vpFeaturePoint> fp(points.size());
+    TaskView view(sc);
     for (unsigned int it = 0; it < sc.reach.teach_iterations; ++it) {
       if (const auto stop = sensor->measure(robot.cMo(), m)) {
         out.stage = "stopped: " + stop->reason;
         break;
       }
-      for (std::size_t i = 0; i < fp.size(); ++i) {
-        fp[i].set_x(m.xy[i][0]);
-        fp[i].set_y(m.xy[i][1]);
-      }
-      const vpColVector v = task.computeControlLaw(fp);
+      const vpColVector v = view.feed(task, m.xy, view.measured() ? &robot.measuredPose() : nullptr);
       out.iterations = it + 1;
-      if (task.getStage() == ReachStage::Taught || task.getStage() == ReachStage::DwellLimit)
+      if (task.getStage() == ReachStage::Taught || task.getStage() == ReachStage::DwellLimit ||
+          task.getStage() == ReachStage::Unconfirmed)
         break;
       robot.apply(robot.saturate(v).v);
     }

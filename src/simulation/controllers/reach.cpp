@@ -12,7 +12,7 @@
 namespace hvs {
 
 ReachController::ReachController(const Scenario &sc, const ReachParams &p, std::string name)
-    : name_(std::move(name)), task_(p)
+    : name_(std::move(name)), task_(p), view_(sc), measured_(sc.reach.odometry == OdometrySource::Measured)
 {
   if (sc.target != TargetKind::Points)
     throw Exception(vpException::badValue, "hvs::ReachController: needs a point target, got circle");
@@ -52,12 +52,11 @@ LawResult ReachController::step(const ServoState &state)
     throw Exception(vpException::dimensionError, "hvs::ReachController: expected " +
                                                      std::to_string(2 * points_.size()) + " features, got " +
                                                      std::to_string(state.s.size()));
-  for (std::size_t i = 0; i < points_.size(); ++i) {
-    points_[i].set_x(state.s[static_cast<unsigned int>(2 * i)]);
-    points_[i].set_y(state.s[static_cast<unsigned int>(2 * i + 1)]);
-  }
+  xy_.resize(points_.size());
+  for (std::size_t i = 0; i < points_.size(); ++i)
+    xy_[i] = {state.s[static_cast<unsigned int>(2 * i)], state.s[static_cast<unsigned int>(2 * i + 1)]};
   LawResult res;
-  res.v = task_.computeControlLaw(points_);
+  res.v = view_.feed(task_, xy_, measured_ ? &fMc_ : nullptr);
   // The diagnostics of the loop's L at the current depths.
   res.control_matrix = state.L;
   vpMatrix U = state.L;
@@ -90,6 +89,14 @@ std::optional<Stop> ReachController::finished() const
   if (task_.getStage() == ReachStage::Reached)
     return Stop{RunStatus::Converged, "the task reported the goal reached (" + formatNumber(p.sigmas) + " sigma " +
                                           sigmas(task_.getPredictedError()) + ")"};
+  if (task_.getStage() == ReachStage::Unconfirmed) {
+    const MotionConsistency &c = task_.getConsistency();
+    return Stop{RunStatus::Converged,
+                "the task held the goal but did not report it reached: its motion model was inconsistent with the "
+                "image (the NIS of the window at frame " +
+                    std::to_string(c.flagged_at) + " above its bound; worst window " + formatNumber(c.worst_ratio) +
+                    " times the bound)"};
+  }
   if (task_.getStage() == ReachStage::DwellLimit)
     return Stop{RunStatus::DwellLimit, "the dwell reached its limit of " + std::to_string(p.dwell_max) +
                                            " frames with the goal predicted to " + formatNumber(p.sigmas) + " sigma " +

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include <visp3/core/vpExponentialMap.h>
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpThetaUVector.h>
 #include <visp3/robot/vpRobot.h>
@@ -10,7 +11,13 @@
 
 namespace hvs {
 
-SimulatedRobot::SimulatedRobot(const Scenario &sc, std::uint64_t noise_stream) : v_max_(6)
+vpHomogeneousMatrix baseFrame()
+{
+  return vpHomogeneousMatrix(0.4, -0.1, 0.7, vpMath::rad(20), vpMath::rad(-10), vpMath::rad(35));
+}
+
+SimulatedRobot::SimulatedRobot(const Scenario &sc, std::uint64_t noise_stream)
+    : v_max_(6), loop_(sc.robot.latency_frames, sc.robot.time_constant_s, sc.servo.sampling_time, 20)
 {
   const OdometrySpec &od = sc.robot.odometry;
   perfect_ = od.scale_error == 0.0 && od.hand_eye_deg == 0.0;
@@ -34,6 +41,31 @@ SimulatedRobot::SimulatedRobot(const Scenario &sc, std::uint64_t noise_stream) :
     v_max_[i] = robot_.getMaxTranslationVelocity();
     v_max_[i + 3] = robot_.getMaxRotationVelocity();
   }
+  if (od.kinematic_error > 0.0) {
+    exact_encoders_ = false;
+    detail::GaussianPairs draws(sc.noise.seed, noise_stream ^ kKinematicStream);
+    for (unsigned int j = 0; j < 6; j += 2) {
+      const std::array<double, 2> n = draws.next();
+      kappa_[j] = 1.0 + od.kinematic_error * n[0];
+      kappa_[j + 1] = 1.0 + od.kinematic_error * n[1];
+    }
+  }
+  wMc_read_ = robot_.getPosition();
+  fMc_ = baseFrame() * wMc_read_;
+}
+
+void SimulatedRobot::readEncoders()
+{
+  const vpHomogeneousMatrix wMc = robot_.getPosition();
+  if (exact_encoders_) {
+    fMc_ = baseFrame() * wMc;
+  } else {
+    vpColVector xi = vpExponentialMap::inverse(wMc_read_.inverse() * wMc, 1.0);
+    for (unsigned int j = 0; j < 6; ++j)
+      xi[j] *= kappa_[j];
+    fMc_ = fMc_ * vpExponentialMap::direct(xi, 1.0);
+  }
+  wMc_read_ = wMc;
 }
 
 vpHomogeneousMatrix SimulatedRobot::cMo() const
@@ -73,10 +105,12 @@ vpColVector SimulatedRobot::distort(const vpColVector &v) const
 
 void SimulatedRobot::apply(const vpColVector &v)
 {
-  if (perfect_)
-    robot_.setVelocity(vpRobot::CAMERA_FRAME, v);
-  else
-    robot_.setVelocity(vpRobot::CAMERA_FRAME, saturate(distort(v)).v);
+  const vpColVector applied = perfect_ ? v : saturate(distort(v)).v;
+  if (loop_.ideal())
+    robot_.setVelocity(vpRobot::CAMERA_FRAME, applied);
+  else // the velocity loop's motion over the period (velocity_loop.h)
+    robot_.setPosition(robot_.getPosition() * loop_.step(applied));
+  readEncoders();
 }
 
 } // namespace hvs
