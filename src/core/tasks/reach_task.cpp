@@ -499,7 +499,7 @@ vpColVector ReachTask::run(const std::vector<vpFeaturePoint> &points, const vpHo
   }
   for (std::size_t i = 0; i < points.size(); ++i)
     xy_[i] = {points[i].get_x(), points[i].get_y()};
-  const vpColVector v = step(fMc);
+  vpColVector v = step(fMc);
   if (fMc) {
     if (!measured_)
       measured_from_ = frames_ - 1;
