@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The 20-seed table of docs/reach.md: hvs-servo over seeds 1..N for one law, every other option passed through;
 # prints one line per seed and the summary (converged count with its 95 % Wilson interval, median final errors,
-# peak speeds, efficiency against the Cramer-Rao bound of apps/studies/bound_study when given with --bound T_MM,R_DEG).
+# peak speeds, efficiency against the Cramer-Rao bound of apps/studies/bound_study when given with --bound T_MM,R_DEG;
+# for Reach and PBVS also the iterations, the time (iterations x 0.04 s), the task's own predicted 1 sigma at the end,
+# and the summary's median time and the runs whose final error is within 3 times that sigma).
 #   [FIRST_SEED=1] apps/reach-seeds.sh BUILD_DIR LAW SEEDS [--bound T_MM,R_DEG] [hvs-servo options...]
 # Writes nothing (hvs-servo runs without --output).
 set -euo pipefail
@@ -12,14 +14,18 @@ if [[ ${1:-} == --bound ]]; then bound=$2; shift 2; fi
 first=${FIRST_SEED:-1}
 for ((k = first; k < first + seeds; ++k)); do
   "$build/apps/hvs-servo/hvs-servo" --law "$law" --seed "$k" "$@" |
-    awk -v k="$k" '/^status/ {st=$2} /^final:/ {t=$3; r=$6; for (i=1;i<=NF;++i) {if ($i=="|v|") v=$(i+1); if ($i=="|w|") w=$(i+1)}}
-                   END {print k, st, t, r, v, w}'
+    awk -v k="$k" '/^status/ {st=$2; for (i=1;i<=NF;++i) if ($i=="after") n=$(i+1)}
+                   /^final:/ {t=$3; r=$6; for (i=1;i<=NF;++i) {if ($i=="|v|") v=$(i+1); if ($i=="|w|") w=$(i+1)}}
+                   /^reach:/ {for (i=1;i<=NF;++i) if ($i=="sigma") {pt=$(i+1); pr=$(i+3)}}
+                   END {if (pt != "") print k, st, t, r, v, w, n, n*0.04, pt, pr; else print k, st, t, r, v, w}'
 done | awk -v law="$law" -v bound="$bound" '
-  {print; n++; if ($2=="converged") c++; t[n]=$3; r[n]=$4; if ($5>pv) pv=$5; if ($6>pw) pw=$6}
+  {print; n++; if ($2=="converged") c++; t[n]=$3; r[n]=$4; if ($5>pv) pv=$5; if ($6>pw) pw=$6
+   if (NF >= 10) {tt[n]=$8; if ($3 <= 3*$9 && $4 <= 3*$10) cov++}}
   function median(a, n,   i, j, x) {for (i=2;i<=n;++i) {x=a[i]; for (j=i-1;j>=1 && a[j]>x;--j) a[j+1]=a[j]; a[j+1]=x}
                                     return n%2 ? a[(n+1)/2] : (a[n/2]+a[n/2+1])/2}
   END {mt=median(t, n); mr=median(r, n);
        z=1.959963984540054; p=c/n; d=1+z*z/n; m=(p+z*z/(2*n))/d; h=z*sqrt(p*(1-p)/n+z*z/(4*n*n))/d
        printf "%s: converged %d/%d [%.2f, %.2f] (95 %% Wilson), median t_err %.4g mm, r_err %.4g deg, peak |v| %.4g m/s, |w| %.4g deg/s", law, c, n, m-h, m+h, mt, mr, pv, pw
        if (bound != "") {split(bound, b, ","); printf ", efficiency %.3g (t), %.3g (r)", mt/b[1], mr/b[2]}
+       if (length(tt) == n) printf ", median time %.4g s, within 3 sigma %d/%d", median(tt, n), cov, n
        printf "\n"}'

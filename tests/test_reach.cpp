@@ -32,6 +32,8 @@ public:
   }
   bool usesHessians() const override { return c_.usesHessians(); }
   std::string name() const override { return c_.name(); }
+  std::optional<hvs::Stop> finished() const override { return c_.finished(); }
+  std::optional<double> plannedImageError() const override { return c_.plannedImageError(); }
   std::vector<hvs::ServoState> states;
   std::vector<vpColVector> twists;
 
@@ -152,7 +154,11 @@ TEST(Reach, TheDwellLimitEndsTheRunWithItsOwnStatus)
   EXPECT_EQ(m.reason.rfind("the dwell reached its limit of 300 frames with the goal predicted to 3 sigma ", 0), 0U)
       << m.reason;
   EXPECT_EQ(reach.task().getDwellFrames(), 300U);
-  EXPECT_GT(m.t_err_mm, 100.0); // at the waypoint, 0.2 m from the goal
+  // At the waypoint (the one planned for the floor noise, 0.01 px, some centimetres from the goal), not at the goal.
+  const double waypoint_mm =
+      1e3 * (reach.waypoint() * sc.desired_pose.matrix().inverse()).getTranslationVector().frobeniusNorm();
+  EXPECT_GT(waypoint_mm, 10.0);
+  EXPECT_NEAR(m.t_err_mm, waypoint_mm, 1.0);
 }
 
 // Reach starts at rest: for its first rest_frames iterations it commands exactly zero, so the camera does not move,
@@ -262,13 +268,13 @@ TEST(Reach, TwistsDoNotDependOnTheDepthMode)
   for (const hvs::DepthMode d : {hvs::DepthMode::True, hvs::DepthMode::Desired, hvs::DepthMode::Pose}) {
     hvs::Scenario sc;
     sc.depth = d;
-    sc.servo.iterations = 400;
+    sc.servo.iterations = 300;
     sc.robot.odometry.scale_error = 0.005;
     hvs::ReachController reach(sc);
     twists.emplace_back();
     hvs::runServo(sc, reach, {}, [&](const hvs::IterationRow &r) { twists.back().push_back(r.v); });
   }
-  ASSERT_EQ(twists[0].size(), 400u);
+  ASSERT_EQ(twists[0].size(), 300u);
   EXPECT_EQ(twists[0], twists[1]);
   EXPECT_EQ(twists[0], twists[2]);
 }
@@ -287,12 +293,15 @@ TEST(Reach, BadParametersAreNamed)
   EXPECT_EQ(message([](hvs::ReachParams &p) { p.arrive_mm = 0.0; }),
             "hvs::ReachTask::setParams: arrive_mm must be finite and > 0, got 0");
   EXPECT_EQ(message([](hvs::ReachParams &p) { p.max_speed = -1.0; }),
-            "hvs::ReachTask::setParams: lambda, max_speed and max_rot_deg must be > 0, got 1, -1, 2");
+            "hvs::ReachTask::setParams: lambda, max_speed and max_rot_deg must be > 0, got 2, -1, 10");
   EXPECT_EQ(message([](hvs::ReachParams &p) { p.waypoint_depth = -0.1; }),
             "hvs::ReachTask::setParams: waypoint_fraction must be finite and waypoint_depth finite and >= 0, got "
             "0.6666666667, -0.1");
   // 1 cm from the plane the triangle of 6 cm legs does not fit in the image.
-  EXPECT_NE(message([](hvs::ReachParams &p) { p.waypoint_depth = 0.01; }).find("is outside the image"),
+  EXPECT_NE(message([](hvs::ReachParams &p) {
+              p.plan_waypoint = false; // the user's waypoint
+              p.waypoint_depth = 0.01;
+            }).find("is outside the image"),
             std::string::npos);
   const auto pbvs = hvs::makeController("PBVS", sc);
   const auto *r = dynamic_cast<const hvs::ReachController *>(pbvs.get());
@@ -314,7 +323,7 @@ TEST(Reach, ReachTaskInAUserLoopGivesTheSimulationsTwists)
   hvs::ReachController reach(sc);
   Recording rec(reach);
   hvs::runServo(sc, rec);
-  ASSERT_EQ(rec.states.size(), sc.servo.iterations);
+  ASSERT_GT(rec.states.size(), 300u); // the run ends when the task reports the goal reached
   ASSERT_EQ(reach.stage(), static_cast<int>(hvs::ReachStage::Reached)); // the run went through every stage
 
   hvs::ReachTask task;

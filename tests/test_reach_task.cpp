@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -132,13 +133,20 @@ vpHomogeneousMatrix nearby(const vpHomogeneousMatrix &cdMo)
 } // namespace
 
 // The singular goal of an equilateral target (point 1 on the optical axis, the target parallel): L* has rank 5, and
-// the task, in the user's loop, ends there within 1e-3 mm and 1e-4 deg, noise-free.
+// the task, in the user's loop, ends there within 1e-3 mm and 1e-4 deg, noise-free, at the user's waypoint of issue 13
+// (plan_waypoint false: 0.3 m from the plane, 2/3 of the way to the danger cylinder's axis). The planned waypoint
+// aims at the tolerance, not at exactness: for the floor noise (0.01 px) it is 1/6 of the way at the goal's depth,
+// the shortest trip, where exact frames leave 0.02 mm along the null twist after 500 frames
+// (ReachTask.APlannedWaypointReachesTheGoalWithinItsOwnThreeSigma).
 TEST(ReachTask, ReachesTheSingularGoalOfAnEquilateralTarget)
 {
   const std::vector<vpPoint> pts = equilateral();
   const vpHomogeneousMatrix cdMo = pointOnAxis(pts);
   ASSERT_EQ(rankAt(pts, cdMo), 5U); // the goal is singular
   hvs::ReachTask task = configured(pts, cdMo);
+  hvs::ReachParams p;
+  p.plan_waypoint = false;
+  task.setParams(p);
   const LoopEnd end = runLoop(task, pts, nearby(cdMo), cdMo, 2000);
   EXPECT_EQ(end.stage, hvs::ReachStage::Reached);
   EXPECT_LT(end.t_mm, 1e-3);
@@ -257,6 +265,7 @@ TEST(ReachTask, TheDwellEndsOnTheCovarianceFourTimesSoonerWithHalfTheNoise)
 {
   for (const double odometry : {0.0, 0.005}) {
     hvs::ReachParams p;
+    p.plan_waypoint = false; // the same waypoint at both noises (the planner's depends on the noise)
     p.odometry_error = odometry;
     const Dwell a = dwellOf(p, 0.4, 40000), b = dwellOf(p, 0.2, 40000);
     ASSERT_EQ(a.stage, hvs::ReachStage::ToGoal);
@@ -315,7 +324,7 @@ TEST(ReachTask, PixelAndNormalizedInputsAgree)
       ASSERT_NEAR(va[k], vb[k], 1e-9) << "iteration " << it << ", component " << k;
     cMo = vpExponentialMap::direct(va, 0.04).inverse() * cMo;
   }
-  EXPECT_EQ(a.getStage(), hvs::ReachStage::ToWaypoint);
+  EXPECT_NE(a.getStage(), hvs::ReachStage::Rest);
   a.reset();
   EXPECT_EQ(a.getStage(), hvs::ReachStage::Rest);
   EXPECT_EQ(a.getFrames(), 0U);
@@ -516,4 +525,180 @@ TEST(ReachTask, ATaughtGoalFileNamesWhatIsWrong)
   g.cdMo = vpHomogeneousMatrix(0, 0, 0.5, 0, 0, 0);
   EXPECT_EQ(exceptionMessage([&] { hvs::saveTaughtGoal(dir + "no-such-folder/goal.json", g); }),
             "hvs::saveTaughtGoal: " + dir + "no-such-folder/goal.json: cannot be written");
+}
+
+namespace {
+
+// The paper's target, goal and camera, told `sigma_px`, in a 640 x 480 image; `radii` its dots' (empty: points).
+hvs::ReachTask paperTask(double sigma_px, const std::vector<double> &radii = {}, const hvs::ReachParams &p = {})
+{
+  const std::vector<vpPoint> pts = {vpPoint(0, 0, 0), vpPoint(0.06, 0, 0), vpPoint(0, 0.06, 0)};
+  hvs::ReachTask task(p);
+  if (radii.empty())
+    task.setTarget(pts);
+  else
+    task.setTarget(pts, radii);
+  task.setCameraParameters(kCam);
+  task.setImageSize(640, 480);
+  task.setImageNoise(sigma_px);
+  task.setDesiredPose(vpHomogeneousMatrix(0, 0, 0.5, 0, 0, 0));
+  return task;
+}
+
+vpColVector opticalCentre(const vpHomogeneousMatrix &cMo)
+{
+  return -1.0 * (cMo.getRotationMatrix().t() * vpColVector(cMo.getTranslationVector()));
+}
+
+} // namespace
+
+// The planned path, checked by ViSP's own projection at 200 poses from the goal to the waypoint (the optical centre on
+// the straight segment, the goal's rotation): every point at least the margin (20 px) inside the 640 x 480 image, and
+// each dot of radius 3.75 mm at most max_dot_px (60 px) across, its size measured as the largest distance between the
+// projections of 360 points of its rim. The planner's own numbers (printed) agree with these measurements.
+TEST(WaypointPlan, EveryDotStaysInsideTheImageAndSmallEnoughAlongThePlannedPath)
+{
+  for (const double sigma : {0.1, 0.5}) {
+    for (const bool discs : {false, true}) {
+      const double r = 0.00375;
+      const hvs::ReachTask task = paperTask(sigma, discs ? std::vector<double>(3, r) : std::vector<double>{});
+      const hvs::WaypointPlan w = task.getWaypointPlan();
+      ASSERT_TRUE(w.feasible);
+      EXPECT_EQ(task.getWaypoint(), w.cwMo);
+      std::cout << sigma << " px, " << (discs ? "discs" : "points") << ": fraction " << w.fraction << ", depth "
+                << w.depth << " m, dwell " << w.dwell_frames << " frames, " << w.time_s << " s, peak error "
+                << w.peak_image_error_px << " px, largest dot " << w.largest_dot_px << " px (" << w.feasible_count
+                << " of " << w.candidates << " candidates feasible)\n";
+      const vpHomogeneousMatrix cdMo = task.getDesiredPose();
+      const vpColVector c0 = opticalCentre(cdMo), c1 = opticalCentre(w.cwMo);
+      double largest = 0.0, nearest_border = 1e9;
+      for (int s = 0; s <= 200; ++s) {
+        const vpColVector c = c0 + (s / 200.0) * (c1 - c0);
+        const vpRotationMatrix R = cdMo.getRotationMatrix();
+        const vpColVector t = -1.0 * (vpMatrix(R) * c);
+        const vpHomogeneousMatrix cMo(vpTranslationVector(t[0], t[1], t[2]), R);
+        for (const vpPoint &p0 : {vpPoint(0, 0, 0), vpPoint(0.06, 0, 0), vpPoint(0, 0.06, 0)}) {
+          std::vector<vpImagePoint> rim;
+          for (int k = 0; k < (discs ? 360 : 1); ++k) {
+            const double a = vpMath::rad(k);
+            vpPoint q(p0.get_oX() + (discs ? r * std::cos(a) : 0.0), p0.get_oY() + (discs ? r * std::sin(a) : 0.0), 0);
+            q.track(cMo);
+            ASSERT_GT(q.get_Z(), 0.0);
+            vpImagePoint ip;
+            vpMeterPixelConversion::convertPoint(kCam, q.get_x(), q.get_y(), ip);
+            nearest_border = std::min({nearest_border, ip.get_u(), 639.0 - ip.get_u(), ip.get_v(), 479.0 - ip.get_v()});
+            rim.push_back(ip);
+          }
+          for (const vpImagePoint &a : rim)
+            for (const vpImagePoint &b : rim)
+              largest = std::max(largest, vpImagePoint::distance(a, b));
+        }
+      }
+      std::cout << "  measured: nearest border " << nearest_border << " px, largest dot " << largest << " px\n";
+      EXPECT_GE(nearest_border, 20.0 - 1e-9);
+      if (discs) {
+        EXPECT_LE(largest, 60.0 + 1e-6);
+        EXPECT_NEAR(largest, w.largest_dot_px, 0.01 * largest);
+      }
+    }
+  }
+}
+
+// More noise asks more frames, so the plan goes nearer the target, where a frame tells more: at 0.5 px the waypoint is
+// nearer the plane than at 0.1 px, and its predicted dwell (equation (1) of waypoint_plan.h) is what the task dwells
+// there, a little more since the frames of the way are not counted (measured in the loop below, printed).
+TEST(WaypointPlan, MoreNoiseGoesNearerAndThePredictedDwellBoundsTheTasks)
+{
+  const hvs::WaypointPlan a = paperTask(0.1).getWaypointPlan(), b = paperTask(0.5).getWaypointPlan();
+  EXPECT_LT(b.depth, a.depth);
+  EXPECT_GT(b.dwell_frames, a.dwell_frames);
+  // The task's own dwell there, with exact images and the filter told 0.5 px (what it knows is the same).
+  hvs::ReachTask task = paperTask(0.5);
+  vpHomogeneousMatrix cMo = nearby(task.getDesiredPose());
+  for (unsigned int it = 0; it < 5000 && task.getStage() != hvs::ReachStage::ToGoal; ++it)
+    cMo =
+        vpExponentialMap::direct(
+            task.computeControlLaw(projected({vpPoint(0, 0, 0), vpPoint(0.06, 0, 0), vpPoint(0, 0.06, 0)}, cMo)), 0.04)
+            .inverse() *
+        cMo;
+  std::cout << "planned dwell " << b.dwell_frames << " frames at 0.5 px, the task dwelt " << task.getDwellFrames()
+            << "\n";
+  ASSERT_EQ(task.getStage(), hvs::ReachStage::ToGoal);
+  EXPECT_LE(task.getDwellFrames(), b.dwell_frames);
+  EXPECT_GE(task.getDwellFrames(), b.dwell_frames / 2);
+}
+
+// The workspace bounds the waypoint: with the optical centre kept 0.2 m or more from the target plane (object z at
+// most -0.2 m here), the plan stays there and asks a longer dwell; a workspace that holds no candidate leaves no plan,
+// and the task takes the user's waypoint (waypoint_fraction, waypoint_depth).
+TEST(WaypointPlan, TheWorkspaceBoundsTheWaypoint)
+{
+  hvs::ReachParams p;
+  const hvs::WaypointPlan free = paperTask(0.5, {}, p).getWaypointPlan();
+  p.workspace_max[2] = -0.2;
+  const hvs::WaypointPlan bounded = paperTask(0.5, {}, p).getWaypointPlan();
+  ASSERT_TRUE(bounded.feasible);
+  EXPECT_LE(opticalCentre(bounded.cwMo)[2], -0.2);
+  EXPECT_GT(opticalCentre(free.cwMo)[2], -0.2); // the bound mattered
+  EXPECT_GT(bounded.dwell_frames, free.dwell_frames);
+  p.workspace_min[0] = 1.0;
+  p.workspace_max[0] = 2.0;
+  const hvs::ReachTask none = paperTask(0.5, {}, p);
+  EXPECT_FALSE(none.getWaypointPlan().feasible);
+  EXPECT_EQ(none.getWaypoint(),
+            hvs::waypointPose(none.getDesiredPose(), {vpPoint(0, 0, 0), vpPoint(0.06, 0, 0), vpPoint(0, 0.06, 0)},
+                              p.waypoint_fraction, p.waypoint_depth));
+}
+
+// The planned waypoint under noise: 0.5 px of Gaussian noise on every coordinate (seeded), an exact robot, the task
+// reports the goal reached, and its own 3 sigma covers the true final error, within the tolerance.
+TEST(ReachTask, APlannedWaypointReachesTheGoalWithinItsOwnThreeSigma)
+{
+  const std::vector<vpPoint> pts = {vpPoint(0, 0, 0), vpPoint(0.06, 0, 0), vpPoint(0, 0.06, 0)};
+  hvs::ReachTask task = paperTask(0.5);
+  const vpHomogeneousMatrix cdMo = task.getDesiredPose();
+  vpHomogeneousMatrix cMo = nearby(cdMo);
+  std::mt19937_64 rng(2929);
+  std::normal_distribution<double> noise(0.0, 0.5 / 800.0);
+  unsigned int it = 0;
+  for (; it < 5000 && task.getStage() != hvs::ReachStage::Reached; ++it) {
+    std::vector<vpFeaturePoint> fp = projected(pts, cMo);
+    for (vpFeaturePoint &f : fp) {
+      f.set_x(f.get_x() + noise(rng));
+      f.set_y(f.get_y() + noise(rng));
+    }
+    cMo = vpExponentialMap::direct(task.computeControlLaw(fp), 0.04).inverse() * cMo;
+  }
+  ASSERT_EQ(task.getStage(), hvs::ReachStage::Reached);
+  const vpColVector e = vpExponentialMap::inverse(cMo * cdMo.inverse(), 1.0);
+  const double t_mm = 1e3 * e.extract(0, 3).frobeniusNorm(), r_deg = vpMath::deg(e.extract(3, 3).frobeniusNorm());
+  const hvs::PoseSigma s = task.getPredictedError();
+  std::cout << "reached after " << it << " frames (" << 0.04 * it << " s): " << t_mm << " mm, " << r_deg
+            << " deg; 3 sigma " << 3 * s.t_mm << " mm, " << 3 * s.r_deg << " deg\n";
+  EXPECT_LE(t_mm, 3 * s.t_mm);
+  EXPECT_LE(r_deg, 3 * s.r_deg);
+  EXPECT_LE(t_mm, 1.0);
+  EXPECT_LE(r_deg, 0.1);
+}
+
+// setTarget(points, radii) and setImageSize() name what is wrong; the radii belong to the target they came with.
+TEST(ReachTask, BadRadiiAndImageSizeAreNamed)
+{
+  using hvs_test::exceptionMessage;
+  const std::vector<vpPoint> pts = {vpPoint(0, 0, 0), vpPoint(0.06, 0, 0), vpPoint(0, 0.06, 0)};
+  hvs::ReachTask t;
+  EXPECT_EQ(exceptionMessage([&] {
+              t.setTarget(pts, {0.004, 0.004});
+            }),
+            "hvs::ReachTask::setTarget: expected 3 radii (one per point), got 2");
+  EXPECT_EQ(exceptionMessage([&] {
+              t.setTarget(pts, {0.004, NAN, 0.004});
+            }),
+            "hvs::ReachTask::setTarget: radius 2 must be a finite number >= 0 (m), got nan");
+  EXPECT_EQ(exceptionMessage([&] { t.setImageSize(0, 480); }),
+            "hvs::ReachTask::setImageSize: the image size must be at least 1 x 1 px, got 0 x 480");
+  t.setTarget(pts, {0.004, 0.004, 0.004});
+  EXPECT_EQ(t.getTargetRadii(), std::vector<double>(3, 0.004));
+  t.setTarget(pts); // points again: no radii
+  EXPECT_TRUE(t.getTargetRadii().empty());
 }

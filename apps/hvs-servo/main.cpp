@@ -100,6 +100,13 @@ int main(int argc, char **argv)
           std::cout << "; predicted 1 sigma " << s.t_mm << " mm, " << s.r_deg << " deg";
         }
         std::cout << "\n";
+        if (task.getParams().plan_waypoint && (!reach->teaching() || reach->teaching()->done)) {
+          const hvs::WaypointPlan w = task.getWaypointPlan();
+          std::cout << "waypoint: " << (w.feasible ? "planned" : "none feasible (the user's)") << ", fraction "
+                    << w.fraction << ", depth " << w.depth << " m; predicted dwell " << w.dwell_frames
+                    << " frames, time " << w.time_s << " s; peak image error " << w.peak_image_error_px
+                    << " px; largest dot " << w.largest_dot_px << " px\n";
+        }
       }
       if (const std::optional<hvs::GoalTeaching> &g = reach->teaching()) {
         std::cout << "goal " << hvs::toString(g->source) << ": " << (g->done ? "learnt" : "not learnt")

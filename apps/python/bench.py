@@ -61,7 +61,8 @@ for name in halleyvs.law_names():
     print(f"| {name} | {cpp[name]:.2f} | {py:.2f} | {py - cpp[name]:.2f} |")
 
 print()
-print("| law | iterations | hvs-servo --help (s) | hvs-servo --output, CPU minus start-up (s) | run_servo, CPU (s) | ratio |")
+print("| law | iterations asked, run | hvs-servo --help (s) | hvs-servo --output, CPU minus start-up (s) | run_servo, CPU (s) "
+      "| ratio |")
 print("|---|---|---|---|---|---|")
 
 
@@ -84,6 +85,8 @@ with tempfile.TemporaryDirectory() as tmp:
                 t0 = time.process_time()
                 r = halleyvs.run_servo(sc, name, iterations=n)
                 py.append(time.process_time() - t0)
-                assert len(r.rows["iter"]) == n
+                # Every row of the run; Reach and PBVS end it when their task reports the goal reached.
+                ran = len(r.rows["iter"])
+                assert ran == n or (ran < n and r.status == "converged"), (name, n, ran, r.status)
             a, p = statistics.median(app) - statistics.median(start), statistics.median(py)
-            print(f"| {name} | {n} | {statistics.median(start):.3f} | {a:.3f} | {p:.3f} | {p / a:.2f} |")
+            print(f"| {name} | {n}, {ran} | {statistics.median(start):.3f} | {a:.3f} | {p:.3f} | {p / a:.2f} |")

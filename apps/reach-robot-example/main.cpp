@@ -151,8 +151,10 @@ int main(int argc, char **argv)
     const vpCameraParameters cam(800, 800, 320, 240);
 
     hvs::ReachTask task;
-    task.setTarget(points);
+    // The dots as discs: the filter measures the centroid of each disc's image, as vpDot2 does (reach_task.h).
+    task.setTarget(points, std::vector<double>(points.size(), kDotRadius));
     task.setCameraParameters(cam);
+    task.setImageSize(640, 480);
     task.setImageNoise(0.1); // the std the filter assumes for a tracked centroid (px)
     task.setSamplingTime(dt);
     task.setDesiredPose(cdMo);

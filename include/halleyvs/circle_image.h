@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
@@ -41,5 +42,17 @@ CameraCircle circleInCamera(const vpHomogeneousMatrix &cMo, const std::array<dou
  */
 vpColVector circleImageFeatures(const std::array<double, 3> &centre, const std::array<double, 3> &normal,
                                 double radius);
+
+/**
+ * @brief The centre (xc, yc) of the image of that circle, without the rest of circleImageFeatures(): the centre of the
+ *        same conic, the solution of [Q00 Q01; Q01 Q11] (xc, yc) = -(Q02, Q12). It is the centroid of the disc's
+ *        image (an ellipse's centroid is its centre), not the projection of the circle's centre: the perspective moves
+ *        it by O(r^2 / Z^2) towards the image's border. No allocation: the pose filter's measurement of a dot
+ *        (pose_estimator.h).
+ * @return none where the image is not an ellipse (Q00 Q11 - Q01^2 <= 0: the circle crossing the focal plane, or seen
+ *         edge-on). As circleImageFeatures(), a circle behind the camera gives its mirror's centre.
+ */
+std::optional<std::array<double, 2>> circleImageCentre(const std::array<double, 3> &centre,
+                                                       const std::array<double, 3> &normal, double radius);
 
 } // namespace hvs

@@ -42,6 +42,11 @@
  *
  * the prior of eps being N(0, scale_prior^2 I), uncorrelated with the first pose.
  *
+ * A target of dots (PoseEstimatorParams::disc_radii): h(x) of a dot is the centroid of its disc's image, the centre
+ * of the ellipse of the disc (radius r, in the target's plane) seen from cMo, in closed form (circle_image.h), which
+ * is what vpDot2::getCog() measures; the projection of the disc's centre differs from it by O(r^2 / Z^2), a bias that
+ * the null twist carries at a singular goal. L stays the centre point's.
+ *
  * Measured (apps/studies/pose_study.cpp, paper's scenario, 1000 steps of 0.04 s ending at the singular pose,
  * 20 seeds, 25 frames at rest for the initialization): depth error |Z_est - Z_true| median / p95 / max
  * 0.05 / 0.58 / 1.8 mm at 0.1 px and 0.16 / 1.4 / 5.0 mm at 0.5 px, mean NEES 5.7 and 6.6. The
@@ -81,6 +86,13 @@ struct PoseEstimatorParams {
   /// The odometry's scale errors in the state: > 0 adds eps (6, the relative error of each twist component, the
   /// robot applying diag(1 + eps) v) to the state, prior N(0, scale_prior^2), constant; 0: not estimated.
   double scale_prior = 0.0;
+  /// A target of dots: the radius of each point's disc (m, finite, >= 0; 0: a point), one per target point; empty
+  /// (the default): points. The measurement of a dot is then the centroid of its disc's image, the centre of the
+  /// image ellipse (circleImageCentre(), circle_image.h), not the projection of its centre.
+  std::vector<double> disc_radii;
+  /// The normal of the discs' plane, object frame (any length, finite); zero (the default): the plane of the first
+  /// three points.
+  std::array<double, 3> disc_normal{};
 };
 
 /// What the last update did (an expected outcome, not an error).

@@ -53,6 +53,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -67,16 +68,34 @@
 
 #include <halleyvs/goal_prediction.h>
 #include <halleyvs/taught_goal.h>
+#include <halleyvs/waypoint_plan.h>
 
 namespace hvs {
 
 class ThreePointPoseEstimator;
 
+/// An unbounded workspace (ReachParams::workspace_min, workspace_max).
+constexpr double kUnbounded = std::numeric_limits<double>::infinity();
+
 /// The gains, caps and filter noises of ReachTask (and of the simulation's Reach). Defaults: docs/reach.md.
 struct ReachParams {
-  double lambda = 1.0;                  ///< gain of each pose-based stage (1/s), > 0
+  /// Gain of each pose-based stage (1/s), > 0. 2: the exponential tail of a trip, from the speed cap's knee
+  /// (max_speed / lambda = 5 cm) down to arrive_mm, takes ln(100) / 2 = 2.3 s (waypoint_plan.h's T_trip).
+  double lambda = 2.0;
+  /// true: the waypoint that minimises the predicted time to the goal under the image's and the workspace's
+  /// constraints (waypoint_plan.h; getWaypointPlan()); false: the user's waypoint_fraction and waypoint_depth. When
+  /// no candidate is feasible, the user's waypoint is used too.
+  bool plan_waypoint = true;
   double waypoint_fraction = 2.0 / 3.0; ///< 1: the optical centre over the circumcentre; 0 with depth 0: none
-  double waypoint_depth = 0.3;    ///< distance of the waypoint's optical centre to the target plane (m); 0: the goal's
+  double waypoint_depth = 0.3;   ///< distance of the waypoint's optical centre to the target plane (m); 0: the goal's
+  double image_margin_px = 20.0; ///< planning: every dot's image this far inside the image (px), finite, >= 0
+  /// Planning: the largest image of a dot across (px), finite, > 0, when the target gives its discs' radii: vpDot2
+  /// tracked the 12 px dots of the paper's goal, and lost the 20 px ones of the old waypoint more often (issue 22).
+  double max_dot_px = 60.0;
+  /// Planning: the workspace of the waypoint's optical centre in the object frame (m), a box [min, max] on each axis
+  /// (the robot's reach, expressed where the target is). Default: unbounded.
+  std::array<double, 3> workspace_min{{-kUnbounded, -kUnbounded, -kUnbounded}};
+  std::array<double, 3> workspace_max{{kUnbounded, kUnbounded, kUnbounded}}; ///< see workspace_min
   unsigned int rest_frames = 25;  ///< frames at rest at the start (>= 1): the filter starts from their mean
   double arrive_mm = 0.5;         ///< the waypoint is reached when the estimate is within this (mm, and deg / 10), > 0
   double tolerance_mm = 1.0;      ///< the goal's translation tolerance (mm), > 0
@@ -98,8 +117,10 @@ struct ReachParams {
   /// brought the efficiency 0.02-0.12 nearer 1 in 5 of 6 conditions, but in the sweep at 0.25 px it reported one
   /// run of 640 reached 2.7 mm from the goal (docs/reach.md), where the default ended it 0.83 mm away, unreported.
   bool estimate_scale = false;
-  double max_speed = 0.03;  ///< largest translation speed commanded (m/s), > 0
-  double max_rot_deg = 2.0; ///< largest rotation speed commanded (deg/s), > 0
+  /// Largest translation speed commanded (m/s), > 0: 0.1 m/s, a lab arm's safe speed near a target. What limits it is
+  /// the motion between two frames against the tracker's search: 4 mm per frame at 25 Hz, 27 px at 0.12 m.
+  double max_speed = 0.1;
+  double max_rot_deg = 10.0; ///< largest rotation speed commanded (deg/s), > 0
   // The filter's random walk per step (see pose_estimator.h). The robot does not move when it is not commanded to,
   // so these are far below the loop's PoseFilterDepth (1e-5 m, 5e-5 rad): at rest the filter keeps averaging frames
   // instead of forgetting them.
@@ -152,6 +173,15 @@ public:
   /// least 3 finite points, no two coincident, the first three not collinear (their danger cylinder is the waypoint's
   /// reference).
   void setTarget(const std::vector<vpPoint> &points);
+  /// The target as discs: each point the centre of a disc of radius radii[i] (m) in the plane of the first three
+  /// points (a dot, as vpDot2 tracks it). The filter then measures the centroid of each disc's image, the centre of
+  /// its ellipse (circle_image.h), not the projection of its centre; the planner bounds the dots' size. Precondition:
+  /// as setTarget(points); one radius per point, finite and >= 0 (0: a point).
+  void setTarget(const std::vector<vpPoint> &points, const std::vector<double> &radii);
+  /// The discs' radii (m) of setTarget(points, radii); empty for a target of points.
+  std::vector<double> getTargetRadii() const;
+  /// The image size (px), each >= 1, for the planner's constraints. Default: 2 u0 x 2 v0 of the camera.
+  void setImageSize(unsigned int width, unsigned int height);
   /// The camera's intrinsics (px, py, u0, v0; computeControlLaw(centroids) converts as vpPixelMeterConversion does).
   void setCameraParameters(const vpCameraParameters &cam);
   /// The standard deviation of a measured centroid, each coordinate (px), finite and > 0. Default 0.1 px.
@@ -207,8 +237,12 @@ public:
    */
   PoseSigma getPredictedError() const;
   unsigned int getDwellFrames() const { return dwelt_; } ///< frames dwelt at the waypoint so far
-  /// The waypoint cMo (the goal when waypoint_fraction and waypoint_depth are 0). Precondition: target and goal set.
+  /// The waypoint cMo (the goal when plan_waypoint is false and waypoint_fraction and waypoint_depth are 0).
+  /// Precondition: target and goal set (and the camera, when plan_waypoint).
   vpHomogeneousMatrix getWaypoint() const;
+  /// The planner's answer for the goal (waypoint_plan.h): the waypoint, its predicted dwell and time, the image
+  /// constraints. Precondition: target, camera and goal set.
+  WaypointPlan getWaypointPlan() const;
   /// The goal cdMo given to setDesiredPose(), or learnt by the teaching. Precondition: set, or learnt.
   const vpHomogeneousMatrix &getDesiredPose() const;
   /// The covariance of the goal's error twist (6 x 6; zero for a goal given exactly). Precondition: as
@@ -222,6 +256,8 @@ private:
   PoseSigma predictAtGoal() const;            // goal_prediction.h from the filter's estimate and covariance
   TaughtGoal carriedGoal() const;             // teaching: the estimate carried back to the start, corrected by s*
   vpHomogeneousMatrix waypointOfGoal() const; // the waypoint of cdMo_ (cdMo_ itself without one)
+  bool hasWaypoint() const;                   // planned, or the user's fraction and depth not both 0
+  WaypointPlanInput planInput() const;        // what the planner knows
   void setWaypoint(const char *who);          // cwMo_ from cdMo_; throws (naming `who`) if a point is behind the camera
   double normalizedSigma() const;             // the image noise in normalized coordinates
   void requireNotStarted(const char *who) const;
@@ -229,6 +265,8 @@ private:
 
   ReachParams p_;
   std::vector<vpPoint> target_;
+  std::vector<double> radii_;           // the discs' radii (setTarget(points, radii)); empty: points
+  unsigned int width_ = 0, height_ = 0; // 0: 2 u0 x 2 v0
   vpCameraParameters cam_;
   double sigma_px_ = 0.1, dt_ = 0.04;
   vpHomogeneousMatrix cdMo_;

@@ -1,4 +1,5 @@
 // halleyvs.ReachTask, ReachParams (reach_task.h): Reach in a user's own loop, measurements as arrays.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,10 +24,23 @@ void bindReachTask(py::module_ &m)
                                "The gains, caps and filter noises of ReachTask (and of the simulation's Reach).")
       .def(py::init<>())
       .def_readwrite("lambda_", &hvs::ReachParams::lambda, "gain of each pose-based stage (1/s), > 0")
+      .def_readwrite("plan_waypoint", &hvs::ReachParams::plan_waypoint,
+                     "True (the default): the waypoint that minimises the predicted time to the goal under the\n"
+                     "image's and the workspace's constraints (ReachTask.waypoint_plan); False: the user's\n"
+                     "waypoint_fraction and waypoint_depth (also used when no candidate is feasible)")
       .def_readwrite("waypoint_fraction", &hvs::ReachParams::waypoint_fraction,
-                     "1: the optical centre over the circumcentre; 0 with depth 0: no waypoint")
+                     "with plan_waypoint False: 1, the optical centre over the circumcentre; 0 with depth 0: none")
       .def_readwrite("waypoint_depth", &hvs::ReachParams::waypoint_depth,
-                     "distance of the waypoint's optical centre to the target plane (m); 0: the goal's")
+                     "with plan_waypoint False: distance of the waypoint's optical centre to the target plane (m);\n"
+                     "0: the goal's")
+      .def_readwrite("image_margin_px", &hvs::ReachParams::image_margin_px,
+                     "planning: every dot's image this far inside the image (px), >= 0")
+      .def_readwrite("max_dot_px", &hvs::ReachParams::max_dot_px,
+                     "planning: the largest image of a dot across (px), > 0, for a target of discs")
+      .def_readwrite("workspace_min", &hvs::ReachParams::workspace_min,
+                     "planning: lower corner (3, m) of the box of the waypoint's optical centre, object frame")
+      .def_readwrite("workspace_max", &hvs::ReachParams::workspace_max,
+                     "planning: upper corner (3, m) of the box of the waypoint's optical centre, object frame")
       .def_readwrite("rest_frames", &hvs::ReachParams::rest_frames,
                      "frames at rest at the start (>= 1): the filter starts from their mean")
       .def_readwrite("arrive_mm", &hvs::ReachParams::arrive_mm,
@@ -82,15 +96,43 @@ The setters raise once the run is under way, until reset(). Bad input raises Val
       .def_property_readonly("params", &hvs::ReachTask::getParams, "The parameters in use.")
       .def(
           "set_target",
-          [](hvs::ReachTask &self, const Array &points) {
+          [](hvs::ReachTask &self, const Array &points, const std::optional<std::vector<double>> &radii) {
             std::vector<vpPoint> pts;
             for (const auto &r : toRows3(points, "points"))
               pts.emplace_back(r[0], r[1], r[2]);
-            self.setTarget(pts);
+            if (radii)
+              self.setTarget(pts, *radii);
+            else
+              self.setTarget(pts);
           },
-          py::arg("points"),
+          py::arg("points"), py::arg("radii") = py::none(),
           "The target model: an (N, 3) array of its points in the object frame (m), in the order of the measurements.\n"
-          "Precondition: at least 3 finite points, no two coincident, the first three not collinear.")
+          "radii: the radius (m) of each point's disc (a dot, in the plane of the first three points); the filter\n"
+          "then measures the centroid of each disc's image, not the projection of its centre. Precondition: at least\n"
+          "3 finite points, no two coincident, the first three not collinear; one radius per point, finite, >= 0.")
+      .def("set_image_size", &hvs::ReachTask::setImageSize, py::arg("width"), py::arg("height"),
+           "The image size (px, each >= 1), for the planner's constraints. Default: 2 u0 x 2 v0.")
+      .def_property_readonly(
+          "waypoint_plan",
+          [](const hvs::ReachTask &self) {
+            const hvs::WaypointPlan w = self.getWaypointPlan();
+            py::dict d;
+            d["feasible"] = w.feasible;
+            d["cwMo"] = fromPose(w.cwMo);
+            d["fraction"] = w.fraction;
+            d["depth"] = w.depth;
+            d["time_s"] = w.time_s;
+            d["trip_s"] = w.trip_s;
+            d["dwell_frames"] = w.dwell_frames;
+            d["peak_image_error_px"] = w.peak_image_error_px;
+            d["largest_dot_px"] = w.largest_dot_px;
+            d["candidates"] = w.candidates;
+            d["feasible_count"] = w.feasible_count;
+            return d;
+          },
+          "The planner's answer for the goal (a dict: feasible, cwMo (4, 4), fraction, depth (m), time_s, trip_s,\n"
+          "dwell_frames, peak_image_error_px, largest_dot_px, candidates, feasible_count). Precondition: target,\n"
+          "camera and goal set.")
       .def(
           "set_camera_parameters",
           [](hvs::ReachTask &self, double px, double py, double u0, double v0) {

@@ -174,6 +174,7 @@ RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions
     // 5. Control.
     const LawResult res = controller.step(state);
     recorder.notePrediction(controller.predictedError());
+    recorder.notePlannedExcursion(controller.plannedImageError());
     bool finite = res.v.size() == 6;
     for (unsigned int k = 0; k < res.v.size() && finite; ++k)
       finite = std::isfinite(res.v[k]);

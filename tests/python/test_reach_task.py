@@ -14,7 +14,9 @@ from test_servo import pose
 def configured(sc, sigma_px):
     """The task as the simulation's adapter configures it from a scenario (src/simulation/controllers/reach.cpp)."""
     cam = sc.camera
-    task = halleyvs.ReachTask()
+    params = halleyvs.ReachParams()
+    params.odometry_error = sc.robot.odometry.scale_error  # the robot's specification; the plan's dwell depends on it
+    task = halleyvs.ReachTask(params)
     task.set_target(sc.target_points)
     task.set_camera_parameters(cam.px, cam.py, cam.u0, cam.v0)
     task.set_image_noise(sigma_px)
@@ -129,3 +131,27 @@ def test_a_goal_taught_in_a_python_loop_is_the_desired_pose(tmp_path):
         f.write('{"cdMo": {"type_id": "opencv-matrix", "rows": 3, "cols": 3, "dt": "d", "data": [1,0,0,0,1,0,0,0,1]}}')
     with pytest.raises(ValueError, match=r"^hvs::loadTaughtGoal: .*goal.json: key 'cdMo' must be 4 x 4, got 3 x 3$"):
         halleyvs.load_taught_goal(path)
+
+
+def test_set_target_takes_the_dots_radii_and_the_plan_is_the_tasks():
+    """set_target(points, radii=...) gives the filter discs (C++ setTarget(points, radii)); the bad radii raise the C++
+    messages; waypoint_plan is the waypoint the task goes to, every dot of the planned waypoint inside the image."""
+    sc = halleyvs.paper_scenario()
+    task = configured(sc, 0.5)
+    with pytest.raises(ValueError, match=r"^hvs::ReachTask::setTarget: expected 3 radii \(one per point\), got 2$"):
+        task.set_target(sc.target_points, radii=[0.004, 0.004])
+    with pytest.raises(ValueError, match=r"^hvs::ReachTask::setTarget: radius 3 must be a finite number >= 0 \(m\), "
+                                         r"got -1$"):
+        task.set_target(sc.target_points, radii=[0.004, 0.004, -1.0])
+    task.set_target(sc.target_points, radii=[0.00375] * 3)
+    task.set_image_size(640, 480)
+    plan = task.waypoint_plan
+    assert plan["feasible"] and plan["largest_dot_px"] <= task.params.max_dot_px
+    np.testing.assert_array_equal(plan["cwMo"], task.waypoint)
+    Q = sc.target_points @ plan["cwMo"][:3, :3].T + plan["cwMo"][:3, 3]
+    u, v = sc.camera.u0 + sc.camera.px * Q[:, 0] / Q[:, 2], sc.camera.v0 + sc.camera.py * Q[:, 1] / Q[:, 2]
+    margin = task.params.image_margin_px
+    assert np.all((u >= margin) & (u <= 639 - margin) & (v >= margin) & (v <= 479 - margin)), (u, v)
+    with pytest.raises(ValueError, match=r"^hvs::ReachTask::setImageSize: the image size must be at least 1 x 1 px, "
+                                         r"got 640 x 0$"):
+        task.set_image_size(640, 0)

@@ -38,6 +38,12 @@ public:
    *        decides (converged if the tolerances held, wrong-pose otherwise). Any other status ends the run with it.
    */
   virtual std::optional<Stop> finished() const { return std::nullopt; }
+  /**
+   * @brief After step(): when the controller is on an excursion it planned (Reach's planned waypoint, from its trip
+   *        there to the goal), the largest RMS image error (px) from the goal's image that its plan goes through. The
+   *        loop's blow-up rule then allows twice that (run_status.h). None (the default): the rule as for any law.
+   */
+  virtual std::optional<double> plannedImageError() const { return std::nullopt; }
 };
 
 /// A stateless law as a controller: step(state) = law.compute(state).

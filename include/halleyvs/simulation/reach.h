@@ -45,6 +45,9 @@ public:
   std::optional<std::array<double, 2>> predictedError() const override;
   /// Reached: a Stop of status Converged; DwellLimit: `dwell-limit`; none otherwise.
   std::optional<Stop> finished() const override;
+  /// With a planned waypoint (ReachParams::plan_waypoint), from the trip to the waypoint on: the plan's largest RMS
+  /// image error (WaypointPlan::peak_image_error_px). None at rest, and without a planned waypoint.
+  std::optional<double> plannedImageError() const override;
   /// The waypoint pose cMo (the desired pose when waypoint_fraction and waypoint_depth are 0: no waypoint).
   const vpHomogeneousMatrix &waypoint() const { return cwMo_; }
   /// The stage: 0 at rest, 1 to the waypoint, 2 dwelling, 3 to the goal, 4 reached, 5 dwell limit (ReachStage).
@@ -60,6 +63,7 @@ private:
   std::string name_;
   ReachTask task_;
   vpHomogeneousMatrix cwMo_;
+  std::optional<double> planned_px_; // the plan's peak image error (a planned waypoint only)
   std::vector<vpFeaturePoint> points_;
   std::optional<GoalTeaching> teaching_;
 };

@@ -28,6 +28,9 @@ public:
   void noteRecoveries(std::optional<unsigned int> recoveries);
   /// The controller's prediction for the next record() (Controller::predictedError()).
   void notePrediction(std::optional<std::array<double, 2>> predicted) { row_.predicted = predicted; }
+  /// The controller's planned excursion for the next record() (Controller::plannedImageError()): the blow-up bound is
+  /// then at least twice it.
+  void notePlannedExcursion(std::optional<double> planned_px) { planned_px_ = planned_px; }
   /**
    * @brief The controller ended the run after the row of iteration `it` (Controller::finished()). With a Stop of
    *        status Converged, the run is converged if the pose tolerances held for the last `hold` rows, else
@@ -52,6 +55,7 @@ private:
   RunSummary sum_;
   bool stopped_ = false;
   double e_px_initial_ = -1.0;
+  std::optional<double> planned_px_;
   long long first_within_ = -1; // first row of the last stretch within the pose tolerances
 };
 

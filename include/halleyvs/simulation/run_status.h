@@ -52,7 +52,9 @@ struct Stop {
  *   wrong-pose     not converged, e_px <= image_tol at each of the last hold iterations, q stagnant;
  *   local-minimum  mean e_px over the last hold iterations > image_tol, e_px stagnant;
  *   diverged       at any iteration (the run stops there): non-finite twist or depth, a point behind the
- *                  camera or out of the image, or e_px > max(diverge_factor * e_px(0), diverge_floor_px);
+ *                  camera or out of the image, or e_px > max(diverge_factor * e_px(0), diverge_floor_px), or,
+ *                  while the controller is on an excursion it planned (Controller::plannedImageError(): Reach's
+ *                  planned waypoint, classified by the task's own stages), e_px > twice the plan's peak;
  *   max-iterations otherwise at the last iteration;
  *
  * where image_tol = image_tol_sigmas * sigma_px + image_tol_floor_px. The first three need at least

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -15,6 +16,7 @@
 #include <visp3/core/vpThetaUVector.h>
 #include <visp3/core/vpTranslationVector.h>
 
+#include <halleyvs/circle_image.h>
 #include <halleyvs/exception.h>
 #include <halleyvs/format_number.h>
 
@@ -109,8 +111,24 @@ Mat6 adjoint(const vpHomogeneousMatrix &M)
   return A;
 }
 
-/// Projection h(M) of the target (2N) and its interaction matrix L (2N x 6) at M; returns the smallest depth.
-double project(const vpHomogeneousMatrix &M, const std::vector<Eigen::Vector3d> &oP, VecX &h, MatX &L)
+/// The target as the filter measures it: its points (object frame), and, for a target of dots, the radius of each
+/// point's disc and the unit normal of their plane (PoseEstimatorParams::disc_radii, disc_normal).
+struct ObjectModel {
+  std::vector<Eigen::Vector3d> P;
+  std::vector<double> radii; // empty: points
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  ObjectModel(std::vector<Eigen::Vector3d> points) : P(std::move(points)) {} // NOLINT: a target of points
+  std::size_t size() const { return P.size(); }
+  const Eigen::Vector3d &operator[](std::size_t i) const { return P[i]; }
+  std::vector<Eigen::Vector3d>::const_iterator begin() const { return P.begin(); }
+  std::vector<Eigen::Vector3d>::const_iterator end() const { return P.end(); }
+};
+
+/// Projection h(M) of the target (2N) and its interaction matrix L (2N x 6) at M; returns the smallest depth. For a
+/// dot, h is the centroid of its disc's image, the centre of the image ellipse (circleImageCentre(), circle_image.h),
+/// and L that of its centre point (the disc changes it by O(r^2 / Z^2)); a disc whose image is not an ellipse returns
+/// -infinity, as a point behind the camera.
+double project(const vpHomogeneousMatrix &M, const ObjectModel &oP, VecX &h, MatX &L)
 {
   const auto n = static_cast<Eigen::Index>(oP.size());
   h.resize(2 * n);
@@ -125,6 +143,20 @@ double project(const vpHomogeneousMatrix &M, const std::vector<Eigen::Vector3d> 
     const double iZ = 1.0 / Z, x = X * iZ, y = Y * iZ;
     h[2 * i] = x;
     h[2 * i + 1] = y;
+    if (!oP.radii.empty() && oP.radii[static_cast<std::size_t>(i)] > 0.0) {
+      const Eigen::Vector3d &n = oP.normal;
+      const std::optional<std::array<double, 2>> c = circleImageCentre(
+          {X, Y, Z},
+          {M[0][0] * n[0] + M[0][1] * n[1] + M[0][2] * n[2], M[1][0] * n[0] + M[1][1] * n[1] + M[1][2] * n[2],
+           M[2][0] * n[0] + M[2][1] * n[1] + M[2][2] * n[2]},
+          oP.radii[static_cast<std::size_t>(i)]);
+      if (!c)
+        zmin = -std::numeric_limits<double>::infinity();
+      else {
+        h[2 * i] = (*c)[0];
+        h[2 * i + 1] = (*c)[1];
+      }
+    }
     L.row(2 * i) << -iZ, 0.0, x * iZ, x * y, -(1.0 + x * x), y;
     L.row(2 * i + 1) << 0.0, -iZ, y * iZ, 1.0 + y * y, -x * y, -x;
   }
@@ -151,8 +183,8 @@ std::array<double, 2> stepNoise(const PoseEstimatorParams &p, const vpColVector 
 }
 
 /// Levenberg-Marquardt on |z - h(M)|^2 (no prior). Returns the refined pose; `rms` its RMS residual.
-vpHomogeneousMatrix refine(vpHomogeneousMatrix M, const std::vector<Eigen::Vector3d> &oP, const VecX &z,
-                           unsigned int iterations, double &rms)
+vpHomogeneousMatrix refine(vpHomogeneousMatrix M, const ObjectModel &oP, const VecX &z, unsigned int iterations,
+                           double &rms)
 {
   VecX h;
   MatX L;
@@ -204,7 +236,7 @@ double poseDistance(const vpHomogeneousMatrix &M1, const vpHomogeneousMatrix &M2
   return D.getTranslationVector().frobeniusNorm() + zmean * tu.getTheta();
 }
 
-double meanDepth(const vpHomogeneousMatrix &M, const std::vector<Eigen::Vector3d> &oP)
+double meanDepth(const vpHomogeneousMatrix &M, const ObjectModel &oP)
 {
   double s = 0.0;
   for (const Eigen::Vector3d &o : oP)
@@ -212,7 +244,7 @@ double meanDepth(const vpHomogeneousMatrix &M, const std::vector<Eigen::Vector3d
   return s / static_cast<double>(oP.size());
 }
 
-std::vector<vpHomogeneousMatrix> ap3p(const std::vector<Eigen::Vector3d> &oP, const Points2 &xy)
+std::vector<vpHomogeneousMatrix> ap3p(const ObjectModel &oP, const Points2 &xy)
 {
   std::vector<cv::Point3d> obj;
   std::vector<cv::Point2d> img;
@@ -249,8 +281,8 @@ struct Choice {
 };
 
 /// The documented first-frame rule (see ThreePointPoseEstimator::initialize()).
-Choice choosePose(const std::vector<Eigen::Vector3d> &oP, const VecX &z, const Points2 &xy,
-                  const vpHomogeneousMatrix &prior, double sigma, const PoseEstimatorParams &p)
+Choice choosePose(const ObjectModel &oP, const VecX &z, const Points2 &xy, const vpHomogeneousMatrix &prior,
+                  double sigma, const PoseEstimatorParams &p)
 {
   std::vector<vpHomogeneousMatrix> cands = ap3p(oP, xy);
   Choice c;
@@ -299,6 +331,20 @@ std::vector<Eigen::Vector3d> objectPoints(const std::vector<vpPoint> &target)
   for (const vpPoint &pt : target)
     oP.emplace_back(pt.get_oX(), pt.get_oY(), pt.get_oZ());
   return oP;
+}
+
+/// The target of the filter: its points, with the discs of params.disc_radii (in the plane of params.disc_normal, or
+/// of the first three points when it is zero).
+ObjectModel objectModel(const std::vector<vpPoint> &target, const PoseEstimatorParams &params)
+{
+  ObjectModel m(objectPoints(target));
+  m.radii = params.disc_radii;
+  Eigen::Vector3d n(params.disc_normal[0], params.disc_normal[1], params.disc_normal[2]);
+  if (n.norm() == 0.0 && m.size() >= 3)
+    n = (m[1] - m[0]).cross(m[2] - m[0]);
+  if (n.norm() > 0.0)
+    m.normal = n.normalized();
+  return m;
 }
 
 Mat6 loadP(const std::array<double, 36> &a)
@@ -355,7 +401,7 @@ ThreePointPoseEstimator::ThreePointPoseEstimator(std::vector<vpPoint> target, co
         fail("ThreePointPoseEstimator",
              "target point " + str(i) + ": coordinate " + "XYZ"[k] + " is not finite: " + str(c[k]));
   }
-  const std::vector<Eigen::Vector3d> oP = objectPoints(target_);
+  const ObjectModel oP = objectModel(target_, params_);
   double scale = 0.0, area = 0.0;
   for (std::size_t i = 1; i < oP.size(); ++i)
     scale = std::max(scale, (oP[i] - oP[0]).norm());
@@ -376,6 +422,16 @@ ThreePointPoseEstimator::ThreePointPoseEstimator(std::vector<vpPoint> target, co
     fail("ThreePointPoseEstimator", "iterations must be >= 1, got 0");
   if (p.init_iterations == 0)
     fail("ThreePointPoseEstimator", "init_iterations must be >= 1, got 0");
+  if (!p.disc_radii.empty() && p.disc_radii.size() != target_.size())
+    fail("ThreePointPoseEstimator",
+         "expected " + str(target_.size()) + " disc radii (one per target point), got " + str(p.disc_radii.size()),
+         vpException::dimensionError);
+  for (std::size_t i = 0; i < p.disc_radii.size(); ++i)
+    checkParam(p.disc_radii[i], ("disc_radii[" + str(i) + "]").c_str(), false);
+  for (int k = 0; k < 3; ++k)
+    if (!std::isfinite(p.disc_normal[static_cast<std::size_t>(k)]))
+      fail("ThreePointPoseEstimator", std::string("disc_normal: component ") + "xyz"[k] +
+                                          " is not finite: " + str(p.disc_normal[static_cast<std::size_t>(k)]));
 }
 
 vpHomogeneousMatrix ThreePointPoseEstimator::initialize(const Points2 &xy, const vpHomogeneousMatrix &cMo_prior)
@@ -404,7 +460,7 @@ vpHomogeneousMatrix ThreePointPoseEstimator::initialize(const std::vector<Points
 vpHomogeneousMatrix ThreePointPoseEstimator::initializeWithSigma(const Points2 &xy, const vpHomogeneousMatrix &prior,
                                                                  double sigma)
 {
-  const std::vector<Eigen::Vector3d> oP = objectPoints(target_);
+  const ObjectModel oP = objectModel(target_, params_);
   const VecX z = stack(xy);
   const Choice chosen = choosePose(oP, z, xy, prior, sigma, params_);
   const Mat6 P_prior = priorCovariance(params_);
@@ -489,7 +545,7 @@ vpHomogeneousMatrix ThreePointPoseEstimator::update(const vpColVector &v_applied
   const Mat6 Pp = Ad * loadP(P_) * Ad.transpose() + Mat6(qd.asDiagonal());
 
   // Iterated correction: Gauss-Newton on the MAP cost, linearised at each iterate.
-  const std::vector<Eigen::Vector3d> oP = objectPoints(target_);
+  const ObjectModel oP = objectModel(target_, params_);
   const VecX z = stack(xy);
   const double r2 = params_.sigma_image * params_.sigma_image;
   const auto m = static_cast<Eigen::Index>(z.size());
@@ -555,7 +611,7 @@ vpHomogeneousMatrix ThreePointPoseEstimator::updateWithScale(const vpColVector &
     Pp(k, k) += q[0];
     Pp(k + 3, k + 3) += q[1];
   }
-  const std::vector<Eigen::Vector3d> oP = objectPoints(target_);
+  const ObjectModel oP = objectModel(target_, params_);
   const VecX z = stack(xy);
   const double r2 = params_.sigma_image * params_.sigma_image;
   const auto m = static_cast<Eigen::Index>(z.size());

@@ -31,35 +31,6 @@ vpColVector objectPoint(const vpPoint &p)
   return vpColVector({p.get_oX(), p.get_oY(), p.get_oZ()});
 }
 
-// The desired pose moved parallel to the plane of the first three points, its optical centre a `fraction` of the
-// way to the line through their circumcentre along the plane's normal, then along the normal to `depth` from it.
-vpHomogeneousMatrix waypointOf(const vpHomogeneousMatrix &cdMo, const std::vector<vpPoint> &target, double fraction,
-                               double depth)
-{
-  const vpRotationMatrix R = cdMo.getRotationMatrix();
-  const vpTranslationVector t = cdMo.getTranslationVector();
-  const vpColVector c = -1.0 * (R.t() * vpColVector(t)); // optical centre in the object frame
-  const vpColVector p0 = objectPoint(target[0]);
-  const vpColVector a = objectPoint(target[1]) - p0, b = objectPoint(target[2]) - p0;
-  const vpColVector n = vpColVector::crossProd(a, b);
-  const double n2 = n.sumSquare();
-  // Circumcentre of P0, P0 + a, P0 + b: P0 + (|a|^2 (b x n) + |b|^2 (n x a)) / (2 |n|^2).
-  const vpColVector cc = (a.sumSquare() * vpColVector::crossProd(b, n) + b.sumSquare() * vpColVector::crossProd(n, a)) *
-                         (1.0 / (2.0 * n2));
-  vpColVector q(3);
-  for (unsigned int k = 0; k < 3; ++k)
-    q[k] = p0[k] + cc[k];
-  vpColVector d = q - c;
-  d -= (vpColVector::dotProd(d, n) / n2) * n; // parallel to the plane
-  vpColVector cw = c + fraction * d;
-  if (depth > 0.0) { // along the normal, to `depth` from the plane, on the side of the camera
-    const double h = vpColVector::dotProd(cw - q, n) / std::sqrt(n2);
-    cw += ((h > 0.0 ? depth : -depth) - h) / std::sqrt(n2) * n;
-  }
-  const vpColVector tw = -1.0 * (vpMatrix(R) * cw);
-  return vpHomogeneousMatrix(vpTranslationVector(tw[0], tw[1], tw[2]), R);
-}
-
 bool finitePose(const vpHomogeneousMatrix &M)
 {
   for (unsigned int i = 0; i < 4; ++i)
@@ -160,6 +131,13 @@ void ReachTask::setParams(const ReachParams &p)
   if (p.dwell_max < p.dwell_min)
     fail("setParams",
          "dwell_max must be >= dwell_min, got " + std::to_string(p.dwell_max) + " < " + std::to_string(p.dwell_min));
+  if (!std::isfinite(p.image_margin_px) || p.image_margin_px < 0.0 || !positive(p.max_dot_px))
+    fail("setParams", "image_margin_px must be finite and >= 0 and max_dot_px finite and > 0, got " +
+                          formatNumber(p.image_margin_px) + ", " + formatNumber(p.max_dot_px));
+  for (unsigned int k = 0; k < 3; ++k)
+    if (std::isnan(p.workspace_min[k]) || std::isnan(p.workspace_max[k]) || !(p.workspace_min[k] <= p.workspace_max[k]))
+      fail("setParams", std::string("the workspace's ") + "xyz"[k] + " range must be ordered, got [" +
+                            formatNumber(p.workspace_min[k]) + ", " + formatNumber(p.workspace_max[k]) + "]");
   if (!std::isfinite(p.waypoint_fraction) || !std::isfinite(p.waypoint_depth) || p.waypoint_depth < 0.0)
     fail("setParams", "waypoint_fraction must be finite and waypoint_depth finite and >= 0, got " +
                           formatNumber(p.waypoint_fraction) + ", " + formatNumber(p.waypoint_depth));
@@ -176,6 +154,7 @@ void ReachTask::setParams(const ReachParams &p)
 void ReachTask::setTarget(const std::vector<vpPoint> &points)
 {
   requireNotStarted("setTarget");
+  radii_.clear(); // points (setTarget(points, radii) sets them after)
   if (points.size() < 3)
     fail("setTarget", "needs at least 3 points, got " + std::to_string(points.size()), vpException::dimensionError);
   double extent = 0.0;
@@ -202,6 +181,36 @@ void ReachTask::setTarget(const std::vector<vpPoint> &points)
                           " m^2, extent " + formatNumber(extent) + " m): their danger cylinder is undefined");
   target_ = points;
   has_target_ = true;
+}
+
+void ReachTask::setTarget(const std::vector<vpPoint> &points, const std::vector<double> &radii)
+{
+  requireNotStarted("setTarget");
+  if (radii.size() != points.size())
+    fail("setTarget",
+         "expected " + std::to_string(points.size()) + " radii (one per point), got " + std::to_string(radii.size()),
+         vpException::dimensionError);
+  for (std::size_t i = 0; i < radii.size(); ++i)
+    if (!std::isfinite(radii[i]) || radii[i] < 0.0)
+      fail("setTarget",
+           "radius " + std::to_string(i + 1) + " must be a finite number >= 0 (m), got " + formatNumber(radii[i]));
+  setTarget(points);
+  radii_ = radii;
+}
+
+std::vector<double> ReachTask::getTargetRadii() const
+{
+  return radii_;
+}
+
+void ReachTask::setImageSize(unsigned int width, unsigned int height)
+{
+  requireNotStarted("setImageSize");
+  if (width == 0 || height == 0)
+    fail("setImageSize",
+         "the image size must be at least 1 x 1 px, got " + std::to_string(width) + " x " + std::to_string(height));
+  width_ = width;
+  height_ = height;
 }
 
 void ReachTask::setCameraParameters(const vpCameraParameters &cam)
@@ -272,8 +281,9 @@ void ReachTask::teachDesiredPose(const vpHomogeneousMatrix &rough)
          std::string("no ") + (has_target_ ? "camera parameters" : "target") + ": call " +
              (has_target_ ? "setCameraParameters()" : "setTarget()") + " first",
          vpException::notInitialized);
-  if (p_.waypoint_fraction == 0.0 && p_.waypoint_depth == 0.0)
-    fail("teachDesiredPose", "the teaching needs a waypoint (waypoint_fraction and waypoint_depth are 0)");
+  if (!hasWaypoint())
+    fail("teachDesiredPose", "the teaching needs a waypoint (plan_waypoint is false, waypoint_fraction and "
+                             "waypoint_depth are 0)");
   teaching_ = true;
   has_goal_ = false;
   goal_cov_ = vpMatrix(6, 6, 0.0);
@@ -351,11 +361,72 @@ vpHomogeneousMatrix ReachTask::getWaypoint() const
   return waypointOfGoal();
 }
 
+bool ReachTask::hasWaypoint() const
+{
+  return p_.plan_waypoint || p_.waypoint_fraction != 0.0 || p_.waypoint_depth != 0.0;
+}
+
+WaypointPlanInput ReachTask::planInput() const
+{
+  WaypointPlanInput in;
+  in.target = target_;
+  in.radii = getTargetRadii();
+  in.cam = cam_;
+  in.width = width_ > 0 ? width_ : static_cast<unsigned int>(std::lround(std::max(1.0, 2.0 * cam_.get_u0())));
+  in.height = height_ > 0 ? height_ : static_cast<unsigned int>(std::lround(std::max(1.0, 2.0 * cam_.get_v0())));
+  in.sigma_px = sigma_px_;
+  in.dt = dt_;
+  in.lambda = p_.lambda;
+  in.max_speed = p_.max_speed;
+  in.max_rot_deg = p_.max_rot_deg;
+  if (v_max_.size() == 6) { // the robot's limits, when slower than the task's caps
+    in.max_speed = std::min({in.max_speed, v_max_[0], v_max_[1], v_max_[2]});
+    in.max_rot_deg = std::min({in.max_rot_deg, vpMath::deg(v_max_[3]), vpMath::deg(v_max_[4]), vpMath::deg(v_max_[5])});
+  }
+  in.arrive_mm = p_.arrive_mm;
+  in.tolerance_mm = p_.tolerance_mm;
+  in.tolerance_deg = p_.tolerance_deg;
+  in.sigmas = p_.sigmas;
+  in.odometry_error = p_.odometry_error;
+  in.goal_frames = p_.goal_frames;
+  in.dwell_min = p_.dwell_min;
+  in.dwell_max = p_.dwell_max;
+  in.hold = p_.hold;
+  in.goal_covariance = goal_cov_;
+  in.margin_px = p_.image_margin_px;
+  in.max_dot_px = p_.max_dot_px;
+  in.workspace_min = p_.workspace_min;
+  in.workspace_max = p_.workspace_max;
+  return in;
+}
+
+WaypointPlan ReachTask::getWaypointPlan() const
+{
+  if (!has_target_ || !has_camera_ || !(has_goal_ || (teaching_ && hasPoseEstimate())))
+    fail("getWaypointPlan",
+         std::string("no ") +
+             (!has_target_   ? "target"
+              : !has_camera_ ? "camera parameters"
+                             : "desired pose") +
+             ": call " +
+             (!has_target_   ? "setTarget()"
+              : !has_camera_ ? "setCameraParameters()"
+                             : "setDesiredPose()") +
+             " first",
+         vpException::notInitialized);
+  return planWaypoint(planInput(), cdMo_);
+}
+
 vpHomogeneousMatrix ReachTask::waypointOfGoal() const
 {
-  if (p_.waypoint_fraction == 0.0 && p_.waypoint_depth == 0.0)
+  if (!hasWaypoint())
     return cdMo_;
-  return waypointOf(cdMo_, target_, p_.waypoint_fraction, p_.waypoint_depth);
+  if (p_.plan_waypoint && has_camera_) {
+    const WaypointPlan plan = planWaypoint(planInput(), cdMo_);
+    if (plan.feasible)
+      return plan.cwMo;
+  }
+  return waypointPose(cdMo_, target_, p_.waypoint_fraction, p_.waypoint_depth);
 }
 
 void ReachTask::requireEstimate(const char *who) const
@@ -448,9 +519,9 @@ vpColVector ReachTask::computeControlLaw(const std::vector<vpFeaturePoint> &poin
     ep.process_noise_rel = p_.process_noise_rel;
     ep.sigma_image = sigma_px_ / std::sqrt(cam_.get_px() * cam_.get_py());
     ep.scale_prior = p_.estimate_scale ? p_.odometry_error : 0.0;
+    ep.disc_radii = getTargetRadii();
     filter_ = std::make_unique<ThreePointPoseEstimator>(target_, ep);
-    stage_after_rest_ =
-        p_.waypoint_fraction == 0.0 && p_.waypoint_depth == 0.0 ? ReachStage::ToGoal : ReachStage::ToWaypoint;
+    stage_after_rest_ = hasWaypoint() ? ReachStage::ToWaypoint : ReachStage::ToGoal;
     xy_.resize(target_.size());
     sstar_.assign(target_.size(), {0.0, 0.0});
   }

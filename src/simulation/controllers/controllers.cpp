@@ -38,9 +38,13 @@ std::unique_ptr<Controller> makeController(const std::string &name, const Scenar
   if (name == "Reach" || name == "PBVS") {
     ReachParams p; // its own gains (reach.h): the scenario's lambda is the image-based laws'
     p.odometry_error = sc.robot.odometry.scale_error; // the robot's specification (reach_task.h)
-    if (name == "PBVS") {                             // no waypoint
+    if (name == "PBVS") {                             // no waypoint; the caps and gain before issue 29
+      p.plan_waypoint = false;
       p.waypoint_fraction = 0.0;
       p.waypoint_depth = 0.0;
+      p.lambda = 1.0;
+      p.max_speed = 0.03;
+      p.max_rot_deg = 2.0;
     }
     return std::make_unique<ReachController>(sc, p, name);
   }

@@ -30,8 +30,12 @@ double filterNoisePx(const Scenario &sc)
 
 void configureTask(ReachTask &task, const Scenario &sc)
 {
-  task.setTarget(targetPoints(sc));
+  if (sc.measurement == MeasurementMode::Image) // dots: the filter measures the centroids of their discs' images
+    task.setTarget(targetPoints(sc), std::vector<double>(targetPoints(sc).size(), sc.image.dot_radius));
+  else
+    task.setTarget(targetPoints(sc));
   task.setCameraParameters(cameraParameters(sc));
+  task.setImageSize(sc.camera.width, sc.camera.height);
   task.setImageNoise(filterNoisePx(sc));
   task.setSamplingTime(sc.servo.sampling_time);
   vpColVector v_max(6);
@@ -73,7 +77,8 @@ GoalTeaching teachGoal(const Scenario &scenario, const ReachParams &params)
     out.iterations = sc.reach.teach_frames;
   } else {
     ReachParams p = params;
-    if (p.waypoint_fraction == 0.0 && p.waypoint_depth == 0.0) { // PBVS: the teaching needs Reach's waypoint
+    if (!p.plan_waypoint && p.waypoint_fraction == 0.0 && p.waypoint_depth == 0.0) { // PBVS: the teaching needs
+      p.plan_waypoint = ReachParams{}.plan_waypoint;                                 // Reach's waypoint
       p.waypoint_fraction = ReachParams{}.waypoint_fraction;
       p.waypoint_depth = ReachParams{}.waypoint_depth;
     }

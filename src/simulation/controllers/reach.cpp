@@ -30,6 +30,11 @@ ReachController::ReachController(const Scenario &sc, const ReachParams &p, std::
       task_.setDesiredPose(teaching_->goal);
   }
   cwMo_ = task_.getWaypoint();
+  if (p.plan_waypoint && (!teaching_ || teaching_->done)) {
+    const WaypointPlan plan = task_.getWaypointPlan();
+    if (plan.feasible)
+      planned_px_ = plan.peak_image_error_px;
+  }
   for (std::size_t i = 0; i < target.size(); ++i) { // a waypoint the camera can servo on
     vpPoint q = target[i];
     q.track(cwMo_);
@@ -76,6 +81,13 @@ std::optional<std::array<double, 2>> ReachController::predictedError() const
     return std::array<double, 2>{std::nan(""), std::nan("")};
   const PoseSigma s = task_.getPredictedError();
   return std::array<double, 2>{s.t_mm, s.r_deg};
+}
+
+std::optional<double> ReachController::plannedImageError() const
+{
+  if (task_.getStage() == ReachStage::Rest)
+    return std::nullopt;
+  return planned_px_;
 }
 
 std::optional<Stop> ReachController::finished() const

@@ -91,7 +91,9 @@ bool RunRecorder::record(unsigned int it, const LawResult &res, const ServoState
   // Classification.
   if (e_px_initial_ < 0.0)
     e_px_initial_ = row.e_px;
-  const double blow_up = std::max(options_.criteria.diverge_factor * e_px_initial_, options_.criteria.diverge_floor_px);
+  double blow_up = std::max(options_.criteria.diverge_factor * e_px_initial_, options_.criteria.diverge_floor_px);
+  if (planned_px_) // an excursion the controller planned: the rule is the plan's, not the image-based laws'
+    blow_up = std::max(blow_up, 2.0 * *planned_px_);
   if (row.e_px > blow_up) {
     stop({RunStatus::Diverged,
           "the image error grew to " + formatNumber(row.e_px) + " px (bound " + formatNumber(blow_up) + " px)"},
