@@ -13,8 +13,10 @@
  *   0. Rest: `rest_frames` frames at rest (v = 0); the filter starts from their mean (one frame at 0.25 px picked the
  *      wrong one of the two nearly equal P3P roots, 75 mm and 8.6 deg away, in 3 of 50 runs; docs/reach.md);
  *   1. ToWaypoint: to the waypoint, the desired pose cdMo with its optical centre moved parallel to the plane of the
- *      first three points by `waypoint_fraction` of the way to the axis of their danger cylinder (the line through
- *      their circumcentre along the plane's normal), then along the normal to `waypoint_depth` from the plane;
+ *      first three points by a fraction of the way to the axis of their danger cylinder (the line through their
+ *      circumcentre along the plane's normal), then along the normal to a distance from the plane: planned to
+ *      minimise the predicted time to the goal, under the image's and the workspace's constraints
+ *      (`plan_waypoint`, waypoint_plan.h), or the user's `waypoint_fraction` and `waypoint_depth`;
  *   2. Dwell: there, once the estimate is within `arrive_mm` (and arrive_mm / 10 deg) of it, until the filter predicts
  *      the goal well enough: `sigmas` times the predicted sigma at the goal within `tolerance_mm` and `tolerance_deg`
  *      (goal_prediction.h: the covariance carried to the goal, the trip's odometry error `odometry_error`, and the
