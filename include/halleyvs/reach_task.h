@@ -57,6 +57,7 @@
 #include <array>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -260,6 +261,7 @@ private:
   vpHomogeneousMatrix waypointOfGoal() const; // the waypoint of cdMo_ (cdMo_ itself without one)
   bool hasWaypoint() const;                   // planned, or the user's fraction and depth not both 0
   WaypointPlanInput planInput() const;        // what the planner knows
+  WaypointPlan plan() const;                  // planWaypoint() of planInput() and cdMo_, computed once for them
   void setWaypoint(const char *who);          // cwMo_ from cdMo_; throws (naming `who`) if a point is behind the camera
   double normalizedSigma() const;             // the image noise in normalized coordinates
   void requireNotStarted(const char *who) const;
@@ -267,8 +269,14 @@ private:
 
   ReachParams p_;
   std::vector<vpPoint> target_;
-  std::vector<double> radii_;           // the discs' radii (setTarget(points, radii)); empty: points
-  unsigned int width_ = 0, height_ = 0; // 0: 2 u0 x 2 v0
+  std::vector<double> radii_; // the discs' radii (setTarget(points, radii)); empty: points
+  struct PlanCache {
+    WaypointPlanInput input;
+    vpHomogeneousMatrix cdMo;
+    WaypointPlan plan;
+  };
+  mutable std::optional<PlanCache> plan_cache_; // the last plan, with what it was planned from
+  unsigned int width_ = 0, height_ = 0;         // 0: 2 u0 x 2 v0
   vpCameraParameters cam_;
   double sigma_px_ = 0.1, dt_ = 0.04;
   vpHomogeneousMatrix cdMo_;

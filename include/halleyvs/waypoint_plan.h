@@ -35,12 +35,15 @@
  * a start near the goal (the paper's is 8 mm away) makes it the path the camera takes.
  *
  * The grid: f in {0, 1/6, ..., 1} and d from `depth_step` to the goal's own distance to the plane, by `depth_step`.
- * The plan is the feasible candidate of least T; none feasible is an expected outcome (WaypointPlan::feasible).
+ * The plan is the feasible candidate of least T (the first found among equals, f from 1 down, d from near to far);
+ * none feasible is an expected outcome (WaypointPlan::feasible). feasible_count counts the candidates that met the
+ * constraints and could beat the best found before them.
  */
 #pragma once
 
 #include <array>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include <visp3/core/vpCameraParameters.h>
@@ -105,7 +108,7 @@ struct WaypointPlan {
   double peak_image_error_px = 0;  ///< the largest RMS image error from the goal's image along the path (px)
   double largest_dot_px = 0;       ///< the largest disc's image across along the path (px; 0 for points)
   unsigned int candidates = 0;     ///< candidates tried
-  unsigned int feasible_count = 0; ///< candidates feasible
+  unsigned int feasible_count = 0; ///< candidates feasible that could beat the best found before them
 };
 
 /**
@@ -115,9 +118,9 @@ struct WaypointPlan {
  */
 WaypointPlan planWaypoint(const WaypointPlanInput &in, const vpHomogeneousMatrix &cdMo);
 
-/// The predicted dwell N(W) of equation (1) at the waypoint cwMo, or dwell_max + 1 when even dwell_max frames do not
-/// bring the goal within the tolerance. Precondition: as planWaypoint(), every point in front at cwMo.
-unsigned int predictedDwell(const WaypointPlanInput &in, const vpHomogeneousMatrix &cwMo,
-                            const vpHomogeneousMatrix &cdMo);
+/// The predicted dwell N(W) of equation (1) at the waypoint cwMo; none when even dwell_max frames do not bring the
+/// goal within the tolerance. Precondition: as planWaypoint(), every point in front at cwMo.
+std::optional<unsigned int> predictedDwell(const WaypointPlanInput &in, const vpHomogeneousMatrix &cwMo,
+                                           const vpHomogeneousMatrix &cdMo);
 
 } // namespace hvs

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include <visp3/core/vpExponentialMap.h>
 #include <visp3/core/vpMath.h>
@@ -63,6 +64,36 @@ bool withinOf(const vpHomogeneousMatrix &cMo, const vpHomogeneousMatrix &cgMo, d
     r2 += e[k + 3] * e[k + 3];
   }
   return 1e3 * std::sqrt(t2) <= t_mm && vpMath::deg(std::sqrt(r2)) <= r_deg;
+}
+
+// Whether two matrices are equal entry by entry, exactly (ViSP's operator== allows an epsilon).
+bool sameEntries(const vpArray2D<double> &a, const vpArray2D<double> &b)
+{
+  return a.getRows() == b.getRows() && a.getCols() == b.getCols() && std::equal(a.data, a.data + a.size(), b.data);
+}
+
+// Whether two planner inputs are the same (the plan is a function of them and of the goal).
+bool samePlanInput(const WaypointPlanInput &a, const WaypointPlanInput &b)
+{
+  if (a.target.size() != b.target.size() || a.radii != b.radii)
+    return false;
+  for (std::size_t i = 0; i < a.target.size(); ++i)
+    if (a.target[i].get_oX() != b.target[i].get_oX() || a.target[i].get_oY() != b.target[i].get_oY() ||
+        a.target[i].get_oZ() != b.target[i].get_oZ())
+      return false;
+  const double sa[] = {a.cam.get_px(), a.cam.get_py(),  a.cam.get_u0(), a.cam.get_v0(),   a.sigma_px,
+                       a.dt,           a.lambda,        a.max_speed,    a.max_rot_deg,    a.arrive_mm,
+                       a.tolerance_mm, a.tolerance_deg, a.sigmas,       a.odometry_error, a.margin_px,
+                       a.max_dot_px,   a.depth_step};
+  const double sb[] = {b.cam.get_px(), b.cam.get_py(),  b.cam.get_u0(), b.cam.get_v0(),   b.sigma_px,
+                       b.dt,           b.lambda,        b.max_speed,    b.max_rot_deg,    b.arrive_mm,
+                       b.tolerance_mm, b.tolerance_deg, b.sigmas,       b.odometry_error, b.margin_px,
+                       b.max_dot_px,   b.depth_step};
+  const unsigned int ua[] = {a.width, a.height, a.goal_frames, a.dwell_min, a.dwell_max, a.hold, a.path_samples};
+  const unsigned int ub[] = {b.width, b.height, b.goal_frames, b.dwell_min, b.dwell_max, b.hold, b.path_samples};
+  return std::equal(std::begin(sa), std::end(sa), std::begin(sb)) &&
+         std::equal(std::begin(ua), std::end(ua), std::begin(ub)) && a.workspace_min == b.workspace_min &&
+         a.workspace_max == b.workspace_max && sameEntries(a.goal_covariance, b.goal_covariance);
 }
 
 } // namespace
@@ -414,7 +445,15 @@ WaypointPlan ReachTask::getWaypointPlan() const
                              : "setDesiredPose()") +
              " first",
          vpException::notInitialized);
-  return planWaypoint(planInput(), cdMo_);
+  return plan();
+}
+
+WaypointPlan ReachTask::plan() const
+{
+  WaypointPlanInput in = planInput();
+  if (!plan_cache_ || !sameEntries(plan_cache_->cdMo, cdMo_) || !samePlanInput(plan_cache_->input, in))
+    plan_cache_ = PlanCache{in, cdMo_, planWaypoint(in, cdMo_)};
+  return plan_cache_->plan;
 }
 
 vpHomogeneousMatrix ReachTask::waypointOfGoal() const
@@ -422,9 +461,9 @@ vpHomogeneousMatrix ReachTask::waypointOfGoal() const
   if (!hasWaypoint())
     return cdMo_;
   if (p_.plan_waypoint && has_camera_) {
-    const WaypointPlan plan = planWaypoint(planInput(), cdMo_);
-    if (plan.feasible)
-      return plan.cwMo;
+    const WaypointPlan w = plan();
+    if (w.feasible)
+      return w.cwMo;
   }
   return waypointPose(cdMo_, target_, p_.waypoint_fraction, p_.waypoint_depth);
 }

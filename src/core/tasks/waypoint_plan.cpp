@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include <visp3/core/vpExponentialMap.h>
@@ -182,12 +183,15 @@ vpHomogeneousMatrix waypointPose(const vpHomogeneousMatrix &cdMo, const std::vec
   return withCentre(cdMo, cw);
 }
 
-unsigned int predictedDwell(const WaypointPlanInput &in, const vpHomogeneousMatrix &cwMo,
-                            const vpHomogeneousMatrix &cdMo)
+namespace {
+
+// N(W) of the file comment, searched in [dwell_min, limit]: none when `limit` frames do not suffice. Lg: the goal's
+// interaction matrix.
+std::optional<unsigned int> dwellWithin(const WaypointPlanInput &in, const vpHomogeneousMatrix &cwMo,
+                                        const vpHomogeneousMatrix &cdMo, const vpMatrix &Lg, unsigned int limit)
 {
   const double sigma = in.sigma_px / std::sqrt(in.cam.get_px() * in.cam.get_py());
-  const vpMatrix LW = goalInteractionMatrix(in.target, cwMo), Lg = goalInteractionMatrix(in.target, cdMo);
-  const vpMatrix info = LW.AtA() / (sigma * sigma);
+  const vpMatrix info = goalInteractionMatrix(in.target, cwMo).AtA() / (sigma * sigma);
   // The prior of the filter's first frame (pose_estimator.h: 5 mm and 0.02 rad each axis): a finite P at rank 5.
   vpMatrix prior(6, 6, 0.0);
   for (unsigned int k = 0; k < 6; ++k)
@@ -198,9 +202,9 @@ unsigned int predictedDwell(const WaypointPlanInput &in, const vpHomogeneousMatr
         fuseGoalImage(carryToGoal(PN, cwMo, cdMo, in.odometry_error), Lg, sigma, in.goal_frames) + in.goal_covariance);
     return in.sigmas * s.t_mm <= in.tolerance_mm && in.sigmas * s.r_deg <= in.tolerance_deg;
   };
-  unsigned int lo = std::max(in.dwell_min, 1u), hi = in.dwell_max;
-  if (!within(hi))
-    return in.dwell_max + 1;
+  unsigned int lo = std::max(in.dwell_min, 1u), hi = limit;
+  if (hi < lo || !within(hi))
+    return std::nullopt;
   if (within(lo))
     return lo;
   while (hi - lo > 1) { // within(hi), !within(lo): the variance falls with N
@@ -208,6 +212,14 @@ unsigned int predictedDwell(const WaypointPlanInput &in, const vpHomogeneousMatr
     (within(mid) ? hi : lo) = mid;
   }
   return hi;
+}
+
+} // namespace
+
+std::optional<unsigned int> predictedDwell(const WaypointPlanInput &in, const vpHomogeneousMatrix &cwMo,
+                                           const vpHomogeneousMatrix &cdMo)
+{
+  return dwellWithin(in, cwMo, cdMo, goalInteractionMatrix(in.target, cdMo), in.dwell_max);
 }
 
 WaypointPlan planWaypoint(const WaypointPlanInput &in, const vpHomogeneousMatrix &cdMo)
@@ -226,9 +238,10 @@ WaypointPlan planWaypoint(const WaypointPlanInput &in, const vpHomogeneousMatrix
   }
   const vpColVector c_goal = opticalCentre(cdMo);
   const double goal_depth = std::fabs(vpColVector::dotProd(c_goal - objectPoint(in.target[0]), normal));
+  const vpMatrix Lg = goalInteractionMatrix(in.target, cdMo);
   WaypointPlan best;
   best.cwMo = cdMo;
-  for (int fi = 0; fi <= 6; ++fi) {
+  for (int fi = 6; fi >= 0; --fi) { // over the circumcentre first: the best there prunes the others' dwell search
     const double f = fi / 6.0;
     for (double d = in.depth_step; d <= goal_depth + 1e-12; d += in.depth_step) {
       ++best.candidates;
@@ -247,13 +260,19 @@ WaypointPlan planWaypoint(const WaypointPlanInput &in, const vpHomogeneousMatrix
       }
       if (!ok)
         continue;
-      const unsigned int N = predictedDwell(in, W, cdMo);
-      if (N > in.dwell_max)
-        continue;
-      ++best.feasible_count;
       const double trip = tripTime(in, cdMo, W, in.arrive_mm, in.arrive_mm / 10.0) +
                           tripTime(in, W, cdMo, in.tolerance_mm / 10.0, in.tolerance_deg / 10.0) + in.dt * in.hold;
-      const double T = trip + in.dt * N;
+      // Only a dwell short enough to beat the best so far matters: search N up to that.
+      unsigned int limit = in.dwell_max;
+      if (best.feasible) {
+        const double room = std::floor((best.time_s - trip) / in.dt);
+        limit = room < 0.0 ? 0u : static_cast<unsigned int>(std::min(room, static_cast<double>(in.dwell_max)));
+      }
+      const std::optional<unsigned int> N = dwellWithin(in, W, cdMo, Lg, limit);
+      if (!N)
+        continue;
+      ++best.feasible_count;
+      const double T = trip + in.dt * *N;
       if (!best.feasible || T < best.time_s) {
         best.feasible = true;
         best.cwMo = W;
@@ -261,7 +280,7 @@ WaypointPlan planWaypoint(const WaypointPlanInput &in, const vpHomogeneousMatrix
         best.depth = d;
         best.time_s = T;
         best.trip_s = trip;
-        best.dwell_frames = N;
+        best.dwell_frames = *N;
         best.peak_image_error_px = path.peak_error_px;
         best.largest_dot_px = path.largest_dot_px;
       }
