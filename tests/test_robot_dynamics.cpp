@@ -349,11 +349,11 @@ TEST(ReachOnARobot, UndeclaredDynamicsAreNeverReportedReachedAway)
   EXPECT_GE(flagged, 9u);
 }
 
-// The ideal robot the task assumes by default (no latency, no lag) at 0.1 and 0.25 px: the monitor never flags, and
+// The ideal robot the task assumes by default (no latency, no lag) at 0.1, 0.25 and 0.5 px: the monitor never flags, and
 // every run reports reached within the tolerance.
 TEST(ReachOnARobot, TheMonitorIsQuietWhereTheModelHolds)
 {
-  for (double sigma : {0.1, 0.25})
+  for (double sigma : {0.1, 0.25, 0.5})
     for (unsigned int seed = 31; seed <= 35; ++seed) {
       const RunEnd e = runOnArm(Odometry::Undeclared, 0, 0.0, seed, sigma, 30000);
       std::cout << sigma << " px, seed " << seed << ": " << hvs::toString(e.stage) << " after " << e.frames

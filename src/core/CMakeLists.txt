@@ -30,6 +30,7 @@ add_library(halleyvs_core
   robot/velocity_loop.cpp
   tasks/reach_task.cpp
   tasks/servo.cpp
+  tasks/waypoint_plan.cpp
 )
 add_library(halleyvs::core ALIAS halleyvs_core)
 

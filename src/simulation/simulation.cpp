@@ -176,6 +176,7 @@ RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions
       controller.measurePose(robot.measuredPose());
     const LawResult res = controller.step(state);
     recorder.notePrediction(controller.predictedError());
+    recorder.notePlannedExcursion(controller.plannedImageError());
     bool finite = res.v.size() == 6;
     for (unsigned int k = 0; k < res.v.size() && finite; ++k)
       finite = std::isfinite(res.v[k]);

@@ -45,6 +45,12 @@ public:
   /// Before step(), when usesMeasuredPose(): what the robot's encoders report at this frame's exposure, fMc (the
   /// camera in the robot's base frame, robot.h). Default: ignored.
   virtual void measurePose(const vpHomogeneousMatrix &fMc) { (void)fMc; }
+  /**
+   * @brief After step(): when the controller is on an excursion it planned (Reach's planned waypoint, from its trip
+   *        there to the goal), the largest RMS image error (px) from the goal's image that its plan goes through. The
+   *        loop's blow-up rule then allows twice that (run_status.h). None (the default): the rule as for any law.
+   */
+  virtual std::optional<double> plannedImageError() const { return std::nullopt; }
 };
 
 /// A stateless law as a controller: step(state) = law.compute(state).
