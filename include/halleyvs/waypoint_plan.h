@@ -86,10 +86,11 @@ struct WaypointPlanInput {
   vpMatrix goal_covariance{6, 6, 0.0}; ///< the goal's own covariance (6 x 6; zero: known exactly)
   double margin_px = 20.0;             ///< every dot's image this far inside the image (px), >= 0
   double max_dot_px = 60.0;            ///< largest image of a disc across (px), > 0
-  /// The workspace of the waypoint's optical centre, object frame (m): lower and upper corners of a box.
+  /// The workspace of the waypoint's optical centre, object frame (m): the lower corner of a box.
   std::array<double, 3> workspace_min{{-std::numeric_limits<double>::infinity(),
                                        -std::numeric_limits<double>::infinity(),
                                        -std::numeric_limits<double>::infinity()}};
+  /// The upper corner of that box (m).
   std::array<double, 3> workspace_max{{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
                                        std::numeric_limits<double>::infinity()}};
   double depth_step = 0.005;      ///< the grid's step of d (m), > 0
