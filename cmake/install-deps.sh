@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev        # fixed-size linear algebra in the hot path
   libopencv-dev        # cv::solveP3P for the first pose
   libgtest-dev         # unit tests (GoogleTest + ctest)
+  visp-images-data     # ViSP's recorded sequences: the cube frames of tests/test_dot_tracker.cpp
   libbenchmark-dev     # hvs-bench (Google Benchmark)
   nlohmann-json3-dev   # scenario files
   libcli11-dev         # app options

@@ -385,3 +385,17 @@ endif()
 
 # The fuzz targets' corpora replayed (fuzz.replay.*); the fuzzing itself is tests/run.sh --fuzz SECONDS.
 add_subdirectory(fuzz)
+
+# hvs::DotTracker on ViSP's recorded cube sequence (Debian's visp-images-data), linked with halleyvs::core alone. The
+# folder that holds cube/ (ViSP's VISP_INPUT_IMAGE_PATH); without it the tests report Skipped, with the reason.
+set(HALLEYVS_VISP_IMAGES_DIR /usr/share/visp-images-data/ViSP-images CACHE PATH
+    "ViSP's test images (visp-images-data): the folder that holds cube/")
+if(NOT EXISTS ${HALLEYVS_VISP_IMAGES_DIR}/cube/image.0000.pgm)
+  message(STATUS "halleyvs: no ${HALLEYVS_VISP_IMAGES_DIR}/cube: test_dot_tracker's real-frame tests will be skipped "
+                 "(cmake/install-deps.sh installs visp-images-data)")
+endif()
+add_executable(test_dot_tracker test_dot_tracker.cpp)
+target_link_libraries(test_dot_tracker PRIVATE halleyvs::core GTest::gtest GTest::gtest_main halleyvs_warnings)
+target_compile_definitions(test_dot_tracker PRIVATE HVS_VISP_IMAGES_DIR="${HALLEYVS_VISP_IMAGES_DIR}")
+gtest_discover_tests(test_dot_tracker DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS unit SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")

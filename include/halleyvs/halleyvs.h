@@ -8,6 +8,7 @@
 
 #include <halleyvs/circle_image.h>
 #include <halleyvs/control_law.h>
+#include <halleyvs/dot_tracker.h>
 #include <halleyvs/ellipse_fit.h>
 #include <halleyvs/exception.h>
 #include <halleyvs/feature_stack.h>

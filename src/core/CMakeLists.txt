@@ -29,6 +29,7 @@ add_library(halleyvs_core
   pose/taught_goal.cpp
   tasks/reach_task.cpp
   tasks/servo.cpp
+  tracking/dot_tracker.cpp
 )
 add_library(halleyvs::core ALIAS halleyvs_core)
 

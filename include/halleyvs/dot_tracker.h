@@ -1,0 +1,132 @@
+/**
+ * @file dot_tracker.h
+ * @brief hvs::DotTracker: the N dots of one rigid planar target tracked on a camera's frames by ViSP's vpDot2, in
+ *        ViSP's shape (initTracking(I, seeds), then track(I) per frame); a lost dot throws hvs::Exception naming it.
+ *
+ * Each frame, for every dot:
+ *   1. the prediction: the last centroid plus the last displacement; vpDot2 starts there (setCog()), with its gray
+ *      levels set again to the ones learnt at initTracking() (or given): vpDot2 re-derives them after every frame from
+ *      the mean gray level it saw, and under noise that drift makes it trace a noise pixel inside the dot instead of
+ *      the dot (docs/image-measurement.md, "Why vpDot2 lost dots");
+ *   2. the gate: the centroid vpDot2 returns is kept only within gate(i) of the prediction (half the dot's size,
+ *      gate_sigmas RMS prediction errors and gate_floor_px) and nearer its own prediction than any other dot's;
+ *   3. the rigidity (params.rigid, with 3 or more dots kept): the points of a planar target move from frame to frame by
+ *      one homography. The largest set of kept dots that one motion explains within rigidity_tolerance_px is found
+ *      (hypotheses: the similarity of every pair; then the full motion fitted on that set: a homography with 4 dots
+ *      or more, an affine map with 3, a similarity with 2) and a kept dot that it does not explain, vpDot2 having
+ *      landed on a neighbouring blob, is refused;
+ *   4. the re-detection of a refused dot: where the motion of the kept dots, fitted from their last centroids to these
+ *      (homography, affine, similarity or translation with 4, 3, 2 or 1 of them), carries its last centroid (its own
+ *      prediction when no dot was kept); vpDot2::searchDotsInArea() in the square of half side gate(i) about it, on a
+ *      grid finer than vpDot2's default, with the dot's last size; of the candidates within gate(i), the one nearest
+ *      that position among those nearer it than any other dot's position. Each counts one recovery.
+ * A dot is lost (hvs::Exception, code vpException::fatalError, the message naming the dot, the reason and where it
+ * was looked for) when no candidate is found within its window, when its bounding box touches the image border (it
+ * leaves the image), when the bounding boxes of two dots meet (they merge), or (params.rigid, 3 dots or more) when the
+ * motion of the others leaves it further than rigidity_tolerance_px. A loss leaves the tracker as it was after the
+ * last frame it tracked. Broken contracts (an empty seed list, a seed outside the image, a frame of another size,
+ * track() before initTracking()) throw hvs::Exception with code badValue or dimensionError.
+ *
+ * initTracking(I, seeds): seeds[i] is a pixel inside dot i, in the order of the target model's points. Each dot is
+ * the blob that vpDot2 traces from the seed and from the 2 pixels above and below it (a noise pixel inside the dot
+ * can stop vpDot2's border search, which then traces that pixel's outline instead): the blob traced from most of
+ * them whose bounding box holds the seed. With sizes[i] > 0 (the dot's expected diameter in px, vpDot2's `size`),
+ * the dot is instead the candidate of searchDotsInArea() nearest the seed within size / 2 + gate_sigmas
+ * sigma_start_px + gate_floor_px of it, with the size of a disc of that diameter.
+ */
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include <visp3/blob/vpDot2.h>
+#include <visp3/core/vpImage.h>
+#include <visp3/core/vpImagePoint.h>
+
+namespace hvs {
+
+/// The options of DotTracker; the defaults are those of the simulation's image chain (docs/image-measurement.md).
+struct DotTrackerParams {
+  /// true: each dot's gray levels learnt at initTracking() as vpDot2::initTracking(I, ip) learns them (from the seed
+  /// pixel, then from the dot's mean gray level: white on black or black on white), then held; false: the two below
+  bool learn_gray_levels = true;
+  unsigned int gray_level_min = 128;      ///< with learn_gray_levels false: least gray level of a dot pixel (0..255)
+  unsigned int gray_level_max = 255;      ///< with learn_gray_levels false: largest one (gray_level_min..255)
+  double gray_level_precision = 0.8;      ///< vpDot2's, to learn the levels: (0, 1], 1 the narrowest band
+  double size_precision = 0.65;           ///< vpDot2's size test against the last frame's dot, [0, 1]; 0: no test
+  double ellipsoid_shape_precision = 0.0; ///< vpDot2's ellipse test, [0, 1]; 0: none (it refused good noisy dots)
+  double search_grid_precision = 0.2;     ///< vpDot2::setMaxSizeSearchDistancePrecision() of a re-detection, [0.05, 1]
+  double search_widths = 4.0;  ///< a re-detection's window: at least this many dot sizes about the prediction, >= 0
+  double gate_sigmas = 4.0;    ///< gate(i): half the dot's size + gate_sigmas RMS prediction errors...
+  double gate_floor_px = 3.0;  ///< ...+ gate_floor_px (px), >= 0
+  double sigma_start_px = 2.0; ///< RMS prediction error assumed before any was measured (px), > 0
+  double sigma_forget = 0.1;   ///< weight of the newest squared prediction error in its running mean, (0, 1]
+  bool rigid = true;           ///< the dots are points of one rigid planar target (steps 3 and 4, the loss)
+  double rigidity_tolerance_px = 3.0;    ///< farthest a dot may be from where the others' motion puts it (px), > 0...
+  double rigidity_motion_fraction = 0.2; ///< ...+ this fraction of the dots' mean displacement since the last frame
+};
+
+/// See the file comment.
+class DotTracker
+{
+public:
+  /// Precondition: valid params (each field within the range its comment gives); throws hvs::Exception naming it.
+  explicit DotTracker(const DotTrackerParams &params = DotTrackerParams());
+
+  /// Precondition: as the constructor's. Takes effect at the next initTracking() or track().
+  void setParams(const DotTrackerParams &params);
+  const DotTrackerParams &getParams() const { return params_; }
+
+  /**
+   * Starts one dot per seed in I (see the file comment). Precondition: at least one seed, each inside I; sizes empty
+   * or one finite value >= 0 per seed (0: unknown). Throws hvs::Exception naming the dot when no blob is found at its
+   * seed, when two seeds give one blob, or when a dot touches the image border.
+   */
+  void initTracking(const vpImage<unsigned char> &I, const std::vector<vpImagePoint> &seeds,
+                    const std::vector<double> &sizes = {});
+  /// Tracks every dot in the next frame and returns their centroids (px), in the seeds' order (see the file
+  /// comment). Precondition: initTracking() done, I of its size.
+  std::vector<vpImagePoint> track(const vpImage<unsigned char> &I);
+
+  /// Number of dots (0 before initTracking()).
+  std::size_t getDotCount() const { return dots_.size(); }
+  /// The vpDot2 of dot i in the last frame (for vpFeatureBuilder::create(p, cam, dot)). Precondition: i < count.
+  const vpDot2 &getDot(std::size_t i) const;
+  /// The centroids of the last frame (px).
+  std::vector<vpImagePoint> getCogs() const { return last_; }
+  /// Dots re-detected by searchDotsInArea() since initTracking() (step 4).
+  unsigned int getRecoveries() const { return recoveries_; }
+  /// The gate radius of dot i for the next frame (px): half its size + gate_sigmas RMS prediction errors +
+  /// gate_floor_px. Precondition: i < count.
+  double getGate(std::size_t i) const;
+
+private:
+  // Dot i found in I at its seed (see the file comment), with its gray levels; size 0: unknown.
+  vpDot2 start(const vpImage<unsigned char> &I, std::size_t i, const vpImagePoint &seed, double size) const;
+  // Sets the gray levels of dot i and the params' tests on d.
+  void configure(vpDot2 &d, std::size_t i) const;
+  // Throws the loss of a dot whose bounding box touches the image border or meets another's.
+  void checkDots(const std::vector<vpDot2> &dots) const;
+  // Step 4: the refused dots found again, into dots and cogs; returns how many.
+  unsigned int redetect(const vpImage<unsigned char> &I, const std::vector<vpImagePoint> &predicted,
+                        const std::vector<double> &gate, const std::vector<bool> &kept, std::vector<vpDot2> &dots,
+                        std::vector<vpImagePoint> &cogs) const;
+  // rigidity_tolerance_px + rigidity_motion_fraction times the mean distance from last_ to now over idx (px).
+  double tolerance(const std::vector<vpImagePoint> &now, const std::vector<std::size_t> &idx) const;
+  // The largest distance of a dot (worst) to where the motion of the others from last_ puts it (0 unless rigid with
+  // 3 dots or more), and the tolerance for it.
+  double rigidityError(const std::vector<vpImagePoint> &cogs, std::size_t &worst, double &tol) const;
+  // Of the kept dots (centroids cogs), those that one motion from last_ explains (step 3).
+  std::vector<bool> consensus(const std::vector<vpImagePoint> &cogs, const std::vector<bool> &kept,
+                              const std::vector<vpImagePoint> &predicted) const;
+
+  DotTrackerParams params_;
+  std::vector<vpDot2> dots_;
+  std::vector<unsigned int> level_min_, level_max_; // each dot's gray levels, held
+  std::vector<vpImagePoint> last_, previous_;       // the centroids of the last two frames (px)
+  std::vector<double> sigma2_;                      // squared RMS of the prediction errors (px^2)
+  unsigned int width_ = 0, height_ = 0;             // the frames' size
+  unsigned int recoveries_ = 0;
+};
+
+} // namespace hvs
