@@ -1,4 +1,4 @@
-# Reach in a user's loop on rendered frames, vpDot2 and a vpRobot; linked with halleyvs::core alone, as a robot is.
+# Reach in a user's loop on rendered frames, hvs::DotTracker and a vpRobot; linked with halleyvs::core alone, as a robot is.
 add_executable(hvs-reach-robot-example main.cpp)
 target_link_libraries(hvs-reach-robot-example PRIVATE halleyvs::core CLI11::CLI11 halleyvs_warnings)
 install(TARGETS hvs-reach-robot-example RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

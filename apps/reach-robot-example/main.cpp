@@ -1,6 +1,7 @@
 // Reaching the paper's singular goal in a ViSP loop, the way ViSP's tutorial-ibvs-4pts-image-tracking is written: the
 // camera's frames rendered by vpImageSimulator (three white dots on black, the paper's target), the dots tracked by
-// vpDot2, hvs::ReachTask (linked from halleyvs::core alone), and a vpRobot:
+// hvs::DotTracker (vpDot2 with prediction, held gray levels and the target's rigidity), hvs::ReachTask (linked from
+// halleyvs::core alone), and a vpRobot:
 //   --robot camera    vpSimulatorCamera (default): a free-flying camera that executes the twist exactly;
 //   --robot viper850  vpSimulatorViper850(false), headless: the model of a real 6-dof arm, with its joints and their
 //                     limits, driven through the same setVelocity(vpRobot::CAMERA_FRAME, v) as the real one; its
@@ -19,7 +20,6 @@
 
 #include <CLI/CLI.hpp>
 
-#include <visp3/blob/vpDot2.h>
 #include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpExponentialMap.h>
 #include <visp3/core/vpImage.h>
@@ -32,6 +32,7 @@
 #include <visp3/robot/vpSimulatorCamera.h>
 #include <visp3/robot/vpSimulatorViper850.h>
 
+#include <halleyvs/dot_tracker.h>
 #include <halleyvs/reach_task.h>
 
 namespace {
@@ -135,7 +136,7 @@ int main(int argc, char **argv)
 {
   unsigned int iterations = 5000;
   std::string robot_name = "camera";
-  CLI::App app{"Reach the paper's singular goal with hvs::ReachTask, rendered frames, vpDot2 and a vpRobot"};
+  CLI::App app{"Reach the paper's singular goal with hvs::ReachTask, rendered frames, hvs::DotTracker and a vpRobot"};
   app.add_option("--iterations", iterations, "largest number of iterations (0.04 s each)")->check(CLI::PositiveNumber);
   app.add_option("--robot", robot_name, "camera (vpSimulatorCamera) or viper850 (vpSimulatorViper850, headless)")
       ->check(CLI::IsMember({"camera", "viper850"}));
@@ -182,25 +183,20 @@ int main(int argc, char **argv)
 
     // The dots, initialised where the target's points project in the first frame (a user clicks them instead).
     render(robot->cMo());
-    std::vector<vpDot2> dots(points.size());
+    std::vector<vpImagePoint> seeds(points.size());
     for (std::size_t i = 0; i < points.size(); ++i) {
       vpPoint p = points[i];
       p.track(robot->cMo());
-      vpImagePoint ip;
-      vpMeterPixelConversion::convertPoint(cam, p.get_x(), p.get_y(), ip);
-      dots[i].initTracking(I, ip);
+      vpMeterPixelConversion::convertPoint(cam, p.get_x(), p.get_y(), seeds[i]);
     }
+    hvs::DotTracker tracker; // gray levels learnt from the seeds; a lost dot throws hvs::Exception naming it
+    tracker.initTracking(I, seeds);
 
-    std::vector<vpImagePoint> cogs(points.size());
     hvs::ReachStage stage = task.getStage();
     unsigned int done = 0;
     for (unsigned int it = 0; it < iterations; ++it) {
       render(robot->cMo());
-      for (std::size_t i = 0; i < dots.size(); ++i) {
-        dots[i].track(I);
-        cogs[i] = dots[i].getCog();
-      }
-      const vpColVector v = task.computeControlLaw(cogs);
+      const vpColVector v = task.computeControlLaw(tracker.track(I));
       done = it + 1;
       if (task.getStage() != stage) {
         stage = task.getStage();
