@@ -378,6 +378,15 @@ if(TARGET hvs-sweep)
   hvs_bad_option_cases(sweep hvs-sweep ${hvs_bad_sweep})
 endif()
 
+# ViSP's recorded sequences (Debian's visp-images-data): the folder that holds cube/, as ViSP's VISP_INPUT_IMAGE_PATH.
+# Without it the real-frame tests (test_dot_tracker, python.dot_tracker) report Skipped, with the reason.
+set(HALLEYVS_VISP_IMAGES_DIR /usr/share/visp-images-data/ViSP-images CACHE PATH
+    "ViSP's test images (visp-images-data): the folder that holds cube/")
+if(NOT EXISTS ${HALLEYVS_VISP_IMAGES_DIR}/cube/image.0000.pgm)
+  message(STATUS "halleyvs: no ${HALLEYVS_VISP_IMAGES_DIR}/cube: test_dot_tracker's real-frame tests will be skipped "
+                 "(cmake/install-deps.sh installs visp-images-data)")
+endif()
+
 # The Python package (pytest, label python), when the module is built.
 if(HALLEYVS_BUILD_PYTHON)
   add_subdirectory(python)
@@ -386,14 +395,7 @@ endif()
 # The fuzz targets' corpora replayed (fuzz.replay.*); the fuzzing itself is tests/run.sh --fuzz SECONDS.
 add_subdirectory(fuzz)
 
-# hvs::DotTracker on ViSP's recorded cube sequence (Debian's visp-images-data), linked with halleyvs::core alone. The
-# folder that holds cube/ (ViSP's VISP_INPUT_IMAGE_PATH); without it the tests report Skipped, with the reason.
-set(HALLEYVS_VISP_IMAGES_DIR /usr/share/visp-images-data/ViSP-images CACHE PATH
-    "ViSP's test images (visp-images-data): the folder that holds cube/")
-if(NOT EXISTS ${HALLEYVS_VISP_IMAGES_DIR}/cube/image.0000.pgm)
-  message(STATUS "halleyvs: no ${HALLEYVS_VISP_IMAGES_DIR}/cube: test_dot_tracker's real-frame tests will be skipped "
-                 "(cmake/install-deps.sh installs visp-images-data)")
-endif()
+# hvs::DotTracker on ViSP's recorded cube sequence (HALLEYVS_VISP_IMAGES_DIR above), linked with halleyvs::core alone.
 add_executable(test_dot_tracker test_dot_tracker.cpp)
 target_link_libraries(test_dot_tracker PRIVATE halleyvs::core GTest::gtest GTest::gtest_main halleyvs_warnings)
 target_compile_definitions(test_dot_tracker PRIVATE HVS_VISP_IMAGES_DIR="${HALLEYVS_VISP_IMAGES_DIR}")

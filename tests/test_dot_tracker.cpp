@@ -201,8 +201,8 @@ TEST(DotTracker, TracksTheCubeSequenceAtFrameStepsOneToTwelve)
       trackCube(set, step);
 }
 
-// Settings a user may choose instead of the defaults: gray levels given rather than learnt, another gray-level or
-// size precision, vpDot2's ellipse test, another first frame.
+// Settings a user may choose instead of the defaults: gray levels given rather than learnt, vpDot2's ellipse test,
+// another gray-level precision, another first frame, no rigidity.
 TEST(DotTracker, TracksTheCubeSequenceUnderOtherSettings)
 {
   HVS_REQUIRE_CUBE();
@@ -223,6 +223,12 @@ TEST(DotTracker, TracksTheCubeSequenceUnderOtherSettings)
     trackCube(exampleSeeds(), step, p);
   for (int step : {3, 8, 11})
     trackCube(corners(), step, {}, 10);
+  // Without the rigidity (each dot on its own, as vpDot2 with a prediction): up to step 5 (from step 6 on it lands on
+  // neighbours, the reprojection 6 to 47 px: a scratch run, docs/image-measurement.md).
+  p = hvs::DotTrackerParams();
+  p.rigid = false;
+  for (int step : {1, 3, 5})
+    trackCube(corners(), step, p);
 }
 
 TEST(DotTracker, BrokenContractsNameTheValue)

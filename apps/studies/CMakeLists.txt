@@ -14,3 +14,6 @@ halleyvs_add_study(waypoint_study) # the predicted tilt error of a waypoint, whi
 halleyvs_add_study(sstar_study)    # how precisely s* taught from N frames defines the goal (docs/teach-by-showing.md)
 halleyvs_add_study(pose_study)     # the pose estimators in closed loop (options in its header)
 halleyvs_add_study(image_study)    # the image sensor's centroid noise and perspective bias (docs/image-measurement.md)
+# hvs::DotTracker on ViSP's cube sequence, drawn (docs/image-measurement.md); halleyvs::core alone.
+add_executable(cube_tracking cube_tracking.cpp)
+target_link_libraries(cube_tracking PRIVATE halleyvs::core halleyvs_warnings)

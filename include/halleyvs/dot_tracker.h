@@ -11,21 +11,28 @@
  *   2. the gate: the centroid vpDot2 returns is kept only within gate(i) of the prediction (half the dot's size,
  *      gate_sigmas RMS prediction errors and gate_floor_px) and nearer its own prediction than any other dot's;
  *   3. the rigidity (params.rigid, with 3 or more dots kept): the points of a planar target move from frame to frame by
- *      one homography. The largest set of kept dots that one motion explains within rigidity_tolerance_px is found
- *      (hypotheses: the similarity of every pair; then the full motion fitted on that set: a homography with 4 dots
- *      or more, an affine map with 3, a similarity with 2) and a kept dot that it does not explain, vpDot2 having
- *      landed on a neighbouring blob, is refused;
- *   4. the re-detection of a refused dot: where the motion of the kept dots, fitted from their last centroids to these
- *      (homography, affine, similarity or translation with 4, 3, 2 or 1 of them), carries its last centroid (its own
- *      prediction when no dot was kept); vpDot2::searchDotsInArea() in the square of half side gate(i) about it, on a
- *      grid finer than vpDot2's default, with the dot's last size; of the candidates within gate(i), the one nearest
- *      that position among those nearer it than any other dot's position. Each counts one recovery.
+ *      one homography. The largest set of kept dots that one motion explains within the tolerance (tolerance():
+ *      rigidity_tolerance_px + rigidity_motion_fraction of the dots' mean displacement) is found (hypotheses: the
+ *      similarity of every pair; then the full motion refitted on that set: a homography with 4 dots or more, an
+ *      affine map with 3, a similarity with 2) and a kept dot that it does not explain, vpDot2 having landed on a
+ *      neighbouring blob, is refused;
+ *   4. the re-detection, when a dot was refused: every dot is placed again, jointly. The candidates are the blobs that
+ *      vpDot2::searchDotsInArea() finds (a fresh searcher of each dot's size, on a grid finer than vpDot2's default)
+ *      in the square of half side max(gate(i), search_widths dot sizes) about each prediction; the hypotheses of the
+ *      motion, the motion of the kept dots, the similarity from every pair of dots to every pair of candidates of
+ *      their windows and, if none places every dot, the affine map from every triple to every triple (8 candidates
+ *      per dot at most, the nearest its prediction); under the best one (most dots placed, then the least squared
+ *      distance to the predictions) each dot takes the nearest free candidate of its window within the tolerance of
+ *      where the motion carries it, and the motion refitted on those places them again. A dot whose blob changed
+ *      counts one recovery. Without params.rigid a refused dot takes the candidate of its window nearest its
+ *      prediction among those nearer it than any other dot's prediction.
  * A dot is lost (hvs::Exception, code vpException::fatalError, the message naming the dot, the reason and where it
- * was looked for) when no candidate is found within its window, when its bounding box touches the image border (it
- * leaves the image), when the bounding boxes of two dots meet (they merge), or (params.rigid, 3 dots or more) when the
- * motion of the others leaves it further than rigidity_tolerance_px. A loss leaves the tracker as it was after the
- * last frame it tracked. Broken contracts (an empty seed list, a seed outside the image, a frame of another size,
- * track() before initTracking()) throw hvs::Exception with code badValue or dimensionError.
+ * was looked for) when no candidate is found for it, when its bounding box touches the image border (it leaves the
+ * image), when the bounding boxes of two dots meet (they merge), or (params.rigid, 3 dots or more) when a dot is
+ * further than the tolerance from where the motion of the others puts it even after step 4 ran with no dot kept. A
+ * loss leaves the tracker as it was after the last frame it tracked. Broken contracts (an empty seed list, a seed
+ * outside the image, a frame of another size, track() before initTracking(), bad params) throw hvs::Exception with
+ * code badValue, dimensionError or notInitialized.
  *
  * initTracking(I, seeds): seeds[i] is a pixel inside dot i, in the order of the target model's points. Each dot is
  * the blob that vpDot2 traces from the seed and from the 2 pixels above and below it (a noise pixel inside the dot
@@ -73,8 +80,10 @@ public:
   /// Precondition: valid params (each field within the range its comment gives); throws hvs::Exception naming it.
   explicit DotTracker(const DotTrackerParams &params = DotTrackerParams());
 
-  /// Precondition: as the constructor's. Takes effect at the next initTracking() or track().
+  /// Precondition: as the constructor's. The gray levels take effect at the next initTracking(), the rest at the next
+  /// track().
   void setParams(const DotTrackerParams &params);
+  /// The options in use.
   const DotTrackerParams &getParams() const { return params_; }
 
   /**

@@ -14,6 +14,7 @@ pybind11_add_module(halleyvs_python MODULE NO_EXTRAS
   reach_task.cpp
   pose.cpp
   simulation.cpp
+  dot_tracker.cpp
 )
 # The core (features, laws, Servo, ReachTask, pose filter, bound) and the simulation (Scenario, run_servo, run_sweep).
 target_link_libraries(halleyvs_python PRIVATE halleyvs::core halleyvs::simulation halleyvs_warnings)

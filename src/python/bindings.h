@@ -11,6 +11,7 @@ void bindServo(pybind11::module_ &m);      ///< servo.cpp: Servo
 void bindReachTask(pybind11::module_ &m);  ///< reach_task.cpp: ReachTask, ReachParams
 void bindPose(pybind11::module_ &m);       ///< pose.cpp: ThreePointPoseEstimator, information_bound
 void bindSimulation(pybind11::module_ &m); ///< simulation.cpp: Scenario, run_servo, run_sweep
+void bindDotTracker(pybind11::module_ &m); ///< dot_tracker.cpp: DotTracker, DotTrackerParams
 
 /// `frames` as the library's unsigned count; raises ValueError unless 1 <= frames < 2^32.
 unsigned int framesArg(long long frames);

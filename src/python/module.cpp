@@ -31,4 +31,5 @@ PYBIND11_MODULE(_halleyvs, m)
   hvs_py::bindReachTask(m);
   hvs_py::bindPose(m);
   hvs_py::bindSimulation(m);
+  hvs_py::bindDotTracker(m);
 }

@@ -11,12 +11,13 @@ set(hvs_py_env
   PYTHONDONTWRITEBYTECODE=1
   HVS_DATA_DIR=${PROJECT_SOURCE_DIR}/data
   HVS_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+  HVS_VISP_IMAGES_DIR=${HALLEYVS_VISP_IMAGES_DIR}
   HVS_LAW_REFERENCE=$<TARGET_FILE:law_reference>
   HVS_SERVO=$<$<TARGET_EXISTS:hvs-servo>:$<TARGET_FILE:hvs-servo>>
   HVS_SWEEP=$<$<TARGET_EXISTS:hvs-sweep>:$<TARGET_FILE:hvs-sweep>>)
 
 # -p no:cacheprovider: pytest writes nothing into the source tree.
-foreach(topic features laws errors servo reach_task pose simulation examples)
+foreach(topic features laws errors servo reach_task pose simulation examples dot_tracker)
   add_test(NAME python.${topic}
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_${topic}.py
             --basetemp=${CMAKE_CURRENT_BINARY_DIR}/tmp_${topic})

@@ -458,6 +458,7 @@ unsigned int DotTracker::redetect(const vpImage<unsigned char> &I, const std::ve
   // dots' blobs first.
   std::vector<double> reach(n);
   std::vector<vpDot2> candidates;
+  candidates.reserve(kept_idx.size());
   for (std::size_t j : kept_idx)
     candidates.push_back(dots[j]);
   for (std::size_t i = 0; i < n; ++i) {
@@ -487,6 +488,37 @@ unsigned int DotTracker::redetect(const vpImage<unsigned char> &I, const std::ve
   std::vector<vpImagePoint> where(m);
   for (std::size_t k = 0; k < m; ++k)
     where[k] = candidates[k].getCog();
+  auto lost = [&](std::size_t i, std::size_t in_window) {
+    return Exception(vpException::fatalError,
+                     dotName(i) + " could not be found again within " + formatNumber(reach[i]) +
+                         " px of its prediction (u " + formatNumber(predicted[i].get_u()) + ", v " +
+                         formatNumber(predicted[i].get_v()) + " px; " + std::to_string(in_window) +
+                         " candidates in the window, none where the motion of the other dots puts it)");
+  };
+  if (!params_.rigid) { // each refused dot on its own: the candidate nearest its prediction and nearer it than others'
+    unsigned int recovered = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (kept[i])
+        continue;
+      long best = -1;
+      std::size_t in_window = 0;
+      for (std::size_t k = 0; k < m; ++k) {
+        if (!inSquare(where[k], predicted[i], reach[i]))
+          continue;
+        ++in_window;
+        if (nearest(predicted, where[k]) == i &&
+            (best < 0 ||
+             distance(where[k], predicted[i]) < distance(where[static_cast<std::size_t>(best)], predicted[i])))
+          best = static_cast<long>(k);
+      }
+      if (best < 0)
+        throw lost(i, in_window);
+      dots[i] = candidates[static_cast<std::size_t>(best)];
+      cogs[i] = dots[i].getCog();
+      ++recovered;
+    }
+    return recovered;
+  }
   // Every dot's blob under the motion M: the nearest free candidate of its window within rigidity_tolerance_px of
   // where M carries it; the cost, the squared distances of the blobs to the predictions.
   std::vector<std::size_t> all(n);
@@ -583,11 +615,7 @@ unsigned int DotTracker::redetect(const vpImage<unsigned char> &I, const std::ve
   unsigned int recovered = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (best.blob.empty() || best.blob[i] < 0)
-      throw Exception(vpException::fatalError,
-                      dotName(i) + " could not be found again within " + formatNumber(reach[i]) +
-                          " px of its prediction (u " + formatNumber(predicted[i].get_u()) + ", v " +
-                          formatNumber(predicted[i].get_v()) + " px; " + std::to_string(options[i].size()) +
-                          " candidates in the window, none where the motion of the other dots puts it)");
+      throw lost(i, options[i].size());
     const std::size_t k = static_cast<std::size_t>(best.blob[i]);
     if (kept[i] && distance(where[k], cogs[i]) < 0.5)
       continue; // vpDot2's own

@@ -14,6 +14,8 @@ from ._halleyvs import (  # noqa: F401
     __version__,
     CameraSpec,
     CircleSpec,
+    DotTracker,
+    DotTrackerParams,
     ImageSpec,
     InformationBound,
     Law,

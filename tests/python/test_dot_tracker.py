@@ -1,0 +1,80 @@
+"""halleyvs.DotTracker (dot_tracker.h) on numpy frames: three white discs on black moving across the image against their
+drawn centres, the cube sequence of visp-images-data against the C++ test's hand-checked centroids (skipped when it is
+absent), and the bad inputs with the messages that name them."""
+import os
+
+import numpy as np
+import pytest
+
+import halleyvs
+
+
+def discs(centres, radius=6.0, shape=(120, 160)):
+    """A uint8 frame of white discs (255) on black, each pixel white when its centre is within `radius` of a centre."""
+    v, u = np.mgrid[0 : shape[0], 0 : shape[1]]
+    img = np.zeros(shape, np.uint8)
+    for cu, cv in centres:
+        img[(u - cu) ** 2 + (v - cv) ** 2 <= radius**2] = 255
+    return img
+
+
+def test_three_moving_discs_are_tracked_at_their_centres():
+    """The discs move by 3 px a frame with a turn; a disc's pixel centroid is its centre (its pixel set is symmetric
+    about a centre on the pixel grid), so every tracked centroid is its disc's centre to 1e-9 px."""
+    start = np.array([[40.0, 40.0], [90.0, 40.0], [40.0, 80.0]])
+    tracker = halleyvs.DotTracker()
+    tracker.init_tracking(discs(start), start + 1.0)  # a seed inside each disc
+    assert np.allclose(tracker.cogs, start, atol=1e-9)
+    for k in range(1, 12):
+        now = start + [3.0 * k, 1.0 * (k % 3)]
+        got = tracker.track(discs(now))
+        assert got.shape == (3, 2) and got.dtype == np.float64
+        assert np.allclose(got, now, atol=1e-9), (k, got, now)
+    assert tracker.recoveries >= 0
+
+
+def read_pgm(path):
+    with open(path, "rb") as f:
+        data = f.read()
+    magic, size, maxval, pixels = data.split(b"\n", 3)
+    w, h = map(int, size.split())
+    assert magic == b"P5" and maxval == b"255"
+    return np.frombuffer(pixels[: w * h], np.uint8).reshape(h, w)
+
+
+def test_the_cube_sequence_at_frame_step_six():
+    """The four corner dots of ViSP's cube sequence every 6 frames (plain vpDot2 lands on a neighbour at frame 24): at
+    rest from frame 70 on, the hand-checked centroids of tests/test_dot_tracker.cpp within 0.5 px."""
+    folder = os.path.join(os.environ.get("HVS_VISP_IMAGES_DIR", ""), "cube")
+    if not os.path.exists(os.path.join(folder, "image.0000.pgm")):
+        pytest.skip(f"no cube sequence in {folder} (install visp-images-data)")
+    frame = lambda k: read_pgm(os.path.join(folder, f"image.{k:04d}.pgm"))  # noqa: E731
+    tracker = halleyvs.DotTracker()
+    tracker.init_tracking(frame(0), [[193, 87], [240, 83], [243, 128], [196, 132]])
+    for k in range(6, 80, 6):
+        got = tracker.track(frame(k))
+    checked = np.array([[134.6, 80.8], [195.8, 79.0], [212.2, 129.9], [148.1, 133.7]])
+    assert np.all(np.hypot(*(got - checked).T) < 0.5), got
+
+
+def test_bad_inputs_name_the_value():
+    img = discs([[40.0, 40.0]])
+    tracker = halleyvs.DotTracker()
+    with pytest.raises(ValueError, match="initTracking.. was not called"):
+        tracker.track(img)
+    with pytest.raises(ValueError, match=r"image: expected an \(H, W\) uint8 array, got float64 of shape \(120, 160\)"):
+        tracker.init_tracking(img.astype(float), [[40, 40]])
+    with pytest.raises(ValueError, match=r"image: expected an \(H, W\) uint8 array, got uint8 of shape \(120, 160, 3\)"):
+        tracker.init_tracking(np.zeros((120, 160, 3), np.uint8), [[40, 40]])
+    with pytest.raises(ValueError, match=r"seeds: expected shape \(N, 2\), got \(3,\)"):
+        tracker.init_tracking(img, [40, 40, 1])
+    with pytest.raises(ValueError, match="the seed of dot 1 is outside the 160 x 120 image"):
+        tracker.init_tracking(img, [[200, 40]])
+    tracker.init_tracking(img, [[40, 40]])
+    with pytest.raises(ValueError, match="dot 1 could not be found again"):
+        tracker.track(np.zeros((120, 160), np.uint8))
+    assert np.allclose(tracker.cogs, [[40.0, 40.0]])  # the last state kept
+    params = halleyvs.DotTrackerParams()
+    params.sigma_forget = 0.0
+    with pytest.raises(ValueError, match=r"sigma_forget must be in \(0, 1\], got 0"):
+        halleyvs.DotTracker(params)
