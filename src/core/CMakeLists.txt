@@ -31,6 +31,7 @@ add_library(halleyvs_core
   tasks/reach_task.cpp
   tasks/servo.cpp
   tasks/waypoint_plan.cpp
+  tracking/dot_tracker.cpp
 )
 add_library(halleyvs::core ALIAS halleyvs_core)
 
