@@ -32,7 +32,7 @@ halleyvs_add_test(test_image_sensor test_image_sensor.cpp)
 halleyvs_add_test(test_servo test_servo.cpp)
 halleyvs_add_test(test_teach_by_showing test_teach_by_showing.cpp)
 # hvs::ReachTask in a user's loop: linked with halleyvs::core alone, as a robot program is.
-foreach(core_test test_reach_task test_goal_prediction)
+foreach(core_test test_reach_task test_goal_prediction test_output_file)
   add_executable(${core_test} ${core_test}.cpp)
   target_link_libraries(${core_test} PRIVATE halleyvs::core GTest::gtest GTest::gtest_main halleyvs_warnings)
   gtest_discover_tests(${core_test} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
@@ -318,6 +318,26 @@ if(HALLEYVS_BUILD_APPS)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_apps_interrupt.sh $<TARGET_FILE:hvs-servo>
             $<TARGET_FILE:hvs-fig2> ${CMAKE_CURRENT_BINARY_DIR}/apps_interrupt $<$<TARGET_EXISTS:hvs-sweep>:$<TARGET_FILE:hvs-sweep>>)
   set_tests_properties(apps.interrupt PROPERTIES LABELS apps TIMEOUT 600)
+  # Outputs that are not plain files (issue 30): links, FIFOs, /dev/stdout, device nodes, /dev/full.
+  add_test(NAME apps.outputs
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_apps_outputs.sh $<TARGET_FILE:hvs-servo> $<TARGET_FILE:hvs-fig2>
+            ${CMAKE_CURRENT_BINARY_DIR}/apps_outputs $<$<TARGET_EXISTS:hvs-sweep>:$<TARGET_FILE:hvs-sweep>>)
+  set_tests_properties(apps.outputs PROPERTIES LABELS apps TIMEOUT 600)
+  # Endless inputs (issue 30): /dev/zero and /dev/urandom as a scenario or a sweep part fail at their first NUL byte;
+  # an endless text (a FIFO of spaces) at its bound. Exit 2, one line naming the file and the bound.
+  set(hvs_nul "the scenario file is not text: a NUL byte at byte [0-9]+ \\(at most 1048576 bytes of text are read\\)$")
+  hvs_bad_input(servo.scenario_zero hvs-servo "^hvs-servo: /dev/zero: ${hvs_nul}" "--scenario,/dev/zero")
+  hvs_bad_input(servo.scenario_urandom hvs-servo "^hvs-servo: /dev/urandom: ${hvs_nul}" "--scenario,/dev/urandom")
+  hvs_bad_input(fig2.scenario_zero hvs-fig2 "^hvs-fig2: /dev/zero: ${hvs_nul}" "--scenario,/dev/zero")
+  hvs_bad_input(servo.scenario_endless_text hvs-servo
+                "^hvs-servo: .*/endless.fifo: the scenario file is longer than its bound, 1048576 bytes$"
+                "--scenario,@WORK@/endless.fifo" -DENDLESS_FIFO=@WORK@/endless.fifo)
+  if(TARGET hvs-sweep)
+    hvs_bad_input(sweep.scenario_urandom hvs-sweep "^hvs-sweep: /dev/urandom: ${hvs_nul}" "--scenario,/dev/urandom")
+    hvs_bad_input(sweep.merge_zero hvs-sweep
+                  "^hvs-sweep: merge: /dev/zero: the file is not text: a NUL byte at byte 1 \\(at most 536870912 bytes"
+                  "merge,/dev/zero,--output,@OUT@")
+  endif()
   # A run made to diverge: status and reason on stdout, no NaN or inf in the CSV.
   add_test(NAME apps.diverge
     COMMAND ${CMAKE_COMMAND} -DSERVO=$<TARGET_FILE:hvs-servo> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/apps_diverge

@@ -4,6 +4,8 @@
 # [-DSTATUS=<expected exit status, default 2; 1 for an output error>]
 # [-DMAX_LENGTH=<the most characters the line may have>]
 # [-DUNREADABLE=<file (@WORK@ allowed) made unreadable by chmod 000 first; prints SKIPPED when run as root>]
+# [-DENDLESS_FIFO=<FIFO (@WORK@ allowed) made first, with a writer of endless spaces, which ends when the app stops
+#  reading>]
 cmake_minimum_required(VERSION 3.16)
 if(NOT DEFINED STATUS)
   set(STATUS 2)
@@ -24,10 +26,21 @@ if(DEFINED UNREADABLE)
   file(WRITE ${UNREADABLE} "{}")
   execute_process(COMMAND chmod 000 ${UNREADABLE})
 endif()
+if(DEFINED ENDLESS_FIFO) # a FIFO that a background writer fills with spaces for as long as it is read
+  string(REPLACE "@WORK@" "${WORK}" ENDLESS_FIFO "${ENDLESS_FIFO}")
+  execute_process(COMMAND mkfifo ${ENDLESS_FIFO})
+  # The writer's own redirection to the FIFO waits for the app: its other descriptors are /dev/null first, so that
+  # execute_process() does not wait for it.
+  execute_process(COMMAND sh -c "(tr '\\000' ' ' </dev/zero >'${ENDLESS_FIFO}') </dev/null >/dev/null 2>&1 &")
+endif()
 string(REPLACE "," ";" args "${ARGS}")
 string(REPLACE "@OUT@" "${out}" args "${args}")
 string(REPLACE "@WORK@" "${WORK}" args "${args}")
 execute_process(COMMAND ${EXE} ${args} RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
+if(DEFINED ENDLESS_FIFO) # the writer ends at its next write once the FIFO has no reader (it gets SIGPIPE)
+  execute_process(COMMAND timeout 5 sh -c ": <'${ENDLESS_FIFO}'")
+  file(REMOVE ${ENDLESS_FIFO})
+endif()
 if(NOT rc EQUAL STATUS)
   message(FATAL_ERROR "expected exit status ${STATUS}, got ${rc}\nstdout: ${stdout}\nstderr: ${stderr}")
 endif()

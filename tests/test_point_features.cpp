@@ -135,6 +135,32 @@ TEST(PointErrors, StackingNamesThePoint)
             std::string::npos);
 }
 
+// Finite inputs whose features overflow (issue 30): a result that is not finite breaks the contract, as an input that
+// is not finite does; just inside, the closed form (paper eq. 15-16) is kept.
+TEST(PointErrors, AResultThatIsNotFiniteIsABrokenContract)
+{
+  EXPECT_EQ(messageOf([] { hvs::pointInteractionMatrix(1e308, 0.1, 1.0); }),
+            "hvs::pointInteractionMatrix: the result is not finite (x, y or 1/Z too large for double precision): "
+            "x = 1e+308, y = 0.10000000000000001, Z = 1");
+  EXPECT_NE(messageOf([] { hvs::pointHessianX(1e150, 0.1, 1.0); }).find("hvs::pointHessianX: the result is not finite"),
+            std::string::npos); // 2 x (1 + x^2)
+  EXPECT_NE(messageOf([] { hvs::pointHessianY(0.1, 1e150, 1.0); }).find("hvs::pointHessianY: the result is not finite"),
+            std::string::npos); // 2 y (1 + y^2)
+  EXPECT_NE(
+      messageOf([] { hvs::pointHessianX(0.1, 0.1, 1e-200); }).find("hvs::pointHessianX: the result is not finite"),
+      std::string::npos); // 1/Z^2
+  const std::string m = messageOf([] {
+    hvs::stackPointFeatures(std::vector<hvs::ImagePoint>{{0, 0, 1}, {0.1, 0.1, 1e-200}});
+  });
+  EXPECT_EQ(m.rfind("hvs::stackPointFeatures: point 1: the result is not finite", 0), 0U) << m;
+  const double x = 1e150, y = 0.5, Z = 2.0;
+  const vpMatrix L = hvs::pointInteractionMatrix(x, y, Z);
+  EXPECT_EQ(L[0][4], -(1.0 + x * x));
+  EXPECT_EQ(L[0][3], x * y);
+  EXPECT_EQ(L[1][5], -x);
+  EXPECT_EQ(hvs::pointHessianX(0.1, 0.2, 1e-100)[0][2], -(1e100 * 1e100));
+}
+
 // --- The singular configuration of the paper (Michel & Rives) -------------------------------------
 
 const std::vector<vpPoint> &paperTarget()

@@ -19,6 +19,7 @@
 
 #include <halleyvs/exception.h>
 #include <halleyvs/point_features.h>
+#include <halleyvs/pose_estimator.h>
 #include <halleyvs/reach_task.h>
 #include "exception_message.h"
 
@@ -322,6 +323,26 @@ TEST(ReachTask, PixelAndNormalizedInputsAgree)
   EXPECT_FALSE(a.hasPoseEstimate());
 }
 
+// A target of a million points (issue 30): refused at once, naming the bound, before the N^2 / 2 pairs are checked;
+// the bound itself is a target. The pose filter has the same bound.
+TEST(ReachTask, ATargetOfMorePointsThanItsBoundIsRefused)
+{
+  using hvs_test::exceptionMessage;
+  std::vector<vpPoint> pts;
+  for (int i = 0; i < 1000; ++i) // on a helix: no two coincide, the first three are not collinear
+    pts.emplace_back(0.1 * std::cos(0.1 * i), 0.1 * std::sin(0.1 * i), 0.001 * i);
+  hvs::ReachTask t;
+  t.setTarget(pts);
+  EXPECT_NO_THROW(hvs::ThreePointPoseEstimator(pts, {}));
+  pts.resize(1000000, vpPoint(0.5, 0.5, 0.5));
+  EXPECT_EQ(exceptionMessage([&] { t.setTarget(pts); }),
+            "hvs::ReachTask::setTarget: at most 1000 points (the work of one frame), got 1000000");
+  EXPECT_EQ(
+      exceptionMessage([&] { hvs::ThreePointPoseEstimator(pts, {}); }),
+      "hvs::ThreePointPoseEstimator::ThreePointPoseEstimator: at most 1000 target points (the work of one frame), "
+      "got 1000000");
+}
+
 // Every broken contract throws hvs::Exception whose message names the value.
 TEST(ReachTask, BadInputNamesTheValue)
 {
@@ -499,7 +520,7 @@ TEST(ReachTask, ATaughtGoalFileNamesWhatIsWrong)
   using hvs_test::exceptionMessage;
   const std::string missing = dir + "no-such-goal.json";
   EXPECT_EQ(exceptionMessage([&] { hvs::loadTaughtGoal(missing); }),
-            "hvs::loadTaughtGoal: " + missing + ": cannot be read");
+            "hvs::loadTaughtGoal: " + missing + ": cannot read the taught goal");
   const std::string no_cov =
       write("no-cov.json", "{\"cdMo\": {\"type_id\": \"opencv-matrix\", \"rows\": 4, \"cols\": 4, \"dt\": \"d\", "
                            "\"data\": [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0.5, 0, 0, 0, 1]}}");
@@ -515,5 +536,6 @@ TEST(ReachTask, ATaughtGoalFileNamesWhatIsWrong)
   hvs::TaughtGoal g;
   g.cdMo = vpHomogeneousMatrix(0, 0, 0.5, 0, 0, 0);
   EXPECT_EQ(exceptionMessage([&] { hvs::saveTaughtGoal(dir + "no-such-folder/goal.json", g); }),
-            "hvs::saveTaughtGoal: " + dir + "no-such-folder/goal.json: cannot be written");
+            "hvs::saveTaughtGoal: " + dir +
+                "no-such-folder/goal.json: cannot create a temporary file in its folder (No such file or directory)");
 }

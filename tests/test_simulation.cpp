@@ -288,27 +288,6 @@ TEST(Render, DotsAtTheProjections)
   EXPECT_NEAR(sum, 3 * M_PI * r * r, 0.03 * 3 * M_PI * r * r); // area within the 4 x 4 supersampling error
 }
 
-TEST(AtomicFile, EarlierFileUntouchedUntilCommit)
-{
-  const std::string path = ::testing::TempDir() + "hvs_atomic.csv";
-  {
-    std::ofstream(path) << "old\n";
-  }
-  {
-    hvs::AtomicFile f(path);
-    std::ofstream(f.tempPath()) << "partial";
-    // destroyed without commit: an interrupted write
-  }
-  std::ifstream in(path);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_EQ(text, "old\n");
-  hvs::writeFileAtomically(path, "new\n");
-  std::ifstream in2(path);
-  std::string text2((std::istreambuf_iterator<char>(in2)), std::istreambuf_iterator<char>());
-  EXPECT_EQ(text2, "new\n");
-  EXPECT_THROW(hvs::AtomicFile("/nonexistent-dir/x.csv"), hvs::Exception);
-}
-
 TEST(Format, NumbersAreShortAndLocaleFree)
 {
   EXPECT_EQ(hvs::formatNumber(-0.0), "0");

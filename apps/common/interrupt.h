@@ -1,5 +1,5 @@
 // Ctrl-C for the apps (hvs-servo, hvs-fig2, hvs-sweep): SIGINT and SIGTERM set a flag, which the runs check once per
-// iteration: they throw Interrupted, the stack unwinds, every hvs::AtomicFile removes its temporary file, and the
+// iteration: they throw Interrupted, the stack unwinds, every hvs::OutputFile removes its temporary file, and the
 // final names are never touched. Where no check comes in time (a long step between iterations: the rest frames
 // before the pose filter starts, s* taught from many frames, reading the parts of a large merge), a watchdog thread
 // ends the process kGrace after the signal: it removes every unfinished temporary file
@@ -80,7 +80,8 @@ inline void watchdog(const std::string &app)
   ::_exit(128 + g_signal);
 }
 
-/// Installs the handler for SIGINT and SIGTERM and starts the watchdog. `app` names the app in the watchdog's line.
+/// Installs the handler for SIGINT and SIGTERM, ignores SIGPIPE and starts the watchdog. `app` names the app in the
+/// watchdog's line.
 inline void installInterruptHandler(const std::string &app)
 {
   if (::pipe2(g_wake, O_CLOEXEC) != 0)
@@ -91,6 +92,12 @@ inline void installInterruptHandler(const std::string &app)
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  // An output FIFO or pipe whose reader has gone: the write fails with EPIPE and the app says so (exit 1), instead
+  // of the process ending silently on SIGPIPE.
+  struct sigaction ignore = {};
+  ignore.sa_handler = SIG_IGN;
+  sigemptyset(&ignore.sa_mask);
+  sigaction(SIGPIPE, &ignore, nullptr);
 }
 
 /// Throws Interrupted if a signal was received.

@@ -13,7 +13,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <functional>
 #include <iostream>
 #include <map>
@@ -24,7 +23,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <visp3/io/vpImageIo.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include <halleyvs/simulation/controllers.h>
 #include <halleyvs/exception.h>
@@ -94,6 +94,16 @@ int runPlot(const std::string &python, const std::string &script, const std::str
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+// The PNG file of a gray image (OpenCV's encoder), for hvs::writeFileAtomically().
+std::string pngBytes(const vpImage<unsigned char> &I)
+{
+  const cv::Mat m(static_cast<int>(I.getHeight()), static_cast<int>(I.getWidth()), CV_8UC1, I.bitmap);
+  std::vector<unsigned char> buf;
+  if (!cv::imencode(".png", m, buf))
+    throw hvs::Exception(vpException::ioError, "cannot encode a PNG image");
+  return std::string(buf.begin(), buf.end());
+}
+
 std::string quote(const std::string &s)
 {
   std::string q = "\"";
@@ -155,28 +165,22 @@ int main(int argc, char **argv)
     }
     for (const auto &[name, pose] :
          {std::pair{std::string("initial"), sc.initial_pose}, std::pair{std::string("desired"), sc.desired_pose}}) {
-      hvs::AtomicFile png(dir + name + ".png");
       // Image measurement: the sensor's own first frame at that pose, the tracked centroids marked.
-      vpImageIo::write(sc.measurement == hvs::MeasurementMode::Image ? hvs::trackedFrame(sc, pose.matrix())
-                                                                     : hvs::renderDots(sc, pose.matrix()),
-                       png.tempPath());
-      png.commit();
+      hvs::writeFileAtomically(dir + name + ".png", pngBytes(sc.measurement == hvs::MeasurementMode::Image
+                                                                 ? hvs::trackedFrame(sc, pose.matrix())
+                                                                 : hvs::renderDots(sc, pose.matrix())));
     }
 
     // Figure runs: the full length (no early stop), one CSV per law.
     std::vector<hvs::RunSummary> sums(laws.size());
     parallelFor(laws.size(), static_cast<unsigned int>(threads), "figure", quiet, [&](std::size_t i) {
       const auto controller = hvs::makeController(laws[i], sc);
-      hvs::AtomicFile file(dir + laws[i] + ".csv");
-      std::ofstream csv(file.tempPath(), std::ios::binary | std::ios::trunc);
-      csv << hvs::csvHeader(sc, controller->predicts()) << '\n';
+      hvs::OutputFile file(dir + laws[i] + ".csv");
+      file.write(hvs::csvHeader(sc, controller->predicts()) + '\n');
       sums[i] = hvs::runServo(sc, *controller, {}, [&](const hvs::IterationRow &row) {
         hvs_apps::throwIfInterrupted();
-        csv << hvs::csvRow(row) << '\n';
+        file.write(hvs::csvRow(row) + '\n');
       });
-      csv.close();
-      if (!csv)
-        throw hvs::Exception(vpException::ioError, dir + laws[i] + ".csv: write failed");
       file.commit();
     });
     std::ostringstream summary;

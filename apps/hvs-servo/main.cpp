@@ -3,12 +3,9 @@
 // Exit status: 0 done (whatever the servo's outcome, printed as "status ..."), 1 output error, 2 bad option or
 // scenario value, 130 / 143 interrupted by SIGINT / SIGTERM (the output file is then left as it was).
 #include <chrono>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
-
-#include <sys/stat.h>
 
 #include <halleyvs/exception.h>
 #include <halleyvs/simulation/controllers.h>
@@ -29,16 +26,10 @@ int main(int argc, char **argv)
 
   hvs_apps::installInterruptHandler("hvs-servo");
   try {
-    std::unique_ptr<hvs::AtomicFile> file;
-    std::ofstream csv;
+    std::unique_ptr<hvs::OutputFile> file; // a file written beside and renamed; a device or a FIFO written directly
     if (!output.empty()) {
-      struct stat st {
-      }; // a folder under the final name would only fail at the rename, after the whole run
-      if (::stat(output.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
-        throw hvs::Exception(vpException::ioError, output + ": is a folder, not a file");
-      file = std::make_unique<hvs::AtomicFile>(output);
-      csv.open(file->tempPath(), std::ios::binary | std::ios::trunc);
-      csv << hvs::csvHeader(sc, law->predicts()) << '\n';
+      file = std::make_unique<hvs::OutputFile>(output);
+      file->write(hvs::csvHeader(sc, law->predicts()) + '\n');
     }
     const auto t0 = std::chrono::steady_clock::now();
     auto last = t0;
@@ -46,8 +37,8 @@ int main(int argc, char **argv)
     opt.stop_early = run.stop_early;
     const hvs::RunSummary m = hvs::runServo(sc, *law, opt, [&](const hvs::IterationRow &row) {
       hvs_apps::throwIfInterrupted();
-      if (csv.is_open())
-        csv << hvs::csvRow(row) << '\n';
+      if (file)
+        file->write(hvs::csvRow(row) + '\n');
       if (row.iter % 50 == 0) {
         const auto now = std::chrono::steady_clock::now();
         if (now - last > std::chrono::seconds(1)) {
@@ -57,12 +48,8 @@ int main(int argc, char **argv)
       }
     });
     hvs_apps::throwIfInterrupted();
-    if (file) {
-      csv.close();
-      if (!csv)
-        throw hvs::Exception(vpException::ioError, output + ": write failed");
+    if (file)
       file->commit();
-    }
     std::cout << "law " << law_name << ", depth " << hvs::toString(sc.depth) << ", noise " << sc.noise.sigma_px
               << " px (seed " << sc.noise.seed << "), lambda " << sc.servo.lambda << ", lambda1 " << sc.servo.lambda1
               << ", threshold " << sc.servo.svd_threshold << "\n";

@@ -1,7 +1,8 @@
 // hvs-sweep: the convergence domain of the laws, by Monte Carlo (see include/halleyvs/simulation/sweep.h).
 //   hvs-sweep --radii-mm 1,2,5 --angles-deg 0.5,1 --poses 4 --output sweep.csv
 //   hvs-sweep --shard 2/3 ... --output part2.csv;  hvs-sweep merge part1.csv part2.csv part3.csv --output sweep.csv
-// Writes FILE.csv (one row per run), and for a whole sweep FILE-summary.csv, FILE-rate.png, FILE-errors.png.
+// Writes FILE.csv (one row per run), and for a whole sweep FILE-summary.csv, FILE-rate.png, FILE-errors.png (not when
+// FILE is a device or a FIFO: it is then written directly, hvs::OutputFile).
 // Progress on stderr (a line redrawn on a terminal, a plain line every 5 s otherwise; --quiet: none).
 // Exit status: 0 done, 1 output or plotting error, 2 bad option, scenario value or merge input (before any work),
 // 130 / 143 interrupted by SIGINT / SIGTERM (e.g. a scheduler's time limit): the output file is not written, an
@@ -12,7 +13,6 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <thread>
@@ -21,7 +21,7 @@
 #include <unistd.h>
 
 #include <halleyvs/exception.h>
-#include <halleyvs/excerpt.h>
+#include <halleyvs/input_file.h>
 #include <halleyvs/simulation/sweep.h>
 
 #include "../common/interrupt.h"
@@ -31,24 +31,22 @@
 
 namespace {
 
-std::string readFile(const std::string &path)
-{
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw hvs::Exception(vpException::ioError, hvs::excerpt(path, hvs::kMaxQuotedPath) + ": cannot read the file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 std::string stemOf(const std::string &csv)
 {
   return csv.size() > 4 && csv.compare(csv.size() - 4, 4, ".csv") == 0 ? csv.substr(0, csv.size() - 4) : csv;
 }
 
 // Writes STEM-summary.csv from the CSV text as written (so a merged sweep gives the same summary), then the plots.
-void writeSummaryAndPlots(const std::string &csv_path, const std::string &csv_text, const hvs_apps::PlotOptions &po)
+// An output that is a device or a FIFO (/dev/null, a pipe) has no folder of its own to put them in, and the plot
+// script could not read it back: they are not written, and the app says so.
+void writeSummaryAndPlots(const std::string &csv_path, const std::string &csv_text, const hvs_apps::PlotOptions &po,
+                          bool stream)
 {
+  if (stream) {
+    std::cout << "wrote " << csv_path << " (not a file: no summary, no plots; give --output FILE.csv for them)"
+              << std::endl;
+    return;
+  }
   const std::string stem = stemOf(csv_path);
   const hvs::SweepFile f = hvs::parseSweepCsv(csv_text, csv_path);
   hvs::writeFileAtomically(stem + "-summary.csv", f.metadata + "\n" + hvs::sweepSummaryCsv(f.rows));
@@ -93,7 +91,7 @@ int main(int argc, char **argv)
       std::vector<std::pair<std::string, std::string>> files;
       files.reserve(run.inputs.size());
       for (const auto &p : run.inputs)
-        files.emplace_back(p, readFile(p));
+        files.emplace_back(p, hvs::readFileBounded(p, "the file", hvs::kMaxSweepFileBytes));
       text = hvs::mergeSweepCsvs(files, run.shards);
     } catch (const vpException &e) {
       std::cerr << "hvs-sweep: merge: " << e.getStringMessage() << std::endl;
@@ -101,8 +99,10 @@ int main(int argc, char **argv)
     }
     try {
       hvs_apps::throwIfInterrupted();
-      hvs::writeFileAtomically(run.merge_output, text);
-      writeSummaryAndPlots(run.merge_output, text, run.merge_po);
+      hvs::OutputFile file(run.merge_output);
+      file.write(text);
+      file.commit();
+      writeSummaryAndPlots(run.merge_output, text, run.merge_po, file.isStream());
     } catch (const hvs_apps::Interrupted &e) {
       std::cerr << "hvs-sweep: " << e.getStringMessage() << std::endl;
       return 128 + e.signal();
@@ -134,7 +134,7 @@ int main(int argc, char **argv)
       std::cout << "metadata: " << hvs::sweepMetadata(sc, cfg) << std::endl;
       return 0;
     }
-    hvs::AtomicFile file(output); // fails now, before the work, if the folder is not writable
+    hvs::OutputFile file(output); // fails now, before the work, if the folder is not writable
     hvs_apps::Progress progress("hvs-sweep", run.quiet);
     const auto t0 = std::chrono::steady_clock::now();
     const std::clock_t c0 = std::clock();
@@ -147,13 +147,7 @@ int main(int argc, char **argv)
     for (const auto &r : rows)
       iterations += r.iterations;
     const std::string text = hvs::sweepCsv(hvs::sweepMetadata(sc, cfg), shard, rows);
-    {
-      std::ofstream out(file.tempPath(), std::ios::binary | std::ios::trunc);
-      out << text;
-      out.close();
-      if (!out)
-        throw hvs::Exception(vpException::ioError, output + ": write failed");
-    }
+    file.write(text);
     file.commit();
     char timing[256];
     const auto runs = static_cast<double>(rows.size());
@@ -168,7 +162,7 @@ int main(int argc, char **argv)
       std::cout << "wrote " << output << " (shard " << shard.index << "/" << shard.count
                 << "; join the parts with hvs-sweep merge)" << std::endl;
     else
-      writeSummaryAndPlots(output, text, run.po);
+      writeSummaryAndPlots(output, text, run.po, file.isStream());
   } catch (const hvs_apps::Interrupted &e) {
     std::cerr << "hvs-sweep: " << e.getStringMessage() << std::endl;
     return 128 + e.signal();

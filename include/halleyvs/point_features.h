@@ -26,7 +26,8 @@ namespace hvs {
  *     L_x = [ -1/Z    0   x/Z   xy      -(1+x^2)  y ]
  *     L_y = [   0   -1/Z  y/Z   1+y^2   -xy      -x ]
  *
- * Precondition: x, y finite, Z finite and > 0. Throws hvs::Exception naming the bad value otherwise.
+ * Precondition: x, y finite, Z finite and > 0, and the result finite (x = 1e308 overflows 1 + x^2). Throws
+ * hvs::Exception naming the bad value otherwise.
  */
 vpMatrix pointInteractionMatrix(double x, double y, double Z);
 
@@ -39,14 +40,16 @@ vpMatrix pointInteractionMatrix(double x, double y, double Z);
  * exact motion under the exponential map (tests/test_hessians.cpp). Entry (3,5) differs from the
  * paper's printed matrix: it is -(1 + 4x^2)/(2Z), as the paper's own expansion of d2x/dt2 gives.
  *
- * Precondition: x, y finite, Z finite and > 0. Throws hvs::Exception naming the bad value otherwise.
+ * Precondition: x, y finite, Z finite and > 0, and the result finite (x = 1e308 overflows 1 + x^2). Throws
+ * hvs::Exception naming the bad value otherwise.
  */
 vpMatrix pointHessianX(double x, double y, double Z);
 
 /**
  * @brief 6 x 6 symmetric Hessian H_y of the image coordinate y: d2y/dt2 = L_y dv/dt + v^T H_y v.
  *
- * Precondition: x, y finite, Z finite and > 0. Throws hvs::Exception naming the bad value otherwise.
+ * Precondition: x, y finite, Z finite and > 0, and the result finite (x = 1e308 overflows 1 + x^2). Throws
+ * hvs::Exception naming the bad value otherwise.
  */
 vpMatrix pointHessianY(double x, double y, double Z);
 

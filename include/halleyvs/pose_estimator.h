@@ -52,6 +52,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <vector>
 
 #include <visp3/core/vpColVector.h>
@@ -112,6 +113,10 @@ struct PoseInitInfo {
 std::vector<vpHomogeneousMatrix> p3pSolutions(const std::vector<vpPoint> &target,
                                               const std::vector<std::array<double, 2>> &xy);
 
+/// The most target points a ThreePointPoseEstimator takes: 1000, the most a scenario may hold. Each frame stacks 2N
+/// measurements, and the check that the points are not all collinear looks at their N^2 / 2 pairs.
+constexpr std::size_t kMaxPoseTargetPoints = 1000;
+
 /**
  * @brief Iterated error-state extended Kalman filter of the pose of a rigid target of N >= 3 points
  *        seen by an eye-in-hand camera; one object per servo run. See the file comment for the model.
@@ -122,8 +127,8 @@ public:
   /**
    * @param target the target points, object-frame coordinates oX, oY, oZ (m), in measurement order.
    * @param p the filter's noises, iterations and initialisation.
-   * Precondition: at least 3 finite points, not all collinear; parameters finite, sigma_image > 0,
-   * process noises >= 0, iterations >= 1. Throws hvs::Exception naming the bad value otherwise.
+   * Precondition: at least 3 and at most kMaxPoseTargetPoints finite points, not all collinear; parameters finite,
+   * sigma_image > 0, process noises >= 0, iterations >= 1. Throws hvs::Exception naming the bad value otherwise.
    */
   ThreePointPoseEstimator(std::vector<vpPoint> target, const PoseEstimatorParams &p = {});
 

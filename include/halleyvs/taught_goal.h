@@ -77,13 +77,18 @@ TaughtGoal goalFromImage(const std::vector<vpPoint> &target,
 TaughtGoal fuseTaughtImage(const vpHomogeneousMatrix &cdMo_A, const vpMatrix &P_A, const std::vector<vpPoint> &target,
                            const std::vector<std::array<double, 2>> &mean, double sigma, unsigned int frames);
 
-/// Writes `goal` to `path` (JSON, the file comment's keys), replacing the file only once it is complete.
-/// Throws hvs::Exception naming the path when it cannot be written.
+/// Writes `goal` to `path` (JSON, the file comment's keys) through hvs::OutputFile: a file is replaced only once it
+/// is complete, a link's target is, a device or a FIFO is written directly. Throws hvs::Exception naming the path
+/// and the reason when it cannot be written.
 void saveTaughtGoal(const std::string &path, const TaughtGoal &goal);
 
+/// The largest taught goal file loadTaughtGoal() reads (bytes): 64 KiB, some 50 times what saveTaughtGoal() writes.
+constexpr std::size_t kMaxTaughtGoalBytes = 1 << 16;
+
 /// Reads a goal saveTaughtGoal() wrote. Throws hvs::Exception naming the path and the key when the file cannot be
-/// read, a key is missing or has the wrong size, or a value is not finite (cdMo must be a rigid transformation, the
-/// covariance symmetric with a non-negative diagonal).
+/// read or is longer than kMaxTaughtGoalBytes (checked while reading, readFileBounded()), a key is missing or has the
+/// wrong size, or a value is not finite (cdMo must be a rigid transformation, the covariance symmetric with a
+/// non-negative diagonal).
 TaughtGoal loadTaughtGoal(const std::string &path);
 
 } // namespace hvs

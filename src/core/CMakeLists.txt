@@ -2,6 +2,8 @@
 # anything of the simulation. Keep one source per line; each part adds its own lines.
 add_library(halleyvs_core
   format_number.cpp
+  io/output_file.cpp
+  io/input_file.cpp
   features/point_features.cpp
   features/feature_stack.cpp
   features/numerical_features.cpp

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <halleyvs/excerpt.h>
+
 namespace hvs_py {
 
 std::string shapeText(const Array &a)
@@ -31,6 +33,24 @@ bool fits(py::ssize_t got, long want)
   return want < 0 ? got >= 1 : got == want;
 }
 } // namespace
+
+std::uint64_t unsignedArg(const py::int_ &value, const std::string &name, unsigned int bits)
+{
+  const auto fail = [&]() {
+    throw py::value_error(name + ": must be an integer in [0, 2^" + std::to_string(bits) + "), got " +
+                          hvs::excerpt(std::string(py::repr(value))));
+  };
+  if (PyObject_RichCompareBool(value.ptr(), py::int_(0).ptr(), Py_LT) == 1)
+    fail();
+  const unsigned long long v = PyLong_AsUnsignedLongLong(value.ptr());
+  if (PyErr_Occurred() != nullptr) { // larger than 2^64 - 1
+    PyErr_Clear();
+    fail();
+  }
+  if (bits < 64 && v >> bits != 0)
+    fail();
+  return v;
+}
 
 vpMatrix toMatrix(const Array &a, const std::string &name, long rows, long cols)
 {

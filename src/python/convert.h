@@ -6,7 +6,9 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <pybind11/numpy.h>
@@ -41,6 +43,27 @@ std::vector<std::array<double, 2>> toXY(const Array &a, const std::string &name,
 std::vector<std::array<double, 3>> toRows3(const Array &a, const std::string &name, long n = -1);
 /// A (k, 6, 6) array as k 6 x 6 matrices; k < 0 accepts any k >= 1.
 std::vector<vpMatrix> toMatrixStack(const Array &a, const std::string &name, long k = -1);
+
+/// A Python int as an unsigned whole number of `bits` bits (32 or 64). pybind11's own conversion of a negative int
+/// raises TypeError quoting the whole signature; this raises ValueError "<name>: must be an integer in [0, 2^bits),
+/// got <value>", as the rest of the package does.
+std::uint64_t unsignedArg(const py::int_ &value, const std::string &name, unsigned int bits);
+
+/// The getter of an unsigned field of C, for def_property().
+template <class C, class T> auto fieldGetter(T C::*field)
+{
+  return [field](const C &c) { return c.*field; };
+}
+
+/// The setter of an unsigned field of C through unsignedArg() (`name` as the messages show it), for def_property():
+/// a negative or too large int raises ValueError naming the field and its range.
+template <class C, class T> auto unsignedSetter(T C::*field, const std::string &name)
+{
+  static_assert(std::is_unsigned<T>::value, "an unsigned field");
+  return [field, name](C &c, const py::int_ &value) {
+    c.*field = static_cast<T>(unsignedArg(value, name, 8 * sizeof(T)));
+  };
+}
 
 /// Copies into a new (rows, cols) array.
 py::array_t<double> fromMatrix(const vpMatrix &m);

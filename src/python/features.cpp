@@ -21,7 +21,8 @@ void bindFeatures(py::module_ &m)
 
 x = X/Z, y = Y/Z are normalized coordinates, Z the depth (m); the camera twist is
 v = (vx, vy, vz, wx, wy, wz) in the camera frame (ViSP's conventions): s' = L v.
-Precondition: x, y finite, Z finite and > 0; raises ValueError naming the bad value otherwise.)doc");
+Precondition: x, y finite, Z finite and > 0, and the result finite (x = 1e308 overflows 1 + x^2);
+raises ValueError naming the bad value otherwise.)doc");
 
   m.def(
       "point_hessian_x", [](double x, double y, double Z) { return fromMatrix(hvs::pointHessianX(x, y, Z)); },
@@ -33,14 +34,16 @@ Precondition: x, y finite, Z finite and > 0; raises ValueError naming the bad va
 The entries come from dP/dt = -v - w x P and are proven against second differences of the exact
 motion under the exponential map. Entry (3,5) differs from the paper's printed matrix: it is
 -(1 + 4x^2)/(2Z), as the paper's own expansion of d2x/dt2 gives.
-Precondition: x, y finite, Z finite and > 0; raises ValueError naming the bad value otherwise.)doc");
+Precondition: x, y finite, Z finite and > 0, and the result finite (x = 1e308 overflows 1 + x^2);
+raises ValueError naming the bad value otherwise.)doc");
 
   m.def(
       "point_hessian_y", [](double x, double y, double Z) { return fromMatrix(hvs::pointHessianY(x, y, Z)); },
       py::arg("x"), py::arg("y"), py::arg("Z"),
       R"doc(The (6, 6) symmetric Hessian H_y of the image coordinate y: d2y/dt2 = L_y dv/dt + v^T H_y v.
 
-Precondition: x, y finite, Z finite and > 0; raises ValueError naming the bad value otherwise.)doc");
+Precondition: x, y finite, Z finite and > 0, and the result finite (x = 1e308 overflows 1 + x^2);
+raises ValueError naming the bad value otherwise.)doc");
 
   m.def(
       "stack_point_features",

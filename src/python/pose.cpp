@@ -7,6 +7,7 @@
 
 #include <visp3/core/vpPoint.h>
 
+#include <halleyvs/exception.h>
 #include <halleyvs/information_bound.h>
 #include <halleyvs/pose_estimator.h>
 
@@ -67,19 +68,24 @@ void bindPose(py::module_ &m)
                      "std of the rotation execution error per step, each axis (rad)")
       .def_readwrite("process_noise_rel", &hvs::PoseEstimatorParams::process_noise_rel,
                      "execution error proportional to the commanded displacement (fraction)")
-      .def_readwrite("iterations", &hvs::PoseEstimatorParams::iterations,
-                     "Gauss-Newton iterations per update (1 = plain EKF), >= 1")
-      .def_readwrite("init_iterations", &hvs::PoseEstimatorParams::init_iterations,
-                     "Gauss-Newton iterations of the first-frame refinement, >= 1")
-      .def_readwrite("init_samples", &hvs::PoseEstimatorParams::init_samples,
-                     "Monte-Carlo re-solutions of the first frame for the initial covariance (0: information)")
+      .def_property("iterations", fieldGetter(&hvs::PoseEstimatorParams::iterations),
+                    unsignedSetter(&hvs::PoseEstimatorParams::iterations, "PoseEstimatorParams.iterations"),
+                    "Gauss-Newton iterations per update (1 = plain EKF), >= 1")
+      .def_property("init_iterations", fieldGetter(&hvs::PoseEstimatorParams::init_iterations),
+                    unsignedSetter(&hvs::PoseEstimatorParams::init_iterations, "PoseEstimatorParams.init_iterations"),
+                    "Gauss-Newton iterations of the first-frame refinement, >= 1")
+      .def_property("init_samples", fieldGetter(&hvs::PoseEstimatorParams::init_samples),
+                    unsignedSetter(&hvs::PoseEstimatorParams::init_samples, "PoseEstimatorParams.init_samples"),
+                    "Monte-Carlo re-solutions of the first frame for the initial covariance (0: information)")
       .def_readwrite("prior_sigma_t", &hvs::PoseEstimatorParams::prior_sigma_t,
                      "std of the prior pose given to initialize(), each axis (m)")
       .def_readwrite("prior_sigma_r", &hvs::PoseEstimatorParams::prior_sigma_r,
                      "std of the prior pose given to initialize(), each axis (rad)")
       .def_readwrite("consistency_gate", &hvs::PoseEstimatorParams::consistency_gate,
                      "a first-frame candidate is consistent when its RMS reprojection error <= gate * sigma_image")
-      .def_readwrite("seed", &hvs::PoseEstimatorParams::seed, "seed of the Monte-Carlo initial covariance");
+      .def_property("seed", fieldGetter(&hvs::PoseEstimatorParams::seed),
+                    unsignedSetter(&hvs::PoseEstimatorParams::seed, "PoseEstimatorParams.seed"),
+                    "seed of the Monte-Carlo initial covariance");
 
   py::class_<hvs::ThreePointPoseEstimator>(
       m, "ThreePointPoseEstimator",
@@ -91,11 +97,18 @@ predict with the applied twist: cMo- = exp(v dt)^-1 cMo; correct with the image 
 Gauss-Newton on the MAP cost). covariance() is that of the error twist e, cMo_true = exp(e)^-1 cMo_est.
 Poses are (4, 4) homogeneous matrices; points (x, y) normalized coordinates.)doc")
       .def(py::init([](const Array &target, const hvs::PoseEstimatorParams &p) {
+             // The library's refusal, before a million vpPoints are made (seconds).
+             if (target.ndim() == 2 && static_cast<std::size_t>(target.shape(0)) > hvs::kMaxPoseTargetPoints)
+               throw hvs::Exception(vpException::dimensionError,
+                                    "hvs::ThreePointPoseEstimator::ThreePointPoseEstimator: at most " +
+                                        std::to_string(hvs::kMaxPoseTargetPoints) +
+                                        " target points (the work of one frame), got " +
+                                        std::to_string(target.shape(0)));
              return hvs::ThreePointPoseEstimator(toPoints(target), p);
            }),
            py::arg("target"), py::arg("params") = hvs::PoseEstimatorParams{},
-           "target: (N, 3) object-frame points (m), in measurement order; at least 3 finite points, not all "
-           "collinear.\nRaises ValueError naming the bad value otherwise.")
+           "target: (N, 3) object-frame points (m), in measurement order; at least 3 and at most 1000 finite points, "
+           "not all collinear.\nRaises ValueError naming the bad value otherwise.")
       .def(
           "initialize",
           [](hvs::ThreePointPoseEstimator &self, const Array &xy, const Array &cMo_prior) {

@@ -1,4 +1,5 @@
 // halleyvs.ReachTask, ReachParams (reach_task.h): Reach in a user's own loop, measurements as arrays.
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,9 @@
 #include <visp3/core/vpPoint.h>
 #include <visp3/visual_features/vpFeaturePoint.h>
 
+#include <halleyvs/exception.h>
+#include <halleyvs/format_number.h>
+#include <halleyvs/pose_estimator.h>
 #include <halleyvs/reach_task.h>
 #include <halleyvs/taught_goal.h>
 
@@ -27,24 +31,33 @@ void bindReachTask(py::module_ &m)
                      "1: the optical centre over the circumcentre; 0 with depth 0: no waypoint")
       .def_readwrite("waypoint_depth", &hvs::ReachParams::waypoint_depth,
                      "distance of the waypoint's optical centre to the target plane (m); 0: the goal's")
-      .def_readwrite("rest_frames", &hvs::ReachParams::rest_frames,
-                     "frames at rest at the start (>= 1): the filter starts from their mean")
+      .def_property("rest_frames", fieldGetter(&hvs::ReachParams::rest_frames),
+                    unsignedSetter(&hvs::ReachParams::rest_frames, "ReachParams.rest_frames"),
+                    "frames at rest at the start (>= 1): the filter starts from their mean")
       .def_readwrite("arrive_mm", &hvs::ReachParams::arrive_mm,
                      "the waypoint is reached when the estimate is within this (mm, and deg / 10), > 0")
       .def_readwrite("tolerance_mm", &hvs::ReachParams::tolerance_mm, "the goal's translation tolerance (mm), > 0")
       .def_readwrite("tolerance_deg", &hvs::ReachParams::tolerance_deg, "the goal's rotation tolerance (deg), > 0")
       .def_readwrite("sigmas", &hvs::ReachParams::sigmas,
                      "the margin: sigmas times the predicted sigma within the tolerance, > 0")
-      .def_readwrite("dwell_min", &hvs::ReachParams::dwell_min, "frames at the waypoint at least, once reached")
-      .def_readwrite("dwell_max", &hvs::ReachParams::dwell_max, "frames at the waypoint at most, >= dwell_min")
-      .def_readwrite("goal_frames", &hvs::ReachParams::goal_frames,
-                     "frames at the goal the prediction counts on (>= 1), for the directions the goal's image sees")
-      .def_readwrite("hold", &hvs::ReachParams::hold, "frames in a row the final stage's rule must hold (>= 1)")
+      .def_property("dwell_min", fieldGetter(&hvs::ReachParams::dwell_min),
+                    unsignedSetter(&hvs::ReachParams::dwell_min, "ReachParams.dwell_min"),
+                    "frames at the waypoint at least, once reached")
+      .def_property("dwell_max", fieldGetter(&hvs::ReachParams::dwell_max),
+                    unsignedSetter(&hvs::ReachParams::dwell_max, "ReachParams.dwell_max"),
+                    "frames at the waypoint at most, >= dwell_min")
+      .def_property("goal_frames", fieldGetter(&hvs::ReachParams::goal_frames),
+                    unsignedSetter(&hvs::ReachParams::goal_frames, "ReachParams.goal_frames"),
+                    "frames at the goal the prediction counts on (>= 1), for the directions the goal's image sees")
+      .def_property("hold", fieldGetter(&hvs::ReachParams::hold),
+                    unsignedSetter(&hvs::ReachParams::hold, "ReachParams.hold"),
+                    "frames in a row the final stage's rule must hold (>= 1)")
       .def_readwrite("odometry_error", &hvs::ReachParams::odometry_error,
                      "the robot's odometry error the prediction assumes: 1 sigma of a constant relative error of\n"
                      "each component of the commanded motion, >= 0")
-      .def_readwrite("teach_frames", &hvs::ReachParams::teach_frames,
-                     "teaching: frames at rest at the goal for s* (>= rest_frames)")
+      .def_property("teach_frames", fieldGetter(&hvs::ReachParams::teach_frames),
+                    unsignedSetter(&hvs::ReachParams::teach_frames, "ReachParams.teach_frames"),
+                    "teaching: frames at rest at the goal for s* (>= rest_frames)")
       .def_readwrite("teach_margin", &hvs::ReachParams::teach_margin,
                      "teaching: sigmas times the learnt goal's sigma within this part of the tolerance, in (0, 1]")
       .def_readwrite("estimate_scale", &hvs::ReachParams::estimate_scale,
@@ -83,6 +96,11 @@ The setters raise once the run is under way, until reset(). Bad input raises Val
       .def(
           "set_target",
           [](hvs::ReachTask &self, const Array &points) {
+            // The library's refusal, before a million vpPoints are made (seconds): the filter's bound.
+            if (points.ndim() == 2 && static_cast<std::size_t>(points.shape(0)) > hvs::kMaxPoseTargetPoints)
+              throw hvs::Exception(vpException::dimensionError,
+                                   "hvs::ReachTask::setTarget: at most " + std::to_string(hvs::kMaxPoseTargetPoints) +
+                                       " points (the work of one frame), got " + std::to_string(points.shape(0)));
             std::vector<vpPoint> pts;
             for (const auto &r : toRows3(points, "points"))
               pts.emplace_back(r[0], r[1], r[2]);
@@ -90,10 +108,19 @@ The setters raise once the run is under way, until reset(). Bad input raises Val
           },
           py::arg("points"),
           "The target model: an (N, 3) array of its points in the object frame (m), in the order of the measurements.\n"
-          "Precondition: at least 3 finite points, no two coincident, the first three not collinear.")
+          "Precondition: at least 3 and at most 1000 finite points (the work of one frame), no two coincident, the "
+          "first\n"
+          "three not collinear.")
       .def(
           "set_camera_parameters",
           [](hvs::ReachTask &self, double px, double py, double u0, double v0) {
+            // ViSP's constructor throws its own vpException ("Camera parameter px = 0", a RuntimeError) when |px| or
+            // |py| < 1e-6: the same broken contract as a negative px, which ReachTask names (a ValueError).
+            if (!(std::fabs(px) >= 1e-6 && std::fabs(py) >= 1e-6))
+              throw hvs::Exception("hvs::ReachTask::setCameraParameters: px and py must be finite and > 0 (at least "
+                                   "1e-6, vpCameraParameters), u0 and v0 finite, got px " +
+                                   hvs::formatNumber(px) + ", py " + hvs::formatNumber(py) + ", u0 " +
+                                   hvs::formatNumber(u0) + ", v0 " + hvs::formatNumber(v0));
             self.setCameraParameters(vpCameraParameters(px, py, u0, v0));
           },
           py::arg("px"), py::arg("py"), py::arg("u0"), py::arg("v0"),
@@ -209,7 +236,9 @@ The setters raise once the run is under way, until reset(). Bad input raises Val
 
   m.def(
       "save_taught_goal",
-      [](const std::string &path, const Array &cdMo, const Array &covariance, unsigned int frames) {
+      [](const std::string &path, const Array &cdMo, const Array &covariance, const py::int_ &frames_arg) {
+        // The file holds it as an int (cv::FileStorage): at most 2^31 - 1, so that load_taught_goal() reads it back.
+        const auto frames = static_cast<unsigned int>(unsignedArg(frames_arg, "frames", 31));
         hvs::TaughtGoal g;
         g.cdMo = toPose(cdMo, "cdMo");
         g.covariance = toMatrix(covariance, "covariance", 6, 6);
@@ -217,7 +246,9 @@ The setters raise once the run is under way, until reset(). Bad input raises Val
         hvs::saveTaughtGoal(path, g);
       },
       py::arg("path"), py::arg("cdMo"), py::arg("covariance"), py::arg("frames"),
-      "Writes a taught goal to `path` (hvs::saveTaughtGoal(): a small JSON file, replaced only once complete).");
+      "Writes a taught goal to `path` (hvs::saveTaughtGoal(): a small JSON file; a file or a link's target is "
+      "replaced\n"
+      "only once complete, a device or a FIFO is written directly). frames: an integer in [0, 2^31).");
   m.def(
       "load_taught_goal",
       [](const std::string &path) {

@@ -103,6 +103,14 @@ template <class F> auto withPythonNames(F &&f) -> decltype(f())
   }
 }
 
+// The seed= argument of run_servo() and run_sweep(): a negative or too large int raises ValueError naming it.
+std::optional<std::uint64_t> seedArg(const std::optional<py::int_> &seed)
+{
+  if (!seed)
+    return std::nullopt;
+  return unsignedArg(*seed, "seed", 64);
+}
+
 hvs::Scenario withOverrides(const hvs::Scenario &scenario, const Overrides &o)
 {
   hvs::Scenario sc = scenario;
@@ -265,8 +273,10 @@ void bindSimulation(py::module_ &m)
           "The (4, 4) homogeneous matrix (object frame to camera frame).");
   py::class_<hvs::CameraSpec>(m, "CameraSpec", "Pinhole camera without distortion: u = u0 + px x, v = v0 + py y.")
       .def(py::init<>())
-      .def_readwrite("width", &hvs::CameraSpec::width, "image width (px), in [1, 4096]")
-      .def_readwrite("height", &hvs::CameraSpec::height, "image height (px), in [1, 4096]")
+      .def_property("width", fieldGetter(&hvs::CameraSpec::width),
+                    unsignedSetter(&hvs::CameraSpec::width, "CameraSpec.width"), "image width (px), in [1, 4096]")
+      .def_property("height", fieldGetter(&hvs::CameraSpec::height),
+                    unsignedSetter(&hvs::CameraSpec::height, "CameraSpec.height"), "image height (px), in [1, 4096]")
       .def_readwrite("px", &hvs::CameraSpec::px, "focal length over pixel width (px), > 0")
       .def_readwrite("py", &hvs::CameraSpec::py, "focal length over pixel height (px), > 0")
       .def_readwrite("u0", &hvs::CameraSpec::u0, "principal point, column (px)")
@@ -277,8 +287,9 @@ void bindSimulation(py::module_ &m)
       .def_readwrite("center", &hvs::CircleSpec::center, "centre (m)")
       .def_readwrite("normal", &hvs::CircleSpec::normal, "normal of its plane, non-zero (normalized on use)")
       .def_readwrite("radius", &hvs::CircleSpec::radius, "radius (m), > 0")
-      .def_readwrite("contour_points", &hvs::CircleSpec::contour_points,
-                     "points of the contour measured and fitted, >= 5");
+      .def_property("contour_points", fieldGetter(&hvs::CircleSpec::contour_points),
+                    unsignedSetter(&hvs::CircleSpec::contour_points, "CircleSpec.contour_points"),
+                    "points of the contour measured and fitted, >= 5");
   py::class_<hvs::ServoSpec>(m, "ServoSpec", "Gains and timing of the servo (paper Section V).")
       .def(py::init<>())
       .def_readwrite("lambda_", &hvs::ServoSpec::lambda, "gain of every law (1/s), > 0 (JSON key servo.lambda)")
@@ -286,9 +297,11 @@ void bindSimulation(py::module_ &m)
       .def_readwrite("svd_threshold", &hvs::ServoSpec::svd_threshold, "relative SVD threshold, in (0, 1)")
       .def_readwrite("damping", &hvs::ServoSpec::damping, "damping mu of DLS, LM, KDLS, KiDLS, >= 0")
       .def_readwrite("sampling_time", &hvs::ServoSpec::sampling_time, "simulator sampling time (s), > 0")
-      .def_readwrite("iterations", &hvs::ServoSpec::iterations, "number of iterations, >= 1")
-      .def_readwrite("rest_frames", &hvs::ServoSpec::rest_frames,
-                     "frames at rest at the initial pose before the servo (pose filter initialisation), >= 1");
+      .def_property("iterations", fieldGetter(&hvs::ServoSpec::iterations),
+                    unsignedSetter(&hvs::ServoSpec::iterations, "ServoSpec.iterations"), "number of iterations, >= 1")
+      .def_property("rest_frames", fieldGetter(&hvs::ServoSpec::rest_frames),
+                    unsignedSetter(&hvs::ServoSpec::rest_frames, "ServoSpec.rest_frames"),
+                    "frames at rest at the initial pose before the servo (pose filter initialisation), >= 1");
   py::class_<hvs::SaturationSpec>(m, "SaturationSpec", "Velocity saturation of vpSimulatorCamera.")
       .def(py::init<>())
       .def_readwrite("max_translation", &hvs::SaturationSpec::max_translation, "max |v_i| (m/s), > 0")
@@ -296,13 +309,16 @@ void bindSimulation(py::module_ &m)
   py::class_<hvs::NoiseSpec>(m, "NoiseSpec", "Gaussian image noise added to each pixel coordinate of each point.")
       .def(py::init<>())
       .def_readwrite("sigma_px", &hvs::NoiseSpec::sigma_px, "standard deviation (px), >= 0")
-      .def_readwrite("seed", &hvs::NoiseSpec::seed, "seed of the noise generator");
+      .def_property("seed", fieldGetter(&hvs::NoiseSpec::seed), unsignedSetter(&hvs::NoiseSpec::seed, "NoiseSpec.seed"),
+                    "seed of the noise generator");
   py::class_<hvs::ImageSpec>(m, "ImageSpec", "The image sensor (measurement 'image'): rendered dots tracked by vpDot2.")
       .def(py::init<>())
       .def_readwrite("dot_radius", &hvs::ImageSpec::dot_radius, "radius of each white disk on the target (m), > 0")
       .def_readwrite("intensity_sigma", &hvs::ImageSpec::intensity_sigma, "std of the gray-level noise, >= 0")
       .def_readwrite("blur_sigma_px", &hvs::ImageSpec::blur_sigma_px, "std of the Gaussian blur (px), >= 0")
-      .def_readwrite("desired_frames", &hvs::ImageSpec::desired_frames, "frames averaged at the desired pose, >= 1")
+      .def_property("desired_frames", fieldGetter(&hvs::ImageSpec::desired_frames),
+                    unsignedSetter(&hvs::ImageSpec::desired_frames, "ImageSpec.desired_frames"),
+                    "frames averaged at the desired pose, >= 1")
       .def_property(
           "desired", [](const hvs::ImageSpec &s) { return hvs::toString(s.desired); },
           [](hvs::ImageSpec &s, const std::string &t) { s.desired = desiredSourceFromString(t); },
@@ -321,8 +337,12 @@ void bindSimulation(py::module_ &m)
           "goal", [](const hvs::ReachSpec &r) { return hvs::toString(r.goal); },
           [](hvs::ReachSpec &r, const std::string &g) { r.goal = hvs::goalSourceFromString(g, "reach.goal"); },
           "'model' (cdMo given), 'image' (from s* alone) or 'taught' (ReachTask.teach_desired_pose())")
-      .def_readwrite("teach_frames", &hvs::ReachSpec::teach_frames, "frames at rest at the desired pose for s*")
-      .def_readwrite("teach_iterations", &hvs::ReachSpec::teach_iterations, "the teaching's limit of iterations");
+      .def_property("teach_frames", fieldGetter(&hvs::ReachSpec::teach_frames),
+                    unsignedSetter(&hvs::ReachSpec::teach_frames, "ReachSpec.teach_frames"),
+                    "frames at rest at the desired pose for s*")
+      .def_property("teach_iterations", fieldGetter(&hvs::ReachSpec::teach_iterations),
+                    unsignedSetter(&hvs::ReachSpec::teach_iterations, "ReachSpec.teach_iterations"),
+                    "the teaching's limit of iterations");
 
   py::class_<hvs::Scenario>(
       m, "Scenario",
@@ -410,9 +430,9 @@ and by every run (ValueError naming the key and the value).)doc")
   m.def(
       "run_servo",
       [](const hvs::Scenario &scenario, const std::string &law, const std::optional<std::string> &depth,
-         std::optional<double> noise_px, std::optional<std::uint64_t> seed, std::optional<long long> iterations,
+         std::optional<double> noise_px, const std::optional<py::int_> &seed, std::optional<long long> iterations,
          const std::optional<std::string> &measurement) {
-        return runServo(scenario, law, {depth, noise_px, seed, iterations, measurement});
+        return runServo(scenario, law, {depth, noise_px, seedArg(seed), iterations, measurement});
       },
       py::arg("scenario"), py::arg("law") = "Ki", py::arg("depth") = py::none(), py::arg("noise_px") = py::none(),
       py::arg("seed") = py::none(), py::arg("iterations") = py::none(), py::arg("measurement") = py::none(),
@@ -455,11 +475,11 @@ summary. Raises ValueError on an invalid scenario or option, KeyboardInterrupt o
       "run_sweep",
       [](const hvs::Scenario &scenario, const std::optional<std::vector<std::string>> &laws,
          const std::vector<double> &radii_mm, const std::vector<double> &angles_deg, long long poses, long long seeds,
-         std::optional<std::uint64_t> seed, std::optional<long long> iterations,
+         const std::optional<py::int_> &seed, std::optional<long long> iterations,
          const std::optional<std::string> &depth, std::optional<double> noise_px, double t_tol_mm, double r_tol_deg,
          bool stop_early, long long threads, const std::string &shard) {
         return runSweep(scenario, laws, radii_mm, angles_deg, poses, seeds, t_tol_mm, r_tol_deg, stop_early, threads,
-                        shard, {depth, noise_px, seed, iterations, std::nullopt});
+                        shard, {depth, noise_px, seedArg(seed), iterations, std::nullopt});
       },
       py::arg("scenario"), py::arg("laws") = py::none(), py::arg("radii_mm") = std::vector<double>{1.0},
       py::arg("angles_deg") = std::vector<double>{0.5}, py::arg("poses") = 4, py::arg("seeds") = 1,

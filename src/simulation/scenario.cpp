@@ -22,6 +22,7 @@
 #include <halleyvs/simulation/circle_target.h>
 #include <halleyvs/exception.h>
 #include <halleyvs/excerpt.h>
+#include <halleyvs/input_file.h>
 
 namespace hvs {
 namespace {
@@ -726,20 +727,7 @@ Scenario parseScenario(const std::string &json_text, const std::string &source)
 
 Scenario loadScenario(const std::string &file)
 {
-  const std::string path = excerpt(file, kMaxQuotedPath); // as the messages name it
-  // A folder opens as a stream on Linux and reads as empty text; say what it is instead of "invalid JSON".
-  struct stat st {
-  };
-  if (::stat(file.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
-    throw Exception(vpException::ioError, path + ": cannot read the scenario file (it is a folder)");
-  std::ifstream in(file, std::ios::binary);
-  if (!in)
-    throw Exception(vpException::ioError, path + ": cannot read the scenario file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad())
-    throw Exception(vpException::ioError, path + ": error while reading the scenario file");
-  return parseScenario(text.str(), path);
+  return parseScenario(readFileBounded(file, "the scenario file", kMaxScenarioBytes), excerpt(file, kMaxQuotedPath));
 }
 
 std::string scenarioToJson(const Scenario &sc)

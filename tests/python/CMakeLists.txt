@@ -16,7 +16,7 @@ set(hvs_py_env
   HVS_SWEEP=$<$<TARGET_EXISTS:hvs-sweep>:$<TARGET_FILE:hvs-sweep>>)
 
 # -p no:cacheprovider: pytest writes nothing into the source tree.
-foreach(topic features laws errors servo reach_task pose simulation examples)
+foreach(topic features laws errors servo reach_task pose simulation examples edges)
   add_test(NAME python.${topic}
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_${topic}.py
             --basetemp=${CMAKE_CURRENT_BINARY_DIR}/tmp_${topic})

@@ -243,7 +243,12 @@ std::vector<vpPoint> targetPoints(const Scenario &scenario);
 /// The scenario's camera as ViSP's vpCameraParameters (px, py, u0, v0, no distortion).
 vpCameraParameters cameraParameters(const Scenario &scenario);
 
-/// Reads and parses a scenario file. Throws hvs::Exception if the file cannot be read, or as parseScenario().
+/// The largest scenario file loadScenario() reads (bytes): 1 MiB, some 15 times a scenario of the most target
+/// points (1000), each written on lines of its own.
+constexpr std::size_t kMaxScenarioBytes = 1 << 20;
+
+/// Reads and parses a scenario file. Throws hvs::Exception if the file cannot be read or is longer than
+/// kMaxScenarioBytes (checked while reading: /dev/zero fails at once; readFileBounded()), or as parseScenario().
 Scenario loadScenario(const std::string &path);
 
 /// The scenario as JSON text with every key (what loadScenario() reads back to the same values).

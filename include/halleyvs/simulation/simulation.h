@@ -47,6 +47,7 @@
 
 #include <halleyvs/control_law.h>
 #include <halleyvs/format_number.h>
+#include <halleyvs/output_file.h> // the apps write their results through hvs::OutputFile
 #include <halleyvs/simulation/controller.h>
 #include <halleyvs/simulation/run_status.h>
 #include <halleyvs/simulation/scenario.h>
@@ -126,38 +127,5 @@ std::string csvRow(const IterationRow &row);
 std::string summaryCsvHeader();
 /// A summary's values in the order of summaryCsvHeader().
 std::string summaryCsvFields(const RunSummary &summary);
-
-/**
- * @brief A file written under a temporary name in the same folder and renamed onto `path` by commit():
- *        the final name never holds a partial file, and an earlier file stays untouched until commit().
- *        Destroyed without commit(), the temporary file is removed.
- */
-class AtomicFile
-{
-public:
-  /// Creates the temporary file "<dir>/.<name>.tmp-XXXXXX<ext>". Throws hvs::Exception (ioError) if it cannot.
-  explicit AtomicFile(const std::string &path);
-  ~AtomicFile();
-  AtomicFile(const AtomicFile &) = delete;
-  AtomicFile &operator=(const AtomicFile &) = delete;
-  const std::string &tempPath() const { return temp_; } ///< where to write (it keeps the extension of path)
-  /// Renames the temporary file onto path. Throws hvs::Exception (ioError) if it cannot.
-  void commit();
-
-private:
-  std::string path_, temp_;
-  bool done_ = false;
-};
-
-/**
- * @brief Removes the temporary file of every AtomicFile alive, for a process that must end now (the apps' watchdog
- *        after SIGINT or SIGTERM, apps/common/interrupt.h). It keeps the files' lock: from then on, creating,
- *        committing or destroying an AtomicFile blocks, so no file is renamed into place after it. The caller ends
- *        the process (_exit()) next. Files already committed are whole and stay.
- */
-void discardUnfinishedFiles();
-
-/// Writes `text` to `path` through an AtomicFile. Throws hvs::Exception (ioError) on failure.
-void writeFileAtomically(const std::string &path, const std::string &text);
 
 } // namespace hvs

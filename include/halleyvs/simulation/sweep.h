@@ -78,6 +78,10 @@ struct SweepConfig {
 /// The most runs one sweep may hold (validateSweepConfig()): 1e8 runs are some 18 CPU-days at 16 ms a run.
 constexpr double kMaxSweepRuns = 1e8;
 
+/// The largest sweep file (a part, a whole sweep) that hvs-sweep merge reads (bytes): 512 MiB, some 9 million rows
+/// of about 55 bytes.
+constexpr std::size_t kMaxSweepFileBytes = std::size_t{1} << 29;
+
 /// Checks a configuration; throws hvs::Exception naming the field (as the app's option) and the value.
 void validateSweepConfig(const SweepConfig &config);
 

@@ -28,6 +28,25 @@ void checkPoint(double x, double y, double Z, const char *where, const std::stri
     fail("point is behind the camera (depth must be > 0): Z = ", Z, vpException::badValue);
 }
 
+// Postcondition of every point function: its results are finite. Finite inputs can still overflow (x = 1e308 gives
+// 1 + x^2 = inf; Z = 1e-200 gives 1/Z^2 = inf): such a point breaks the contract as a non-finite input does.
+bool finiteEntries(const double *v, unsigned int n)
+{
+  bool finite = true;
+  for (unsigned int k = 0; k < n; ++k)
+    finite = finite && std::isfinite(v[k]);
+  return finite;
+}
+
+[[noreturn]] void notFinite(double x, double y, double Z, const char *where, const std::string &which = "")
+{
+  std::ostringstream os;
+  os.precision(17);
+  os << where << ": " << which << "the result is not finite (x, y or 1/Z too large for double precision): x = " << x
+     << ", y = " << y << ", Z = " << Z;
+  throw Exception(vpException::badValue, os.str());
+}
+
 void fillInteraction(double x, double y, double Z, vpMatrix &L, unsigned int row)
 {
   const double iZ = 1.0 / Z;
@@ -107,19 +126,27 @@ vpMatrix pointInteractionMatrix(double x, double y, double Z)
   checkPoint(x, y, Z, "hvs::pointInteractionMatrix");
   vpMatrix L(2, 6);
   fillInteraction(x, y, Z, L, 0);
+  if (!finiteEntries(L.data, 12))
+    notFinite(x, y, Z, "hvs::pointInteractionMatrix");
   return L;
 }
 
 vpMatrix pointHessianX(double x, double y, double Z)
 {
   checkPoint(x, y, Z, "hvs::pointHessianX");
-  return hessianX(x, y, Z);
+  vpMatrix H = hessianX(x, y, Z);
+  if (!finiteEntries(H.data, 36))
+    notFinite(x, y, Z, "hvs::pointHessianX");
+  return H;
 }
 
 vpMatrix pointHessianY(double x, double y, double Z)
 {
   checkPoint(x, y, Z, "hvs::pointHessianY");
-  return hessianY(x, y, Z);
+  vpMatrix H = hessianY(x, y, Z);
+  if (!finiteEntries(H.data, 36))
+    notFinite(x, y, Z, "hvs::pointHessianY");
+  return H;
 }
 
 PointFeatures stackPointFeatures(const std::vector<ImagePoint> &points)
@@ -139,6 +166,10 @@ PointFeatures stackPointFeatures(const std::vector<ImagePoint> &points)
     fillInteraction(p.x, p.y, p.Z, f.L, 2 * i);
     f.H.push_back(hessianX(p.x, p.y, p.Z));
     f.H.push_back(hessianY(p.x, p.y, p.Z));
+    // Rows 2i and 2i + 1 of L are contiguous; then the two Hessians.
+    if (!(finiteEntries(f.L[2 * i], 12) && finiteEntries(f.H[2 * i].data, 36) &&
+          finiteEntries(f.H[2 * i + 1].data, 36)))
+      notFinite(p.x, p.y, p.Z, "hvs::stackPointFeatures", "point " + std::to_string(i) + ": ");
   }
   return f;
 }

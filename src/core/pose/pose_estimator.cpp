@@ -348,6 +348,10 @@ ThreePointPoseEstimator::ThreePointPoseEstimator(std::vector<vpPoint> target, co
   if (target_.size() < 3)
     fail("ThreePointPoseEstimator", "needs at least 3 target points, got " + str(target_.size()),
          vpException::dimensionError);
+  if (target_.size() > kMaxPoseTargetPoints)
+    fail("ThreePointPoseEstimator",
+         "at most " + str(kMaxPoseTargetPoints) + " target points (the work of one frame), got " + str(target_.size()),
+         vpException::dimensionError);
   for (std::size_t i = 0; i < target_.size(); ++i) {
     const double c[3] = {target_[i].get_oX(), target_[i].get_oY(), target_[i].get_oZ()};
     for (int k = 0; k < 3; ++k)

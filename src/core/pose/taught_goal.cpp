@@ -11,6 +11,8 @@
 
 #include <halleyvs/exception.h>
 #include <halleyvs/format_number.h>
+#include <halleyvs/input_file.h>
+#include <halleyvs/output_file.h>
 #include <halleyvs/point_features.h>
 #include <halleyvs/pose_estimator.h>
 
@@ -154,33 +156,38 @@ TaughtGoal fuseTaughtImage(const vpHomogeneousMatrix &cdMo_A, const vpMatrix &P_
 
 void saveTaughtGoal(const std::string &path, const TaughtGoal &goal)
 {
-  const std::string tmp = path + ".tmp.json";
+  std::string text;
   try {
-    cv::FileStorage fs(tmp, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_JSON);
-    if (!fs.isOpened())
-      fail("saveTaughtGoal", path + ": cannot be written", vpException::ioError);
+    cv::FileStorage fs(".json", cv::FileStorage::WRITE | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_JSON);
     vpMatrix M(4, 4);
     for (unsigned int i = 0; i < 4; ++i)
       for (unsigned int j = 0; j < 4; ++j)
         M[i][j] = goal.cdMo[i][j];
     fs << "cdMo" << toMat(M) << "covariance" << toMat(goal.covariance) << "frames" << static_cast<int>(goal.frames);
-    fs.release();
+    text = fs.releaseAndGetString();
   } catch (const cv::Exception &e) {
-    std::remove(tmp.c_str());
     fail("saveTaughtGoal", path + ": cannot be written (" + e.msg + ")", vpException::ioError);
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    fail("saveTaughtGoal", path + ": cannot be written", vpException::ioError);
+  try {
+    writeFileAtomically(path, text); // a file replaced once complete; a link's target; a device written directly
+  } catch (const Exception &e) {
+    fail("saveTaughtGoal", e.getStringMessage(), vpException::ioError);
   }
 }
 
 TaughtGoal loadTaughtGoal(const std::string &path)
 {
+  std::string text;
+  try {
+    text = readFileBounded(path, "the taught goal", kMaxTaughtGoalBytes);
+  } catch (const Exception &e) {
+    fail("loadTaughtGoal", e.getStringMessage(), vpException::ioError);
+  }
   cv::FileStorage fs;
   try {
-    if (!fs.open(path, cv::FileStorage::READ | cv::FileStorage::FORMAT_JSON))
-      fail("loadTaughtGoal", path + ": cannot be read", vpException::ioError);
+    if (text.find_first_not_of(" \t\r\n") == std::string::npos ||
+        !fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_JSON))
+      fail("loadTaughtGoal", path + ": not a taught goal (invalid JSON)", vpException::ioError);
   } catch (const cv::Exception &) {
     fail("loadTaughtGoal", path + ": not a taught goal (invalid JSON)", vpException::ioError);
   }

@@ -175,28 +175,36 @@ void ReachTask::setParams(const ReachParams &p)
 
 void ReachTask::setTarget(const std::vector<vpPoint> &points)
 {
+  // The task runs the pose filter on its target: a target of more points than the filter takes is refused before
+  // the checks' N^2 / 2 pairs (a million points took more than a minute).
   requireNotStarted("setTarget");
   if (points.size() < 3)
     fail("setTarget", "needs at least 3 points, got " + std::to_string(points.size()), vpException::dimensionError);
+  if (points.size() > kMaxPoseTargetPoints)
+    fail("setTarget",
+         "at most " + std::to_string(kMaxPoseTargetPoints) + " points (the work of one frame), got " +
+             std::to_string(points.size()),
+         vpException::dimensionError);
+  std::vector<vpColVector> P;
+  P.reserve(points.size());
   double extent = 0.0;
   for (std::size_t i = 0; i < points.size(); ++i) {
-    const vpColVector P = objectPoint(points[i]);
+    P.push_back(objectPoint(points[i]));
     for (unsigned int k = 0; k < 3; ++k)
-      if (!std::isfinite(P[k]))
+      if (!std::isfinite(P[i][k]))
         fail("setTarget", "point " + std::to_string(i + 1) + ": coordinate " + "XYZ"[k] + " is not finite, got " +
-                              std::to_string(P[k]));
+                              std::to_string(P[i][k]));
     for (std::size_t j = 0; j < i; ++j)
-      extent = std::max(extent, (P - objectPoint(points[j])).frobeniusNorm());
+      extent = std::max(extent, (P[i] - P[j]).frobeniusNorm());
   }
   for (std::size_t i = 0; i < points.size(); ++i)
     for (std::size_t j = 0; j < i; ++j) {
-      const double d = (objectPoint(points[i]) - objectPoint(points[j])).frobeniusNorm();
+      const double d = (P[i] - P[j]).frobeniusNorm();
       if (!(d > 1e-9 * extent))
         fail("setTarget", "points " + std::to_string(j + 1) + " and " + std::to_string(i + 1) + " coincide (distance " +
                               formatNumber(d) + " m)");
     }
-  const vpColVector p0 = objectPoint(points[0]);
-  const double area = vpColVector::crossProd(objectPoint(points[1]) - p0, objectPoint(points[2]) - p0).frobeniusNorm();
+  const double area = vpColVector::crossProd(P[1] - P[0], P[2] - P[0]).frobeniusNorm();
   if (!(area > 1e-9 * extent * extent))
     fail("setTarget", "points 1, 2 and 3 are collinear (twice their triangle's area " + formatNumber(area) +
                           " m^2, extent " + formatNumber(extent) + " m): their danger cylinder is undefined");
