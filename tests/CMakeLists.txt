@@ -325,12 +325,12 @@ if(HALLEYVS_BUILD_APPS)
   set_tests_properties(apps.outputs PROPERTIES LABELS apps TIMEOUT 600)
   # Endless inputs (issue 30): /dev/zero and /dev/urandom as a scenario or a sweep part fail at their first NUL byte;
   # an endless text (a FIFO of spaces) at its bound. Exit 2, one line naming the file and the bound.
-  set(hvs_nul "the scenario file is not text: a NUL byte at byte [0-9]+ \\(at most 1048576 bytes of text are read\\)$")
+  set(hvs_nul "the scenario file is not text: a NUL byte at byte [0-9]+ \\(at most 4194304 bytes of text are read\\)$")
   hvs_bad_input(servo.scenario_zero hvs-servo "^hvs-servo: /dev/zero: ${hvs_nul}" "--scenario,/dev/zero")
   hvs_bad_input(servo.scenario_urandom hvs-servo "^hvs-servo: /dev/urandom: ${hvs_nul}" "--scenario,/dev/urandom")
   hvs_bad_input(fig2.scenario_zero hvs-fig2 "^hvs-fig2: /dev/zero: ${hvs_nul}" "--scenario,/dev/zero")
   hvs_bad_input(servo.scenario_endless_text hvs-servo
-                "^hvs-servo: .*/endless.fifo: the scenario file is longer than its bound, 1048576 bytes$"
+                "^hvs-servo: .*/endless.fifo: the scenario file is longer than its bound, 4194304 bytes$"
                 "--scenario,@WORK@/endless.fifo" -DENDLESS_FIFO=@WORK@/endless.fifo)
   if(TARGET hvs-sweep)
     hvs_bad_input(sweep.scenario_urandom hvs-sweep "^hvs-sweep: /dev/urandom: ${hvs_nul}" "--scenario,/dev/urandom")

@@ -243,6 +243,7 @@ The setters raise once the run is under way, until reset(). Bad input raises Val
         g.cdMo = toPose(cdMo, "cdMo");
         g.covariance = toMatrix(covariance, "covariance", 6, 6);
         g.frames = frames;
+        const py::gil_scoped_release unlocked; // a FIFO's reader may be a Python thread
         hvs::saveTaughtGoal(path, g);
       },
       py::arg("path"), py::arg("cdMo"), py::arg("covariance"), py::arg("frames"),
@@ -252,7 +253,11 @@ The setters raise once the run is under way, until reset(). Bad input raises Val
   m.def(
       "load_taught_goal",
       [](const std::string &path) {
-        const hvs::TaughtGoal g = hvs::loadTaughtGoal(path);
+        hvs::TaughtGoal g;
+        {
+          const py::gil_scoped_release unlocked; // a FIFO's writer may be a Python thread
+          g = hvs::loadTaughtGoal(path);
+        }
         return py::make_tuple(fromPose(g.cdMo), fromMatrix(g.covariance), g.frames);
       },
       py::arg("path"),

@@ -393,6 +393,7 @@ and by every run (ValueError naming the key and the value).)doc")
       "The paper's experiment (Section V and Fig. 2), equal to data/paper-fig2.json: three points, singular goal,\n"
       "initial pose p_i, 0.1 px noise, depths from the pose filter, 1500 iterations.");
   m.def("load_scenario", &hvs::loadScenario, py::arg("path"),
+        py::call_guard<py::gil_scoped_release>(), // a FIFO's writer may be a Python thread
         "Reads and parses a scenario JSON file; missing keys keep their defaults. Raises ValueError if the file\n"
         "cannot be read, on invalid JSON, an unknown key, a wrong type or an invalid value (naming the key).");
   m.def("parse_scenario", &hvs::parseScenario, py::arg("json_text"), py::arg("source") = "scenario",

@@ -171,7 +171,7 @@ def test_an_endless_input_fails_at_once():
         pytest.skip("no /dev/zero")
     # A NUL byte is never in a text file: the reader stops at the first one.
     with pytest.raises(ValueError, match=r"^/dev/zero: the scenario file is not text: a NUL byte at byte 1 \(at most "
-                                         r"1048576 bytes of text are read\)$"):
+                                         r"4194304 bytes of text are read\)$"):
         halleyvs.load_scenario("/dev/zero")
     with pytest.raises(ValueError, match=r"^/dev/urandom: the scenario file is not text: a NUL byte at byte \d+ "):
         halleyvs.load_scenario("/dev/urandom")  # a NUL in its first 64 KiB but with a probability of e^-256
@@ -194,6 +194,6 @@ def test_an_endless_text_fails_at_its_bound(tmp_path):
 
     writer = threading.Thread(target=endless)
     writer.start()
-    with pytest.raises(ValueError, match=r"endless.fifo: the scenario file is longer than its bound, 1048576 bytes$"):
+    with pytest.raises(ValueError, match=r"endless.fifo: the scenario file is longer than its bound, 4194304 bytes$"):
         halleyvs.load_scenario(str(fifo))
     writer.join()

@@ -243,9 +243,10 @@ std::vector<vpPoint> targetPoints(const Scenario &scenario);
 /// The scenario's camera as ViSP's vpCameraParameters (px, py, u0, v0, no distortion).
 vpCameraParameters cameraParameters(const Scenario &scenario);
 
-/// The largest scenario file loadScenario() reads (bytes): 1 MiB, some 15 times a scenario of the most target
-/// points (1000), each written on lines of its own.
-constexpr std::size_t kMaxScenarioBytes = 1 << 20;
+/// The largest scenario file loadScenario() reads (bytes): 4 MiB, some 60 times a scenario of the most target
+/// points (1000), each written on lines of its own, and room for the hostile inputs' 1-MB values, which
+/// parseScenario() refuses with a short message.
+constexpr std::size_t kMaxScenarioBytes = 1 << 22;
 
 /// Reads and parses a scenario file. Throws hvs::Exception if the file cannot be read or is longer than
 /// kMaxScenarioBytes (checked while reading: /dev/zero fails at once; readFileBounded()), or as parseScenario().

@@ -167,8 +167,8 @@ PointFeatures stackPointFeatures(const std::vector<ImagePoint> &points)
     f.H.push_back(hessianX(p.x, p.y, p.Z));
     f.H.push_back(hessianY(p.x, p.y, p.Z));
     // Rows 2i and 2i + 1 of L are contiguous; then the two Hessians.
-    if (!(finiteEntries(f.L[2 * i], 12) && finiteEntries(f.H[2 * i].data, 36) &&
-          finiteEntries(f.H[2 * i + 1].data, 36)))
+    if (!(finiteEntries(f.L[2 * i], 12) && finiteEntries(f.H[f.H.size() - 2].data, 36) &&
+          finiteEntries(f.H.back().data, 36)))
       notFinite(p.x, p.y, p.Z, "hvs::stackPointFeatures", "point " + std::to_string(i) + ": ");
   }
   return f;
