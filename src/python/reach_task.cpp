@@ -1,5 +1,6 @@
 // halleyvs.ReachTask, ReachParams (reach_task.h): Reach in a user's own loop, measurements as arrays.
 #include <optional>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,9 @@
 #include <visp3/core/vpPoint.h>
 #include <visp3/visual_features/vpFeaturePoint.h>
 
+#include <halleyvs/exception.h>
+#include <halleyvs/format_number.h>
+#include <halleyvs/pose_estimator.h>
 #include <halleyvs/reach_task.h>
 #include <halleyvs/taught_goal.h>
 
@@ -41,33 +45,44 @@ void bindReachTask(py::module_ &m)
                      "planning: lower corner (3, m) of the box of the waypoint's optical centre, object frame")
       .def_readwrite("workspace_max", &hvs::ReachParams::workspace_max,
                      "planning: upper corner (3, m) of the box of the waypoint's optical centre, object frame")
-      .def_readwrite("rest_frames", &hvs::ReachParams::rest_frames,
-                     "frames at rest at the start (>= 1): the filter starts from their mean")
+      .def_property("rest_frames", fieldGetter(&hvs::ReachParams::rest_frames),
+                    unsignedSetter(&hvs::ReachParams::rest_frames, "ReachParams.rest_frames"),
+                    "frames at rest at the start (>= 1): the filter starts from their mean")
       .def_readwrite("arrive_mm", &hvs::ReachParams::arrive_mm,
                      "the waypoint is reached when the estimate is within this (mm, and deg / 10), > 0")
       .def_readwrite("tolerance_mm", &hvs::ReachParams::tolerance_mm, "the goal's translation tolerance (mm), > 0")
       .def_readwrite("tolerance_deg", &hvs::ReachParams::tolerance_deg, "the goal's rotation tolerance (deg), > 0")
       .def_readwrite("sigmas", &hvs::ReachParams::sigmas,
                      "the margin: sigmas times the predicted sigma within the tolerance, > 0")
-      .def_readwrite("dwell_min", &hvs::ReachParams::dwell_min, "frames at the waypoint at least, once reached")
-      .def_readwrite("dwell_max", &hvs::ReachParams::dwell_max, "frames at the waypoint at most, >= dwell_min")
-      .def_readwrite("goal_frames", &hvs::ReachParams::goal_frames,
-                     "frames at the goal the prediction counts on (>= 1), for the directions the goal's image sees")
-      .def_readwrite("hold", &hvs::ReachParams::hold, "frames in a row the final stage's rule must hold (>= 1)")
+      .def_property("dwell_min", fieldGetter(&hvs::ReachParams::dwell_min),
+                    unsignedSetter(&hvs::ReachParams::dwell_min, "ReachParams.dwell_min"),
+                    "frames at the waypoint at least, once reached")
+      .def_property("dwell_max", fieldGetter(&hvs::ReachParams::dwell_max),
+                    unsignedSetter(&hvs::ReachParams::dwell_max, "ReachParams.dwell_max"),
+                    "frames at the waypoint at most, >= dwell_min")
+      .def_property("goal_frames", fieldGetter(&hvs::ReachParams::goal_frames),
+                    unsignedSetter(&hvs::ReachParams::goal_frames, "ReachParams.goal_frames"),
+                    "frames at the goal the prediction counts on (>= 1), for the directions the goal's image sees")
+      .def_property("hold", fieldGetter(&hvs::ReachParams::hold),
+                    unsignedSetter(&hvs::ReachParams::hold, "ReachParams.hold"),
+                    "frames in a row the final stage's rule must hold (>= 1)")
       .def_readwrite("odometry_error", &hvs::ReachParams::odometry_error,
                      "the robot's odometry error the prediction assumes: 1 sigma of a constant relative error of\n"
                      "each component of the commanded motion, >= 0")
-      .def_readwrite("teach_frames", &hvs::ReachParams::teach_frames,
-                     "teaching: frames at rest at the goal for s* (>= rest_frames)")
+      .def_property("teach_frames", fieldGetter(&hvs::ReachParams::teach_frames),
+                    unsignedSetter(&hvs::ReachParams::teach_frames, "ReachParams.teach_frames"),
+                    "teaching: frames at rest at the goal for s* (>= rest_frames)")
       .def_readwrite("teach_margin", &hvs::ReachParams::teach_margin,
                      "teaching: sigmas times the learnt goal's sigma within this part of the tolerance, in (0, 1]")
-      .def_readwrite("latency_frames", &hvs::ReachParams::latency_frames,
-                     "the robot's declared latency: a command is executed this many frames after it was computed\n"
-                     "(used without fMc; <= 1000)")
+      .def_property("latency_frames", fieldGetter(&hvs::ReachParams::latency_frames),
+                    unsignedSetter(&hvs::ReachParams::latency_frames, "ReachParams.latency_frames"),
+                    "the robot's declared latency: a command is executed this many frames after it was computed\n"
+                    "(used without fMc; <= 1000)")
       .def_readwrite("time_constant", &hvs::ReachParams::time_constant,
                      "the robot's declared first-order lag of the executed twist (s), finite and >= 0")
-      .def_readwrite("consistency_window", &hvs::ReachParams::consistency_window,
-                     "frames of the innovation monitor's window (>= 1)")
+      .def_property("consistency_window", fieldGetter(&hvs::ReachParams::consistency_window),
+                    unsignedSetter(&hvs::ReachParams::consistency_window, "ReachParams.consistency_window"),
+                    "frames of the innovation monitor's window (>= 1)")
       .def_readwrite("consistency_z", &hvs::ReachParams::consistency_z,
                      "the innovation monitor's bound in standard normal deviates (> 0)")
       .def_readwrite("estimate_scale", &hvs::ReachParams::estimate_scale,
@@ -106,6 +121,11 @@ The setters raise once the run is under way, until reset(). Bad input raises Val
       .def(
           "set_target",
           [](hvs::ReachTask &self, const Array &points, const std::optional<std::vector<double>> &radii) {
+            // The library's refusal, before a million vpPoints are made (seconds): the filter's bound.
+            if (points.ndim() == 2 && static_cast<std::size_t>(points.shape(0)) > hvs::kMaxPoseTargetPoints)
+              throw hvs::Exception(vpException::dimensionError,
+                                   "hvs::ReachTask::setTarget: at most " + std::to_string(hvs::kMaxPoseTargetPoints) +
+                                       " points (the work of one frame), got " + std::to_string(points.shape(0)));
             std::vector<vpPoint> pts;
             for (const auto &r : toRows3(points, "points"))
               pts.emplace_back(r[0], r[1], r[2]);
@@ -118,7 +138,9 @@ The setters raise once the run is under way, until reset(). Bad input raises Val
           "The target model: an (N, 3) array of its points in the object frame (m), in the order of the measurements.\n"
           "radii: the radius (m) of each point's disc (a dot, in the plane of the first three points); the filter\n"
           "then measures the centroid of each disc's image, not the projection of its centre. Precondition: at least\n"
-          "3 finite points, no two coincident, the first three not collinear; one radius per point, finite, >= 0.")
+          "3 and at most 1000 finite points (the work of one frame), no two coincident, the first three not "
+          "collinear;\n"
+          "one radius per point, finite, >= 0.")
       .def("set_image_size", &hvs::ReachTask::setImageSize, py::arg("width"), py::arg("height"),
            "The image size (px, each >= 1), for the planner's constraints. Default: 2 u0 x 2 v0.")
       .def_property_readonly(
@@ -145,6 +167,13 @@ The setters raise once the run is under way, until reset(). Bad input raises Val
       .def(
           "set_camera_parameters",
           [](hvs::ReachTask &self, double px, double py, double u0, double v0) {
+            // ViSP's constructor throws its own vpException ("Camera parameter px = 0", a RuntimeError) when |px| or
+            // |py| < 1e-6: the same broken contract as a negative px, which ReachTask names (a ValueError).
+            if (!(std::fabs(px) >= 1e-6 && std::fabs(py) >= 1e-6))
+              throw hvs::Exception("hvs::ReachTask::setCameraParameters: px and py must be finite and > 0 (at least "
+                                   "1e-6, vpCameraParameters), u0 and v0 finite, got px " +
+                                   hvs::formatNumber(px) + ", py " + hvs::formatNumber(py) + ", u0 " +
+                                   hvs::formatNumber(u0) + ", v0 " + hvs::formatNumber(v0));
             self.setCameraParameters(vpCameraParameters(px, py, u0, v0));
           },
           py::arg("px"), py::arg("py"), py::arg("u0"), py::arg("v0"),
@@ -286,19 +315,28 @@ The setters raise once the run is under way, until reset(). Bad input raises Val
 
   m.def(
       "save_taught_goal",
-      [](const std::string &path, const Array &cdMo, const Array &covariance, unsigned int frames) {
+      [](const std::string &path, const Array &cdMo, const Array &covariance, const py::int_ &frames_arg) {
+        // The file holds it as an int (cv::FileStorage): at most 2^31 - 1, so that load_taught_goal() reads it back.
+        const auto frames = static_cast<unsigned int>(unsignedArg(frames_arg, "frames", 31));
         hvs::TaughtGoal g;
         g.cdMo = toPose(cdMo, "cdMo");
         g.covariance = toMatrix(covariance, "covariance", 6, 6);
         g.frames = frames;
+        const py::gil_scoped_release unlocked; // a FIFO's reader may be a Python thread
         hvs::saveTaughtGoal(path, g);
       },
       py::arg("path"), py::arg("cdMo"), py::arg("covariance"), py::arg("frames"),
-      "Writes a taught goal to `path` (hvs::saveTaughtGoal(): a small JSON file, replaced only once complete).");
+      "Writes a taught goal to `path` (hvs::saveTaughtGoal(): a small JSON file; a file or a link's target is "
+      "replaced\n"
+      "only once complete, a device or a FIFO is written directly). frames: an integer in [0, 2^31).");
   m.def(
       "load_taught_goal",
       [](const std::string &path) {
-        const hvs::TaughtGoal g = hvs::loadTaughtGoal(path);
+        hvs::TaughtGoal g;
+        {
+          const py::gil_scoped_release unlocked; // a FIFO's writer may be a Python thread
+          g = hvs::loadTaughtGoal(path);
+        }
         return py::make_tuple(fromPose(g.cdMo), fromMatrix(g.covariance), g.frames);
       },
       py::arg("path"),

@@ -275,7 +275,13 @@ vpCameraParameters cameraParameters(const Scenario &scenario);
 /// The intrinsics Reach is told (reach.camera), or the camera's own when none are given.
 vpCameraParameters taskCameraParameters(const Scenario &scenario);
 
-/// Reads and parses a scenario file. Throws hvs::Exception if the file cannot be read, or as parseScenario().
+/// The largest scenario file loadScenario() reads (bytes): 4 MiB, some 60 times a scenario of the most target
+/// points (1000), each written on lines of its own, and room for the hostile inputs' 1-MB values, which
+/// parseScenario() refuses with a short message.
+constexpr std::size_t kMaxScenarioBytes = 1 << 22;
+
+/// Reads and parses a scenario file. Throws hvs::Exception if the file cannot be read or is longer than
+/// kMaxScenarioBytes (checked while reading: /dev/zero fails at once; readFileBounded()), or as parseScenario().
 Scenario loadScenario(const std::string &path);
 
 /// The scenario as JSON text with every key (what loadScenario() reads back to the same values).
