@@ -346,8 +346,9 @@ TEST(Pipeline, RobotEncodersReportThePoseWithTheirKinematicError)
       const double r = measured[k] / truth[k];
       EXPECT_LT(std::fabs(r - 1.0), 6 * 0.01) << k; // a 6-sigma bound on kappa_j
       EXPECT_NE(r, 1.0) << k;
-      if (n > 0)
+      if (n > 0) {
         EXPECT_NEAR(r, ratio[k], 1e-9) << "kappa_" << k + 1 << " is constant";
+      }
       ratio[k] = r;
     }
     EXPECT_EQ(robot.measuredPose(), same.measuredPose());

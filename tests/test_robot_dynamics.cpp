@@ -349,8 +349,8 @@ TEST(ReachOnARobot, UndeclaredDynamicsAreNeverReportedReachedAway)
   EXPECT_GE(flagged, 9u);
 }
 
-// The ideal robot the task assumes by default (no latency, no lag) at 0.1, 0.25 and 0.5 px: the monitor never flags, and
-// every run reports reached within the tolerance.
+// The ideal robot the task assumes by default (no latency, no lag) at 0.1, 0.25 and 0.5 px: the monitor never flags,
+// and every run reports reached within the tolerance.
 TEST(ReachOnARobot, TheMonitorIsQuietWhereTheModelHolds)
 {
   for (double sigma : {0.1, 0.25, 0.5})
