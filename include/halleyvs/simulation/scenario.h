@@ -198,11 +198,6 @@ struct OdometrySpec {
   double kinematic_error = 0.0;
 };
 
-/**
- * @brief How Reach (and PBVS) learn their goal (reach_task.h, taught_goal.h). The teaching happens at the desired pose
- *        before the run, with its own noise stream and its own draw of the odometry error; the run's iterations
- *        count the servo from the initial pose only. Every error is measured against the true desired pose.
- */
 /// The intrinsics a task is told (its calibration), apart from the camera's own (CameraSpec).
 struct TaskCameraSpec {
   double px = 800.0; ///< focal length over pixel width (px), > 0
@@ -211,6 +206,12 @@ struct TaskCameraSpec {
   double v0 = 240.0; ///< principal point, row (px), finite
 };
 
+/**
+ * @brief How Reach (and PBVS) learn their goal (reach_task.h, taught_goal.h), and what they are told of the robot and
+ *        the camera. The teaching happens at the desired pose before the run, with its own noise stream and its own
+ *        draw of the odometry error; the run's iterations count the servo from the initial pose only. Every error is
+ *        measured against the true desired pose.
+ */
 struct ReachSpec {
   GoalSource goal = GoalSource::Model;                 ///< where the goal comes from
   OdometrySource odometry = OdometrySource::Commanded; ///< what the filter predicts the motion with
