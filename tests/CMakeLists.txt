@@ -144,6 +144,11 @@ if(HALLEYVS_BUILD_APPS)
                 "--odometry-error,nan")
   hvs_bad_input(fig2.odometry hvs-fig2 "^hvs-fig2: --odometry-error: must be a finite number >= 0, got -1$"
                 "--odometry-error,-1")
+  # The fuzzer's finding (tests/fuzz/corpus/fig2_options/finding-odometry_error_huge): Reach's planner, at construction,
+  # inverted a matrix whose condition exceeded double precision, and ViSP's LU aborted.
+  hvs_bad_input(fig2.odometry_huge hvs-fig2
+                "^hvs-fig2: --odometry-error: must be at most 0.5 .a relative error of 50 %., got 29100$"
+                "--odometry-error,29100")
   hvs_bad_input(servo.goal hvs-servo "^hvs-servo: --goal: expected model, image or taught, got 'cad'$" "--goal,cad")
   hvs_bad_input(servo.goal_circle hvs-servo
                 "^hvs-servo: --goal: 'image' needs a point target .Reach learns a goal from points.; this scenario's target is a circle: use model$"

@@ -131,7 +131,7 @@ struct ReachParams {
   unsigned int hold = 50; ///< frames in a row the final stage's rule must hold (>= 1)
   /// The robot's odometry error the prediction assumes: 1 sigma of a constant relative error of each component
   /// of the commanded motion (0.005: 0.5 %), or of the measured increments when fMc is given (the arm's kinematic
-  /// error), finite and >= 0.
+  /// error), finite, in [0, 0.5].
   double odometry_error = 0.005;
   /// The robot's dynamics, declared (the file comment; velocity_loop.h): a command is executed latency_frames
   /// frames after it was computed, through a first-order lag of time_constant (s). Used when fMc is not given.

@@ -67,6 +67,14 @@ void checkNonNegative(const std::string &key, double value)
     fail(key, "must be a finite number >= 0, got " + num(value));
 }
 
+// A relative error: at most 0.5 (50 %). Beyond, Reach's prediction of the goal (goal_prediction.h) inverts a matrix
+// whose condition exceeds double precision (the fuzzer's --odometry-error 29100 made ViSP's LU abort).
+void checkAtMostHalf(const std::string &key, double value)
+{
+  if (value > 0.5)
+    fail(key, "must be at most 0.5 (a relative error of 50 %), got " + num(value));
+}
+
 void checkThreshold(const std::string &key, double value)
 {
   if (!std::isfinite(value) || value <= 0.0 || value >= 1.0)
@@ -242,6 +250,7 @@ void validateReach(const Scenario &sc, const std::string &key)
 void validateRobot(const RobotSpec &r)
 {
   checkNonNegative("robot.odometry.scale_error", r.odometry.scale_error);
+  checkAtMostHalf("robot.odometry.scale_error", r.odometry.scale_error);
   checkHandEye("robot.odometry.hand_eye_deg", r.odometry.hand_eye_deg);
   if (!std::isfinite(r.odometry.kinematic_error) || r.odometry.kinematic_error < 0.0 ||
       r.odometry.kinematic_error > 0.5)
@@ -895,6 +904,7 @@ void applyOverrides(Scenario &sc, const ScenarioOverrides &o)
   }
   if (o.odometry_error) {
     checkNonNegative("--odometry-error", *o.odometry_error);
+    checkAtMostHalf("--odometry-error", *o.odometry_error);
     sc.robot.odometry.scale_error = *o.odometry_error;
   }
   if (o.goal) {

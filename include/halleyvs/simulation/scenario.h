@@ -191,7 +191,7 @@ struct ImageSpec {
  *        calibration error). The pose filter and every controller only get v_commanded. 0, 0: perfect odometry.
  */
 struct OdometrySpec {
-  double scale_error = 0.0;  ///< std of the relative scale error of each twist component (fraction), finite, >= 0
+  double scale_error = 0.0;  ///< std of the relative scale error of each twist component (fraction), in [0, 0.5]
   double hand_eye_deg = 0.0; ///< angle of the hand-eye rotation error (deg), finite, in [0, 180]
   /// std of the encoders' kinematic error (fraction, finite, in [0, 0.5]): the measured pose's increments carry a
   /// constant relative error kappa_j ~ N(0, kinematic_error) on each component (robot.h)

@@ -185,6 +185,9 @@ void ReachTask::setParams(const ReachParams &p)
   for (const auto &[name, value] : noises)
     if (!std::isfinite(value) || value < 0.0)
       fail("setParams", std::string(name) + " must be a finite number >= 0, got " + formatNumber(value));
+  if (p.odometry_error > 0.5) // beyond, the prediction at the goal inverts a matrix below double precision's reach
+    fail("setParams",
+         "odometry_error must be <= 0.5 (a relative error of 50 %), got " + formatNumber(p.odometry_error));
   if (p.latency_frames > 1000)
     fail("setParams", "latency_frames must be <= 1000, got " + std::to_string(p.latency_frames));
   p_ = p;
