@@ -39,6 +39,8 @@ public:
   vpColVector feed(ReachTask &task, const std::vector<std::array<double, 2>> &xy, const vpHomogeneousMatrix *fMc);
   /// The points `xy` (normalized, the camera's intrinsics) as the task reads them (the file comment).
   std::vector<std::array<double, 2>> read(const std::vector<std::array<double, 2>> &xy) const;
+  /// One point as the task reads it.
+  std::array<double, 2> read(const std::array<double, 2> &xy) const;
   /// Whether the robot's measured pose is the task's odometry (reach.odometry measured).
   bool measured() const { return measured_; }
 

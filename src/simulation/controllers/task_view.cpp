@@ -10,13 +10,16 @@ TaskView::TaskView(const Scenario &sc) : measured_(sc.reach.odometry == Odometry
   }
 }
 
+std::array<double, 2> TaskView::read(const std::array<double, 2> &xy) const
+{
+  return recalibrate_ ? std::array<double, 2>{a_[0] * xy[0] + a_[1], a_[2] * xy[1] + a_[3]} : xy;
+}
+
 std::vector<std::array<double, 2>> TaskView::read(const std::vector<std::array<double, 2>> &xy) const
 {
-  if (!recalibrate_)
-    return xy;
   std::vector<std::array<double, 2>> out(xy.size());
   for (std::size_t i = 0; i < xy.size(); ++i)
-    out[i] = {a_[0] * xy[i][0] + a_[1], a_[2] * xy[i][1] + a_[3]};
+    out[i] = read(xy[i]);
   return out;
 }
 
@@ -25,8 +28,9 @@ vpColVector TaskView::feed(ReachTask &task, const std::vector<std::array<double,
 {
   points_.resize(xy.size());
   for (std::size_t i = 0; i < xy.size(); ++i) {
-    points_[i].set_x(recalibrate_ ? a_[0] * xy[i][0] + a_[1] : xy[i][0]);
-    points_[i].set_y(recalibrate_ ? a_[2] * xy[i][1] + a_[3] : xy[i][1]);
+    const std::array<double, 2> q = read(xy[i]);
+    points_[i].set_x(q[0]);
+    points_[i].set_y(q[1]);
   }
   return fMc ? task.computeControlLaw(points_, *fMc) : task.computeControlLaw(points_);
 }
