@@ -23,7 +23,7 @@ set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 find_package(VISP REQUIRED visp_core visp_vs visp_robot visp_vision visp_visual_features visp_blob)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenCV REQUIRED COMPONENTS core calib3d)   # cv::solveP3P (private to the library)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d) # cv::solveP3P, cv::moments (private to the library)
 find_package(nlohmann_json 3 REQUIRED)                  # scenario files (private to the library)
 if(HALLEYVS_BUILD_APPS OR HALLEYVS_FUZZ)
   find_package(CLI11 REQUIRED)                          # app options

@@ -264,3 +264,45 @@ TEST(DotTracker, BrokenContractsNameTheValue)
   p.rigidity_tolerance_px = 0.0;
   EXPECT_MESSAGE(hvs::DotTracker{p}, "rigidity_tolerance_px must be a finite number > 0, got 0");
 }
+
+// Step 5 on real frames, checked against the rigid model alone: the pose fitted frame by frame by vpPose to the 12
+// dots (18 residual degrees of freedom) reprojects the gray-level centroids (the default) closer than vpDot2's
+// binarised ones (RMS over 79 frames: 0.114 against 0.136 px). The smaller sets are printed, not asserted: their 2
+// and 2 residual degrees of freedom see mostly the model's and the lens's own errors (4 corners 0.133 against 0.123
+// px, the example's seeds 0.079 against 0.092 px).
+TEST(DotTracker, GrayLevelCentroidsFitTheCubeModelCloser)
+{
+  HVS_REQUIRE_CUBE();
+  for (const DotSet &set : {corners(), exampleSeeds(), ring()}) {
+    double rms[2];
+    for (int mode = 0; mode < 2; ++mode) {
+      hvs::DotTrackerParams p;
+      p.gray_level_centroid = mode == 1;
+      hvs::DotTracker tracker(p);
+      vpImage<unsigned char> I;
+      vpImageIo::read(I, frameFile(0));
+      tracker.initTracking(I, set.seeds);
+      vpHomogeneousMatrix cMo;
+      reprojection(tracker.getCogs(), set.model, cMo, true);
+      double sum = 0.0;
+      int count = 0;
+      for (int k = 1; k < 80; ++k) {
+        vpImageIo::read(I, frameFile(k));
+        const std::vector<vpImagePoint> c = tracker.track(I);
+        reprojection(c, set.model, cMo, false);
+        for (std::size_t i = 0; i < c.size(); ++i) {
+          vpPoint P = set.model[i];
+          P.track(cMo);
+          vpImagePoint q;
+          vpMeterPixelConversion::convertPoint(kCam, P.get_x(), P.get_y(), q);
+          sum += std::pow(vpImagePoint::distance(q, c[i]), 2);
+          ++count;
+        }
+      }
+      rms[mode] = std::sqrt(sum / count);
+    }
+    std::cout << set.name << ": RMS reprojection binarised " << rms[0] << " px, gray-level " << rms[1] << " px\n";
+    if (set.model.size() == 12)
+      EXPECT_LT(rms[1], rms[0]) << set.name;
+  }
+}

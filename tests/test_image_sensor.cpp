@@ -47,33 +47,38 @@ vpHomogeneousMatrix nearGoal(std::mt19937_64 &rng)
 // vpDot2 segments each dot into a binary blob; its centre of gravity differs from the centre of the imaged ellipse
 // by a quantization error of the pixel grid. Measured over 100 random poses: about 0.08 px mean, 0.23 px worst
 // (printed below: 0.091 and 0.255 px here); bounded at 0.15 px mean and 0.4 px worst, a fraction of the pixel it comes
-// from.
+// from. With image.centroid "gray-level" (issue 29: DotTracker's first moment of the gray levels) the error is that
+// of the renderer's anti-aliased texture, a texel per pixel of the desired frame: 0.008 px mean, 0.029 px worst
+// (printed), bounded at 0.015 and 0.05 px: about a tenth of the binarised one's.
 TEST(ImageSensor, NoiseFreeCentroidsAreTheClosedFormEllipseCentresToPixelQuantization)
 {
-  const hvs::Scenario sc = imageScenario(0.0);
-  const auto target = hvs::makeTarget(sc);
-  std::mt19937_64 rng(12);
-  double sum = 0.0, worst = 0.0;
-  int n = 0;
-  const int poses = hvs_test::propertyCount(100);
-  for (int k = 0; k < poses; ++k) {
-    const vpHomogeneousMatrix cMo = nearGoal(rng);
-    hvs::ImageDotSensor sensor(sc, *target, 0);
-    hvs::Measurement m;
-    ASSERT_FALSE(sensor.measure(cMo, m)) << "pose " << k;
-    for (std::size_t i = 0; i < 3; ++i) {
-      double u = 0, v = 0;
-      vpMeterPixelConversion::convertPoint(vpCameraParameters(800, 800, 320, 240), m.xy[i][0], m.xy[i][1], u, v);
-      const double err = vpImagePoint::distance(vpImagePoint(v, u), ellipseCentre(sc, i, cMo));
-      sum += err;
-      worst = std::max(worst, err);
-      ++n;
+  for (const bool gray : {false, true}) {
+    hvs::Scenario sc = imageScenario(0.0);
+    sc.image.gray_level_centroid = gray;
+    const auto target = hvs::makeTarget(sc);
+    std::mt19937_64 rng(12);
+    double sum = 0.0, worst = 0.0;
+    int n = 0;
+    const int poses = hvs_test::propertyCount(100);
+    for (int k = 0; k < poses; ++k) {
+      const vpHomogeneousMatrix cMo = nearGoal(rng);
+      hvs::ImageDotSensor sensor(sc, *target, 0);
+      hvs::Measurement m;
+      ASSERT_FALSE(sensor.measure(cMo, m)) << "pose " << k;
+      for (std::size_t i = 0; i < 3; ++i) {
+        double u = 0, v = 0;
+        vpMeterPixelConversion::convertPoint(vpCameraParameters(800, 800, 320, 240), m.xy[i][0], m.xy[i][1], u, v);
+        const double err = vpImagePoint::distance(vpImagePoint(v, u), ellipseCentre(sc, i, cMo));
+        sum += err;
+        worst = std::max(worst, err);
+        ++n;
+      }
     }
+    std::cout << (gray ? "gray-level" : "binarised") << " centroid - ellipse centre over " << poses
+              << " poses: mean " << sum / n << " px, worst " << worst << " px\n";
+    EXPECT_LT(sum / n, gray ? 0.015 : 0.15);
+    EXPECT_LT(worst, gray ? 0.05 : 0.4);
   }
-  std::cout << "centroid - ellipse centre over " << poses << " poses: mean " << sum / n << " px, worst " << worst
-            << " px\n";
-  EXPECT_LT(sum / n, 0.15);
-  EXPECT_LT(worst, 0.4);
 }
 
 // The centroid's standard deviation at the desired pose with the default intensity noise, over 1000 frames and

@@ -487,6 +487,21 @@ TEST(Scenario, RestFramesKey)
   EXPECT_EQ(hvs::parseScenario(hvs::scenarioToJson(s)).servo.rest_frames, 25u);
 }
 
+// image.centroid: "binarised" by default (the chain as before issue 29's gray-level centroid), read, written back
+// only when "gray-level" (and only in image mode, as the whole image section); any other value is named.
+TEST(Scenario, ImageCentroidKey)
+{
+  const hvs::Scenario def;
+  EXPECT_FALSE(def.image.gray_level_centroid);
+  const std::string image = R"({"measurement": "image", "image": {"centroid": )";
+  EXPECT_EQ(hvs::scenarioToJson(hvs::parseScenario(image + R"("binarised"}})")).find("centroid"), std::string::npos);
+  const hvs::Scenario s = hvs::parseScenario(image + R"("gray-level"}})");
+  EXPECT_TRUE(s.image.gray_level_centroid);
+  EXPECT_TRUE(hvs::parseScenario(hvs::scenarioToJson(s)).image.gray_level_centroid);
+  EXPECT_EQ(parseError(image + R"("grey"}})"), R"(s.json: image.centroid: expected "binarised" or "gray-level", got "grey")");
+  EXPECT_EQ(parseError(image + R"(1}})"), R"(s.json: image.centroid: expected "binarised" or "gray-level", got 1)");
+}
+
 // ---- Hostile files (issue 24): what the fuzzers' few-kilobyte inputs never reached ----
 
 namespace {

@@ -26,6 +26,17 @@
  *      where the motion carries it, and the motion refitted on those places them again. A dot whose blob changed
  *      counts one recovery. Without params.rigid a refused dot takes the candidate of its window nearest its
  *      prediction among those nearer it than any other dot's prediction.
+ *   5. the centroid (params.gray_level_centroid): vpDot2's centroid is the mean of the pixels within its gray levels, a
+ *      binarised disc whose edge pixels count 0 or 1 whatever part of them the dot covers (0.03 to 0.18 px off on
+ *      ViSP's rendered discs, docs/image-measurement.md). It is replaced by the first moment of the gray levels above
+ *      the background (cv::moments): over the window of dot i, its bounding box grown by centroid_margin_px and
+ *      clipped to the image, the pixels nearer (Chebyshev distance) its bounding box than any other dot's, each
+ *      weighted by s (I - b); b is the mean gray level of the window's outer pixel ring (the owned pixels
+ *      centroid_margin_px - 1 px or more outside the box), s = +1 for a dot brighter than b, -1 for a darker one.
+ *      The weights are not clipped: the background's noise is zero-mean about b (clipping it would pull the centroid
+ *      to the window's centre). A dot whose ring is empty or whose weights do not sum above zero keeps vpDot2's
+ *      centroid. Step 5 changes only the centroids returned (track(), getCogs(), getDot(i)'s): steps 1 to 4 work on
+ *      vpDot2's, so which blob is each dot does not depend on it.
  * A dot is lost (hvs::Exception, code vpException::fatalError, the message naming the dot, the reason and where it
  * was looked for) when no candidate is found for it, when its bounding box touches the image border (it leaves the
  * image), when the bounding boxes of two dots meet (they merge), or (params.rigid, 3 dots or more) when a dot is
@@ -71,6 +82,12 @@ struct DotTrackerParams {
   bool rigid = true;           ///< the dots are points of one rigid planar target (steps 3 and 4, the loss)
   double rigidity_tolerance_px = 3.0;    ///< farthest a dot may be from where the others' motion puts it (px), > 0...
   double rigidity_motion_fraction = 0.2; ///< ...+ this fraction of the dots' mean displacement since the last frame
+  /// true: each centroid the first moment of the gray levels above the background (step 5); false: vpDot2's, of the
+  /// binarised dot
+  bool gray_level_centroid = true;
+  /// step 5's window: the dot's bounding box grown by this (px), >= 2; at least the dot's blurred edge (2 px plus 3
+  /// blur sigmas) so that the outer ring is background
+  double centroid_margin_px = 3.0;
 };
 
 /// See the file comment.
@@ -102,7 +119,7 @@ public:
   /// The vpDot2 of dot i in the last frame (for vpFeatureBuilder::create(p, cam, dot)). Precondition: i < count.
   const vpDot2 &getDot(std::size_t i) const;
   /// The centroids of the last frame (px).
-  std::vector<vpImagePoint> getCogs() const { return last_; }
+  std::vector<vpImagePoint> getCogs() const { return cogs_; }
   /// Dots re-detected by searchDotsInArea() since initTracking() (step 4).
   unsigned int getRecoveries() const { return recoveries_; }
   /// The gate radius of dot i for the next frame (px): half its size + gate_sigmas RMS prediction errors +
@@ -116,6 +133,12 @@ private:
   void configure(vpDot2 &d, std::size_t i) const;
   // Throws the loss of a dot whose bounding box touches the image border or meets another's.
   void checkDots(const std::vector<vpDot2> &dots) const;
+  // Step 5: the gray-level centroid of dot i among dots in I (vpDot2's when its window has no background ring or no
+  // weight).
+  vpImagePoint grayLevelCentroid(const vpImage<unsigned char> &I, const std::vector<vpDot2> &dots,
+                                 std::size_t i) const;
+  // Step 5 on every dot of dots, whose cogs become the centroids returned; cogs as dots' unless gray_level_centroid.
+  std::vector<vpImagePoint> centroids(const vpImage<unsigned char> &I, std::vector<vpDot2> &dots) const;
   // Step 4: the refused dots found again, into dots and cogs; returns how many.
   unsigned int redetect(const vpImage<unsigned char> &I, const std::vector<vpImagePoint> &predicted,
                         const std::vector<double> &gate, const std::vector<bool> &kept, std::vector<vpDot2> &dots,
@@ -132,7 +155,8 @@ private:
   DotTrackerParams params_;
   std::vector<vpDot2> dots_;
   std::vector<unsigned int> level_min_, level_max_; // each dot's gray levels, held
-  std::vector<vpImagePoint> last_, previous_;       // the centroids of the last two frames (px)
+  std::vector<vpImagePoint> last_, previous_;       // vpDot2's centroids of the last two frames (px)
+  std::vector<vpImagePoint> cogs_;                  // the last frame's centroids returned (step 5)
   std::vector<double> sigma2_;                      // squared RMS of the prediction errors (px^2)
   unsigned int width_ = 0, height_ = 0;             // the frames' size
   unsigned int recoveries_ = 0;

@@ -68,7 +68,11 @@ void bindDotTracker(py::module_ &m)
       .def_readwrite("rigidity_tolerance_px", &P::rigidity_tolerance_px,
                      "farthest a dot may be from where the others' motion puts it (px), > 0...")
       .def_readwrite("rigidity_motion_fraction", &P::rigidity_motion_fraction,
-                     "...+ this fraction of the dots' mean displacement since the last frame");
+                     "...+ this fraction of the dots' mean displacement since the last frame")
+      .def_readwrite("gray_level_centroid", &P::gray_level_centroid,
+                     "True: each centroid the first moment of the gray levels above the background; False: vpDot2's")
+      .def_readwrite("centroid_margin_px", &P::centroid_margin_px,
+                     "the gray-level centroid's window: the dot's bounding box grown by this (px), >= 2");
 
   py::class_<hvs::DotTracker>(m, "DotTracker",
                               "The N dots of one rigid planar target tracked by vpDot2 (dot_tracker.h): "

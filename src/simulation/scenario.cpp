@@ -736,7 +736,8 @@ Scenario parseScenario(const std::string &json_text, const std::string &source)
     }
   }
   if (const json *o = r.object(root, "image", "image")) {
-    r.onlyKeys(*o, "image.", {"dot_radius", "intensity_sigma", "blur_sigma_px", "desired_frames", "desired"});
+    r.onlyKeys(*o, "image.",
+               {"dot_radius", "intensity_sigma", "blur_sigma_px", "desired_frames", "desired", "centroid"});
     r.read(*o, "dot_radius", "image.dot_radius", sc.image.dot_radius);
     r.read(*o, "intensity_sigma", "image.intensity_sigma", sc.image.intensity_sigma);
     r.read(*o, "blur_sigma_px", "image.blur_sigma_px", sc.image.blur_sigma_px);
@@ -746,6 +747,12 @@ Scenario parseScenario(const std::string &json_text, const std::string &source)
       if (!d.is_string() || (d.get<std::string>() != "image" && d.get<std::string>() != "exact"))
         r.error("image.desired", "expected \"image\" or \"exact\", got " + shown(d));
       sc.image.desired = d.get<std::string>() == "exact" ? DesiredSource::Exact : DesiredSource::Image;
+    }
+    if (o->contains("centroid")) {
+      const json &d = o->at("centroid");
+      if (!d.is_string() || (d.get<std::string>() != "binarised" && d.get<std::string>() != "gray-level"))
+        r.error("image.centroid", "expected \"binarised\" or \"gray-level\", got " + shown(d));
+      sc.image.gray_level_centroid = d.get<std::string>() == "gray-level";
     }
   }
   if (const json *o = r.object(root, "reach", "reach")) {
@@ -848,6 +855,8 @@ std::string scenarioToJson(const Scenario &sc)
                      {"blur_sigma_px", sc.image.blur_sigma_px},
                      {"desired_frames", sc.image.desired_frames},
                      {"desired", toString(sc.image.desired)}};
+    if (sc.image.gray_level_centroid) // written only when set, so that the text (and the sweep's hash) is unchanged
+      root["image"]["centroid"] = "gray-level";
   }
   // Written only when not the default, for the same reason.
   const ReachSpec reach_default;

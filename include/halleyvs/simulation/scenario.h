@@ -20,8 +20,9 @@
  *     depth                                        "true" | "desired" | "pose" ("pose": point targets only)
  *     measurement                                  "gaussian" (exact projection + noise.sigma_px) | "image"
  *                                                  (rendered frames tracked by vpDot2; point targets only)
- *     image.{dot_radius, intensity_sigma, blur_sigma_px, desired_frames, desired}
- *                                                  the image sensor (ImageSpec); desired: "image" | "exact"
+ *     image.{dot_radius, intensity_sigma, blur_sigma_px, desired_frames, desired, centroid}
+ *                                                  the image sensor (ImageSpec); desired: "image" | "exact";
+ *                                                  centroid: "binarised" | "gray-level"
  *     robot.odometry.{scale_error, hand_eye_deg}   the robot's execution error (OdometrySpec); 0: perfect
  *
  * Validation happens before any work (validateScenario()); each error throws hvs::Exception whose
@@ -182,6 +183,10 @@ struct ImageSpec {
   double blur_sigma_px = 0.0;       ///< std of the Gaussian blur of the frame (px), >= 0; 0: no blur
   unsigned int desired_frames = 25; ///< frames averaged at the desired pose to record s* (desired "image"), >= 1
   DesiredSource desired = DesiredSource::Image; ///< where s* comes from
+  /// image.centroid: false ("binarised"), vpDot2's centroid of the dot's pixels within its gray levels, the paper's
+  /// chain; true ("gray-level"), hvs::DotTracker's first moment of the gray levels above the background
+  /// (dot_tracker.h, step 5: without the binarisation's bias, docs/image-measurement.md)
+  bool gray_level_centroid = false;
 };
 
 /**

@@ -6,6 +6,8 @@
 #include <list>
 #include <string>
 
+#include <opencv2/imgproc.hpp>
+
 #include <visp3/core/vpMatrix.h>
 #include <visp3/vision/vpHomography.h>
 
@@ -39,6 +41,12 @@ void learnLevels(double g, double precision, unsigned int &lo, unsigned int &hi)
            ? 0u
            : std::min(255u, static_cast<unsigned int>(255.0 * std::pow(ip - (1.0 - precision), gamma)));
   hi = std::min(255u, static_cast<unsigned int>(255.0 * std::pow(ip + (1.0 - precision), gamma)));
+}
+
+// The Chebyshev distance of pixel (u, v) to the box b (0 inside it).
+double boxDistance(double u, double v, const vpRect &b)
+{
+  return std::max({b.getLeft() - u, u - b.getRight(), b.getTop() - v, v - b.getBottom(), 0.0});
 }
 
 bool meets(const vpRect &a, const vpRect &b)
@@ -207,6 +215,8 @@ void DotTracker::setParams(const DotTrackerParams &p)
         p.rigidity_motion_fraction, "a finite number >= 0");
   check(p.rigidity_tolerance_px > 0.0 && std::isfinite(p.rigidity_tolerance_px), "rigidity_tolerance_px",
         p.rigidity_tolerance_px, "a finite number > 0");
+  check(p.centroid_margin_px >= 2.0 && std::isfinite(p.centroid_margin_px), "centroid_margin_px",
+        p.centroid_margin_px, "a finite number >= 2");
   params_ = p;
 }
 
@@ -345,9 +355,64 @@ void DotTracker::initTracking(const vpImage<unsigned char> &I, const std::vector
   for (std::size_t i = 0; i < n; ++i)
     next.last_[i] = next.dots_[i].getCog();
   next.previous_ = next.last_;
+  next.cogs_ = next.centroids(I, next.dots_);
   next.sigma2_.assign(n, params_.sigma_start_px * params_.sigma_start_px);
   next.recoveries_ = 0;
   *this = next;
+}
+
+vpImagePoint DotTracker::grayLevelCentroid(const vpImage<unsigned char> &I, const std::vector<vpDot2> &dots,
+                                           std::size_t i) const
+{
+  const double m = params_.centroid_margin_px;
+  const vpRect box = dots[i].getBBox();
+  const int left = std::max(0, static_cast<int>(std::floor(box.getLeft() - m))),
+            top = std::max(0, static_cast<int>(std::floor(box.getTop() - m))),
+            right = std::min(static_cast<int>(I.getWidth()) - 1, static_cast<int>(std::ceil(box.getRight() + m))),
+            bottom = std::min(static_cast<int>(I.getHeight()) - 1, static_cast<int>(std::ceil(box.getBottom() + m)));
+  // The window's pixels that dot i owns (nearer its box than any other's), and the background of its outer ring.
+  cv::Mat_<float> weight(bottom - top + 1, right - left + 1, 0.0f);
+  cv::Mat_<unsigned char> owned(weight.rows, weight.cols, static_cast<unsigned char>(0));
+  double ring_sum = 0.0;
+  std::size_t ring_count = 0;
+  for (int v = top; v <= bottom; ++v)
+    for (int u = left; u <= right; ++u) {
+      const double d = boxDistance(u, v, box);
+      if (d > m)
+        continue;
+      bool mine = true;
+      for (std::size_t j = 0; j < dots.size() && mine; ++j)
+        mine = j == i || boxDistance(u, v, dots[j].getBBox()) > d;
+      if (!mine)
+        continue;
+      owned(v - top, u - left) = 1;
+      if (d >= m - 1.0) {
+        ring_sum += I[static_cast<unsigned int>(v)][static_cast<unsigned int>(u)];
+        ++ring_count;
+      }
+    }
+  if (ring_count == 0)
+    return dots[i].getCog();
+  const double b = ring_sum / static_cast<double>(ring_count), s = dots[i].getMeanGrayLevel() >= b ? 1.0 : -1.0;
+  for (int v = top; v <= bottom; ++v)
+    for (int u = left; u <= right; ++u)
+      if (owned(v - top, u - left))
+        weight(v - top, u - left) =
+            static_cast<float>(s * (I[static_cast<unsigned int>(v)][static_cast<unsigned int>(u)] - b));
+  const cv::Moments mo = cv::moments(weight, false);
+  if (!(mo.m00 > 0.0))
+    return dots[i].getCog();
+  return vpImagePoint(top + mo.m01 / mo.m00, left + mo.m10 / mo.m00);
+}
+
+std::vector<vpImagePoint> DotTracker::centroids(const vpImage<unsigned char> &I, std::vector<vpDot2> &dots) const
+{
+  std::vector<vpImagePoint> c(dots.size());
+  for (std::size_t i = 0; i < dots.size(); ++i)
+    c[i] = params_.gray_level_centroid ? grayLevelCentroid(I, dots, i) : dots[i].getCog();
+  for (std::size_t i = 0; i < dots.size(); ++i)
+    dots[i].setCog(c[i]);
+  return c;
 }
 
 void DotTracker::checkDots(const std::vector<vpDot2> &dots) const
@@ -696,9 +761,11 @@ std::vector<vpImagePoint> DotTracker::track(const vpImage<unsigned char> &I)
     previous_[i] = last_[i];
     last_[i] = cogs[i];
   }
+  // 5. The centroids returned.
+  cogs_ = centroids(I, dots);
   dots_ = dots;
   recoveries_ += recovered;
-  return last_;
+  return cogs_;
 }
 
 } // namespace hvs

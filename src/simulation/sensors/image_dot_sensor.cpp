@@ -15,13 +15,15 @@ namespace {
 constexpr std::uint64_t kTeachStream = 0x7465616368ull; // "teach": the desired frames' own noise stream
 
 // The tracker of the chain (dot_tracker.h): white dots on black, the gray levels [128, 255] (the mid-gray threshold
-// between the black plane and the white discs) held; its other defaults are this chain's (see the header).
-DotTrackerParams chainParams()
+// between the black plane and the white discs) held, the centroid image.centroid's; its other defaults are this
+// chain's (see the header).
+DotTrackerParams chainParams(const ImageSpec &image)
 {
   DotTrackerParams p;
   p.learn_gray_levels = false;
   p.gray_level_min = 128;
   p.gray_level_max = 255;
+  p.gray_level_centroid = image.gray_level_centroid;
   return p;
 }
 
@@ -29,7 +31,7 @@ DotTrackerParams chainParams()
 
 ImageDotSensor::ImageDotSensor(const Scenario &sc, const Target &target, std::uint64_t noise_stream)
     : sc_(sc), target_(target), cam_(sc.camera.px, sc.camera.py, sc.camera.u0, sc.camera.v0), stream_(noise_stream),
-      renderer_(sc, noise_stream), tracker_(chainParams())
+      renderer_(sc, noise_stream), tracker_(chainParams(sc.image))
 {
 }
 
@@ -79,7 +81,7 @@ vpColVector ImageDotSensor::teach(const vpHomogeneousMatrix &cdMo)
   std::vector<std::array<double, 2>> xy;
   for (unsigned int f = 0; f < sc_.image.desired_frames; ++f) {
     teacher.render(cdMo, f, I);
-    DotTracker tracker(chainParams());
+    DotTracker tracker(chainParams(sc_.image));
     const std::optional<Stop> stop = start(I, cdMo, tracker);
     if (!stop)
       features(tracker, xy);
