@@ -78,3 +78,34 @@ def test_bad_inputs_name_the_value():
     params.sigma_forget = 0.0
     with pytest.raises(ValueError, match=r"sigma_forget must be in \(0, 1\], got 0"):
         halleyvs.DotTracker(params)
+
+
+def covered_discs(centres, radius=6.0, shape=(120, 160), n=16):
+    """A uint8 frame whose pixels integrate the light: 255 times the part of each pixel (n x n samples) the discs cover."""
+    v, u = np.mgrid[0 : shape[0] * n, 0 : shape[1] * n]
+    x, y = (u + 0.5) / n - 0.5, (v + 0.5) / n - 0.5
+    inside = np.zeros(x.shape, bool)
+    for cu, cv in centres:
+        inside |= (x - cu) ** 2 + (y - cv) ** 2 <= radius**2
+    return np.rint(255.0 * inside.reshape(shape[0], n, shape[1], n).mean(axis=(1, 3))).astype(np.uint8)
+
+
+def test_the_gray_level_centroid_is_the_disc_centre_off_the_pixel_grid():
+    """Discs centred off the pixel grid, on pixels that integrate the light: the gray-level centroid (the default) is each
+    centre to 0.01 px; vpDot2's binarised one (gray_level_centroid False) is further off."""
+    centres = np.array([[40.3, 40.7], [90.55, 41.2], [39.8, 80.35]])
+    img = covered_discs(centres)
+    gray = halleyvs.DotTracker()
+    assert halleyvs.DotTrackerParams().gray_level_centroid
+    gray.init_tracking(img, centres)
+    params = halleyvs.DotTrackerParams()
+    params.gray_level_centroid = False
+    binary = halleyvs.DotTracker(params)
+    binary.init_tracking(img, centres)
+    e_gray = np.hypot(*(gray.track(img) - centres).T).max()
+    e_binary = np.hypot(*(binary.track(img) - centres).T).max()
+    assert e_gray < 0.01, e_gray
+    assert e_binary > 5 * e_gray, (e_binary, e_gray)
+    params.centroid_margin_px = 1.5
+    with pytest.raises(ValueError, match="centroid_margin_px must be a finite number >= 2, got 1.5"):
+        halleyvs.DotTracker(params)
