@@ -267,9 +267,9 @@ TEST(DotTracker, BrokenContractsNameTheValue)
 
 // Step 5 on real frames, checked against the rigid model alone: the pose fitted frame by frame by vpPose to the 12
 // dots (18 residual degrees of freedom) reprojects the gray-level centroids (the default) closer than vpDot2's
-// binarised ones (RMS over 79 frames: 0.114 against 0.136 px). The smaller sets are printed, not asserted: their 2
-// and 2 residual degrees of freedom see mostly the model's and the lens's own errors (4 corners 0.133 against 0.123
-// px, the example's seeds 0.079 against 0.092 px).
+// binarised ones (RMS over 79 frames: 0.112 against 0.136 px). The smaller sets are printed, not asserted: their 2
+// residual degrees of freedom each see mostly the model's and the lens's own errors (4 corners 0.132 against 0.123
+// px, the example's seeds 0.081 against 0.092 px).
 TEST(DotTracker, GrayLevelCentroidsFitTheCubeModelCloser)
 {
   HVS_REQUIRE_CUBE();

@@ -162,7 +162,7 @@ vpImage<unsigned char> discs(const std::vector<std::array<double, 3>> &d)
 } // namespace
 
 // Noise-free frames whose pixels integrate the light: the gray-level centroid is the disc's image centroid to 0.01 px
-// at every pose (0.0034 px measured, printed: the residual of the 8 x 8 integration and of the texture's 50 um
+// at every pose (0.0038 px measured, printed: the residual of the 8 x 8 integration and of the texture's 50 um
 // texels), where vpDot2's binarised centroid is off by more than ten times that (0.135 px measured): the bias that
 // kept hvs-reach-robot-example 0.64 mm from the goal.
 TEST(GrayLevelCentroid, IsTheDiscImageCentroidOnRenderedFrames)
@@ -235,8 +235,9 @@ TEST(GrayLevelCentroid, IsUnbiasedUnderClampedNoise)
   }
 }
 
-// A dark dot on a bright plane (the frame inverted, the gray levels learnt from the seeds): the weights are the same,
-// and so are the centroids.
+// A dark dot on a bright plane (the frame inverted, the gray levels learnt from the seeds) is measured as well: the
+// weights are the same where the windows are (they come from vpDot2's segmentation of each frame, whose edge pixels
+// differ: 5.5e-4 px apart, printed), and both are the disc's centroid to 0.01 px.
 TEST(GrayLevelCentroid, ADarkDotOnABrightPlaneHasTheSameCentroid)
 {
   Scene scene;
@@ -249,12 +250,13 @@ TEST(GrayLevelCentroid, ADarkDotOnABrightPlaneHasTheSameCentroid)
   white.initTracking(I, seeds(cMo));
   black.initTracking(J, seeds(cMo));
   const std::vector<vpImagePoint> a = white.track(I), b = black.track(J);
-  EXPECT_LT(worstError(a, b), 1e-9);
+  std::cout << "white on black and black on white: " << worstError(a, b) << " px apart\n";
   EXPECT_LT(worstError(a, truth(cMo)), 0.01);
+  EXPECT_LT(worstError(b, truth(cMo)), 0.01);
 }
 
-// Two dots 2 px apart (their edges; the margin grown to 5 px, so that each window holds most of the other dot): each
-// pixel counts for the dot whose box is nearer, so each centroid is the one of its dot alone in the frame, and the
+// Two dots 2 px apart (their edges; the margin grown to 5 px, so that each window holds much of the other dot): each
+// pixel counts for the dot whose disc is nearer, so each centroid is the one of its dot alone in the frame, and the
 // disc's centre.
 TEST(GrayLevelCentroid, ANeighbourInTheWindowDoesNotPullTheCentroid)
 {

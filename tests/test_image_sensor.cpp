@@ -412,3 +412,36 @@ TEST(ImageSensor, DotsKeepTheirIdentitiesWhenTheImageMovesFasterThanHalfTheirSpa
             << sensor.recoveries() << " recoveries; worst centroid error " << worst << " px\n";
   EXPECT_GT(tempting, 10);
 }
+// image.centroid "gray-level" under the default intensity noise (50 gray levels), 1000 frames at rest at each of
+// three poses, against the binarised centroid on the same frames (RMS over the 6 coordinates, printed): as precise at
+// the desired pose (0.101 against 0.101 px; within 5 %), more precise nearer, where the dots are larger (0.3 m: 0.081
+// against 0.099 px; 0.2 m: 0.074 against 0.106 px). Its window is a disc: a square one was 0.124 px at the desired
+// pose (a scratch run).
+TEST(ImageSensor, GrayLevelCentroidIsAsPreciseUnderTheChainsNoise)
+{
+  for (const double z : {0.5, 0.3, 0.2}) {
+    double rms[2];
+    for (const bool gray : {false, true}) {
+      hvs::Scenario sc = imageScenario(hvs::ImageSpec{}.intensity_sigma);
+      sc.image.gray_level_centroid = gray;
+      const auto target = hvs::makeTarget(sc);
+      // Straight on, at depth z; nearer than 0.3 m the target off the axis so that it stays in the image.
+      const vpHomogeneousMatrix cMo(z < 0.3 ? -0.03 : 0.0, z < 0.3 ? -0.03 : 0.0, z, 0, 0, 0);
+      const vpColVector s0 = target->features(cMo);
+      hvs::ImageDotSensor sensor(sc, *target, 7);
+      hvs::Measurement m;
+      const int frames = 1000;
+      double ss = 0.0;
+      for (int f = 0; f < frames; ++f) {
+        ASSERT_FALSE(sensor.measure(cMo, m)) << "frame " << f;
+        for (unsigned int k = 0; k < 6; ++k)
+          ss += std::pow((m.s[k] - s0[k]) * 800.0, 2);
+      }
+      rms[gray] = std::sqrt(ss / (6.0 * frames));
+    }
+    std::cout << "at z " << z << " m: centroid RMS binarised " << rms[0] << " px, gray-level " << rms[1] << " px\n";
+    EXPECT_LT(rms[1], 1.05 * rms[0]) << "z " << z;
+    if (z < 0.5)
+      EXPECT_LT(rms[1], rms[0]) << "z " << z;
+  }
+}

@@ -29,14 +29,15 @@
  *   5. the centroid (params.gray_level_centroid): vpDot2's centroid is the mean of the pixels within its gray levels, a
  *      binarised disc whose edge pixels count 0 or 1 whatever part of them the dot covers (0.03 to 0.18 px off on
  *      ViSP's rendered discs, docs/image-measurement.md). It is replaced by the first moment of the gray levels above
- *      the background (cv::moments): over the window of dot i, its bounding box grown by centroid_margin_px and
- *      clipped to the image, the pixels nearer (Chebyshev distance) its bounding box than any other dot's, each
- *      weighted by s (I - b); b is the mean gray level of the window's outer pixel ring (the owned pixels
- *      centroid_margin_px - 1 px or more outside the box), s = +1 for a dot brighter than b, -1 for a darker one.
- *      The weights are not clipped: the background's noise is zero-mean about b (clipping it would pull the centroid
- *      to the window's centre). A dot whose ring is empty or whose weights do not sum above zero keeps vpDot2's
- *      centroid. Step 5 changes only the centroids returned (track(), getCogs(), getDot(i)'s): steps 1 to 4 work on
- *      vpDot2's, so which blob is each dot does not depend on it.
+ *      the background (cv::moments) over the window of dot i: the pixels within r_i + centroid_margin_px of its
+ *      vpDot2 centroid c_i (r_i half the larger side of its bounding box; a disc, whose corners would add noise and
+ *      no signal), clipped to the image, that are nearer it than any other dot (|p - c_j| - r_j); each weighted by
+ *      s (I - b), b the mean gray level of the window's outer ring (its pixels centroid_margin_px - 1 px or more
+ *      beyond r_i), s = +1 for a dot brighter than b, -1 for a darker one. The weights are not clipped: the
+ *      background's noise is zero-mean about b (clipping it would pull the centroid to the window's centre). A dot
+ *      whose ring is empty or whose weights do not sum above zero keeps vpDot2's centroid. Step 5 changes only the
+ *      centroids returned (track(), getCogs(), getDot(i)'s): steps 1 to 4 work on vpDot2's, so which blob is each
+ *      dot does not depend on it.
  * A dot is lost (hvs::Exception, code vpException::fatalError, the message naming the dot, the reason and where it
  * was looked for) when no candidate is found for it, when its bounding box touches the image border (it leaves the
  * image), when the bounding boxes of two dots meet (they merge), or (params.rigid, 3 dots or more) when a dot is
@@ -85,8 +86,8 @@ struct DotTrackerParams {
   /// true: each centroid the first moment of the gray levels above the background (step 5); false: vpDot2's, of the
   /// binarised dot
   bool gray_level_centroid = true;
-  /// step 5's window: the dot's bounding box grown by this (px), >= 2; at least the dot's blurred edge (2 px plus 3
-  /// blur sigmas) so that the outer ring is background
+  /// step 5's window: the dot's disc grown by this (px), >= 2; at least the dot's blurred edge (2 px plus 3 blur
+  /// sigmas) so that the outer ring is background
   double centroid_margin_px = 3.0;
 };
 

@@ -43,10 +43,10 @@ void learnLevels(double g, double precision, unsigned int &lo, unsigned int &hi)
   hi = std::min(255u, static_cast<unsigned int>(255.0 * std::pow(ip + (1.0 - precision), gamma)));
 }
 
-// The Chebyshev distance of pixel (u, v) to the box b (0 inside it).
-double boxDistance(double u, double v, const vpRect &b)
+// The distance of pixel (u, v) beyond the disc of dot d: from vpDot2's centroid, less half its box's larger side.
+double dotDistance(double u, double v, const vpDot2 &d)
 {
-  return std::max({b.getLeft() - u, u - b.getRight(), b.getTop() - v, v - b.getBottom(), 0.0});
+  return std::hypot(u - d.getCog().get_u(), v - d.getCog().get_v()) - 0.5 * std::max(d.getWidth(), d.getHeight());
 }
 
 bool meets(const vpRect &a, const vpRect &b)
@@ -365,24 +365,25 @@ vpImagePoint DotTracker::grayLevelCentroid(const vpImage<unsigned char> &I, cons
                                            std::size_t i) const
 {
   const double m = params_.centroid_margin_px;
-  const vpRect box = dots[i].getBBox();
-  const int left = std::max(0, static_cast<int>(std::floor(box.getLeft() - m))),
-            top = std::max(0, static_cast<int>(std::floor(box.getTop() - m))),
-            right = std::min(static_cast<int>(I.getWidth()) - 1, static_cast<int>(std::ceil(box.getRight() + m))),
-            bottom = std::min(static_cast<int>(I.getHeight()) - 1, static_cast<int>(std::ceil(box.getBottom() + m)));
-  // The window's pixels that dot i owns (nearer its box than any other's), and the background of its outer ring.
+  const vpImagePoint c = dots[i].getCog();
+  const double reach = 0.5 * std::max(dots[i].getWidth(), dots[i].getHeight()) + m;
+  const int left = std::max(0, static_cast<int>(std::floor(c.get_u() - reach))),
+            top = std::max(0, static_cast<int>(std::floor(c.get_v() - reach))),
+            right = std::min(static_cast<int>(I.getWidth()) - 1, static_cast<int>(std::ceil(c.get_u() + reach))),
+            bottom = std::min(static_cast<int>(I.getHeight()) - 1, static_cast<int>(std::ceil(c.get_v() + reach)));
+  // The window's pixels that dot i owns (nearer its disc than any other's), and the background of its outer ring.
   cv::Mat_<float> weight(bottom - top + 1, right - left + 1, 0.0f);
   cv::Mat_<unsigned char> owned(weight.rows, weight.cols, static_cast<unsigned char>(0));
   double ring_sum = 0.0;
   std::size_t ring_count = 0;
   for (int v = top; v <= bottom; ++v)
     for (int u = left; u <= right; ++u) {
-      const double d = boxDistance(u, v, box);
+      const double d = dotDistance(u, v, dots[i]);
       if (d > m)
         continue;
       bool mine = true;
       for (std::size_t j = 0; j < dots.size() && mine; ++j)
-        mine = j == i || boxDistance(u, v, dots[j].getBBox()) > d;
+        mine = j == i || dotDistance(u, v, dots[j]) > d;
       if (!mine)
         continue;
       owned(v - top, u - left) = 1;
