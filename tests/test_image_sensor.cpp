@@ -74,8 +74,8 @@ TEST(ImageSensor, NoiseFreeCentroidsAreTheClosedFormEllipseCentresToPixelQuantiz
         ++n;
       }
     }
-    std::cout << (gray ? "gray-level" : "binarised") << " centroid - ellipse centre over " << poses
-              << " poses: mean " << sum / n << " px, worst " << worst << " px\n";
+    std::cout << (gray ? "gray-level" : "binarised") << " centroid - ellipse centre over " << poses << " poses: mean "
+              << sum / n << " px, worst " << worst << " px\n";
     EXPECT_LT(sum / n, gray ? 0.015 : 0.15);
     EXPECT_LT(worst, gray ? 0.05 : 0.4);
   }

@@ -498,7 +498,8 @@ TEST(Scenario, ImageCentroidKey)
   const hvs::Scenario s = hvs::parseScenario(image + R"("gray-level"}})");
   EXPECT_TRUE(s.image.gray_level_centroid);
   EXPECT_TRUE(hvs::parseScenario(hvs::scenarioToJson(s)).image.gray_level_centroid);
-  EXPECT_EQ(parseError(image + R"("grey"}})"), R"(s.json: image.centroid: expected "binarised" or "gray-level", got "grey")");
+  EXPECT_EQ(parseError(image + R"("grey"}})"),
+            R"(s.json: image.centroid: expected "binarised" or "gray-level", got "grey")");
   EXPECT_EQ(parseError(image + R"(1}})"), R"(s.json: image.centroid: expected "binarised" or "gray-level", got 1)");
 }
 

@@ -215,8 +215,8 @@ void DotTracker::setParams(const DotTrackerParams &p)
         p.rigidity_motion_fraction, "a finite number >= 0");
   check(p.rigidity_tolerance_px > 0.0 && std::isfinite(p.rigidity_tolerance_px), "rigidity_tolerance_px",
         p.rigidity_tolerance_px, "a finite number > 0");
-  check(p.centroid_margin_px >= 2.0 && std::isfinite(p.centroid_margin_px), "centroid_margin_px",
-        p.centroid_margin_px, "a finite number >= 2");
+  check(p.centroid_margin_px >= 2.0 && std::isfinite(p.centroid_margin_px), "centroid_margin_px", p.centroid_margin_px,
+        "a finite number >= 2");
   params_ = p;
 }
 
