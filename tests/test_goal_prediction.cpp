@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
+#include <string>
 #include <vector>
 
 #include <visp3/core/vpExponentialMap.h>
@@ -20,6 +22,8 @@
 
 #include <halleyvs/exception.h>
 #include <halleyvs/goal_prediction.h>
+
+#include "exception_message.h"
 
 namespace {
 
@@ -165,4 +169,24 @@ TEST(GoalPrediction, SigmaAndBadInput)
   } catch (const hvs::Exception &e) {
     EXPECT_EQ(e.getStringMessage(), "hvs::fuseGoalImage: target point 1 is behind the camera at the goal (Z = -0.5 m)");
   }
+}
+
+// An innovation covariance that double precision cannot invert is refused with hvs::Exception naming the function,
+// where ViSP's LU (GSL) would abort the process (the fuzzer's finding of issue 29: a huge odometry error): a covariance
+// of 1e200 at the singular goal, seen through 1e-7 px of noise (the null twist alone keeps the tiny term), and one
+// that is not finite.
+TEST(GoalPrediction, AnInnovationThatCannotBeInvertedIsNamed)
+{
+  vpMatrix P(6, 6, 0.0);
+  for (unsigned int i = 0; i < 6; ++i)
+    P[i][i] = 1e200;
+  const vpMatrix L = hvs::goalInteractionMatrix(paperTarget(), kGoal);
+  const std::string singular = hvs_test::exceptionMessage([&] { hvs::fuseGoalImage(P, L, 1e-10, 1); });
+  EXPECT_EQ(singular.rfind("hvs::fuseGoalImage: the matrix to invert is singular to double precision", 0), 0u)
+      << singular;
+  P[2][2] = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(hvs_test::exceptionMessage([&] {
+              hvs::fuseGoalImage(P, L, 1e-4, 10);
+            }).rfind("hvs::fuseGoalImage: the matrix to invert is not finite, got ", 0),
+            0u);
 }

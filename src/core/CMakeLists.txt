@@ -28,6 +28,7 @@ add_library(halleyvs_core
   pose/information_bound.cpp
   pose/teach_by_showing.cpp
   pose/goal_prediction.cpp
+  pose/spd_inverse.cpp
   pose/taught_goal.cpp
   robot/velocity_loop.cpp
   tasks/reach_task.cpp

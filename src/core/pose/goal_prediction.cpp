@@ -11,6 +11,8 @@
 #include <halleyvs/format_number.h>
 #include <halleyvs/point_features.h>
 
+#include "spd_inverse.h"
+
 namespace hvs {
 
 namespace {
@@ -89,7 +91,7 @@ vpMatrix fuseGoalImage(const vpMatrix &P, const vpMatrix &L, double sigma, unsig
   vpMatrix S = L * P * L.t();
   for (unsigned int k = 0; k < S.getRows(); ++k)
     S[k][k] += sigma * sigma / frames;
-  const vpMatrix K = P * L.t() * S.inverseByLU();
+  const vpMatrix K = P * L.t() * inverseSpd(S, "hvs::fuseGoalImage");
   return symmetric(P - K * L * P);
 }
 

@@ -16,6 +16,8 @@
 #include <halleyvs/point_features.h>
 #include <halleyvs/pose_estimator.h>
 
+#include "spd_inverse.h"
+
 namespace hvs {
 
 namespace {
@@ -136,7 +138,7 @@ TaughtGoal fuseTaughtImage(const vpHomogeneousMatrix &cdMo_A, const vpMatrix &P_
     vpMatrix S = L * P_A * L.t();
     for (unsigned int j = 0; j < k; ++j)
       S[j][j] += r;
-    K = P_A * L.t() * S.inverseByLU();
+    K = P_A * L.t() * inverseSpd(S, std::string("hvs::") + who);
     const vpColVector next = K * (z - f.s + L * d);
     const double step = (next - d).frobeniusNorm();
     d = next;

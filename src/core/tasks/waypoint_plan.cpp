@@ -13,6 +13,8 @@
 #include <halleyvs/format_number.h>
 #include <halleyvs/goal_prediction.h>
 
+#include "../pose/spd_inverse.h"
+
 namespace hvs {
 
 namespace {
@@ -197,7 +199,7 @@ std::optional<unsigned int> dwellWithin(const WaypointPlanInput &in, const vpHom
   for (unsigned int k = 0; k < 6; ++k)
     prior[k][k] = k < 3 ? 1.0 / (0.005 * 0.005) : 1.0 / (0.02 * 0.02);
   const auto within = [&](unsigned int N) {
-    const vpMatrix PN = (static_cast<double>(N) * info + prior).inverseByLU();
+    const vpMatrix PN = inverseSpd(static_cast<double>(N) * info + prior, "hvs::planWaypoint");
     const PoseSigma s = poseSigma(
         fuseGoalImage(carryToGoal(PN, cwMo, cdMo, in.odometry_error), Lg, sigma, in.goal_frames) + in.goal_covariance);
     return in.sigmas * s.t_mm <= in.tolerance_mm && in.sigmas * s.r_deg <= in.tolerance_deg;
