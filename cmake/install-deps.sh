@@ -8,7 +8,7 @@ packages=(
   build-essential cmake pkg-config
   libvisp-dev          # ViSP 3.5.0: features, servo, simulator, pose
   libeigen3-dev        # fixed-size linear algebra in the hot path
-  libopencv-dev        # cv::solveP3P for the first pose
+  libopencv-dev        # cv::solveP3P for the first pose, cv::moments for the gray-level centroid
   libgtest-dev         # unit tests (GoogleTest + ctest)
   visp-images-data     # ViSP's recorded sequences: the cube frames of tests/test_dot_tracker.cpp
   libbenchmark-dev     # hvs-bench (Google Benchmark)
