@@ -171,19 +171,21 @@ TEST(GoalPrediction, SigmaAndBadInput)
   }
 }
 
-// An innovation covariance that double precision cannot invert is refused with hvs::Exception naming the function,
-// where ViSP's LU (GSL) would abort the process (the fuzzer's finding of issue 29: a huge odometry error): a covariance
-// of 1e200 at the singular goal, seen through 1e-7 px of noise (the null twist alone keeps the tiny term), and one
-// that is not finite.
+// An innovation covariance that cannot be inverted as one is refused with hvs::Exception naming the function, where
+// ViSP's LU (GSL) may abort the process on a singular matrix (the fuzzer's finding of issue 29, a huge odometry error):
+// a covariance that is not positive definite (negative variances), and one that is not finite.
 TEST(GoalPrediction, AnInnovationThatCannotBeInvertedIsNamed)
 {
   vpMatrix P(6, 6, 0.0);
   for (unsigned int i = 0; i < 6; ++i)
-    P[i][i] = 1e200;
+    P[i][i] = -1e-6;
   const vpMatrix L = hvs::goalInteractionMatrix(paperTarget(), kGoal);
-  const std::string singular = hvs_test::exceptionMessage([&] { hvs::fuseGoalImage(P, L, 1e-10, 1); });
-  EXPECT_EQ(singular.rfind("hvs::fuseGoalImage: the matrix to invert is singular to double precision", 0), 0u)
-      << singular;
+  const std::string indefinite = hvs_test::exceptionMessage([&] { hvs::fuseGoalImage(P, L, 1e-4, 10); });
+  EXPECT_EQ(indefinite.rfind("hvs::fuseGoalImage: the matrix to invert is not positive definite to double precision "
+                             "(its Cholesky factorization fails), got a smallest diagonal entry of -",
+                             0),
+            0u)
+      << indefinite;
   P[2][2] = std::numeric_limits<double>::infinity();
   EXPECT_EQ(hvs_test::exceptionMessage([&] {
               hvs::fuseGoalImage(P, L, 1e-4, 10);

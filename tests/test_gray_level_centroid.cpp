@@ -133,7 +133,10 @@ std::vector<vpHomogeneousMatrix> poses()
           vpHomogeneousMatrix(-0.02, -0.02, 0.16, vpMath::rad(3), vpMath::rad(-2), 0.1),
           vpHomogeneousMatrix(-0.02, -0.01, 0.3, 0, 0, 0) * vpHomogeneousMatrix(0, 0, 0, vpMath::rad(30), 0, 0),
           vpHomogeneousMatrix(-0.03, -0.02, 0.25, 0, 0, 0) *
-              vpHomogeneousMatrix(0, 0, 0, vpMath::rad(-20), vpMath::rad(35), 0.2)};
+              vpHomogeneousMatrix(0, 0, 0, vpMath::rad(-20), vpMath::rad(35), 0.2),
+          // Tilted by 60 deg about the image's diagonal, the dots near: ellipses whose axes are diagonal.
+          vpHomogeneousMatrix(-0.02, -0.02, 0.2, 0, 0, 0) *
+              vpHomogeneousMatrix(0, 0, 0, vpMath::rad(60) / std::sqrt(2.0), vpMath::rad(60) / std::sqrt(2.0), 0)};
 }
 
 // A frame of white discs (centre (u, v), radius r, px) drawn directly in the image plane, each pixel's gray level
@@ -162,9 +165,10 @@ vpImage<unsigned char> discs(const std::vector<std::array<double, 3>> &d)
 } // namespace
 
 // Noise-free frames whose pixels integrate the light: the gray-level centroid is the disc's image centroid to 0.01 px
-// at every pose (0.0038 px measured, printed: the residual of the 8 x 8 integration and of the texture's 50 um
-// texels), where vpDot2's binarised centroid is off by more than ten times that (0.135 px measured): the bias that
-// kept hvs-reach-robot-example 0.64 mm from the goal.
+// at every pose (0.0034 px measured, printed: the residual of the 8 x 8 integration and of the texture's 50 um
+// texels), where vpDot2's binarised centroid is off by more than ten times that (0.149 px measured): the bias that
+// kept hvs-reach-robot-example 0.64 mm from the goal. (With the window's radius half the box's larger side instead
+// of the border's farthest pixel, the pose tilted about the diagonal gave 0.021 px: a check of this test.)
 TEST(GrayLevelCentroid, IsTheDiscImageCentroidOnRenderedFrames)
 {
   Scene scene;
@@ -194,7 +198,9 @@ TEST(GrayLevelCentroid, IsTheDiscImageCentroidOnRenderedFrames)
 // Gray-level noise of std 8, rounded and clamped to 0..255 as a camera does (the black plane's noise is then not
 // zero-mean about 0, which would pull a centroid that took the background for 0 to its window's centre): over 200
 // frames the mean gray-level centroid of each dot is its noise-free one within 5 standard errors (its std / sqrt(200))
-// on u and v. Each spread is printed beside vpDot2's.
+// on u and v. Each spread is printed beside vpDot2's. A check of this test: with the background taken as 0 it fails;
+// clipping the weights at 0 pulls by some 0.002 px here, under its resolution (5 standard errors, 0.004 px), and
+// passes.
 TEST(GrayLevelCentroid, IsUnbiasedUnderClampedNoise)
 {
   Scene scene;
@@ -276,6 +282,17 @@ TEST(GrayLevelCentroid, ANeighbourInTheWindowDoesNotPullTheCentroid)
   EXPECT_LT(vpImagePoint::distance(c[1], alone_b.getCogs()[0]), 1e-9);
   EXPECT_LT(vpImagePoint::distance(c[0], vpImagePoint(a[1], a[0])), 0.01);
   EXPECT_LT(vpImagePoint::distance(c[1], vpImagePoint(b[1], b[0])), 0.01);
+}
+
+// A dot 2.3 px from the image's border (its window clipped there, its ring only on the other sides): the disc's centre
+// to 0.01 px.
+TEST(GrayLevelCentroid, AWindowClippedByTheBorderKeepsTheCentroid)
+{
+  const std::array<double, 3> a{8.4, 60.3, 6.1}; // its left edge at u 2.3
+  hvs::DotTracker t;
+  t.initTracking(discs({a}), {vpImagePoint(a[1], a[0])});
+  EXPECT_LT(vpImagePoint::distance(t.getCogs()[0], vpImagePoint(a[1], a[0])), 0.01);
+  EXPECT_LT(vpImagePoint::distance(t.track(discs({a})).front(), vpImagePoint(a[1], a[0])), 0.01);
 }
 
 TEST(GrayLevelCentroid, ABadMarginIsNamed)

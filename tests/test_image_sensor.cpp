@@ -412,10 +412,11 @@ TEST(ImageSensor, DotsKeepTheirIdentitiesWhenTheImageMovesFasterThanHalfTheirSpa
             << sensor.recoveries() << " recoveries; worst centroid error " << worst << " px\n";
   EXPECT_GT(tempting, 10);
 }
+
 // image.centroid "gray-level" under the default intensity noise (50 gray levels), 1000 frames at rest at each of
 // three poses, against the binarised centroid on the same frames (RMS over the 6 coordinates, printed): as precise at
-// the desired pose (0.101 against 0.101 px; within 5 %), more precise nearer, where the dots are larger (0.3 m: 0.081
-// against 0.099 px; 0.2 m: 0.074 against 0.106 px). Its window is a disc: a square one was 0.124 px at the desired
+// the desired pose (0.102 against 0.101 px; within 5 %), more precise nearer, where the dots are larger (0.3 m: 0.084
+// against 0.099 px; 0.2 m: 0.077 against 0.106 px). Its window is a disc: a square one was 0.124 px at the desired
 // pose (a scratch run).
 TEST(ImageSensor, GrayLevelCentroidIsAsPreciseUnderTheChainsNoise)
 {

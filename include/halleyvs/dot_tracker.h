@@ -30,8 +30,9 @@
  *      binarised disc whose edge pixels count 0 or 1 whatever part of them the dot covers (0.03 to 0.18 px off on
  *      ViSP's rendered discs, docs/image-measurement.md). It is replaced by the first moment of the gray levels above
  *      the background (cv::moments) over the window of dot i: the pixels within r_i + centroid_margin_px of its
- *      vpDot2 centroid c_i (r_i half the larger side of its bounding box; a disc, whose corners would add noise and
- *      no signal), clipped to the image, that are nearer it than any other dot (|p - c_j| - r_j); each weighted by
+ *      vpDot2 centroid c_i (r_i the distance from c_i to the farthest pixel of its border, whatever the dot's
+ *      orientation; a disc, whose corners would add noise and no signal), clipped to the image, that are nearer it
+ *      than any other dot (|p - c_j| - r_j); each weighted by
  *      s (I - b), b the mean gray level of the window's outer ring (its pixels centroid_margin_px - 1 px or more
  *      beyond r_i), s = +1 for a dot brighter than b, -1 for a darker one. The weights are not clipped: the
  *      background's noise is zero-mean about b (clipping it would pull the centroid to the window's centre). A dot
@@ -117,7 +118,8 @@ public:
 
   /// Number of dots (0 before initTracking()).
   std::size_t getDotCount() const { return dots_.size(); }
-  /// The vpDot2 of dot i in the last frame (for vpFeatureBuilder::create(p, cam, dot)). Precondition: i < count.
+  /// The vpDot2 of dot i in the last frame (for vpFeatureBuilder::create(p, cam, dot)): its centroid is the one
+  /// track() returned (step 5's), its area, box, border and moments vpDot2's binarised dot's. Precondition: i < count.
   const vpDot2 &getDot(std::size_t i) const;
   /// The centroids of the last frame (px).
   std::vector<vpImagePoint> getCogs() const { return cogs_; }

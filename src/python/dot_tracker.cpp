@@ -72,7 +72,7 @@ void bindDotTracker(py::module_ &m)
       .def_readwrite("gray_level_centroid", &P::gray_level_centroid,
                      "True: each centroid the first moment of the gray levels above the background; False: vpDot2's")
       .def_readwrite("centroid_margin_px", &P::centroid_margin_px,
-                     "the gray-level centroid's window: the dot's bounding box grown by this (px), >= 2");
+                     "the gray-level centroid's window: the dot's disc grown by this (px), >= 2");
 
   py::class_<hvs::DotTracker>(m, "DotTracker",
                               "The N dots of one rigid planar target tracked by vpDot2 (dot_tracker.h): "

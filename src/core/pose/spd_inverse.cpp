@@ -1,6 +1,5 @@
 #include "spd_inverse.h"
 
-#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Cholesky>
@@ -26,16 +25,12 @@ vpMatrix inverseSpd(const vpMatrix &S, const std::string &who)
                                                    std::to_string(j) + ")");
       A(i, j) = S[i][j];
     }
-  const Eigen::LLT<Eigen::MatrixXd> llt(A);
-  const Eigen::VectorXd d = llt.matrixL().toDenseMatrix().diagonal();
-  const double ratio =
-      llt.info() == Eigen::Success && d.maxCoeff() > 0.0 ? std::pow(d.minCoeff() / d.maxCoeff(), 2) : 0.0;
-  if (!(ratio > 1e-15))
+  if (Eigen::LLT<Eigen::MatrixXd>(A).info() != Eigen::Success)
     throw Exception(vpException::badValue,
                     who +
-                        ": the matrix to invert is singular to double precision (not positive definite, or its "
-                        "Cholesky diagonal's squared ratio below 1e-15), got a ratio of " +
-                        formatNumber(ratio));
+                        ": the matrix to invert is not positive definite to double precision (its Cholesky "
+                        "factorization fails), got a smallest diagonal entry of " +
+                        formatNumber(A.diagonal().minCoeff()));
   return S.inverseByLU();
 }
 

@@ -11,9 +11,10 @@
 namespace hvs {
 
 /// S^-1 = S.inverseByLU() (ViSP's, so that results stay those of the unchecked call) when S is square, finite and
-/// positive definite to double precision: its Cholesky factor exists (Eigen's LLT) and the ratio of its smallest to
-/// largest diagonal entry, squared (a lower bound of 1 / cond(S)), is above 1e-15. Otherwise throws hvs::Exception
-/// (vpException::badValue, or dimensionError when S is not square) "<who>: ... got <what>".
+/// positive definite to double precision (Eigen's LLT factorizes it). Otherwise throws hvs::Exception
+/// (vpException::badValue, or dimensionError when S is not square) "<who>: ... got <what>". A finite matrix whose
+/// factorization succeeds may still be ill-conditioned: the check refuses what cannot be a covariance, not what is
+/// merely imprecise (so that no valid input that ran before is refused).
 vpMatrix inverseSpd(const vpMatrix &S, const std::string &who);
 
 } // namespace hvs

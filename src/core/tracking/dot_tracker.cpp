@@ -43,10 +43,21 @@ void learnLevels(double g, double precision, unsigned int &lo, unsigned int &hi)
   hi = std::min(255u, static_cast<unsigned int>(255.0 * std::pow(ip + (1.0 - precision), gamma)));
 }
 
-// The distance of pixel (u, v) beyond the disc of dot d: from vpDot2's centroid, less half its box's larger side.
-double dotDistance(double u, double v, const vpDot2 &d)
+// The radius of dot d's disc (px): the farthest pixel of its border (vpDot2's edge list) from its centroid, whatever
+// its orientation (half its box's larger side would miss the tips of a tilted dot whose axes are diagonal); half that
+// side when vpDot2 gives no border.
+double dotRadius(const vpDot2 &d)
 {
-  return std::hypot(u - d.getCog().get_u(), v - d.getCog().get_v()) - 0.5 * std::max(d.getWidth(), d.getHeight());
+  double r = 0.0;
+  for (const vpImagePoint &e : d.getEdges())
+    r = std::max(r, vpImagePoint::distance(e, d.getCog()));
+  return r > 0.0 ? r : 0.5 * std::max(d.getWidth(), d.getHeight());
+}
+
+// The distance of pixel (u, v) beyond the disc of radius r about c.
+double discDistance(double u, double v, const vpImagePoint &c, double r)
+{
+  return std::hypot(u - c.get_u(), v - c.get_v()) - r;
 }
 
 bool meets(const vpRect &a, const vpRect &b)
@@ -365,8 +376,11 @@ vpImagePoint DotTracker::grayLevelCentroid(const vpImage<unsigned char> &I, cons
                                            std::size_t i) const
 {
   const double m = params_.centroid_margin_px;
+  std::vector<double> radius(dots.size());
+  for (std::size_t j = 0; j < dots.size(); ++j)
+    radius[j] = dotRadius(dots[j]);
   const vpImagePoint c = dots[i].getCog();
-  const double reach = 0.5 * std::max(dots[i].getWidth(), dots[i].getHeight()) + m;
+  const double reach = radius[i] + m;
   const int left = std::max(0, static_cast<int>(std::floor(c.get_u() - reach))),
             top = std::max(0, static_cast<int>(std::floor(c.get_v() - reach))),
             right = std::min(static_cast<int>(I.getWidth()) - 1, static_cast<int>(std::ceil(c.get_u() + reach))),
@@ -378,12 +392,12 @@ vpImagePoint DotTracker::grayLevelCentroid(const vpImage<unsigned char> &I, cons
   std::size_t ring_count = 0;
   for (int v = top; v <= bottom; ++v)
     for (int u = left; u <= right; ++u) {
-      const double d = dotDistance(u, v, dots[i]);
+      const double d = discDistance(u, v, c, radius[i]);
       if (d > m)
         continue;
       bool mine = true;
       for (std::size_t j = 0; j < dots.size() && mine; ++j)
-        mine = j == i || dotDistance(u, v, dots[j]) > d;
+        mine = j == i || discDistance(u, v, dots[j].getCog(), radius[j]) > d;
       if (!mine)
         continue;
       owned(v - top, u - left) = 1;
