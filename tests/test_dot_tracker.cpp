@@ -302,7 +302,8 @@ TEST(DotTracker, GrayLevelCentroidsFitTheCubeModelCloser)
       rms[mode] = std::sqrt(sum / count);
     }
     std::cout << set.name << ": RMS reprojection binarised " << rms[0] << " px, gray-level " << rms[1] << " px\n";
-    if (set.model.size() == 12)
+    if (set.model.size() == 12) {
       EXPECT_LT(rms[1], rms[0]) << set.name;
+    }
   }
 }

@@ -442,7 +442,8 @@ TEST(ImageSensor, GrayLevelCentroidIsAsPreciseUnderTheChainsNoise)
     }
     std::cout << "at z " << z << " m: centroid RMS binarised " << rms[0] << " px, gray-level " << rms[1] << " px\n";
     EXPECT_LT(rms[1], 1.05 * rms[0]) << "z " << z;
-    if (z < 0.5)
+    if (z < 0.5) {
       EXPECT_LT(rms[1], rms[0]) << "z " << z;
+    }
   }
 }
