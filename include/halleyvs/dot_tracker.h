@@ -136,9 +136,10 @@ private:
   void configure(vpDot2 &d, std::size_t i) const;
   // Throws the loss of a dot whose bounding box touches the image border or meets another's.
   void checkDots(const std::vector<vpDot2> &dots) const;
-  // Step 5: the gray-level centroid of dot i among dots in I (vpDot2's when its window has no background ring or no
-  // weight).
-  vpImagePoint grayLevelCentroid(const vpImage<unsigned char> &I, const std::vector<vpDot2> &dots, std::size_t i) const;
+  // Step 5: the gray-level centroid of dot i among dots in I, radius[j] the radius of dot j's disc (vpDot2's centroid
+  // when its window has no background ring or no weight).
+  vpImagePoint grayLevelCentroid(const vpImage<unsigned char> &I, const std::vector<vpDot2> &dots,
+                                 const std::vector<double> &radius, std::size_t i) const;
   // Step 5 on every dot of dots, whose cogs become the centroids returned; cogs as dots' unless gray_level_centroid.
   std::vector<vpImagePoint> centroids(const vpImage<unsigned char> &I, std::vector<vpDot2> &dots) const;
   // Step 4: the refused dots found again, into dots and cogs; returns how many.

@@ -373,12 +373,9 @@ void DotTracker::initTracking(const vpImage<unsigned char> &I, const std::vector
 }
 
 vpImagePoint DotTracker::grayLevelCentroid(const vpImage<unsigned char> &I, const std::vector<vpDot2> &dots,
-                                           std::size_t i) const
+                                           const std::vector<double> &radius, std::size_t i) const
 {
   const double m = params_.centroid_margin_px;
-  std::vector<double> radius(dots.size());
-  for (std::size_t j = 0; j < dots.size(); ++j)
-    radius[j] = dotRadius(dots[j]);
   const vpImagePoint c = dots[i].getCog();
   const double reach = radius[i] + m;
   const int left = std::max(0, static_cast<int>(std::floor(c.get_u() - reach))),
@@ -423,8 +420,16 @@ vpImagePoint DotTracker::grayLevelCentroid(const vpImage<unsigned char> &I, cons
 std::vector<vpImagePoint> DotTracker::centroids(const vpImage<unsigned char> &I, std::vector<vpDot2> &dots) const
 {
   std::vector<vpImagePoint> c(dots.size());
+  if (!params_.gray_level_centroid) {
+    for (std::size_t i = 0; i < dots.size(); ++i)
+      c[i] = dots[i].getCog();
+    return c;
+  }
+  std::vector<double> radius(dots.size());
   for (std::size_t i = 0; i < dots.size(); ++i)
-    c[i] = params_.gray_level_centroid ? grayLevelCentroid(I, dots, i) : dots[i].getCog();
+    radius[i] = dotRadius(dots[i]);
+  for (std::size_t i = 0; i < dots.size(); ++i)
+    c[i] = grayLevelCentroid(I, dots, radius, i);
   for (std::size_t i = 0; i < dots.size(); ++i)
     dots[i].setCog(c[i]);
   return c;
