@@ -609,12 +609,14 @@ vpHomogeneousMatrix ThreePointPoseEstimator::update(const vpColVector &v_applied
   const Mat6 Pp = Ad * loadP(P_) * Ad.transpose() + Mat6(qd.asDiagonal());
 
   // Iterated correction: Gauss-Newton on the MAP cost, linearised at each iterate.
-  const Correction<6> c = correct<6>(cMo_pred, Pp, objectModel(target_, params_), stack(xy),
-                                     params_.sigma_image * params_.sigma_image, params_.iterations);
+  const ObjectModel oP = objectModel(target_, params_);
+  const VecX z = stack(xy);
+  const Correction<6> c =
+      correct<6>(cMo_pred, Pp, oP, z, params_.sigma_image * params_.sigma_image, params_.iterations);
   cMo_ = displace(cMo_pred, c.d);
   storeP(c.P, P_);
   last_update_ = c.info;
-  last_update_.residual_rms = residualRms(cMo_, objectModel(target_, params_), stack(xy));
+  last_update_.residual_rms = residualRms(cMo_, oP, z);
   return cMo_;
 }
 
@@ -643,8 +645,10 @@ vpHomogeneousMatrix ThreePointPoseEstimator::updateWithScale(const vpColVector &
     Pp(k, k) += q[0];
     Pp(k + 3, k + 3) += q[1];
   }
-  const Correction<12> c = correct<12>(cMo_pred, Pp, objectModel(target_, params_), stack(xy),
-                                       params_.sigma_image * params_.sigma_image, params_.iterations);
+  const ObjectModel oP = objectModel(target_, params_);
+  const VecX z = stack(xy);
+  const Correction<12> c =
+      correct<12>(cMo_pred, Pp, oP, z, params_.sigma_image * params_.sigma_image, params_.iterations);
   cMo_ = displace(cMo_pred, c.d.head<6>());
   for (int k = 0; k < 6; ++k)
     eps_[static_cast<std::size_t>(k)] += c.d(6 + k);
@@ -653,7 +657,7 @@ vpHomogeneousMatrix ThreePointPoseEstimator::updateWithScale(const vpColVector &
       Pa_[at12(i, j)] = 0.5 * (c.P(i, j) + c.P(j, i));
   storeP(Mat6(c.P.topLeftCorner<6, 6>()), P_);
   last_update_ = c.info;
-  last_update_.residual_rms = residualRms(cMo_, objectModel(target_, params_), stack(xy));
+  last_update_.residual_rms = residualRms(cMo_, oP, z);
   return cMo_;
 }
 
