@@ -87,6 +87,25 @@ void checkHandEye(const std::string &key, double value)
     fail(key, "must be a finite number in [0, 180] (deg), got " + num(value));
 }
 
+// The robot's dynamics and encoders (RobotSpec), each checked once for its scenario key and its option.
+void checkLatency(const std::string &key, long long value)
+{
+  if (value < 0 || value > 1000)
+    fail(key, "must be an integer in [0, 1000], got " + std::to_string(value));
+}
+
+void checkTimeConstant(const std::string &key, double value)
+{
+  if (!std::isfinite(value) || value < 0.0 || value > 10.0)
+    fail(key, "must be a finite number in [0, 10] (s), got " + num(value));
+}
+
+void checkKinematicError(const std::string &key, double value)
+{
+  if (!std::isfinite(value) || value < 0.0 || value > 0.5)
+    fail(key, "must be a finite number in [0, 0.5], got " + num(value));
+}
+
 void checkFinite(const std::string &key, double value)
 {
   if (!std::isfinite(value))
@@ -252,14 +271,9 @@ void validateRobot(const RobotSpec &r)
   checkNonNegative("robot.odometry.scale_error", r.odometry.scale_error);
   checkAtMostHalf("robot.odometry.scale_error", r.odometry.scale_error);
   checkHandEye("robot.odometry.hand_eye_deg", r.odometry.hand_eye_deg);
-  if (!std::isfinite(r.odometry.kinematic_error) || r.odometry.kinematic_error < 0.0 ||
-      r.odometry.kinematic_error > 0.5)
-    fail("robot.odometry.kinematic_error",
-         "must be a finite number in [0, 0.5], got " + num(r.odometry.kinematic_error));
-  if (r.latency_frames > 1000)
-    fail("robot.latency_frames", "must be an integer in [0, 1000], got " + std::to_string(r.latency_frames));
-  if (!std::isfinite(r.time_constant_s) || r.time_constant_s < 0.0 || r.time_constant_s > 10.0)
-    fail("robot.time_constant_s", "must be a finite number in [0, 10] (s), got " + num(r.time_constant_s));
+  checkKinematicError("robot.odometry.kinematic_error", r.odometry.kinematic_error);
+  checkLatency("robot.latency_frames", r.latency_frames);
+  checkTimeConstant("robot.time_constant_s", r.time_constant_s);
 }
 
 // The image sensor: its values, a point target, and at the desired pose dots that do not overlap (their discs,
@@ -921,20 +935,17 @@ void applyOverrides(Scenario &sc, const ScenarioOverrides &o)
     validateReach(sc, "--goal");
   }
   if (o.latency_frames) {
-    if (*o.latency_frames < 0 || *o.latency_frames > 1000)
-      fail("--latency-frames", "must be an integer in [0, 1000], got " + std::to_string(*o.latency_frames));
+    checkLatency("--latency-frames", *o.latency_frames);
     sc.robot.latency_frames = static_cast<unsigned int>(*o.latency_frames);
   }
   if (o.time_constant) {
-    if (!std::isfinite(*o.time_constant) || *o.time_constant < 0.0 || *o.time_constant > 10.0)
-      fail("--time-constant", "must be a finite number in [0, 10] (s), got " + num(*o.time_constant));
+    checkTimeConstant("--time-constant", *o.time_constant);
     sc.robot.time_constant_s = *o.time_constant;
   }
   if (o.odometry)
     sc.reach.odometry = odometrySourceFromString(*o.odometry, "--odometry");
   if (o.kinematic_error) {
-    if (!std::isfinite(*o.kinematic_error) || *o.kinematic_error < 0.0 || *o.kinematic_error > 0.5)
-      fail("--kinematic-error", "must be a finite number in [0, 0.5], got " + num(*o.kinematic_error));
+    checkKinematicError("--kinematic-error", *o.kinematic_error);
     sc.robot.odometry.kinematic_error = *o.kinematic_error;
   }
   if (o.lambda) {
