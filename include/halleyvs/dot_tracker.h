@@ -7,15 +7,23 @@
  *   1. the prediction: the last centroid plus the last displacement; vpDot2 starts there (setCog()), with its gray
  *      levels set again to the ones learnt at initTracking() (or given): vpDot2 re-derives them after every frame from
  *      the mean gray level it saw, and under noise that drift makes it trace a noise pixel inside the dot instead of
- *      the dot (docs/image-measurement.md, "Why vpDot2 lost dots");
+ *      the dot (docs/image-measurement.md, "Why vpDot2 lost dots"). Where vpDot2 fails there, or traces a blob whose
+ *      area is more than a quarter off the last frame's (a part of a dot that the held levels split, as on ViSP's
+ *      mire-2 frames), vpDot2 starts again from the last centroid, as a plain vpDot2 does, and the blob whose area is
+ *      nearer the last frame's is kept;
  *   2. the gate: the centroid vpDot2 returns is kept only within gate(i) of the prediction (half the dot's size,
  *      gate_sigmas RMS prediction errors and gate_floor_px) and nearer its own prediction than any other dot's;
  *   3. the rigidity (params.rigid, with 3 or more dots kept): the points of a planar target move from frame to frame by
- *      one homography. The largest set of kept dots that one motion explains within the tolerance (tolerance():
- *      rigidity_tolerance_px + rigidity_motion_fraction of the dots' mean displacement) is found (hypotheses: the
- *      similarity of every pair; then the full motion refitted on that set: a homography with 4 dots or more, an
- *      affine map with 3, a similarity with 2) and a kept dot that it does not explain, vpDot2 having landed on a
- *      neighbouring blob, is refused;
+ *      one homography. The largest set of kept dots that one motion explains within the tolerance is found
+ *      (hypotheses: the similarity of every pair; then the full motion refitted on that set: a homography with 5
+ *      dots or more; with 3 or 4, an affine map whose projective row is the last frame's homography's (with 4 dots
+ *      or more; 0 with 3), so that three dots of a plane turning in perspective predict a fourth; a similarity with
+ *      2) and a kept dot that it does not explain, vpDot2 having landed on a neighbouring blob, is refused. Dot i's
+ *      tolerance is rigidity_tolerance_px + rigidity_motion_fraction of the dots' mean displacement + gate_sigmas
+ *      RMS of its own past rigidity residuals (its distance, in the frames it was tracked, to where the motion of
+ *      the others put it): the tracker's own uncertainty of that prediction, which grows where the target turns in
+ *      perspective, so that a dot the others' motion explains as well as it did is never refused (at a frame step
+ *      of 7 on mire-2 that term keeps a correct dot that the fixed tolerance refused);
  *   4. the re-detection, when a dot was refused: every dot is placed again, jointly. The candidates are the blobs that
  *      vpDot2::searchDotsInArea() finds (a fresh searcher of each dot's size, on a grid finer than vpDot2's default)
  *      in the square of half side max(gate(i), search_widths dot sizes) about each prediction; the hypotheses of the
@@ -29,16 +37,15 @@
  *   5. the centroid (params.gray_level_centroid): vpDot2's centroid is the mean of the pixels within its gray levels, a
  *      binarised disc whose edge pixels count 0 or 1 whatever part of them the dot covers (0.03 to 0.18 px off on
  *      ViSP's rendered discs, docs/image-measurement.md). It is replaced by the first moment of the gray levels above
- *      the background (cv::moments) over the window of dot i: the pixels within r_i + centroid_margin_px of its
- *      vpDot2 centroid c_i (r_i the distance from c_i to the farthest pixel of its border, whatever the dot's
- *      orientation; a disc, whose corners would add noise and no signal), clipped to the image, that are nearer it
- *      than any other dot (|p - c_j| - r_j); each weighted by
- *      s (I - b), b the mean gray level of the window's outer ring (its pixels centroid_margin_px - 1 px or more
- *      beyond r_i), s = +1 for a dot brighter than b, -1 for a darker one. The weights are not clipped: the
- *      background's noise is zero-mean about b (clipping it would pull the centroid to the window's centre). A dot
- *      whose ring is empty or whose weights do not sum above zero keeps vpDot2's centroid. Step 5 changes only the
- *      centroids returned (track(), getCogs(), getDot(i)'s): steps 1 to 4 work on vpDot2's, so which blob is each
- *      dot does not depend on it.
+ *      the local background (cv::moments) over the dot's own window: its binarised blob grown by centroid_margin_px
+ *      (the pixels nearer another dot's blob left to that dot), the background a plane fitted robustly to the
+ *      window's outer ring. A guard keeps vpDot2's centroid, and says so (getStatus(): centroid_fallback,
+ *      getFallbacks()), where the window is not one dot on a locally uniform background: a ring too small, more
+ *      than a tenth of it off the plane (a bright edge, clutter), a contrast below 8 ring sigmas, a window's flux not
+ *      within [0.8, 1.6] times the blob's, or a centroid more than centroid_max_shift_px from vpDot2's
+ *      (src/core/tracking/gray_level_centroid.h gives each rule). Step 5 changes only the centroids returned
+ *      (track(), getCogs(), getDot(i)'s): steps 1 to 4 work on vpDot2's, so which blob is each dot does not depend
+ *      on it.
  * A dot is lost (hvs::Exception, code vpException::fatalError, the message naming the dot, the reason and where it
  * was looked for) when no candidate is found for it, when its bounding box touches the image border (it leaves the
  * image), when the bounding boxes of two dots meet (they merge), or (params.rigid, 3 dots or more) when a dot is
@@ -56,7 +63,9 @@
  */
 #pragma once
 
+#include <array>
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include <visp3/blob/vpDot2.h>
@@ -87,9 +96,18 @@ struct DotTrackerParams {
   /// true: each centroid the first moment of the gray levels above the background (step 5); false: vpDot2's, of the
   /// binarised dot
   bool gray_level_centroid = true;
-  /// step 5's window: the dot's disc grown by this (px), >= 2; at least the dot's blurred edge (2 px plus 3 blur
-  /// sigmas) so that the outer ring is background
+  /// step 5's window: the dot's binarised blob grown by this (px), >= 2; at least the dot's blurred edge (2 px plus 3
+  /// blur sigmas) so that the outer ring is background
   double centroid_margin_px = 3.0;
+  /// step 5's guard: farthest the gray-level centroid may be from vpDot2's before vpDot2's is kept (px), > 0
+  double centroid_max_shift_px = 1.0;
+};
+
+/// What DotTracker did with one dot in the last frame (getStatus()).
+struct DotStatus {
+  bool redetected = false;        ///< placed by the re-detection (step 4) in this frame: its blob was refused or lost
+  bool centroid_fallback = false; ///< step 5's guard kept vpDot2's centroid in this frame (gray_level_centroid only)
+  std::string fallback_reason;    ///< why (empty unless centroid_fallback)
 };
 
 /// See the file comment.
@@ -125,6 +143,10 @@ public:
   std::vector<vpImagePoint> getCogs() const { return cogs_; }
   /// Dots re-detected by searchDotsInArea() since initTracking() (step 4).
   unsigned int getRecoveries() const { return recoveries_; }
+  /// What the tracker did with each dot in the last frame, in the seeds' order.
+  const std::vector<DotStatus> &getStatus() const { return status_; }
+  /// Centroids for which step 5's guard kept vpDot2's, since initTracking() (one per dot and frame).
+  unsigned int getFallbacks() const { return fallbacks_; }
   /// The gate radius of dot i for the next frame (px): half its size + gate_sigmas RMS prediction errors +
   /// gate_floor_px. Precondition: i < count.
   double getGate(std::size_t i) const;
@@ -136,21 +158,22 @@ private:
   void configure(vpDot2 &d, std::size_t i) const;
   // Throws the loss of a dot whose bounding box touches the image border or meets another's.
   void checkDots(const std::vector<vpDot2> &dots) const;
-  // Step 5: the gray-level centroid of dot i among dots in I, radius[j] the radius of dot j's disc (vpDot2's centroid
-  // when its window has no background ring or no weight).
-  vpImagePoint grayLevelCentroid(const vpImage<unsigned char> &I, const std::vector<vpDot2> &dots,
-                                 const std::vector<double> &radius, std::size_t i) const;
   // Step 5 on every dot of dots, whose cogs become the centroids returned; cogs as dots' unless gray_level_centroid.
-  std::vector<vpImagePoint> centroids(const vpImage<unsigned char> &I, std::vector<vpDot2> &dots) const;
-  // Step 4: the refused dots found again, into dots and cogs; returns how many.
+  // Each dot's fallback into status.
+  std::vector<vpImagePoint> centroids(const vpImage<unsigned char> &I, std::vector<vpDot2> &dots,
+                                      std::vector<DotStatus> &status) const;
+  // Step 4: the refused dots found again, into dots and cogs (redetected[i] set for each); returns how many.
   unsigned int redetect(const vpImage<unsigned char> &I, const std::vector<vpImagePoint> &predicted,
                         const std::vector<double> &gate, const std::vector<bool> &kept, std::vector<vpDot2> &dots,
-                        std::vector<vpImagePoint> &cogs) const;
+                        std::vector<vpImagePoint> &cogs, std::vector<bool> &redetected) const;
   // rigidity_tolerance_px + rigidity_motion_fraction times the mean distance from last_ to now over idx (px).
   double tolerance(const std::vector<vpImagePoint> &now, const std::vector<std::size_t> &idx) const;
-  // The largest distance of a dot (worst) to where the motion of the others from last_ puts it (0 unless rigid with
-  // 3 dots or more), and the tolerance for it.
+  // The distance of each dot to where the motion of the others from last_ puts it (0 unless rigid with 3 dots or more).
+  std::vector<double> rigidityResiduals(const std::vector<vpImagePoint> &cogs) const;
+  // The rigidity residual of the dot furthest beyond its tolerance (worst), and that tolerance.
   double rigidityError(const std::vector<vpImagePoint> &cogs, std::size_t &worst, double &tol) const;
+  // Dot i's own share of the rigidity tolerance: gate_sigmas RMS of its past rigidity residuals (px).
+  double slack(std::size_t i) const;
   // Of the kept dots (centroids cogs), those that one motion from last_ explains (step 3).
   std::vector<bool> consensus(const std::vector<vpImagePoint> &cogs, const std::vector<bool> &kept,
                               const std::vector<vpImagePoint> &predicted) const;
@@ -161,8 +184,12 @@ private:
   std::vector<vpImagePoint> last_, previous_;       // vpDot2's centroids of the last two frames (px)
   std::vector<vpImagePoint> cogs_;                  // the last frame's centroids returned (step 5)
   std::vector<double> sigma2_;                      // squared RMS of the prediction errors (px^2)
+  std::vector<double> rigid2_;                      // squared RMS of the rigidity residuals (px^2)
+  std::array<double, 2> perspective_{{0.0, 0.0}};   // the last frame's homography's projective row (4 dots or more)
   unsigned int width_ = 0, height_ = 0;             // the frames' size
   unsigned int recoveries_ = 0;
+  std::vector<DotStatus> status_; // the last frame's
+  unsigned int fallbacks_ = 0;
 };
 
 } // namespace hvs

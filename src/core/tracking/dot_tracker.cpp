@@ -1,6 +1,7 @@
 #include <halleyvs/dot_tracker.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <list>
@@ -13,6 +14,8 @@
 
 #include <halleyvs/exception.h>
 #include <halleyvs/format_number.h>
+
+#include "gray_level_centroid.h"
 
 namespace hvs {
 namespace {
@@ -41,23 +44,6 @@ void learnLevels(double g, double precision, unsigned int &lo, unsigned int &hi)
            ? 0u
            : std::min(255u, static_cast<unsigned int>(255.0 * std::pow(ip - (1.0 - precision), gamma)));
   hi = std::min(255u, static_cast<unsigned int>(255.0 * std::pow(ip + (1.0 - precision), gamma)));
-}
-
-// The radius of dot d's disc (px): the farthest pixel of its border (vpDot2's edge list) from its centroid, whatever
-// its orientation (half its box's larger side would miss the tips of a tilted dot whose axes are diagonal); half that
-// side when vpDot2 gives no border.
-double dotRadius(const vpDot2 &d)
-{
-  double r = 0.0;
-  for (const vpImagePoint &e : d.getEdges())
-    r = std::max(r, vpImagePoint::distance(e, d.getCog()));
-  return r > 0.0 ? r : 0.5 * std::max(d.getWidth(), d.getHeight());
-}
-
-// The distance of pixel (u, v) beyond the disc of radius r about c.
-double discDistance(double u, double v, const vpImagePoint &c, double r)
-{
-  return std::hypot(u - c.get_u(), v - c.get_v()) - r;
 }
 
 bool meets(const vpRect &a, const vpRect &b)
@@ -116,9 +102,11 @@ Motion similarity(const vpImagePoint &a, const vpImagePoint &b, const vpImagePoi
 
 // The motion that takes from[k] to to[k] for k in idx: a translation (1 point), a similarity (2), an affine map in
 // least squares (3, or more when the homography fails), a homography by vpHomography::DLT (4 or more). Collinear
-// points fall back to the similarity of the two farthest apart.
+// points fall back to the similarity of the two farthest apart. The affine map's projective row is (g[0], g[1], 1)
+// (0, 0: a plain affine map): a homography whose perspective part is given, here the last frame's, so that 3 points
+// of a plane turning in perspective predict a fourth.
 Motion fitMotion(const std::vector<vpImagePoint> &from, const std::vector<vpImagePoint> &to,
-                 const std::vector<std::size_t> &idx)
+                 const std::vector<std::size_t> &idx, const std::array<double, 2> &g = {0.0, 0.0})
 {
   const std::size_t k = idx.size();
   if (k == 1) {
@@ -167,14 +155,15 @@ Motion fitMotion(const std::vector<vpImagePoint> &from, const std::vector<vpImag
     } catch (const vpException &) {
     }
   }
-  // Affine in least squares: [u' v'] = [u v 1] X.
+  // Affine in least squares, given the projective row: [u' v'] w = [u v 1] X, w = g[0] u + g[1] v + 1.
   vpMatrix A(static_cast<unsigned int>(k), 3), B(static_cast<unsigned int>(k), 2);
   for (unsigned int r = 0; r < k; ++r) {
     A[r][0] = from[idx[r]].get_u();
     A[r][1] = from[idx[r]].get_v();
     A[r][2] = 1.0;
-    B[r][0] = to[idx[r]].get_u();
-    B[r][1] = to[idx[r]].get_v();
+    const double w = g[0] * A[r][0] + g[1] * A[r][1] + 1.0;
+    B[r][0] = to[idx[r]].get_u() * w;
+    B[r][1] = to[idx[r]].get_v() * w;
   }
   vpMatrix Ap;
   const unsigned int rank = A.pseudoInverse(Ap, 1e-9);
@@ -186,6 +175,8 @@ Motion fitMotion(const std::vector<vpImagePoint> &from, const std::vector<vpImag
     M.m[0][c] = X[c][0];
     M.m[1][c] = X[c][1];
   }
+  M.m[2][0] = g[0];
+  M.m[2][1] = g[1];
   return M;
 }
 
@@ -228,6 +219,8 @@ void DotTracker::setParams(const DotTrackerParams &p)
         p.rigidity_tolerance_px, "a finite number > 0");
   check(p.centroid_margin_px >= 2.0 && std::isfinite(p.centroid_margin_px), "centroid_margin_px", p.centroid_margin_px,
         "a finite number >= 2");
+  check(p.centroid_max_shift_px > 0.0 && std::isfinite(p.centroid_max_shift_px), "centroid_max_shift_px",
+        p.centroid_max_shift_px, "a finite number > 0");
   params_ = p;
 }
 
@@ -366,70 +359,34 @@ void DotTracker::initTracking(const vpImage<unsigned char> &I, const std::vector
   for (std::size_t i = 0; i < n; ++i)
     next.last_[i] = next.dots_[i].getCog();
   next.previous_ = next.last_;
-  next.cogs_ = next.centroids(I, next.dots_);
+  next.cogs_ = next.centroids(I, next.dots_, next.status_);
   next.sigma2_.assign(n, params_.sigma_start_px * params_.sigma_start_px);
+  next.rigid2_.assign(n, 0.0);
+  next.perspective_ = {0.0, 0.0};
   next.recoveries_ = 0;
+  next.fallbacks_ = 0;
+  for (const DotStatus &st : next.status_)
+    next.fallbacks_ += st.centroid_fallback ? 1 : 0;
   *this = next;
 }
 
-vpImagePoint DotTracker::grayLevelCentroid(const vpImage<unsigned char> &I, const std::vector<vpDot2> &dots,
-                                           const std::vector<double> &radius, std::size_t i) const
-{
-  const double m = params_.centroid_margin_px;
-  const vpImagePoint c = dots[i].getCog();
-  const double reach = radius[i] + m;
-  const int left = std::max(0, static_cast<int>(std::floor(c.get_u() - reach))),
-            top = std::max(0, static_cast<int>(std::floor(c.get_v() - reach))),
-            right = std::min(static_cast<int>(I.getWidth()) - 1, static_cast<int>(std::ceil(c.get_u() + reach))),
-            bottom = std::min(static_cast<int>(I.getHeight()) - 1, static_cast<int>(std::ceil(c.get_v() + reach)));
-  // The window's pixels that dot i owns (nearer its disc than any other's), and the background of its outer ring.
-  cv::Mat_<float> weight(bottom - top + 1, right - left + 1, 0.0f);
-  cv::Mat_<unsigned char> owned(weight.rows, weight.cols, static_cast<unsigned char>(0));
-  double ring_sum = 0.0;
-  std::size_t ring_count = 0;
-  for (int v = top; v <= bottom; ++v)
-    for (int u = left; u <= right; ++u) {
-      const double d = discDistance(u, v, c, radius[i]);
-      if (d > m)
-        continue;
-      bool mine = true;
-      for (std::size_t j = 0; j < dots.size() && mine; ++j)
-        mine = j == i || discDistance(u, v, dots[j].getCog(), radius[j]) > d;
-      if (!mine)
-        continue;
-      owned(v - top, u - left) = 1;
-      if (d >= m - 1.0) {
-        ring_sum += I[static_cast<unsigned int>(v)][static_cast<unsigned int>(u)];
-        ++ring_count;
-      }
-    }
-  if (ring_count == 0)
-    return dots[i].getCog();
-  const double b = ring_sum / static_cast<double>(ring_count), s = dots[i].getMeanGrayLevel() >= b ? 1.0 : -1.0;
-  for (int v = top; v <= bottom; ++v)
-    for (int u = left; u <= right; ++u)
-      if (owned(v - top, u - left))
-        weight(v - top, u - left) =
-            static_cast<float>(s * (I[static_cast<unsigned int>(v)][static_cast<unsigned int>(u)] - b));
-  const cv::Moments mo = cv::moments(weight, false);
-  if (!(mo.m00 > 0.0))
-    return dots[i].getCog();
-  return vpImagePoint(top + mo.m01 / mo.m00, left + mo.m10 / mo.m00);
-}
-
-std::vector<vpImagePoint> DotTracker::centroids(const vpImage<unsigned char> &I, std::vector<vpDot2> &dots) const
+std::vector<vpImagePoint> DotTracker::centroids(const vpImage<unsigned char> &I, std::vector<vpDot2> &dots,
+                                                std::vector<DotStatus> &status) const
 {
   std::vector<vpImagePoint> c(dots.size());
+  status.assign(dots.size(), DotStatus());
   if (!params_.gray_level_centroid) {
     for (std::size_t i = 0; i < dots.size(); ++i)
       c[i] = dots[i].getCog();
     return c;
   }
-  std::vector<double> radius(dots.size());
-  for (std::size_t i = 0; i < dots.size(); ++i)
-    radius[i] = dotRadius(dots[i]);
-  for (std::size_t i = 0; i < dots.size(); ++i)
-    c[i] = grayLevelCentroid(I, dots, radius, i);
+  for (std::size_t i = 0; i < dots.size(); ++i) {
+    const detail::GrayLevelCentroid g =
+        detail::grayLevelCentroid(I, dots, i, params_.centroid_margin_px, params_.centroid_max_shift_px);
+    c[i] = g.cog;
+    status[i].centroid_fallback = g.fell_back;
+    status[i].fallback_reason = g.reason;
+  }
   for (std::size_t i = 0; i < dots.size(); ++i)
     dots[i].setCog(c[i]);
   return c;
@@ -459,29 +416,43 @@ double DotTracker::tolerance(const std::vector<vpImagePoint> &now, const std::ve
   return params_.rigidity_tolerance_px + params_.rigidity_motion_fraction * moved;
 }
 
-double DotTracker::rigidityError(const std::vector<vpImagePoint> &cogs, std::size_t &worst, double &tol) const
+double DotTracker::slack(std::size_t i) const
+{
+  return params_.gate_sigmas * std::sqrt(rigid2_[i]);
+}
+
+std::vector<double> DotTracker::rigidityResiduals(const std::vector<vpImagePoint> &cogs) const
 {
   const std::size_t n = cogs.size();
-  std::vector<std::size_t> all(n), others;
-  for (std::size_t i = 0; i < n; ++i)
-    all[i] = i;
-  tol = tolerance(cogs, all);
-  double off = 0.0;
-  worst = 0;
+  std::vector<double> r(n, 0.0);
   if (!params_.rigid || n < 3)
-    return off;
+    return r;
+  std::vector<std::size_t> others;
   for (std::size_t i = 0; i < n; ++i) {
     others.clear();
     for (std::size_t j = 0; j < n; ++j)
       if (j != i)
         others.push_back(j);
-    const double r = distance(fitMotion(last_, cogs, others).apply(last_[i]), cogs[i]);
-    if (r > off) {
-      off = r;
-      worst = i;
-    }
+    r[i] = distance(fitMotion(last_, cogs, others, perspective_).apply(last_[i]), cogs[i]);
   }
-  return off;
+  return r;
+}
+
+double DotTracker::rigidityError(const std::vector<vpImagePoint> &cogs, std::size_t &worst, double &tol) const
+{
+  const std::size_t n = cogs.size();
+  std::vector<std::size_t> all(n);
+  for (std::size_t i = 0; i < n; ++i)
+    all[i] = i;
+  const double common = tolerance(cogs, all);
+  const std::vector<double> r = rigidityResiduals(cogs);
+  // The dot furthest beyond its own tolerance.
+  worst = 0;
+  for (std::size_t i = 1; i < n; ++i)
+    if (r[i] - slack(i) > r[worst] - slack(worst))
+      worst = i;
+  tol = common + slack(worst);
+  return r[worst];
 }
 
 std::vector<bool> DotTracker::consensus(const std::vector<vpImagePoint> &cogs, const std::vector<bool> &kept,
@@ -497,7 +468,7 @@ std::vector<bool> DotTracker::consensus(const std::vector<vpImagePoint> &cogs, c
   auto inliersOf = [&](const Motion &M) {
     std::vector<std::size_t> in;
     for (std::size_t j : idx)
-      if (distance(M.apply(last_[j]), cogs[j]) <= tol)
+      if (distance(M.apply(last_[j]), cogs[j]) <= tol + slack(j))
         in.push_back(j);
     return in;
   };
@@ -518,7 +489,7 @@ std::vector<bool> DotTracker::consensus(const std::vector<vpImagePoint> &cogs, c
     }
   // The full motion of that set, which also explains what the similarity could not (the shear of a tilting plane).
   if (best.size() >= 2) {
-    const std::vector<std::size_t> full = inliersOf(fitMotion(last_, cogs, best));
+    const std::vector<std::size_t> full = inliersOf(fitMotion(last_, cogs, best, perspective_));
     if (full.size() >= best.size())
       best = full;
   }
@@ -530,7 +501,8 @@ std::vector<bool> DotTracker::consensus(const std::vector<vpImagePoint> &cogs, c
 
 unsigned int DotTracker::redetect(const vpImage<unsigned char> &I, const std::vector<vpImagePoint> &predicted,
                                   const std::vector<double> &gate, const std::vector<bool> &kept,
-                                  std::vector<vpDot2> &dots, std::vector<vpImagePoint> &cogs) const
+                                  std::vector<vpDot2> &dots, std::vector<vpImagePoint> &cogs,
+                                  std::vector<bool> &redetected) const
 {
   const std::size_t n = dots.size();
   std::vector<std::size_t> kept_idx;
@@ -600,6 +572,7 @@ unsigned int DotTracker::redetect(const vpImage<unsigned char> &I, const std::ve
         throw lost(i, in_window);
       dots[i] = candidates[static_cast<std::size_t>(best)];
       cogs[i] = dots[i].getCog();
+      redetected[i] = true;
       ++recovered;
     }
     return recovered;
@@ -626,7 +599,7 @@ unsigned int DotTracker::redetect(const vpImage<unsigned char> &I, const std::ve
       const vpImagePoint q = moved[i];
       long best = -1;
       for (std::size_t k = 0; k < m; ++k)
-        if (!taken[k] && distance(where[k], q) <= tol && inSquare(where[k], predicted[i], reach[i]) &&
+        if (!taken[k] && distance(where[k], q) <= tol + slack(i) && inSquare(where[k], predicted[i], reach[i]) &&
             (best < 0 || distance(where[k], q) < distance(where[static_cast<std::size_t>(best)], q)))
           best = static_cast<long>(k);
       if (best >= 0) {
@@ -661,7 +634,7 @@ unsigned int DotTracker::redetect(const vpImage<unsigned char> &I, const std::ve
       best = r;
   };
   if (!kept_idx.empty())
-    consider(fitMotion(last_, cogs, kept_idx));
+    consider(fitMotion(last_, cogs, kept_idx, perspective_));
   if (n == 1)
     for (std::size_t k : options[0])
       consider(fitMotion({last_[0]}, {where[k]}, {0}));
@@ -682,7 +655,7 @@ unsigned int DotTracker::redetect(const vpImage<unsigned char> &I, const std::ve
                 to[a] = where[ka];
                 to[b] = where[kb];
                 to[c] = where[kc];
-                consider(fitMotion(last_, to, {a, b, c}));
+                consider(fitMotion(last_, to, {a, b, c}, perspective_));
               }
   // The full motion of the best match's dots, and the match again under it.
   if (best.count >= 2) {
@@ -693,7 +666,7 @@ unsigned int DotTracker::redetect(const vpImage<unsigned char> &I, const std::ve
         matched.push_back(i);
         now[i] = where[static_cast<std::size_t>(best.blob[i])];
       }
-    const Match again = matchUnder(fitMotion(last_, now, matched));
+    const Match again = matchUnder(fitMotion(last_, now, matched, perspective_));
     if (again.count >= best.count)
       best = again;
   }
@@ -706,6 +679,7 @@ unsigned int DotTracker::redetect(const vpImage<unsigned char> &I, const std::ve
       continue; // vpDot2's own
     dots[i] = candidates[k];
     cogs[i] = where[k];
+    redetected[i] = true;
     ++recovered;
   }
   return recovered;
@@ -728,19 +702,34 @@ std::vector<vpImagePoint> DotTracker::track(const vpImage<unsigned char> &I)
     predicted[i] = last_[i] + (last_[i] - previous_[i]);
     gate[i] = getGate(i);
   }
-  // 1-2. vpDot2 from each prediction, kept within its gate and nearer its own prediction than any other's.
+  // 1-2. vpDot2 from each prediction, kept within its gate and nearer its own prediction than any other's. Where it
+  // fails there, or traces a blob whose area is more than a quarter off the last frame's (a part of a dot that its
+  // gray levels split), vpDot2 from the last centroid too, as a plain vpDot2 starts, and the blob of the nearer area.
   std::vector<vpDot2> dots = dots_;
   std::vector<bool> kept(n, false);
   std::vector<vpImagePoint> cogs(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    vpDot2 d = dots_[i];
+  auto traceFrom = [&](std::size_t i, const vpImagePoint &start, vpDot2 &d) {
+    d = dots_[i];
     configure(d, i);
-    d.setCog(predicted[i]);
+    d.setCog(start);
     try {
       d.track(I);
     } catch (const vpException &) {
-      continue;
+      return false;
     }
+    return true;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const double area = dots_[i].getArea();
+    vpDot2 d, again;
+    bool found = traceFrom(i, predicted[i], d);
+    if ((!found || std::fabs(d.getArea() - area) > 0.25 * area) && traceFrom(i, last_[i], again) &&
+        (!found || std::fabs(again.getArea() - area) < std::fabs(d.getArea() - area))) {
+      d = again;
+      found = true;
+    }
+    if (!found)
+      continue;
     const vpImagePoint c = d.getCog();
     if (distance(c, predicted[i]) <= gate[i] && nearest(predicted, c) == i) {
       dots[i] = d;
@@ -758,7 +747,8 @@ std::vector<vpImagePoint> DotTracker::track(const vpImage<unsigned char> &I)
       }
   }
   // 4. The refused dots, searched again where the kept ones' motion carries them.
-  unsigned int recovered = redetect(I, predicted, gate, kept, dots, cogs);
+  std::vector<bool> redetected(n, false);
+  unsigned int recovered = redetect(I, predicted, gate, kept, dots, cogs, redetected);
   // The loss no gate saw: a dot that the motion of all the others does not explain. Every dot is then searched
   // again (the kept ones may be the neighbours), once.
   std::size_t worst = 0;
@@ -766,7 +756,8 @@ std::vector<vpImagePoint> DotTracker::track(const vpImage<unsigned char> &I)
   if (off > tol) {
     dots = dots_;
     cogs.assign(n, vpImagePoint());
-    recovered = redetect(I, predicted, gate, std::vector<bool>(n, false), dots, cogs);
+    redetected.assign(n, false);
+    recovered = redetect(I, predicted, gate, std::vector<bool>(n, false), dots, cogs, redetected);
     off = rigidityError(cogs, worst, tol);
     if (off > tol)
       throw Exception(vpException::fatalError,
@@ -775,14 +766,32 @@ std::vector<vpImagePoint> DotTracker::track(const vpImage<unsigned char> &I)
                           ": a dot was lost or drifted to a neighbouring blob");
   }
   checkDots(dots);
+  // What the tracker learns of the target's motion: each dot's rigidity residual (its running mean square widens its
+  // own tolerance) and, with 4 dots or more, the perspective part of this frame's homography.
+  const std::vector<double> residual = rigidityResiduals(cogs);
+  if (params_.rigid && n >= 4) {
+    std::vector<std::size_t> all(n);
+    for (std::size_t i = 0; i < n; ++i)
+      all[i] = i;
+    const Motion M = fitMotion(last_, cogs, all, perspective_);
+    if (std::fabs(M.m[2][2]) > 0.0 && std::isfinite(M.m[2][0] / M.m[2][2]) && std::isfinite(M.m[2][1] / M.m[2][2]))
+      perspective_ = {M.m[2][0] / M.m[2][2], M.m[2][1] / M.m[2][2]};
+  }
   for (std::size_t i = 0; i < n; ++i) {
+    rigid2_[i] = (1.0 - params_.sigma_forget) * rigid2_[i] + params_.sigma_forget * residual[i] * residual[i];
     const double e = distance(cogs[i], predicted[i]);
     sigma2_[i] = (1.0 - params_.sigma_forget) * sigma2_[i] + params_.sigma_forget * e * e;
     previous_[i] = last_[i];
     last_[i] = cogs[i];
   }
   // 5. The centroids returned.
-  cogs_ = centroids(I, dots);
+  std::vector<DotStatus> status;
+  cogs_ = centroids(I, dots, status);
+  for (std::size_t i = 0; i < n; ++i) {
+    status[i].redetected = redetected[i];
+    fallbacks_ += status[i].centroid_fallback ? 1 : 0;
+  }
+  status_ = status;
   dots_ = dots;
   recoveries_ += recovered;
   return cogs_;
