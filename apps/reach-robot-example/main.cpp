@@ -1,5 +1,8 @@
 // Reaching the paper's singular goal in a ViSP loop, the way ViSP's tutorial-ibvs-4pts-image-tracking is written: the
-// camera's frames rendered by vpImageSimulator (three white dots on black, the paper's target), the dots tracked by
+// camera's frames rendered by vpImageSimulator (three white dots on black, the paper's target; with --card-margin M
+// the black is a card that ends M mm beyond the dots' edges, as a printed card does, in front of a bright room of
+// gray level 200; with --noise S, Gaussian camera noise of std S gray levels on every pixel, rounded and clamped to
+// 0..255, seeded by --seed), the dots tracked by
 // hvs::DotTracker (vpDot2 with prediction, held gray levels and the target's rigidity), hvs::ReachTask (linked from
 // halleyvs::core alone), and a vpRobot:
 //   --robot camera    vpSimulatorCamera (default): a free-flying camera that executes the twist exactly;
@@ -10,13 +13,16 @@
 // exposure and given to computeControlLaw(cogs, fMc) (the arm: its joints' getPosition(ARTICULAR_FRAME), the forward
 // kinematics get_fMe() and the hand-eye get_eMc(); the free camera: its getPosition()), whatever the robot's latency
 // and lag; or commanded, the task's own twists (the ideal robot). Default: measured on the arm, commanded on the
-// camera. Options: --iterations N (at most, default 5000, 0.04 s each), --robot camera|viper850, --odometry
-// measured|commanded. The loop ends when the task reports the goal reached (or stops at its dwell limit), and the robot
+// camera. The robot executes each twist --latency L frames late through a first-order lag of --lag T s
+// (hvs::VelocityLoop; default 0 and 0: as sent). Options: --iterations N (at most, default 5000, 0.04 s each),
+// --robot camera|viper850, --odometry measured|commanded, --card-margin MM, --noise STD, --seed N, --latency L,
+// --lag S. The loop ends when the task reports the goal reached (or stops at its dwell limit), and the robot
 // stops. Prints the stage changes, the final pose error against the project's tolerance (1 mm, 0.1 deg) and, for the
 // arm, each joint's excursion against its limits. Exits 1 if a dot is lost or the arm cannot reach the initial pose.
 // Writes nothing.
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
@@ -39,6 +45,7 @@
 
 #include <halleyvs/dot_tracker.h>
 #include <halleyvs/reach_task.h>
+#include <halleyvs/velocity_loop.h>
 
 namespace {
 
@@ -46,16 +53,39 @@ namespace {
 // at each point. vpImageSimulator maps texel column c to the fraction c / (width - 1) of the square's side (its first
 // and last texels sit on the square's edges), so the texels are placed so too: with (c + 0.5) / width the target
 // would look 0.2 % larger, and the camera end 1 mm too far.
+// With a card (card_margin > 0, m): the texels further than kDotRadius + card_margin from the triangle of the points
+// (outside it) are the room's, kRoom; so is the frame beyond the square.
 const double kSide = 0.10, kOrigin = -0.02, kDotRadius = 0.004;
 const unsigned int kTexels = 500;
+const unsigned char kRoom = 200;
 
-vpImage<unsigned char> targetTexture(const std::vector<vpPoint> &points)
+// The distance from (X, Y) to the triangle abc (0 inside).
+double triangleDistance(double X, double Y, const std::vector<vpPoint> &t)
+{
+  auto cross = [](double ax, double ay, double bx, double by) { return ax * by - ay * bx; };
+  bool inside = true;
+  double d = 1e9;
+  const double area = cross(t[1].get_oX() - t[0].get_oX(), t[1].get_oY() - t[0].get_oY(), t[2].get_oX() - t[0].get_oX(),
+                            t[2].get_oY() - t[0].get_oY());
+  for (std::size_t k = 0; k < 3; ++k) {
+    const vpPoint &a = t[k], &b = t[(k + 1) % 3];
+    const double ex = b.get_oX() - a.get_oX(), ey = b.get_oY() - a.get_oY(), px = X - a.get_oX(), py = Y - a.get_oY();
+    inside = inside && cross(ex, ey, px, py) * area >= 0.0;
+    const double s = std::clamp((px * ex + py * ey) / (ex * ex + ey * ey), 0.0, 1.0);
+    d = std::min(d, std::hypot(px - s * ex, py - s * ey));
+  }
+  return inside ? 0.0 : d;
+}
+
+vpImage<unsigned char> targetTexture(const std::vector<vpPoint> &points, double card_margin)
 {
   vpImage<unsigned char> T(kTexels, kTexels, 0);
   const double m_per_texel = kSide / (kTexels - 1);
   for (unsigned int r = 0; r < kTexels; ++r)
     for (unsigned int c = 0; c < kTexels; ++c) {
       const double X = kOrigin + c * m_per_texel, Y = kOrigin + r * m_per_texel;
+      if (card_margin > 0.0 && triangleDistance(X, Y, points) > kDotRadius + card_margin)
+        T[r][c] = kRoom;
       for (const vpPoint &p : points)
         if (std::hypot(X - p.get_oX(), Y - p.get_oY()) <= kDotRadius)
           T[r][c] = 255;
@@ -151,7 +181,8 @@ private:
 
 int main(int argc, char **argv)
 {
-  unsigned int iterations = 5000;
+  unsigned int iterations = 5000, seed = 1, latency = 0;
+  double card_margin_mm = 0.0, noise = 0.0, lag = 0.0;
   std::string robot_name = "camera", odometry;
   CLI::App app{"Reach the paper's singular goal with hvs::ReachTask, rendered frames, hvs::DotTracker and a vpRobot"};
   app.add_option("--iterations", iterations, "largest number of iterations (0.04 s each)")->check(CLI::PositiveNumber);
@@ -161,6 +192,16 @@ int main(int argc, char **argv)
                  "measured (the robot's pose given to the task each frame) or commanded (the task's own twists); "
                  "default: measured on viper850, commanded on camera")
       ->check(CLI::IsMember({"measured", "commanded"}));
+  app.add_option("--card-margin", card_margin_mm,
+                 "the dots on a black card ending this far beyond their edges (mm) in a bright room; 0: a black plane")
+      ->check(CLI::Range(0.0, 50.0));
+  app.add_option("--noise", noise, "camera noise: std of each pixel's gray level (0..255)")
+      ->check(CLI::Range(0.0, 64.0));
+  app.add_option("--seed", seed, "the camera noise's seed");
+  app.add_option("--latency", latency, "frames between a twist's computation and its execution")
+      ->check(CLI::Range(0u, 25u));
+  app.add_option("--lag", lag, "time constant of the robot's first-order velocity lag (s)")
+      ->check(CLI::Range(0.0, 1.0));
   CLI11_PARSE(app, argc, argv);
   if (odometry.empty())
     odometry = robot_name == "viper850" ? "measured" : "commanded";
@@ -188,13 +229,20 @@ int main(int argc, char **argv)
                                     vpPoint(kOrigin + kSide, kOrigin + kSide, 0), vpPoint(kOrigin, kOrigin + kSide, 0)};
     vpImageSimulator sim;
     sim.setInterpolationType(vpImageSimulator::BILINEAR_INTERPOLATION);
-    sim.init(targetTexture(points), corners);
+    const double card_margin = 1e-3 * card_margin_mm;
+    sim.init(targetTexture(points, card_margin), corners);
     vpImage<unsigned char> I(480, 640, 0);
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> gauss(0.0, 1.0);
     const auto render = [&](const vpHomogeneousMatrix &cMo) {
-      I = 0;
+      I = card_margin > 0.0 ? kRoom : 0;
       sim.setCameraPosition(cMo);
       sim.getImage(I, cam);
+      if (noise > 0.0)
+        for (unsigned int k = 0; k < I.getSize(); ++k)
+          I.bitmap[k] = static_cast<unsigned char>(std::clamp(std::lround(I.bitmap[k] + noise * gauss(rng)), 0L, 255L));
     };
+    hvs::VelocityLoop dynamics(latency, lag, dt); // what the robot does with the twists it is sent
 
     std::unique_ptr<Robot> robot;
     Viper850 *arm = nullptr;
@@ -236,7 +284,8 @@ int main(int argc, char **argv)
         robot->setVelocity(vpColVector(6, 0.0)); // the task is done: the robot stops
         break;
       }
-      robot->setVelocity(v);
+      // The robot's own dynamics: the mean twist it executes over this period (exactly its motion, exp(dt v)).
+      robot->setVelocity(dynamics.ideal() ? v : vpExponentialMap::inverse(dynamics.step(v), dt));
       robot->endIteration();
     }
 
@@ -244,6 +293,9 @@ int main(int argc, char **argv)
     const vpColVector e = vpExponentialMap::inverse(cdMc, 1.0);
     const double t_mm = 1e3 * cdMc.getTranslationVector().frobeniusNorm();
     const double r_deg = vpMath::deg(std::sqrt(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]));
+    unsigned int fallbacks = tracker.getFallbacks();
+    std::cout << "tracker: " << tracker.getRecoveries() << " re-detections, " << fallbacks
+              << " centroids kept at vpDot2's (the gray-level window not one dot on a uniform background)" << std::endl;
     std::cout << "robot " << robot_name << " (odometry " << odometry << ") after " << done << " iterations ("
               << hvs::toString(stage) << "): translation error = " << t_mm << " mm, rotation error = " << r_deg
               << " deg: " << (t_mm <= 1.0 && r_deg <= 0.1 ? "converged" : "not converged")
