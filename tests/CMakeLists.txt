@@ -442,3 +442,9 @@ target_link_libraries(test_dot_tracker PRIVATE halleyvs::core GTest::gtest GTest
 target_compile_definitions(test_dot_tracker PRIVATE HVS_VISP_IMAGES_DIR="${HALLEYVS_VISP_IMAGES_DIR}")
 gtest_discover_tests(test_dot_tracker DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS unit SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+# Its partial frames (a dot hidden, every dot hidden, a decoy, lost_frames) on the same frames, painted.
+add_executable(test_dot_tracker_occlusion test_dot_tracker_occlusion.cpp)
+target_link_libraries(test_dot_tracker_occlusion PRIVATE halleyvs::core GTest::gtest GTest::gtest_main halleyvs_warnings)
+target_compile_definitions(test_dot_tracker_occlusion PRIVATE HVS_VISP_IMAGES_DIR="${HALLEYVS_VISP_IMAGES_DIR}")
+gtest_discover_tests(test_dot_tracker_occlusion DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS unit SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")

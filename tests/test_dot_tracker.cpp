@@ -254,12 +254,30 @@ TEST(DotTracker, BrokenContractsNameTheValue)
   EXPECT_NEAR(t.getCogs()[0].get_u(), 33.0, 1e-9);
   EXPECT_NEAR(t.getCogs()[0].get_v(), 23.0, 1e-9);
   EXPECT_MESSAGE(t.track(vpImage<unsigned char>(48, 65, 0)), "the frame is 65 x 48");
-  // A lost dot: the frame is black. The tracker keeps its last state.
-  EXPECT_MESSAGE(t.track(vpImage<unsigned char>(48, 64, 0)), "dot 1 could not be found again");
+  // A hidden dot: the frame is black. Its prediction is returned, it is not visible, for lost_frames frames; the next
+  // one throws, naming the dot and how long it was hidden, and the tracker keeps its last state.
+  hvs::DotTrackerParams brief;
+  brief.lost_frames = 2;
+  t.setParams(brief);
+  for (unsigned int k = 1; k <= 2; ++k) {
+    const std::vector<vpImagePoint> c = t.track(vpImage<unsigned char>(48, 64, 0));
+    EXPECT_FALSE(t.getVisible()[0]);
+    EXPECT_EQ(t.getStatus()[0].hidden_frames, k);
+    EXPECT_NEAR(c[0].get_u(), 33.0, 1e-9); // at rest: its prediction is where it was
+  }
+  EXPECT_MESSAGE(t.track(vpImage<unsigned char>(48, 64, 0)),
+                 "lost (more than lost_frames 2 frames hidden in a row): dot 1 hidden for 3 frames (not found within");
+  EXPECT_EQ(t.getStatus()[0].hidden_frames, 2u);
   EXPECT_NEAR(t.getCogs()[0].get_u(), 33.0, 1e-9);
   hvs::DotTrackerParams p;
   p.size_precision = 1.5;
   EXPECT_MESSAGE(hvs::DotTracker{p}, "size_precision must be in [0, 1], got 1.5");
+  p = hvs::DotTrackerParams();
+  p.lost_frames = 100001;
+  EXPECT_MESSAGE(hvs::DotTracker{p}, "lost_frames must be at most 100000, got 100001");
+  p = hvs::DotTrackerParams();
+  p.centroid_max_shift_px = 0.0;
+  EXPECT_MESSAGE(hvs::DotTracker{p}, "centroid_max_shift_px must be a finite number > 0, got 0");
   p = hvs::DotTrackerParams();
   p.rigidity_tolerance_px = 0.0;
   EXPECT_MESSAGE(hvs::DotTracker{p}, "rigidity_tolerance_px must be a finite number > 0, got 0");

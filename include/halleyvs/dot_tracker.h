@@ -99,12 +99,17 @@ struct DotTrackerParams {
   /// step 5's window: the dot's binarised blob grown by this (px), >= 2; at least the dot's blurred edge (2 px plus 3
   /// blur sigmas) so that the outer ring is background
   double centroid_margin_px = 3.0;
+  /// a dot hidden (not found, refused by the rigidity, at the border or merged) for more than this many frames in a
+  /// row is lost: track() throws (25: 1 s at 25 Hz; 0: at the first hidden frame), at most 100000
+  unsigned int lost_frames = 25;
   /// step 5's guard: farthest the gray-level centroid may be from vpDot2's before vpDot2's is kept (px), > 0
   double centroid_max_shift_px = 1.0;
 };
 
 /// What DotTracker did with one dot in the last frame (getStatus()).
 struct DotStatus {
+  bool visible = true;            ///< measured in this frame; false: hidden, its centroid the prediction
+  unsigned int hidden_frames = 0; ///< frames in a row it has been hidden (0 when visible)
   bool redetected = false;        ///< placed by the re-detection (step 4) in this frame: its blob was refused or lost
   bool centroid_fallback = false; ///< step 5's guard kept vpDot2's centroid in this frame (gray_level_centroid only)
   std::string fallback_reason;    ///< why (empty unless centroid_fallback)
@@ -143,6 +148,8 @@ public:
   std::vector<vpImagePoint> getCogs() const { return cogs_; }
   /// Dots re-detected by searchDotsInArea() since initTracking() (step 4).
   unsigned int getRecoveries() const { return recoveries_; }
+  /// Which dots were measured in the last frame, in the seeds' order; a hidden one's centroid is its prediction.
+  const std::vector<bool> &getVisible() const { return visible_; }
   /// What the tracker did with each dot in the last frame, in the seeds' order.
   const std::vector<DotStatus> &getStatus() const { return status_; }
   /// Centroids for which step 5's guard kept vpDot2's, since initTracking() (one per dot and frame).
@@ -158,20 +165,28 @@ private:
   void configure(vpDot2 &d, std::size_t i) const;
   // Throws the loss of a dot whose bounding box touches the image border or meets another's.
   void checkDots(const std::vector<vpDot2> &dots) const;
-  // Step 5 on every dot of dots, whose cogs become the centroids returned; cogs as dots' unless gray_level_centroid.
-  // Each dot's fallback into status.
+  // Step 5 on every visible dot of dots, whose cogs become the centroids returned; cogs as dots' unless
+  // gray_level_centroid (a hidden dot's: its prediction). Each dot's fallback into status.
   std::vector<vpImagePoint> centroids(const vpImage<unsigned char> &I, std::vector<vpDot2> &dots,
-                                      std::vector<DotStatus> &status) const;
-  // Step 4: the refused dots found again, into dots and cogs (redetected[i] set for each); returns how many.
+                                      const std::vector<bool> &visible, std::vector<DotStatus> &status) const;
+  // Step 4: the refused dots found again, into dots and cogs (redetected[i] set for each); why[i] says why dot i was
+  // placed nowhere (empty when it was). Returns how many were placed again.
   unsigned int redetect(const vpImage<unsigned char> &I, const std::vector<vpImagePoint> &predicted,
                         const std::vector<double> &gate, const std::vector<bool> &kept, std::vector<vpDot2> &dots,
-                        std::vector<vpImagePoint> &cogs, std::vector<bool> &redetected) const;
+                        std::vector<vpImagePoint> &cogs, std::vector<bool> &redetected,
+                        std::vector<std::string> &why) const;
   // rigidity_tolerance_px + rigidity_motion_fraction times the mean distance from last_ to now over idx (px).
   double tolerance(const std::vector<vpImagePoint> &now, const std::vector<std::size_t> &idx) const;
   // The distance of each dot to where the motion of the others from last_ puts it (0 unless rigid with 3 dots or more).
-  std::vector<double> rigidityResiduals(const std::vector<vpImagePoint> &cogs) const;
-  // The rigidity residual of the dot furthest beyond its tolerance (worst), and that tolerance.
-  double rigidityError(const std::vector<vpImagePoint> &cogs, std::size_t &worst, double &tol) const;
+  // Over the visible dots only; 0 for a hidden one or with fewer than 3 visible.
+  std::vector<double> rigidityResiduals(const std::vector<vpImagePoint> &cogs, const std::vector<bool> &visible) const;
+  // The rigidity residual of the visible dot furthest beyond its tolerance (worst), and that tolerance (0 and 0 with
+  // fewer than 3 visible).
+  double rigidityError(const std::vector<vpImagePoint> &cogs, const std::vector<bool> &visible, std::size_t &worst,
+                       double &tol) const;
+  // Hides (visible false, why set) a visible dot whose bounding box touches the image border, and two that meet.
+  void hideUnmeasurable(const std::vector<vpDot2> &dots, std::vector<bool> &visible,
+                        std::vector<std::string> &why) const;
   // Dot i's own share of the rigidity tolerance: gate_sigmas RMS of its past rigidity residuals (px).
   double slack(std::size_t i) const;
   // Of the kept dots (centroids cogs), those that one motion from last_ explains (step 3).
@@ -188,7 +203,10 @@ private:
   std::array<double, 2> perspective_{{0.0, 0.0}};   // the last frame's homography's projective row (4 dots or more)
   unsigned int width_ = 0, height_ = 0;             // the frames' size
   unsigned int recoveries_ = 0;
-  std::vector<DotStatus> status_; // the last frame's
+  std::vector<DotStatus> status_;           // the last frame's
+  std::vector<bool> visible_;               // the last frame's: measured
+  std::vector<unsigned int> hidden_frames_; // frames in a row each dot has been hidden
+  std::vector<vpImagePoint> anchor_;        // vpDot2's centroids of the last frame where every dot was visible
   unsigned int fallbacks_ = 0;
 };
 

@@ -20,6 +20,11 @@
 namespace hvs {
 namespace {
 
+// The most a rigid target's image turns (rad) and changes scale (a fraction) from one frame to the next in a
+// re-detection's hypothesis that the kept dots do not confirm: a grid of dots turned or shrunk by one spacing (the
+// cube's ring: 18 deg and a quarter) is not the target's motion.
+constexpr double kMaxTurnStep = 0.15, kMaxScaleStep = 0.15;
+
 double distance(const vpImagePoint &a, const vpImagePoint &b)
 {
   return vpImagePoint::distance(a, b);
@@ -98,6 +103,29 @@ Motion similarity(const vpImagePoint &a, const vpImagePoint &b, const vpImagePoi
   M.m[0][2] = a2.get_u() - (re * a.get_u() - im * a.get_v());
   M.m[1][2] = a2.get_v() - (im * a.get_u() + re * a.get_v());
   return M;
+}
+
+// Whether M moves the two of `from` farthest apart (idx) as a rigid target can move from one frame to the next: their
+// distance changed by at most max_scale (a fraction) and their direction turned by at most max_turn (rad).
+bool plausibleStep(const Motion &M, const std::vector<vpImagePoint> &from, const std::vector<std::size_t> &idx,
+                   double max_scale, double max_turn)
+{
+  std::size_t a = idx[0], b = idx[0];
+  for (std::size_t p : idx)
+    for (std::size_t q : idx)
+      if (vpImagePoint::distance(from[p], from[q]) > vpImagePoint::distance(from[a], from[b])) {
+        a = p;
+        b = q;
+      }
+  const double d = vpImagePoint::distance(from[a], from[b]);
+  if (!(d > 0.0))
+    return true;
+  const vpImagePoint a2 = M.apply(from[a]), b2 = M.apply(from[b]);
+  const double turn =
+      std::remainder(std::atan2(b2.get_v() - a2.get_v(), b2.get_u() - a2.get_u()) -
+                         std::atan2(from[b].get_v() - from[a].get_v(), from[b].get_u() - from[a].get_u()),
+                     2.0 * M_PI);
+  return std::fabs(vpImagePoint::distance(a2, b2) / d - 1.0) <= max_scale && std::fabs(turn) <= max_turn;
 }
 
 // The motion that takes from[k] to to[k] for k in idx: a translation (1 point), a similarity (2), an affine map in
@@ -219,6 +247,7 @@ void DotTracker::setParams(const DotTrackerParams &p)
         p.rigidity_tolerance_px, "a finite number > 0");
   check(p.centroid_margin_px >= 2.0 && std::isfinite(p.centroid_margin_px), "centroid_margin_px", p.centroid_margin_px,
         "a finite number >= 2");
+  check(p.lost_frames <= 100000, "lost_frames", p.lost_frames, "at most 100000");
   check(p.centroid_max_shift_px > 0.0 && std::isfinite(p.centroid_max_shift_px), "centroid_max_shift_px",
         p.centroid_max_shift_px, "a finite number > 0");
   params_ = p;
@@ -236,8 +265,8 @@ const vpDot2 &DotTracker::getDot(std::size_t i) const
 double DotTracker::getGate(std::size_t i) const
 {
   const vpDot2 &d = getDot(i);
-  return 0.5 * std::max(d.getWidth(), d.getHeight()) + params_.gate_sigmas * std::sqrt(sigma2_[i]) +
-         params_.gate_floor_px;
+  return 0.5 * std::max(d.getWidth(), d.getHeight()) +
+         params_.gate_sigmas * std::sqrt(sigma2_[i] * (1.0 + hidden_frames_[i])) + params_.gate_floor_px;
 }
 
 void DotTracker::configure(vpDot2 &d, std::size_t i) const
@@ -359,7 +388,10 @@ void DotTracker::initTracking(const vpImage<unsigned char> &I, const std::vector
   for (std::size_t i = 0; i < n; ++i)
     next.last_[i] = next.dots_[i].getCog();
   next.previous_ = next.last_;
-  next.cogs_ = next.centroids(I, next.dots_, next.status_);
+  next.hidden_frames_.assign(n, 0);
+  next.anchor_ = next.last_;
+  next.visible_.assign(n, true);
+  next.cogs_ = next.centroids(I, next.dots_, next.visible_, next.status_);
   next.sigma2_.assign(n, params_.sigma_start_px * params_.sigma_start_px);
   next.rigid2_.assign(n, 0.0);
   next.perspective_ = {0.0, 0.0};
@@ -371,18 +403,26 @@ void DotTracker::initTracking(const vpImage<unsigned char> &I, const std::vector
 }
 
 std::vector<vpImagePoint> DotTracker::centroids(const vpImage<unsigned char> &I, std::vector<vpDot2> &dots,
-                                                std::vector<DotStatus> &status) const
+                                                const std::vector<bool> &visible, std::vector<DotStatus> &status) const
 {
   std::vector<vpImagePoint> c(dots.size());
   status.assign(dots.size(), DotStatus());
-  if (!params_.gray_level_centroid) {
-    for (std::size_t i = 0; i < dots.size(); ++i)
-      c[i] = dots[i].getCog();
+  for (std::size_t i = 0; i < dots.size(); ++i)
+    c[i] = dots[i].getCog();
+  if (!params_.gray_level_centroid)
     return c;
-  }
-  for (std::size_t i = 0; i < dots.size(); ++i) {
+  // The visible dots' blobs share the pixels; a hidden dot's keeps its prediction.
+  std::vector<vpDot2> seen;
+  std::vector<std::size_t> index;
+  for (std::size_t i = 0; i < dots.size(); ++i)
+    if (visible[i]) {
+      seen.push_back(dots[i]);
+      index.push_back(i);
+    }
+  for (std::size_t k = 0; k < seen.size(); ++k) {
+    const std::size_t i = index[k];
     const detail::GrayLevelCentroid g =
-        detail::grayLevelCentroid(I, dots, i, params_.centroid_margin_px, params_.centroid_max_shift_px);
+        detail::grayLevelCentroid(I, seen, k, params_.centroid_margin_px, params_.centroid_max_shift_px);
     c[i] = g.cog;
     status[i].centroid_fallback = g.fell_back;
     status[i].fallback_reason = g.reason;
@@ -408,6 +448,28 @@ void DotTracker::checkDots(const std::vector<vpDot2> &dots) const
   }
 }
 
+void DotTracker::hideUnmeasurable(const std::vector<vpDot2> &dots, std::vector<bool> &visible,
+                                  std::vector<std::string> &why) const
+{
+  for (std::size_t i = 0; i < dots.size(); ++i) {
+    if (!visible[i])
+      continue;
+    const vpRect b = dots[i].getBBox();
+    if (b.getLeft() <= 0 || b.getTop() <= 0 || b.getRight() >= width_ - 1.0 || b.getBottom() >= height_ - 1.0) {
+      visible[i] = false;
+      why[i] = "at the image border (bounding box u " + formatNumber(b.getLeft()) + ".." + formatNumber(b.getRight()) +
+               ", v " + formatNumber(b.getTop()) + ".." + formatNumber(b.getBottom()) + " px)";
+    }
+  }
+  for (std::size_t i = 0; i < dots.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (visible[i] && visible[j] && meets(dots[i].getBBox(), dots[j].getBBox())) {
+        visible[i] = visible[j] = false;
+        why[i] = why[j] =
+            "dots " + std::to_string(j + 1) + " and " + std::to_string(i + 1) + " merged (bounding boxes meet)";
+      }
+}
+
 double DotTracker::tolerance(const std::vector<vpImagePoint> &now, const std::vector<std::size_t> &idx) const
 {
   double moved = 0.0;
@@ -421,34 +483,42 @@ double DotTracker::slack(std::size_t i) const
   return params_.gate_sigmas * std::sqrt(rigid2_[i]);
 }
 
-std::vector<double> DotTracker::rigidityResiduals(const std::vector<vpImagePoint> &cogs) const
+std::vector<double> DotTracker::rigidityResiduals(const std::vector<vpImagePoint> &cogs,
+                                                  const std::vector<bool> &visible) const
 {
   const std::size_t n = cogs.size();
   std::vector<double> r(n, 0.0);
-  if (!params_.rigid || n < 3)
-    return r;
   std::vector<std::size_t> others;
   for (std::size_t i = 0; i < n; ++i) {
+    if (!visible[i])
+      continue;
     others.clear();
     for (std::size_t j = 0; j < n; ++j)
-      if (j != i)
+      if (j != i && visible[j])
         others.push_back(j);
-    r[i] = distance(fitMotion(last_, cogs, others, perspective_).apply(last_[i]), cogs[i]);
+    if (params_.rigid && others.size() >= 2)
+      r[i] = distance(fitMotion(last_, cogs, others, perspective_).apply(last_[i]), cogs[i]);
   }
   return r;
 }
 
-double DotTracker::rigidityError(const std::vector<vpImagePoint> &cogs, std::size_t &worst, double &tol) const
+double DotTracker::rigidityError(const std::vector<vpImagePoint> &cogs, const std::vector<bool> &visible,
+                                 std::size_t &worst, double &tol) const
 {
   const std::size_t n = cogs.size();
-  std::vector<std::size_t> all(n);
+  std::vector<std::size_t> seen;
   for (std::size_t i = 0; i < n; ++i)
-    all[i] = i;
-  const double common = tolerance(cogs, all);
-  const std::vector<double> r = rigidityResiduals(cogs);
-  // The dot furthest beyond its own tolerance.
+    if (visible[i])
+      seen.push_back(i);
+  tol = 0.0;
   worst = 0;
-  for (std::size_t i = 1; i < n; ++i)
+  if (seen.size() < 3)
+    return 0.0;
+  const double common = tolerance(cogs, seen);
+  const std::vector<double> r = rigidityResiduals(cogs, visible);
+  // The dot furthest beyond its own tolerance.
+  worst = seen[0];
+  for (std::size_t i : seen)
     if (r[i] - slack(i) > r[worst] - slack(worst))
       worst = i;
   tol = common + slack(worst);
@@ -502,7 +572,7 @@ std::vector<bool> DotTracker::consensus(const std::vector<vpImagePoint> &cogs, c
 unsigned int DotTracker::redetect(const vpImage<unsigned char> &I, const std::vector<vpImagePoint> &predicted,
                                   const std::vector<double> &gate, const std::vector<bool> &kept,
                                   std::vector<vpDot2> &dots, std::vector<vpImagePoint> &cogs,
-                                  std::vector<bool> &redetected) const
+                                  std::vector<bool> &redetected, std::vector<std::string> &why) const
 {
   const std::size_t n = dots.size();
   std::vector<std::size_t> kept_idx;
@@ -546,11 +616,9 @@ unsigned int DotTracker::redetect(const vpImage<unsigned char> &I, const std::ve
   for (std::size_t k = 0; k < m; ++k)
     where[k] = candidates[k].getCog();
   auto lost = [&](std::size_t i, std::size_t in_window) {
-    return Exception(vpException::fatalError,
-                     dotName(i) + " could not be found again within " + formatNumber(reach[i]) +
-                         " px of its prediction (u " + formatNumber(predicted[i].get_u()) + ", v " +
-                         formatNumber(predicted[i].get_v()) + " px; " + std::to_string(in_window) +
-                         " candidates in the window, none where the motion of the other dots puts it)");
+    why[i] = "not found within " + formatNumber(reach[i]) + " px of its prediction (u " +
+             formatNumber(predicted[i].get_u()) + ", v " + formatNumber(predicted[i].get_v()) + " px; " +
+             std::to_string(in_window) + " candidates in the window, none where the motion of the other dots puts it)";
   };
   if (!params_.rigid) { // each refused dot on its own: the candidate nearest its prediction and nearer it than others'
     unsigned int recovered = 0;
@@ -568,8 +636,10 @@ unsigned int DotTracker::redetect(const vpImage<unsigned char> &I, const std::ve
              distance(where[k], predicted[i]) < distance(where[static_cast<std::size_t>(best)], predicted[i])))
           best = static_cast<long>(k);
       }
-      if (best < 0)
-        throw lost(i, in_window);
+      if (best < 0) {
+        lost(i, in_window);
+        continue;
+      }
       dots[i] = candidates[static_cast<std::size_t>(best)];
       cogs[i] = dots[i].getCog();
       redetected[i] = true;
@@ -628,8 +698,27 @@ unsigned int DotTracker::redetect(const vpImage<unsigned char> &I, const std::ve
       options[i].resize(kMaxOptions);
   }
   Match best;
+  // The kept dots confirmed: all but one, or 3 or more (at least 2), each where its own motion predicts it within the
+  // rigidity's tolerance.
+  bool confirmed = kept_idx.size() >= std::max<std::size_t>(2, std::min<std::size_t>(n - 1, 3));
+  const double tol_kept = confirmed ? tolerance(cogs, kept_idx) : 0.0;
+  for (std::size_t i : kept_idx)
+    confirmed = confirmed && distance(cogs[i], predicted[i]) <= tol_kept + slack(i);
+  // A hypothesis that keeps every kept dot on its own blob (with 2 kept dots or more) places the others where the
+  // kept ones' motion puts them. Where the kept dots are confirmed (vpDot2 found them where their own motion predicts
+  // them), no other is admitted: the target shifted by one spacing to place a hidden dot on a neighbour is not the
+  // target. Otherwise (vpDot2 may have landed on neighbours) any other must place at least min(n, 3) dots together, by
+  // a motion a rigid target makes in a frame (plausibleStep()): two blobs a neighbour's spacing away from two dots, or
+  // a grid of dots turned or shrunk by one spacing, are not the target.
   auto consider = [&](const Motion &M) {
     const Match r = matchUnder(M);
+    bool keeps = kept_idx.size() >= 2;
+    for (std::size_t k = 0; k < kept_idx.size() && keeps; ++k)
+      keeps = r.blob[kept_idx[k]] == static_cast<long>(k);
+    if (!keeps && (r.count < std::min<std::size_t>(n, 3) || !plausibleStep(M, last_, all, kMaxScaleStep, kMaxTurnStep)))
+      return;
+    if (!keeps && confirmed)
+      return;
     if (r.count > best.count || (r.count == best.count && r.cost < best.cost))
       best = r;
   };
@@ -672,8 +761,10 @@ unsigned int DotTracker::redetect(const vpImage<unsigned char> &I, const std::ve
   }
   unsigned int recovered = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (best.blob.empty() || best.blob[i] < 0)
-      throw lost(i, options[i].size());
+    if (best.blob.empty() || best.blob[i] < 0) {
+      lost(i, options[i].size());
+      continue;
+    }
     const std::size_t k = static_cast<std::size_t>(best.blob[i]);
     if (kept[i] && distance(where[k], cogs[i]) < 0.5)
       continue; // vpDot2's own
@@ -746,49 +837,129 @@ std::vector<vpImagePoint> DotTracker::track(const vpImage<unsigned char> &I)
         dots[i] = dots_[i];
       }
   }
-  // 4. The refused dots, searched again where the kept ones' motion carries them.
+  // Fewer than 3 kept dots cannot check one another: each must then be where its own motion predicts it, within the
+  // rigidity's tolerance (not merely within its gate, which a neighbour of a grid of dots may be).
+  if (params_.rigid && n >= 3) {
+    std::vector<std::size_t> kept_idx;
+    for (std::size_t i = 0; i < n; ++i)
+      if (kept[i])
+        kept_idx.push_back(i);
+    if (kept_idx.size() < 3) {
+      const double tol_kept = tolerance(cogs, kept_idx);
+      for (std::size_t i : kept_idx)
+        if (distance(cogs[i], predicted[i]) > tol_kept + slack(i)) {
+          kept[i] = false;
+          dots[i] = dots_[i];
+        }
+    }
+  }
+  // 4. The refused dots, searched again where the kept ones' motion carries them; a dot placed nowhere is hidden.
   std::vector<bool> redetected(n, false);
-  unsigned int recovered = redetect(I, predicted, gate, kept, dots, cogs, redetected);
+  std::vector<std::string> why(n);
+  unsigned int recovered = redetect(I, predicted, gate, kept, dots, cogs, redetected, why);
+  std::vector<bool> visible(n);
+  for (std::size_t i = 0; i < n; ++i)
+    visible[i] = why[i].empty();
   // The loss no gate saw: a dot that the motion of all the others does not explain. Every dot is then searched
-  // again (the kept ones may be the neighbours), once.
+  // again (the kept ones may be the neighbours), once; a dot still unexplained is hidden, the worst first.
   std::size_t worst = 0;
-  double tol = 0.0, off = rigidityError(cogs, worst, tol);
+  double tol = 0.0, off = rigidityError(cogs, visible, worst, tol);
   if (off > tol) {
     dots = dots_;
     cogs.assign(n, vpImagePoint());
     redetected.assign(n, false);
-    recovered = redetect(I, predicted, gate, std::vector<bool>(n, false), dots, cogs, redetected);
-    off = rigidityError(cogs, worst, tol);
-    if (off > tol)
-      throw Exception(vpException::fatalError,
-                      dotName(worst) + " is " + formatNumber(off) + " px from where the motion of the other dots " +
-                          "puts it (tolerance " + formatNumber(tol) + " px) at " + at(cogs[worst]) +
-                          ": a dot was lost or drifted to a neighbouring blob");
-  }
-  checkDots(dots);
-  // What the tracker learns of the target's motion: each dot's rigidity residual (its running mean square widens its
-  // own tolerance) and, with 4 dots or more, the perspective part of this frame's homography.
-  const std::vector<double> residual = rigidityResiduals(cogs);
-  if (params_.rigid && n >= 4) {
-    std::vector<std::size_t> all(n);
+    why.assign(n, std::string());
+    recovered = redetect(I, predicted, gate, std::vector<bool>(n, false), dots, cogs, redetected, why);
     for (std::size_t i = 0; i < n; ++i)
-      all[i] = i;
-    const Motion M = fitMotion(last_, cogs, all, perspective_);
+      visible[i] = why[i].empty();
+    while ((off = rigidityError(cogs, visible, worst, tol)) > tol) {
+      visible[worst] = false;
+      why[worst] = formatNumber(off) + " px from where the motion of the other dots puts it (tolerance " +
+                   formatNumber(tol) + " px) at " + at(cogs[worst]) + ": lost, or drifted to a neighbouring blob";
+    }
+  }
+  // A dot whose box touches the border (leaving the image) is hidden, and so are two whose boxes meet (merged).
+  hideUnmeasurable(dots, visible, why);
+  // Too few to check one another (3 dots or more): one dot alone is hidden too, and two whose distance or
+  // direction changed by more than a rigid target's does in a frame (kMaxScaleStep, kMaxTurnStep).
+  std::vector<std::size_t> seen;
+  for (std::size_t i = 0; i < n; ++i)
+    if (visible[i])
+      seen.push_back(i);
+  if (params_.rigid && n >= 3 && (seen.size() == 1 || seen.size() == 2)) {
+    bool plausible = false;
+    if (seen.size() == 2) {
+      const vpImagePoint a = last_[seen[0]], b = last_[seen[1]], a2 = cogs[seen[0]], b2 = cogs[seen[1]];
+      const double d = distance(a, b), d2 = distance(a2, b2);
+      const double turn = std::remainder(std::atan2(b2.get_v() - a2.get_v(), b2.get_u() - a2.get_u()) -
+                                             std::atan2(b.get_v() - a.get_v(), b.get_u() - a.get_u()),
+                                         2.0 * M_PI);
+      plausible = d > 0.0 && std::fabs(d2 / d - 1.0) <= kMaxScaleStep && std::fabs(turn) <= kMaxTurnStep;
+    }
+    if (!plausible)
+      for (std::size_t i : seen) {
+        visible[i] = false;
+        why[i] = seen.size() == 1 ? "the only dot found: nothing to check it against"
+                                  : "one of two dots found whose distance or direction changed too much in a frame";
+      }
+    if (!plausible)
+      seen.clear();
+  }
+  // The hidden dots where the visible ones' motion carries them: from the last frame where every dot was seen (no
+  // drift accumulates while the others are visible), each by its own motion when none is.
+  if (seen.size() < n) {
+    const bool anchored = !anchor_.empty() && seen.size() >= 2;
+    const Motion M = seen.empty()
+                         ? Motion()
+                         : (anchored ? fitMotion(anchor_, cogs, seen) : fitMotion(last_, cogs, seen, perspective_));
+    for (std::size_t i = 0; i < n; ++i)
+      if (!visible[i]) {
+        cogs[i] = seen.empty() ? predicted[i] : M.apply(anchored ? anchor_[i] : last_[i]);
+        dots[i] = dots_[i];
+        dots[i].setCog(cogs[i]);
+        redetected[i] = false;
+      }
+  }
+  // A loss: a dot hidden for more than lost_frames frames in a row. The tracker stays as it was.
+  std::vector<unsigned int> hidden_frames(n);
+  std::string lost_dots;
+  for (std::size_t i = 0; i < n; ++i) {
+    hidden_frames[i] = visible[i] ? 0 : hidden_frames_[i] + 1;
+    if (hidden_frames[i] > params_.lost_frames)
+      lost_dots += (lost_dots.empty() ? "" : "; ") + dotName(i) + " hidden for " + std::to_string(hidden_frames[i]) +
+                   " frames (" + why[i] + ")";
+  }
+  if (!lost_dots.empty())
+    throw Exception(vpException::fatalError, "lost (more than lost_frames " + std::to_string(params_.lost_frames) +
+                                                 " frames hidden in a row): " + lost_dots);
+  // What the tracker learns of the target's motion, from the visible dots: each dot's rigidity residual (its running
+  // mean square widens its own tolerance) and, with 4 dots or more, the perspective part of this frame's homography.
+  const std::vector<double> residual = rigidityResiduals(cogs, visible);
+  if (params_.rigid && seen.size() >= 4) {
+    const Motion M = fitMotion(last_, cogs, seen, perspective_);
     if (std::fabs(M.m[2][2]) > 0.0 && std::isfinite(M.m[2][0] / M.m[2][2]) && std::isfinite(M.m[2][1] / M.m[2][2]))
       perspective_ = {M.m[2][0] / M.m[2][2], M.m[2][1] / M.m[2][2]};
   }
   for (std::size_t i = 0; i < n; ++i) {
-    rigid2_[i] = (1.0 - params_.sigma_forget) * rigid2_[i] + params_.sigma_forget * residual[i] * residual[i];
-    const double e = distance(cogs[i], predicted[i]);
-    sigma2_[i] = (1.0 - params_.sigma_forget) * sigma2_[i] + params_.sigma_forget * e * e;
+    if (visible[i]) {
+      rigid2_[i] = (1.0 - params_.sigma_forget) * rigid2_[i] + params_.sigma_forget * residual[i] * residual[i];
+      const double e = distance(cogs[i], predicted[i]);
+      sigma2_[i] = (1.0 - params_.sigma_forget) * sigma2_[i] + params_.sigma_forget * e * e;
+    }
     previous_[i] = last_[i];
     last_[i] = cogs[i];
   }
+  hidden_frames_ = hidden_frames;
+  visible_ = visible;
+  if (seen.size() == n)
+    anchor_ = cogs;
   // 5. The centroids returned.
   std::vector<DotStatus> status;
-  cogs_ = centroids(I, dots, status);
+  cogs_ = centroids(I, dots, visible, status);
   for (std::size_t i = 0; i < n; ++i) {
     status[i].redetected = redetected[i];
+    status[i].visible = visible[i];
+    status[i].hidden_frames = hidden_frames[i];
     fallbacks_ += status[i].centroid_fallback ? 1 : 0;
   }
   status_ = status;

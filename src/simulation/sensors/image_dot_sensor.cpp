@@ -24,6 +24,7 @@ DotTrackerParams chainParams(const ImageSpec &image)
   p.gray_level_min = 128;
   p.gray_level_max = 255;
   p.gray_level_centroid = image.gray_level_centroid;
+  p.lost_frames = 0; // the paper's chain: a dot the tracker cannot measure ends the run (lost-tracking)
   p.centroid_margin_px = std::max(p.centroid_margin_px, 2.0 + 3.0 * image.blur_sigma_px); // the blurred edge inside
   return p;
 }
