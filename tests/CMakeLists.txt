@@ -33,7 +33,7 @@ halleyvs_add_test(test_servo test_servo.cpp)
 halleyvs_add_test(test_teach_by_showing test_teach_by_showing.cpp)
 # hvs::ReachTask in a user's loop: linked with halleyvs::core alone, as a robot program is.
 foreach(core_test test_reach_task test_goal_prediction test_robot_dynamics test_disc_centroid test_output_file
-        test_gray_level_centroid)
+        test_gray_level_centroid test_reach_partial_frames)
   add_executable(${core_test} ${core_test}.cpp)
   target_link_libraries(${core_test} PRIVATE halleyvs::core GTest::gtest GTest::gtest_main halleyvs_warnings)
   gtest_discover_tests(${core_test} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

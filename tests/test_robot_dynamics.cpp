@@ -26,6 +26,7 @@
 #include <halleyvs/reach_task.h>
 #include <halleyvs/velocity_loop.h>
 #include "exception_message.h"
+#include "lab_arm.h"
 
 namespace {
 
@@ -165,60 +166,6 @@ vpHomogeneousMatrix goal()
   return vpHomogeneousMatrix(0, 0, 0.45, vpMath::rad(12), 0, 0);
 }
 
-// A lab arm as this test models it, apart from hvs::VelocityLoop: each command is executed L periods late through a
-// first-order lag of tau, integrated at the midpoints of 200 substeps; the joints execute diag(1 + eps) of it; the
-// encoders report fMc = fMw wMc with each increment's twist read as diag(1 + kappa) of it.
-class LabArm
-{
-public:
-  LabArm(const vpHomogeneousMatrix &cMo0, unsigned int latency, double tau, double eps, double kappa, std::mt19937 &rng)
-      : queue_(latency, vpColVector(6, 0.0)), tau_(tau), wMc_(cMo0.inverse()), v_(6, 0.0)
-  {
-    std::normal_distribution<double> n(0.0, 1.0);
-    for (double &e : eps_)
-      e = 1.0 + eps * n(rng);
-    for (double &k : kappa_)
-      k = 1.0 + kappa * n(rng);
-    fMc_ = fMw_ * wMc_;
-  }
-  vpHomogeneousMatrix cMo() const { return wMc_.inverse(); } // wMo = identity
-  const vpHomogeneousMatrix &fMc() const { return fMc_; }
-  void send(const vpColVector &cmd)
-  {
-    queue_.push_back(cmd);
-    vpColVector u = queue_.front();
-    queue_.pop_front();
-    for (unsigned int k = 0; k < 6; ++k)
-      u[k] *= eps_[k];
-    const vpHomogeneousMatrix before = wMc_;
-    const int fine = 200;
-    const double h = 0.04 / fine;
-    for (int k = 0; k < fine; ++k) {
-      if (tau_ == 0.0) {
-        v_ = u;
-      } else {
-        const vpColVector vm = u + std::exp(-0.5 * h / tau_) * (v_ - u);
-        v_ = u + std::exp(-h / tau_) * (v_ - u);
-        wMc_ = wMc_ * vpExponentialMap::direct(vm, h);
-        continue;
-      }
-      wMc_ = wMc_ * vpExponentialMap::direct(u, h);
-    }
-    vpColVector xi = vpExponentialMap::inverse(before.inverse() * wMc_, 1.0);
-    for (unsigned int k = 0; k < 6; ++k)
-      xi[k] *= kappa_[k];
-    fMc_ = fMc_ * vpExponentialMap::direct(xi, 1.0);
-  }
-
-private:
-  std::deque<vpColVector> queue_;
-  double tau_;
-  vpHomogeneousMatrix wMc_, fMc_;
-  const vpHomogeneousMatrix fMw_ = vpHomogeneousMatrix(0.3, -0.2, 0.6, 0.4, -0.3, 0.2); // the arm's base
-  vpColVector v_;
-  double eps_[6], kappa_[6];
-};
-
 enum class Odometry { Measured, Declared, Undeclared };
 
 struct RunEnd {
@@ -246,7 +193,7 @@ RunEnd runOnArm(Odometry odometry, unsigned int latency, double tau, unsigned in
   std::normal_distribution<double> noise(0.0, sigma_px);
   const vpHomogeneousMatrix cMo0 =
       vpHomogeneousMatrix(0.006, -0.004, 0.01, vpMath::rad(1.0), vpMath::rad(-0.7), vpMath::rad(0.5)) * goal();
-  LabArm arm(cMo0, latency, tau, 0.005, 0.002, rng);
+  hvs_test::LabArm arm(cMo0, latency, tau, 0.005, 0.002, rng);
   hvs::ReachParams p;
   p.odometry_error = odometry == Odometry::Measured ? 0.002 : 0.005;
   if (odometry == Odometry::Declared) {

@@ -42,6 +42,10 @@
  *
  * the prior of eps being N(0, scale_prior^2 I), uncorrelated with the first pose.
  *
+ * A partial frame (update(v, dt, xy, visible)): a point not seen drops its two rows from z, h, L and R, and the
+ * correction runs on the rest (the NIS then has 2 x visible degrees of freedom); a frame without any point is the
+ * prediction alone, P- growing by the motion's transport and Q. What a hidden point was given is never read.
+ *
  * A target of dots (PoseEstimatorParams::disc_radii): h(x) of a dot is the centroid of its disc's image, the centre
  * of the ellipse of the disc (radius r, in the target's plane) seen from cMo, in closed form (circle_image.h), which
  * is what vpDot2::getCog() measures; the projection of the disc's centre differs from it by O(r^2 / Z^2), a bias that
@@ -98,9 +102,12 @@ struct PoseEstimatorParams {
 
 /// What the last update did (an expected outcome, not an error).
 struct PoseUpdateInfo {
-  double nis = 0.0;            ///< normalized innovation squared z~^T S^-1 z~ at the prediction (chi-square, 2N dof)
-  double residual_rms = 0.0;   ///< RMS of z - h(cMo) after the correction (dimensionless, normalized coordinates)
+  /// Normalized innovation squared z~^T S^-1 z~ at the prediction, over the rows used: chi-square with `rows` degrees
+  /// of freedom under a consistent model (0 when no point was visible)
+  double nis = 0.0;
+  double residual_rms = 0.0;   ///< RMS of z - h(cMo) over the rows used, after the correction (normalized; 0: none)
   unsigned int iterations = 0; ///< Gauss-Newton iterations done (stops early when the step is below 1e-12)
+  unsigned int rows = 0;       ///< measurement rows used: 2 per visible point (2N for a full frame, 0: predicted only)
 };
 
 /// How initialize() chose the first pose.
@@ -186,6 +193,17 @@ public:
   vpHomogeneousMatrix update(const vpColVector &v_applied, double dt, const std::vector<std::array<double, 2>> &xy);
 
   /**
+   * @brief One servo step with a partial frame: the points with visible[i] false were not measured. The prediction is
+   *        the same; the correction uses the visible points' rows only (their measurement, their rows of h and L, and
+   *        of R), so the NIS is chi-square with 2 x (visible points) degrees of freedom (lastUpdate().rows). With no
+   *        point visible the step only predicts: cMo- and P- (which grows by Q and the motion's transport), nis 0,
+   *        rows 0. A hidden point's xy is never read (it may be NaN). All visible: exactly update(v_applied, dt, xy).
+   * Precondition: as update(); visible.size() == the number of target points; each visible point's xy finite.
+   */
+  vpHomogeneousMatrix update(const vpColVector &v_applied, double dt, const std::vector<std::array<double, 2>> &xy,
+                             const std::vector<bool> &visible);
+
+  /**
    * @brief Adds the variances q (m^2, rad^2, each finite and >= 0) to the diagonal of the covariance: an execution
    *        error the caller models beyond the params' (e.g. ReachTask's constant odometry scale error). The next
    *        update() carries it with the motion.
@@ -203,8 +221,10 @@ public:
   const PoseEstimatorParams &params() const { return params_; }     ///< the parameters in use
 
 private:
+  vpHomogeneousMatrix updateMasked(const vpColVector &v_applied, double dt,
+                                   const std::vector<std::array<double, 2>> &xy, const std::vector<bool> *visible);
   vpHomogeneousMatrix updateWithScale(const vpColVector &v_applied, double dt,
-                                      const std::vector<std::array<double, 2>> &xy);
+                                      const std::vector<std::array<double, 2>> &xy, const std::vector<bool> *visible);
   vpHomogeneousMatrix initializeWithSigma(const std::vector<std::array<double, 2>> &xy,
                                           const vpHomogeneousMatrix &cMo_prior, double sigma);
 

@@ -64,11 +64,33 @@
  *
  * The innovation monitor. When the robot does not move as the filter predicts, the image says so: the innovations
  * come out biased. Under a consistent model the normalized innovation squared (NIS, pose_estimator.h) of a frame is
- * chi-square with 2N degrees of freedom, and its sum over `consistency_window` frames with 2N W. The task compares
- * every window with the chi-square quantile at `consistency_z` standard normal deviates (Wilson-Hilferty); once a
- * window exceeds it, the motion model is inconsistent for the rest of the run (getConsistency()), and where the rule
- * of Reached (or Taught) then holds the task does not report it: stage Unconfirmed, the camera held at the goal as
- * estimated. It refuses rather than identifies the latency online: docs/reach.md gives the numbers.
+ * chi-square with as many degrees of freedom as the rows it used (2N for a full frame), and its sum over the last
+ * `consistency_window` frames that saw a dot with the sum of theirs. The task compares every window with the
+ * chi-square quantile at `consistency_z` standard normal deviates for those degrees of freedom (Wilson-Hilferty);
+ * once a window exceeds it, the motion model is inconsistent for the rest of the run (getConsistency()), and where
+ * the rule of Reached (or Taught) then holds the task does not report it: stage Unconfirmed, the camera held at the
+ * goal as estimated. It refuses rather than identifies the latency online: docs/reach.md gives the numbers.
+ *
+ * Partial frames (computeControlLaw(cogs, visible[, fMc]); DotTracker::getVisible()): a dot hidden for a moment (a
+ * cable, a hand, a reflection) does not end the run.
+ *   - The filter corrects with the visible dots' rows only and predicts the rest with the motion (pose_estimator.h);
+ *     with no dot visible it only predicts, and its covariance grows by the motion's model and the odometry's error.
+ *     A hidden dot's centroid is never read.
+ *   - With no dot visible the task holds still (a zero twist; getVisibility().holding), in every stage, until one is
+ *     seen again. It does not go on blind along its path: nothing then checks the motion model nor the target (the
+ *     hand that hid a dot may have moved it), the estimate's error grows with the distance travelled (the odometry's
+ *     relative error), and the dots come back nearer where they were lost, for the tracker. A latency or a lag the
+ *     robot has still moves it after the last command; the filter predicts that with the measured pose (or the
+ *     declared dynamics). With some dot visible it goes on: two dots correct four of the six directions.
+ *   - At rest a frame counts only when every dot is seen (the filter starts from the mean of full frames; the
+ *     teaching's s* too); a partial one waits.
+ *   - The dwell counts each frame by what it informs: N dots per full frame, the dots seen in a partial one, nothing
+ *     for a blind one (getDwellFrames(), dwell_min and dwell_max in full frames); the rule to leave, the predicted
+ *     error at the goal, weighs a partial frame by itself (its covariance), and a blind frame decides nothing.
+ *   - The final rule (Reached, Taught, Unconfirmed) holds only on frames where every dot is seen: a partial frame at
+ *     the goal starts the count of `hold` frames again.
+ *   - The innovation monitor skips a frame without any dot (no innovation) and counts a partial one's rows; the
+ *     predicted error (getPredictedError()) is of the grown covariance over a gap.
  */
 #pragma once
 
@@ -175,12 +197,26 @@ enum class ReachStage {
 
 /// What the innovation monitor saw (the file comment).
 struct MotionConsistency {
-  bool consistent = true;      ///< false once a window's NIS exceeded its bound (for the rest of the run)
-  double window_nis = 0.0;     ///< the sum of the NIS over the last window (chi-square, 2N W dof when consistent)
-  double bound = 0.0;          ///< its bound: the chi-square quantile at consistency_z deviates
+  bool consistent = true; ///< false once a window's NIS exceeded its bound (for the rest of the run)
+  /// The sum of the NIS over the last window of frames that saw a dot: chi-square with `dof` degrees of freedom when
+  /// the model is consistent
+  double window_nis = 0.0;
+  double bound = 0.0;          ///< its bound: the chi-square quantile at consistency_z deviates for `dof`
+  unsigned long dof = 0;       ///< the window's degrees of freedom: the rows its frames used (2N W for full frames)
   unsigned int frames = 0;     ///< frames in the window so far (at most consistency_window)
   double worst_ratio = 0.0;    ///< the largest window_nis / bound of the run
   unsigned int flagged_at = 0; ///< the frame (getFrames()) whose window first exceeded the bound; 0: none
+};
+
+/// What the task saw of the target, after the last frame (computeControlLaw(..., visible); the file comment).
+struct ReachVisibility {
+  unsigned int visible = 0; ///< dots measured in the last frame (N for a full frame)
+  /// The last frame saw no dot: the filter only predicted, and the task held still (its twist zero) instead of going
+  /// on blind along its path
+  bool holding = false;
+  unsigned int blind_frames = 0;   ///< frames in a row without any dot, up to the last (0 when it saw one)
+  unsigned int partial_frames = 0; ///< frames of the run with at least one dot hidden (blind ones included)
+  unsigned int blind_total = 0;    ///< frames of the run without any dot
 };
 
 /// "rest", "to-waypoint", "dwell", "to-goal", "reached", "dwell-limit", "taught" or "unconfirmed".
@@ -271,6 +307,27 @@ public:
   vpColVector computeControlLaw(const std::vector<vpImagePoint> &cogs, const vpHomogeneousMatrix &fMc);
   /// computeControlLaw(points) with the robot's measured pose fMc (as above).
   vpColVector computeControlLaw(const std::vector<vpFeaturePoint> &points, const vpHomogeneousMatrix &fMc);
+  /**
+   * @brief computeControlLaw(cogs) from a partial frame: visible[i] says whether dot i was measured in this frame
+   *        (DotTracker::getVisible()). The filter corrects with the visible dots only and predicts the rest with the
+   *        motion; a hidden dot's centroid is never read (NaN, a prediction, anything). Without any dot the task
+   *        holds still (twist zero; getVisibility().holding). At rest a frame counts only when every dot is seen;
+   *        the dwell counts what a frame informs (the share of the dots it saw); Reached (or Taught) is reported
+   *        only on a frame where every dot is seen (the file comment). All true: exactly computeControlLaw(cogs).
+   * Precondition: as computeControlLaw(cogs), with one flag per target point (visible.size() == the target's
+   * size), and each visible centroid finite.
+   */
+  vpColVector computeControlLaw(const std::vector<vpImagePoint> &cogs, const std::vector<bool> &visible);
+  /// computeControlLaw(cogs, visible) with the robot's measured pose fMc (as computeControlLaw(cogs, fMc)).
+  vpColVector computeControlLaw(const std::vector<vpImagePoint> &cogs, const std::vector<bool> &visible,
+                                const vpHomogeneousMatrix &fMc);
+  /// computeControlLaw(cogs, visible) from the points in normalized coordinates.
+  vpColVector computeControlLaw(const std::vector<vpFeaturePoint> &points, const std::vector<bool> &visible);
+  /// computeControlLaw(points, visible) with the robot's measured pose fMc.
+  vpColVector computeControlLaw(const std::vector<vpFeaturePoint> &points, const std::vector<bool> &visible,
+                                const vpHomogeneousMatrix &fMc);
+  /// What the task saw of the target after the last frame: the dots measured, whether it held still for want of any.
+  const ReachVisibility &getVisibility() const { return visibility_; }
   /// Whether this run has been given the robot's measured pose (computeControlLaw(..., fMc)).
   bool usesMeasuredPose() const { return measured_; }
   /// The innovation monitor after the last frame (the file comment).
@@ -293,7 +350,10 @@ public:
    * as getPoseEstimate().
    */
   PoseSigma getPredictedError() const;
-  unsigned int getDwellFrames() const { return dwelt_; } ///< frames dwelt at the waypoint so far
+  /// Frames dwelt at the waypoint so far, each counted by what it informed the filter: a full frame 1, a partial one
+  /// the share of the dots it saw (2 of 3: 2/3), a frame without any dot 0; rounded down. dwell_min and dwell_max
+  /// bound this count.
+  unsigned int getDwellFrames() const { return static_cast<unsigned int>(dwelt_dots_ / target_.size()); }
   /// The waypoint cMo (the goal when plan_waypoint is false and waypoint_fraction and waypoint_depth are 0).
   /// Precondition: target and goal set (and the camera, when plan_waypoint).
   vpHomogeneousMatrix getWaypoint() const;
@@ -309,10 +369,12 @@ public:
   TaughtGoal getTaughtGoal() const;
 
 private:
-  vpColVector run(const std::vector<vpFeaturePoint> &points, const vpHomogeneousMatrix *fMc);
-  std::vector<vpFeaturePoint> normalized(const std::vector<vpImagePoint> &cogs) const;
+  // visible: null for a full frame (the overloads without it), else one flag per target point.
+  vpColVector run(const std::vector<vpFeaturePoint> &points, const std::vector<bool> *visible,
+                  const vpHomogeneousMatrix *fMc);
+  std::vector<vpFeaturePoint> normalized(const std::vector<vpImagePoint> &cogs, const std::vector<bool> *visible) const;
   vpColVector motion(const vpHomogeneousMatrix *fMc); // the twist of the motion since the last frame (over dt)
-  void monitor(double nis);                           // the innovation monitor (the file comment)
+  void monitor(double nis, unsigned int rows);        // the innovation monitor (the file comment)
   vpColVector step(const vpHomogeneousMatrix *fMc);
   PoseSigma predictAtGoal() const;            // goal_prediction.h from the filter's estimate and covariance
   TaughtGoal carriedGoal() const;             // teaching: the estimate carried back to the start, corrected by s*
@@ -347,7 +409,12 @@ private:
   std::unique_ptr<ThreePointPoseEstimator> filter_;
   vpHomogeneousMatrix cwMo_;
   vpColVector v_prev_;
-  unsigned int frames_ = 0, dwelt_ = 0, held_ = 0;
+  unsigned int frames_ = 0, held_ = 0;
+  unsigned int rested_ = 0;      // frames at rest counted (every dot seen)
+  unsigned long dwelt_dots_ = 0; // the dots seen over the frames dwelt (N per full frame)
+  std::vector<bool> seen_;       // the dots measured in this frame
+  unsigned int seen_count_ = 0;  // how many
+  ReachVisibility visibility_;
   PoseSigma predicted_;
   std::array<double, 6> trip_{};   // the motion predicted since the stage began (m, rad), each component
   VelocityLoop dynamics_;          // the declared dynamics (ideal: the commanded twists)
@@ -355,8 +422,9 @@ private:
   unsigned int measured_from_ = 0; // the frame (from 0) that first gave it
   vpHomogeneousMatrix fMc_prev_;   // the last fMc given
   MotionConsistency consistency_;
-  std::vector<double> nis_;     // the monitor's window (a ring of consistency_window NIS)
-  unsigned long monitored_ = 0; // frames monitored in the run
+  std::vector<double> nis_;            // the monitor's window (a ring of consistency_window NIS)
+  std::vector<unsigned int> nis_rows_; // the rows (degrees of freedom) of each NIS of the ring
+  unsigned long monitored_ = 0;        // frames monitored in the run
   // The teaching.
   bool teaching_ = false;
   vpHomogeneousMatrix c0Mc_;                 // the camera's commanded displacement since the start

@@ -50,14 +50,19 @@ void checkFinitePose(const vpHomogeneousMatrix &M, const std::string &where, con
         fail(where, std::string(name) + " is not finite: entry (" + str(i) + "," + str(j) + ") = " + str(M[i][j]));
 }
 
-void checkPoints2(const Points2 &xy, std::size_t n, const std::string &where)
+/// The checks of a frame's points; `visible` (may be null: every point) the ones measured, whose xy must be finite.
+void checkPoints2(const Points2 &xy, std::size_t n, const std::string &where,
+                  const std::vector<bool> *visible = nullptr)
 {
   if (xy.size() != n)
     fail(where, "expected " + str(n) + " image points (one per target point), got " + str(xy.size()),
          vpException::dimensionError);
+  if (visible && visible->size() != n)
+    fail(where, "expected " + str(n) + " visibility flags (one per target point), got " + str(visible->size()),
+         vpException::dimensionError);
   for (std::size_t i = 0; i < xy.size(); ++i)
     for (int c = 0; c < 2; ++c)
-      if (!std::isfinite(xy[i][c]))
+      if ((!visible || (*visible)[i]) && !std::isfinite(xy[i][c]))
         fail(where, "image point " + str(i) + ": " + (c == 0 ? "x" : "y") + " is not finite: " + str(xy[i][c]));
 }
 
@@ -161,6 +166,40 @@ double project(const vpHomogeneousMatrix &M, const ObjectModel &oP, VecX &h, Mat
     L.row(2 * i + 1) << 0.0, -iZ, y * iZ, 1.0 + y * y, -x * y, -x;
   }
   return zmin;
+}
+
+/// Whether `visible` (may be null: every point) leaves every point in.
+bool allVisible(const std::vector<bool> *visible)
+{
+  return !visible || std::all_of(visible->begin(), visible->end(), [](bool b) { return b; });
+}
+
+/// The model of the visible points only (their points and radii, in order); the discs' normal stays the whole
+/// target's.
+ObjectModel visibleModel(const ObjectModel &all, const std::vector<bool> &visible)
+{
+  std::vector<Eigen::Vector3d> P;
+  std::vector<double> radii;
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (visible[i]) {
+      P.push_back(all[i]);
+      if (!all.radii.empty())
+        radii.push_back(all.radii[i]);
+    }
+  ObjectModel m(std::move(P));
+  m.radii = std::move(radii);
+  m.normal = all.normal;
+  return m;
+}
+
+/// The visible points of xy, in order (a hidden point's xy is never read).
+Points2 visiblePoints(const Points2 &xy, const std::vector<bool> &visible)
+{
+  Points2 out;
+  for (std::size_t i = 0; i < xy.size(); ++i)
+    if (visible[i])
+      out.push_back(xy[i]);
+  return out;
 }
 
 VecX stack(const Points2 &xy)
@@ -584,6 +623,18 @@ vpHomogeneousMatrix ThreePointPoseEstimator::initializeWithSigma(const Points2 &
 
 vpHomogeneousMatrix ThreePointPoseEstimator::update(const vpColVector &v_applied, double dt, const Points2 &xy)
 {
+  return updateMasked(v_applied, dt, xy, nullptr);
+}
+
+vpHomogeneousMatrix ThreePointPoseEstimator::update(const vpColVector &v_applied, double dt, const Points2 &xy,
+                                                    const std::vector<bool> &visible)
+{
+  return updateMasked(v_applied, dt, xy, &visible);
+}
+
+vpHomogeneousMatrix ThreePointPoseEstimator::updateMasked(const vpColVector &v_applied, double dt, const Points2 &xy,
+                                                          const std::vector<bool> *visible)
+{
   if (!initialized_)
     fail("update", "called before initialize()", vpException::notInitialized);
   if (v_applied.size() != 6)
@@ -594,10 +645,12 @@ vpHomogeneousMatrix ThreePointPoseEstimator::update(const vpColVector &v_applied
       fail("update", "v_applied[" + str(k) + "] is not finite: " + str(v_applied[k]));
   if (!std::isfinite(dt) || dt <= 0.0)
     fail("update", "dt must be finite and > 0 (s), got " + str(dt));
-  checkPoints2(xy, target_.size(), "update");
+  checkPoints2(xy, target_.size(), "update", visible);
+  if (allVisible(visible))
+    visible = nullptr; // a full frame: the update of every point, exactly
 
   if (params_.scale_prior > 0.0)
-    return updateWithScale(v_applied, dt, xy);
+    return updateWithScale(v_applied, dt, xy, visible);
   // Prediction with the applied twist; the error twist is transported to the new camera frame.
   const vpHomogeneousMatrix E = vpExponentialMap::direct(v_applied, dt);
   const vpHomogeneousMatrix Einv = E.inverse();
@@ -608,22 +661,31 @@ vpHomogeneousMatrix ThreePointPoseEstimator::update(const vpColVector &v_applied
   qd << q[0], q[0], q[0], q[1], q[1], q[1];
   const Mat6 Pp = Ad * loadP(P_) * Ad.transpose() + Mat6(qd.asDiagonal());
 
-  // Iterated correction: Gauss-Newton on the MAP cost, linearised at each iterate.
-  const ObjectModel oP = objectModel(target_, params_);
-  const VecX z = stack(xy);
+  // Iterated correction: Gauss-Newton on the MAP cost, linearised at each iterate, on the visible points' rows.
+  const ObjectModel all = objectModel(target_, params_);
+  const ObjectModel oP = visible ? visibleModel(all, *visible) : all;
+  if (oP.size() == 0) { // nothing seen: the prediction alone
+    cMo_ = cMo_pred;
+    storeP(Pp, P_);
+    last_update_ = PoseUpdateInfo{};
+    return cMo_;
+  }
+  const VecX z = stack(visible ? visiblePoints(xy, *visible) : xy);
   const Correction<6> c =
       correct<6>(cMo_pred, Pp, oP, z, params_.sigma_image * params_.sigma_image, params_.iterations);
   cMo_ = displace(cMo_pred, c.d);
   storeP(c.P, P_);
   last_update_ = c.info;
   last_update_.residual_rms = residualRms(cMo_, oP, z);
+  last_update_.rows = static_cast<unsigned int>(z.size());
   return cMo_;
 }
 
 // The same filter with the scale errors eps in the state, x = (e, deps): the robot applies diag(1 + eps) v, so
 //   cMo- = exp(diag(1 + eps) v dt)^-1 cMo,  e' = Ad e + diag(v dt) deps,  F = [Ad diag(v dt); 0 I],
 // the image sees the pose only (H = [L 0]), and eps is constant (no process noise).
-vpHomogeneousMatrix ThreePointPoseEstimator::updateWithScale(const vpColVector &v_applied, double dt, const Points2 &xy)
+vpHomogeneousMatrix ThreePointPoseEstimator::updateWithScale(const vpColVector &v_applied, double dt, const Points2 &xy,
+                                                             const std::vector<bool> *visible)
 {
   using Mat12 = Eigen::Matrix<double, 12, 12>;
   vpColVector v(6);
@@ -645,19 +707,30 @@ vpHomogeneousMatrix ThreePointPoseEstimator::updateWithScale(const vpColVector &
     Pp(k, k) += q[0];
     Pp(k + 3, k + 3) += q[1];
   }
-  const ObjectModel oP = objectModel(target_, params_);
-  const VecX z = stack(xy);
+  const ObjectModel all = objectModel(target_, params_);
+  const ObjectModel oP = visible ? visibleModel(all, *visible) : all;
+  const auto keep = [this](const Mat12 &P) {
+    for (int i = 0; i < 12; ++i)
+      for (int j = 0; j < 12; ++j)
+        Pa_[at12(i, j)] = 0.5 * (P(i, j) + P(j, i));
+    storeP(Mat6(P.topLeftCorner<6, 6>()), P_);
+  };
+  if (oP.size() == 0) { // nothing seen: the prediction alone (eps unchanged)
+    cMo_ = cMo_pred;
+    keep(Pp);
+    last_update_ = PoseUpdateInfo{};
+    return cMo_;
+  }
+  const VecX z = stack(visible ? visiblePoints(xy, *visible) : xy);
   const Correction<12> c =
       correct<12>(cMo_pred, Pp, oP, z, params_.sigma_image * params_.sigma_image, params_.iterations);
   cMo_ = displace(cMo_pred, c.d.head<6>());
   for (int k = 0; k < 6; ++k)
     eps_[static_cast<std::size_t>(k)] += c.d(6 + k);
-  for (int i = 0; i < 12; ++i)
-    for (int j = 0; j < 12; ++j)
-      Pa_[at12(i, j)] = 0.5 * (c.P(i, j) + c.P(j, i));
-  storeP(Mat6(c.P.topLeftCorner<6, 6>()), P_);
+  keep(c.P);
   last_update_ = c.info;
   last_update_.residual_rms = residualRms(cMo_, oP, z);
+  last_update_.rows = static_cast<unsigned int>(z.size());
   return cMo_;
 }
 

@@ -362,7 +362,10 @@ void ReachTask::reset()
   taught_frames_ = 0;
   filter_.reset();
   v_prev_ = vpColVector(6, 0.0);
-  frames_ = dwelt_ = held_ = 0;
+  frames_ = held_ = rested_ = 0;
+  dwelt_dots_ = 0;
+  visibility_ = {};
+  nis_rows_.clear();
   predicted_ = {};
   trip_.fill(0.0);
   measured_ = false;
@@ -529,12 +532,17 @@ std::vector<double> ReachTask::getDepths() const
   return filter_->depths();
 }
 
-std::vector<vpFeaturePoint> ReachTask::normalized(const std::vector<vpImagePoint> &cogs) const
+std::vector<vpFeaturePoint> ReachTask::normalized(const std::vector<vpImagePoint> &cogs,
+                                                  const std::vector<bool> *visible) const
 {
   if (!has_camera_)
     fail("computeControlLaw", "no camera parameters: call setCameraParameters() first", vpException::notInitialized);
   std::vector<vpFeaturePoint> points(cogs.size());
+  if (visible && visible->size() != cogs.size())
+    return points; // run() names the sizes
   for (std::size_t i = 0; i < cogs.size(); ++i) {
+    if (visible && !(*visible)[i])
+      continue; // not measured: never read
     if (!std::isfinite(cogs[i].get_u()) || !std::isfinite(cogs[i].get_v()))
       fail("computeControlLaw", "centroid " + std::to_string(i + 1) + " is not finite, got (" +
                                     formatNumber(cogs[i].get_u()) + ", " + formatNumber(cogs[i].get_v()) + ") px");
@@ -548,25 +556,48 @@ std::vector<vpFeaturePoint> ReachTask::normalized(const std::vector<vpImagePoint
 
 vpColVector ReachTask::computeControlLaw(const std::vector<vpImagePoint> &cogs)
 {
-  return run(normalized(cogs), nullptr);
+  return run(normalized(cogs, nullptr), nullptr, nullptr);
 }
 
 vpColVector ReachTask::computeControlLaw(const std::vector<vpImagePoint> &cogs, const vpHomogeneousMatrix &fMc)
 {
-  return run(normalized(cogs), &fMc);
+  return run(normalized(cogs, nullptr), nullptr, &fMc);
 }
 
 vpColVector ReachTask::computeControlLaw(const std::vector<vpFeaturePoint> &points)
 {
-  return run(points, nullptr);
+  return run(points, nullptr, nullptr);
 }
 
 vpColVector ReachTask::computeControlLaw(const std::vector<vpFeaturePoint> &points, const vpHomogeneousMatrix &fMc)
 {
-  return run(points, &fMc);
+  return run(points, nullptr, &fMc);
 }
 
-vpColVector ReachTask::run(const std::vector<vpFeaturePoint> &points, const vpHomogeneousMatrix *fMc)
+vpColVector ReachTask::computeControlLaw(const std::vector<vpImagePoint> &cogs, const std::vector<bool> &visible)
+{
+  return run(normalized(cogs, &visible), &visible, nullptr);
+}
+
+vpColVector ReachTask::computeControlLaw(const std::vector<vpImagePoint> &cogs, const std::vector<bool> &visible,
+                                         const vpHomogeneousMatrix &fMc)
+{
+  return run(normalized(cogs, &visible), &visible, &fMc);
+}
+
+vpColVector ReachTask::computeControlLaw(const std::vector<vpFeaturePoint> &points, const std::vector<bool> &visible)
+{
+  return run(points, &visible, nullptr);
+}
+
+vpColVector ReachTask::computeControlLaw(const std::vector<vpFeaturePoint> &points, const std::vector<bool> &visible,
+                                         const vpHomogeneousMatrix &fMc)
+{
+  return run(points, &visible, &fMc);
+}
+
+vpColVector ReachTask::run(const std::vector<vpFeaturePoint> &points, const std::vector<bool> *visible,
+                           const vpHomogeneousMatrix *fMc)
 {
   const char *who = "computeControlLaw";
   if (!has_target_)
@@ -580,7 +611,14 @@ vpColVector ReachTask::run(const std::vector<vpFeaturePoint> &points, const vpHo
          "expected " + std::to_string(target_.size()) + " points (one per target point), got " +
              std::to_string(points.size()),
          vpException::dimensionError);
+  if (visible && visible->size() != target_.size())
+    fail(who,
+         "expected " + std::to_string(target_.size()) + " visibility flags (one per target point), got " +
+             std::to_string(visible->size()),
+         vpException::dimensionError);
   for (std::size_t i = 0; i < points.size(); ++i) {
+    if (visible && !(*visible)[i])
+      continue; // not measured: never read
     const double x = points[i].get_x(), y = points[i].get_y();
     if (!std::isfinite(x) || !std::isfinite(y))
       fail(who,
@@ -620,6 +658,16 @@ vpColVector ReachTask::run(const std::vector<vpFeaturePoint> &points, const vpHo
   }
   for (std::size_t i = 0; i < points.size(); ++i)
     xy_[i] = {points[i].get_x(), points[i].get_y()};
+  seen_.assign(target_.size(), true);
+  if (visible)
+    seen_ = *visible;
+  seen_count_ = static_cast<unsigned int>(std::count(seen_.begin(), seen_.end(), true));
+  ReachVisibility &s = visibility_;
+  s.visible = seen_count_;
+  s.holding = seen_count_ == 0;
+  s.blind_frames = seen_count_ == 0 ? s.blind_frames + 1 : 0;
+  s.partial_frames += seen_count_ < target_.size() ? 1 : 0;
+  s.blind_total += seen_count_ == 0 ? 1 : 0;
   vpColVector v = step(fMc);
   if (fMc) {
     if (!measured_)
@@ -639,16 +687,23 @@ vpColVector ReachTask::motion(const vpHomogeneousMatrix *fMc)
   return v_prev_; // commanded: the ideal robot
 }
 
-void ReachTask::monitor(double nis)
+void ReachTask::monitor(double nis, unsigned int rows)
 {
   MotionConsistency &c = consistency_;
   const unsigned int w = p_.consistency_window;
+  // The chi-square quantile at consistency_z deviates for k degrees of freedom (Wilson-Hilferty).
+  const auto bound = [this](double k) {
+    const double a = 2.0 / (9.0 * k);
+    return k * std::pow(1.0 - a + p_.consistency_z * std::sqrt(a), 3);
+  };
   if (nis_.size() != w) {
     nis_.assign(w, 0.0);
-    const double k = 2.0 * static_cast<double>(target_.size()) * w, a = 2.0 / (9.0 * k); // Wilson-Hilferty
-    c.bound = k * std::pow(1.0 - a + p_.consistency_z * std::sqrt(a), 3);
+    nis_rows_.assign(w, 0);
+    c.dof = 2 * static_cast<unsigned long>(target_.size()) * w; // a window of full frames, until it is full
+    c.bound = bound(2.0 * static_cast<double>(target_.size()) * w);
   }
-  nis_[monitored_ % w] = nis; // a ring over the frames monitored
+  nis_[monitored_ % w] = nis; // a ring over the frames monitored (the frames that saw a dot)
+  nis_rows_[monitored_ % w] = rows;
   ++monitored_;
   c.frames = static_cast<unsigned int>(std::min<unsigned long>(monitored_, w));
   if (c.frames < w)
@@ -656,6 +711,10 @@ void ReachTask::monitor(double nis)
   c.window_nis = 0.0;
   for (double x : nis_)
     c.window_nis += x;
+  c.dof = 0;
+  for (unsigned int r : nis_rows_)
+    c.dof += r;
+  c.bound = bound(static_cast<double>(c.dof)); // the window's own degrees of freedom
   c.worst_ratio = std::max(c.worst_ratio, c.window_nis / c.bound);
   if (c.consistent && c.window_nis > c.bound) {
     c.consistent = false;
@@ -701,15 +760,22 @@ vpColVector ReachTask::step(const vpHomogeneousMatrix *fMc)
 {
   vpColVector v(6, 0.0); // (vpColVector::resize(6, 0.0) would not nullify: its second argument is a bool)
   const unsigned int at_rest = teaching_ ? p_.teach_frames : p_.rest_frames;
-  if (frames_ < at_rest) { // at rest: collect the first frames, start the filter from their mean
+  const bool full = seen_count_ == target_.size();
+  if (rested_ < at_rest) { // at rest: collect the first frames, start the filter from their mean
+    if (!full) {           // a frame with a dot hidden is not counted: the mean is of full frames
+      ++frames_;
+      v_prev_ = 0.0;
+      return v;
+    }
     if (teaching_) {
       for (std::size_t i = 0; i < xy_.size(); ++i)
         for (int c = 0; c < 2; ++c)
           sstar_[i][c] += xy_[i][c];
     }
-    if (frames_ < p_.rest_frames)
+    if (rested_ < p_.rest_frames)
       rest_.push_back(xy_);
-    if (++frames_ == p_.rest_frames) {
+    ++frames_;
+    if (++rested_ == p_.rest_frames) {
       if (teaching_) { // the prior: the rough guess (the goal is what is being learnt; taught_goal.h)
         filter_->initialize(rest_, rough_);
         cdMo_ = filter_->cMo(); // a first estimate of the goal, for the waypoint
@@ -722,7 +788,7 @@ vpColVector ReachTask::step(const vpHomogeneousMatrix *fMc)
         stage_ = stage_after_rest_;
       predicted_ = predictAtGoal();
     }
-    if (teaching_ && frames_ == at_rest) {
+    if (teaching_ && rested_ == at_rest) {
       taught_frames_ = at_rest;
       for (auto &m : sstar_)
         for (double &c : m)
@@ -748,10 +814,14 @@ vpColVector ReachTask::step(const vpHomogeneousMatrix *fMc)
     }
     filter_->addProcessNoise(q);
   }
-  filter_->update(moved, dt_, xy_);
+  if (full)
+    filter_->update(moved, dt_, xy_);
+  else // the visible dots' rows only; none: the prediction alone
+    filter_->update(moved, dt_, xy_, seen_);
   const ReachStage stage_before = stage_;
   ++frames_;
-  monitor(filter_->lastUpdate().nis);
+  if (seen_count_ > 0) // a frame without any dot has no innovation
+    monitor(filter_->lastUpdate().nis, filter_->lastUpdate().rows);
   const vpHomogeneousMatrix &cMo = filter_->cMo();
 
   // The stage's goal, and the switch from one stage to the next.
@@ -768,16 +838,18 @@ vpColVector ReachTask::step(const vpHomogeneousMatrix *fMc)
       // Teaching: back at the learnt goal. Else: there, and known to be there.
       const bool there = withinOf(cMo, cdMo_, p_.tolerance_mm / 10.0, p_.tolerance_deg / 10.0) &&
                          (teaching_ || within(predicted_, 1.0));
-      held_ = there ? held_ + 1 : 0;
-      if (held_ >= p_.hold) // not reported where the motion model was inconsistent (the file comment)
+      held_ = there && full ? held_ + 1 : 0; // the rule holds only on a frame where every dot is seen
+      if (held_ >= p_.hold)                  // not reported where the motion model was inconsistent (the file comment)
         stage_ =
             !consistency_.consistent ? ReachStage::Unconfirmed : (teaching_ ? ReachStage::Taught : ReachStage::Reached);
     }
   } else { // what the covariance predicts at the goal, from here (goal_prediction.h)
     predicted_ = predictAtGoal();
-    if (stage_ == ReachStage::Dwell) {
-      ++dwelt_;
-      if (dwelt_ >= p_.dwell_min && within(predicted_, teaching_ ? p_.teach_margin : 1.0)) {
+    if (stage_ == ReachStage::Dwell && seen_count_ > 0) { // a frame without any dot informs nothing
+      // Each frame counts by the dots it saw: the dwell's bounds in full frames, N dots each.
+      const unsigned long n = target_.size();
+      dwelt_dots_ += seen_count_;
+      if (dwelt_dots_ >= n * p_.dwell_min && within(predicted_, teaching_ ? p_.teach_margin : 1.0)) {
         stage_ = ReachStage::ToGoal;
         if (teaching_) { // the goal learnt: the estimate carried back to the start, corrected by s*
           const TaughtGoal g = carriedGoal();
@@ -785,7 +857,7 @@ vpColVector ReachTask::step(const vpHomogeneousMatrix *fMc)
           goal_cov_ = g.covariance;
           has_goal_ = true;
         }
-      } else if (dwelt_ >= p_.dwell_max) {
+      } else if (dwelt_dots_ >= n * p_.dwell_max) {
         stage_ = ReachStage::DwellLimit;
       }
     }
@@ -803,6 +875,8 @@ vpColVector ReachTask::step(const vpHomogeneousMatrix *fMc)
   const double scale = std::min({1.0, p_.max_speed / std::max(std::sqrt(vn), 1e-300),
                                  vpMath::rad(p_.max_rot_deg) / std::max(std::sqrt(wn), 1e-300)});
   v *= scale;
+  if (seen_count_ == 0) // blind: hold still until a dot is seen again (the file comment)
+    v = 0.0;
   // The twist the robot will execute: saturated as vpRobot does when its limits are known.
   v_prev_ = v_max_.size() == 6 ? vpRobot::saturateVelocities(v, v_max_, false) : v;
   return v;
