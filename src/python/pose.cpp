@@ -151,10 +151,12 @@ with the image the one closest to cMo_prior wins. Returns the pose cMo, (4, 4).)
             d["nis"] = u.nis;
             d["residual_rms"] = u.residual_rms;
             d["iterations"] = u.iterations;
+            d["rows"] = u.rows;
             return d;
           },
-          "Diagnostics of the last update(): nis (normalized innovation squared, chi-square with 2N dof),\n"
-          "residual_rms (after the correction, normalized units), iterations (Gauss-Newton iterations done).")
+          "Diagnostics of the last update(): nis (normalized innovation squared, chi-square with `rows` dof),\n"
+          "residual_rms (after the correction, normalized units), iterations (Gauss-Newton iterations done), rows\n"
+          "(the measurement rows used: 2N).")
       .def_property_readonly(
           "init_info",
           [](const hvs::ThreePointPoseEstimator &self) {

@@ -22,6 +22,62 @@
 
 namespace hvs_py {
 
+namespace {
+
+/// The optional arguments of a frame: the visibility and the measured pose.
+struct FrameArgs {
+  std::optional<std::vector<bool>> visible;
+  std::optional<vpHomogeneousMatrix> fMc;
+};
+
+/// An (N,) bool array (a list of bools too) as the visibility flags; their number is the task's to check.
+std::vector<bool> toVisible(const py::object &obj)
+{
+  const py::array a = py::array::ensure(obj);
+  std::string got;
+  if (!a) {
+    got = "a " + std::string(py::str(obj.get_type().attr("__name__")));
+  } else if (a.ndim() != 1 || a.dtype().kind() != 'b') {
+    got = "shape (";
+    for (py::ssize_t k = 0; k < a.ndim(); ++k)
+      got += (k ? ", " : "") + std::to_string(a.shape(k));
+    got += a.ndim() == 1 ? ",)" : ")";
+    got += " of dtype " + std::string(py::str(a.dtype()));
+  }
+  if (!got.empty())
+    throw hvs::Exception("visible: expected an (N,) bool array, got " + got);
+  const auto b = py::array_t<bool, py::array::c_style | py::array::forcecast>::ensure(a);
+  std::vector<bool> v(static_cast<std::size_t>(b.shape(0)));
+  for (std::size_t i = 0; i < v.size(); ++i)
+    v[i] = b.at(static_cast<py::ssize_t>(i));
+  return v;
+}
+
+/// (cogs, second, fMc, visible=): the second positional argument is fMc when (4, 4) (the call before partial frames),
+/// else the visibility (the C++ order: cogs, visible, fMc).
+FrameArgs frameArgs(const py::object &second, const py::object &fMc, const py::object &visible)
+{
+  FrameArgs a;
+  py::object vis = visible, pose = fMc;
+  if (!second.is_none()) {
+    const py::array s = py::array::ensure(second);
+    const bool is_pose = s && s.ndim() == 2;
+    if (is_pose && pose.is_none())
+      pose = second;
+    else if (!is_pose && vis.is_none())
+      vis = second;
+    else
+      throw hvs::Exception("compute_control_law: visible and fMc each given twice (positionally and by keyword)");
+  }
+  if (!vis.is_none())
+    a.visible = toVisible(vis);
+  if (!pose.is_none())
+    a.fMc = toPose(pose.cast<Array>(), "fMc");
+  return a;
+}
+
+} // namespace
+
 void bindReachTask(py::module_ &m)
 {
   py::class_<hvs::ReachParams>(m, "ReachParams",
@@ -197,41 +253,76 @@ The setters raise once the run is under way, until reset(). Bad input raises Val
            "Forgets the run (stage, frames, filter) and keeps the settings: the next frame starts at rest.")
       .def(
           "compute_control_law",
-          [](hvs::ReachTask &self, const Array &cogs, const std::optional<Array> &fMc) {
+          [](hvs::ReachTask &self, const Array &cogs, const py::object &second, const py::object &fMc,
+             const py::object &visible) {
+            const FrameArgs a = frameArgs(second, fMc, visible);
             std::vector<vpImagePoint> pts;
+            // A hidden dot's centroid is never read (it may be NaN): toXY checks only the shape.
             for (const auto &uv : toXY(cogs, "cogs")) {
               vpImagePoint p;
               p.set_uv(uv[0], uv[1]);
               pts.push_back(p);
             }
-            if (fMc)
-              return fromColVector(self.computeControlLaw(pts, toPose(*fMc, "fMc")));
+            if (a.visible && a.fMc)
+              return fromColVector(self.computeControlLaw(pts, *a.visible, *a.fMc));
+            if (a.visible)
+              return fromColVector(self.computeControlLaw(pts, *a.visible));
+            if (a.fMc)
+              return fromColVector(self.computeControlLaw(pts, *a.fMc));
             return fromColVector(self.computeControlLaw(pts));
           },
-          py::arg("cogs"), py::arg("fMc") = py::none(),
-          "The twist of this frame ((6,), camera frame, m/s and rad/s) from the measured centroids, an (N, 2) array "
-          "of\n"
-          "(u, v) pixels in the order of the target's points (vpDot2::getCog()'s get_u(), get_v()).\n"
+          py::arg("cogs"), py::arg("visible_or_fMc") = py::none(), py::arg("fMc") = py::none(), py::kw_only(),
+          py::arg("visible") = py::none(),
+          "compute_control_law(cogs, visible=None, fMc=None): the twist of this frame ((6,), camera frame, m/s and\n"
+          "rad/s) from the measured centroids, an (N, 2) array of (u, v) pixels in the order of the target's points\n"
+          "(vpDot2::getCog()'s get_u(), get_v()).\n"
+          "visible: an (N,) bool array, which dots this frame measured (DotTracker.visible); the filter corrects\n"
+          "with those only and predicts the rest, a hidden dot's centroid is never read (NaN is fine); with none\n"
+          "the task holds still (visibility['holding']). None: every dot.\n"
           "fMc: the robot's measured camera pose at this frame's exposure, (4, 4), in any fixed frame (the robot's\n"
           "base: get_position() times the hand-eye eMc); the filter then predicts with the measured increments.\n"
           "Once a run has given fMc, every later frame must give it.\n"
-          "Precondition: the target, the camera and the goal are set; one finite centroid per target point.")
+          "As in C++: compute_control_law(cogs, visible, fMc), or (cogs, visible), or (cogs, fMc): a (4, 4) second\n"
+          "argument is fMc, an (N,) one the visibility; or by keyword.\n"
+          "Precondition: the target, the camera and the goal are set; one finite centroid per visible target point.")
       .def(
           "compute_control_law_normalized",
-          [](hvs::ReachTask &self, const Array &xy, const std::optional<Array> &fMc) {
+          [](hvs::ReachTask &self, const Array &xy, const py::object &second, const py::object &fMc,
+             const py::object &visible) {
+            const FrameArgs a = frameArgs(second, fMc, visible);
             std::vector<vpFeaturePoint> pts;
             for (const auto &p : toXY(xy, "xy")) {
               pts.emplace_back();
               pts.back().set_x(p[0]);
               pts.back().set_y(p[1]);
             }
-            if (fMc)
-              return fromColVector(self.computeControlLaw(pts, toPose(*fMc, "fMc")));
+            if (a.visible && a.fMc)
+              return fromColVector(self.computeControlLaw(pts, *a.visible, *a.fMc));
+            if (a.visible)
+              return fromColVector(self.computeControlLaw(pts, *a.visible));
+            if (a.fMc)
+              return fromColVector(self.computeControlLaw(pts, *a.fMc));
             return fromColVector(self.computeControlLaw(pts));
           },
-          py::arg("xy"), py::arg("fMc") = py::none(),
+          py::arg("xy"), py::arg("visible_or_fMc") = py::none(), py::arg("fMc") = py::none(), py::kw_only(),
+          py::arg("visible") = py::none(),
           "compute_control_law() from the points in normalized coordinates, an (N, 2) array of (x, y) (x = X/Z),\n"
-          "with the robot's measured pose fMc as there.")
+          "with the visibility and the robot's measured pose fMc as there.")
+      .def_property_readonly(
+          "visibility",
+          [](const hvs::ReachTask &self) {
+            const hvs::ReachVisibility &v = self.getVisibility();
+            py::dict d;
+            d["visible"] = v.visible;
+            d["holding"] = v.holding;
+            d["blind_frames"] = v.blind_frames;
+            d["partial_frames"] = v.partial_frames;
+            d["blind_total"] = v.blind_total;
+            return d;
+          },
+          "What the task saw of the target after the last frame: a dict of visible (dots measured), holding (no dot\n"
+          "seen: the filter only predicted and the twist is zero), blind_frames (in a row), partial_frames and\n"
+          "blind_total (over the run).")
       .def_property_readonly("uses_measured_pose", &hvs::ReachTask::usesMeasuredPose,
                              "Whether this run has been given the robot's measured pose fMc.")
       .def_property_readonly(
@@ -244,12 +335,14 @@ The setters raise once the run is under way, until reset(). Bad input raises Val
             d["bound"] = c.bound;
             d["frames"] = c.frames;
             d["worst_ratio"] = c.worst_ratio;
+            d["dof"] = c.dof;
             d["flagged_at"] = c.flagged_at;
             return d;
           },
           "The innovation monitor after the last frame: a dict of consistent (False once a window's NIS exceeded\n"
-          "its bound, for the rest of the run), window_nis, bound, frames, worst_ratio and flagged_at (the frame\n"
-          "that first exceeded it, 0 if none). Where it is False the task does not report 'reached': 'unconfirmed'.")
+          "its bound, for the rest of the run), window_nis, bound, dof (the window's degrees of freedom: the rows\n"
+          "its frames used), frames, worst_ratio and flagged_at (the frame that first exceeded it, 0 if none). Where "
+          "it is False the task does not report 'reached': 'unconfirmed'.")
       .def_property_readonly(
           "stage", [](const hvs::ReachTask &self) { return hvs::toString(self.getStage()); },
           "The stage after the last frame: 'rest', 'to-waypoint', 'dwell', 'to-goal', 'reached', 'dwell-limit',\n"
@@ -293,7 +386,9 @@ The setters raise once the run is under way, until reset(). Bad input raises Val
           },
           "The predicted 1 sigma of the error at the goal, (t_mm, r_deg): until to-goal, of the covariance carried\n"
           "to the goal (the dwell's rule); from to-goal on, of the filter's own. Raises as pose_estimate.")
-      .def_property_readonly("dwell_frames", &hvs::ReachTask::getDwellFrames, "Frames dwelt at the waypoint so far.")
+      .def_property_readonly("dwell_frames", &hvs::ReachTask::getDwellFrames,
+                             "Frames dwelt at the waypoint so far, each counted by the share of the dots it saw\n"
+                             "(a full frame 1, a frame without any dot 0), rounded down.")
       .def_property_readonly("frames", &hvs::ReachTask::getFrames, "Frames processed since the start (or reset()).")
       .def_property_readonly("has_pose_estimate", &hvs::ReachTask::hasPoseEstimate,
                              "Whether the filter has started (after the rest frames).")

@@ -186,3 +186,68 @@ def test_set_target_takes_the_dots_radii_and_the_plan_is_the_tasks():
     with pytest.raises(ValueError, match=r"^hvs::ReachTask::setImageSize: the image size must be at least 1 x 1 px, "
                                          r"got 640 x 0$"):
         task.set_image_size(640, 0)
+
+
+def test_partial_frames_take_an_n_bool_array_as_in_cpp():
+    """compute_control_law(cogs, visible[, fMc]) (C++ computeControlLaw(cogs, visible, fMc)): with every dot visible it
+    gives the twists of compute_control_law(cogs) bit for bit, in each form (positional, keyword, a list of bools);
+    a hidden dot's centroid (NaN) is never read: the twists with its true centroid; no dot seen: a zero twist and
+    visibility['holding']; a wrong size or dtype raises ValueError naming it. The camera moves in numpy."""
+    sc = halleyvs.paper_scenario()
+    fMc0 = pose([0.4, -0.1, 0.7], np.eye(3))
+    rng = np.random.default_rng(37)
+
+    def frames(n, hide):
+        """n frames of the moving camera (each task moved by its own twist), hide(k) the hidden dots of frame k."""
+        tasks = [configured(sc, 0.1) for _ in range(6)]
+        poses = [sc.initial_pose.matrix() for _ in tasks]
+        out = []
+        for k in range(n):
+            noise = rng.normal(0.0, 0.1, (3, 2))
+            visible = np.ones(3, bool)
+            visible[list(hide(k))] = False
+            twists = []
+            for t, (task, cMo) in enumerate(zip(tasks, poses)):
+                Q = sc.target_points @ cMo[:3, :3].T + cMo[:3, 3]
+                cogs = np.column_stack([320 + 800 * Q[:, 0] / Q[:, 2], 240 + 800 * Q[:, 1] / Q[:, 2]]) + noise
+                fMc = fMc0 @ np.linalg.inv(cMo)
+                hidden_nan = cogs.copy()
+                hidden_nan[~visible] = math.nan
+                call = [lambda: task.compute_control_law(cogs, fMc),                          # the old call
+                        lambda: task.compute_control_law(cogs, visible, fMc),                 # C++'s order
+                        lambda: task.compute_control_law(cogs, visible=visible, fMc=fMc),     # keywords
+                        lambda: task.compute_control_law(hidden_nan, fMc, visible=visible),   # NaN hidden
+                        lambda: task.compute_control_law(hidden_nan, list(visible), fMc),     # a list of bools
+                        lambda: task.compute_control_law(cogs, visible=visible, fMc=fMc)][t]
+                twists.append(call())
+                R, p = camera_motion(twists[-1], sc.servo.sampling_time)
+                poses[t] = np.linalg.inv(pose(p, R)) @ cMo
+            out.append((visible, twists, [task.visibility for task in tasks]))
+        return out
+
+    for visible, twists, _ in frames(60, lambda k: []):  # every dot seen: the old twists, bit for bit
+        for v in twists[1:]:
+            np.testing.assert_array_equal(v, twists[0])
+    hidden = lambda k: [1] if 30 <= k < 40 else ([0, 1, 2] if 45 <= k < 50 else [])
+    for k, (visible, twists, vis) in enumerate(frames(60, hidden)):  # tasks 1 to 5: partial frames
+        for v in twists[2:]:
+            np.testing.assert_array_equal(v, twists[1])
+        assert vis[1]["visible"] == visible.sum() and vis[1]["holding"] == (not visible.any())
+        if not visible.any():
+            assert np.all(twists[1] == 0.0) and vis[1]["blind_frames"] == k - 44
+    assert vis[1]["partial_frames"] == 15 and vis[1]["blind_total"] == 5 and vis[0]["partial_frames"] == 0
+
+    task = configured(sc, 0.1)
+    cogs = [[320, 240], [416, 240], [320, 336]]
+    with pytest.raises(ValueError, match=r"^hvs::ReachTask::computeControlLaw: expected 3 visibility flags \(one per "
+                                         r"target point\), got 2$"):
+        task.compute_control_law(cogs, np.ones(2, bool))
+    with pytest.raises(ValueError, match=r"^visible: expected an \(N,\) bool array, got shape \(3,\) of dtype float64$"):
+        task.compute_control_law(cogs, visible=np.ones(3))
+    with pytest.raises(ValueError, match=r"^visible: expected an \(N,\) bool array, got shape \(3, 1\) of dtype bool$"):
+        task.compute_control_law_normalized(np.zeros((3, 2)), visible=np.ones((3, 1), bool))
+    with pytest.raises(ValueError, match=r"visible and fMc each given twice"):
+        task.compute_control_law(cogs, np.ones(3, bool), visible=np.ones(3, bool))
+    assert task.frames == 0
+    task.compute_control_law_normalized(np.array([[0.0, 0.0], [math.nan, 0.0], [0.0, 0.1]]), [True, False, True])
+    assert task.frames == 1 and task.visibility["visible"] == 2 and task.consistency["dof"] == 0  # at rest: none yet
