@@ -812,6 +812,8 @@ TEST(ReachPartialFrames, BadVisibilityNamesTheSizes)
 {
   using hvs_test::exceptionMessage;
   hvs::ReachTask t;
+  EXPECT_EQ(t.getDwellFrames(), 0U); // no target yet: none (the count is per target point)
+  EXPECT_EQ(t.getVisibility().visible, 0U);
   t.setTarget(paperTarget());
   t.setCameraParameters(kCam);
   t.setDesiredPose(kGoal);

@@ -353,7 +353,10 @@ public:
   /// Frames dwelt at the waypoint so far, each counted by what it informed the filter: a full frame 1, a partial one
   /// the share of the dots it saw (2 of 3: 2/3), a frame without any dot 0; rounded down. dwell_min and dwell_max
   /// bound this count.
-  unsigned int getDwellFrames() const { return static_cast<unsigned int>(dwelt_dots_ / target_.size()); }
+  unsigned int getDwellFrames() const
+  {
+    return target_.empty() ? 0U : static_cast<unsigned int>(dwelt_dots_ / target_.size());
+  }
   /// The waypoint cMo (the goal when plan_waypoint is false and waypoint_fraction and waypoint_depth are 0).
   /// Precondition: target and goal set (and the camera, when plan_waypoint).
   vpHomogeneousMatrix getWaypoint() const;

@@ -251,3 +251,4 @@ def test_partial_frames_take_an_n_bool_array_as_in_cpp():
     assert task.frames == 0
     task.compute_control_law_normalized(np.array([[0.0, 0.0], [math.nan, 0.0], [0.0, 0.1]]), [True, False, True])
     assert task.frames == 1 and task.visibility["visible"] == 2 and task.consistency["dof"] == 0  # at rest: none yet
+    assert halleyvs.ReachTask().dwell_frames == 0  # no target yet (the dwell counts dots per target point)
