@@ -442,3 +442,11 @@ target_link_libraries(test_dot_tracker PRIVATE halleyvs::core GTest::gtest GTest
 target_compile_definitions(test_dot_tracker PRIVATE HVS_VISP_IMAGES_DIR="${HALLEYVS_VISP_IMAGES_DIR}")
 gtest_discover_tests(test_dot_tracker DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS unit SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+
+# "Never worse than vpDot2" (issue 35): plain vpDot2 and hvs::DotTracker on ViSP's recorded dot sequences at frame
+# steps 1 to 8 (tests/sequence_check.h, shared with apps/studies/sequence_study); halleyvs::core alone.
+add_executable(test_sequence_check test_sequence_check.cpp)
+target_link_libraries(test_sequence_check PRIVATE halleyvs::core GTest::gtest GTest::gtest_main halleyvs_warnings)
+target_compile_definitions(test_sequence_check PRIVATE HVS_VISP_IMAGES_DIR="${HALLEYVS_VISP_IMAGES_DIR}")
+gtest_discover_tests(test_sequence_check DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS unit SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")

@@ -18,3 +18,15 @@ halleyvs_add_study(reach_dynamics_study) # Reach on a robot's latency, lag, odom
 # hvs::DotTracker on ViSP's cube sequence, drawn (docs/image-measurement.md); halleyvs::core alone.
 add_executable(cube_tracking cube_tracking.cpp)
 target_link_libraries(cube_tracking PRIVATE halleyvs::core halleyvs_warnings)
+# "Never worse than vpDot2": plain vpDot2 and hvs::DotTracker on ViSP's recorded dot sequences at frame steps 1 to 8,
+# the table and the picture of docs/image-measurement.md (tests/sequence_check.h, shared with test_sequence_check);
+# halleyvs::core alone.
+add_executable(sequence_study sequence_study.cpp)
+target_link_libraries(sequence_study PRIVATE halleyvs::core halleyvs_warnings)
+target_include_directories(sequence_study PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(sequence_study PRIVATE
+                           HVS_SEQUENCE_FIGURE="${CMAKE_CURRENT_SOURCE_DIR}/sequence_figure.py")
+# The cost of hvs::DotTracker against plain vpDot2 on mire-2, at 384 x 288 and 640 x 480 (docs/performance.md);
+# halleyvs::core alone.
+add_executable(tracker_cost_study tracker_cost_study.cpp)
+target_link_libraries(tracker_cost_study PRIVATE halleyvs::core halleyvs_warnings)
