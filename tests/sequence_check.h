@@ -13,11 +13,11 @@
 //     intrinsics and square model of ViSP's poseVirtualVS example). A pose fitted to a tracker's own 4 dots cannot be
 //     the reference: where plain vpDot2's dots landed on neighbours (11 to 33 px from DotTracker's, steps 4 to 8) it
 //     left 1.8 to 4.5 px of residual (a development run);
-//   - `mire-2` (frames 1..500, 384 x 288): the four small white dots of a hand-held card, clockwise from the top left,
+//   - `mire-2` (frames 1..501, 384 x 288): the four small white dots of a hand-held card, clockwise from the top left,
 //     round a large white disc. The reference is the card's own geometry: the disc's centre is where the dots'
 //     diagonals meet (measured on near-frontal frame 400 by a separate script: 0.5 px apart), so each dot lies on the
 //     line through the disc and the opposite dot (DiagonalReference: across the diagonal only; five such points carry
-//     no other projective constraint). Plain vpDot2's dots are 1.4 px RMS (2.6 px at worst) from it over the 500
+//     no other projective constraint). Plain vpDot2's dots are 1.4 px RMS (2.6 px at worst) from it over the 501
 //     frames: the disc's centroid is not its centre's image under perspective and motion blur, an error common to
 //     both trackers, whose dots share the disc. The dots' thresholded components cannot serve as on the cube: from
 //     frame 202 the top-right dot's component at any threshold of 150 to 235 joins the bright wall above the card.
@@ -291,7 +291,7 @@ inline std::vector<Sequence> sequences(const std::string &images)
   m.name = "mire-2: 4 dots";
   m.folder = images + "/mire-2";
   m.first = 1;
-  m.last = 500;
+  m.last = 501;
   m.seeds = {vpImagePoint(179, 85), vpImagePoint(167, 215), vpImagePoint(248, 242), vpImagePoint(266, 93)};
   m.kept_px = 10.0; // 4 times plain vpDot2's worst distance to the reference; the dots are 47 px apart or more
   m.reference = []() { return std::make_unique<DiagonalReference>(vpImagePoint(213, 160)); };

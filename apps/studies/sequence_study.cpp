@@ -73,6 +73,7 @@ int main(int argc, char **argv)
                "RMS (px) | vpDot2 to reference, worst / RMS (px) | DotTracker to reference, worst / RMS (px) | "
                "check |\n|---|---|---|---|---|---|---|---|---|---|\n";
   int failed = 0;
+  std::ostringstream notes; // printed after the table
   try {
     for (const hvs_seq::Sequence &seq : hvs_seq::sequences(images)) {
       if (!seq.available()) {
@@ -82,19 +83,22 @@ int main(int argc, char **argv)
       for (int step = 1; step <= 8; ++step) {
         const hvs_seq::Run r = hvs_seq::run(seq, step, settings);
         if (!r.reference_lost.empty())
-          std::cout << "(" << seq.name << ", step " << step << ": the reference's instrument lost at "
-                    << r.reference_lost << ")\n";
+          notes << "- " << seq.name << ", step " << step << ": the reference's instrument lost at " << r.reference_lost
+                << "\n";
         for (std::size_t t = 0; t < settings.size(); ++t) {
           const hvs_seq::Verdict v = hvs_seq::check(seq, r, t);
           std::cout << "| " << seq.name << " | " << step << " | " << v.frames << " | " << kept(v.plain_kept, r, r.plain)
                     << " | " << names[t + 1] << " | " << kept(v.tracker_kept, r, r.trackers[t]) << " | "
                     << spread(v.to_plain) << " | " << spread(v.plain_ref) << " | " << spread(v.tracker_ref) << " | "
-                    << (v.violations == 0 ? "pass"
-                                          : std::to_string(v.violations) + " failures, first " + v.first_violation)
+                    << (v.violations == 0 ? "pass" : "fails on " + std::to_string(v.violations) + " (frame, dot)")
                     << " |\n";
           failed += v.violations > 0;
+          const std::string row = seq.name + ", step " + std::to_string(step) + ", " + names[t + 1] + ": ";
+          if (v.violations > 0)
+            notes << "- " << row << "first " << v.first_violation << "\n";
           if (!v.tracker_lost.empty())
-            std::cout << "(" << names[t + 1] << ", step " << step << ": " << v.tracker_lost << ")\n";
+            notes << "- " << row << "lost at frame " << r.frames[r.trackers[t].cogs.size()] << ": " << v.tracker_lost
+                  << "\n";
         }
         if (step == 1 && seq.name.rfind("mire-2", 0) == 0)
           writeCsv(out + "/mire-2-step1.csv", r, names);
@@ -104,7 +108,7 @@ int main(int argc, char **argv)
     std::cerr << "sequence_study: " << e.getStringMessage() << "\n";
     return 1;
   }
-  std::cout << failed << " rows fail the check\n";
+  std::cout << "\n" << notes.str() << failed << " rows fail the check\n";
   const std::string cmd = "/usr/bin/python3 " HVS_SEQUENCE_FIGURE " '" + out + "/mire-2-step1.csv' '" + images +
                           "/mire-2' '" + out + "/mire-2-hard-frames.png' " + std::to_string(from) + " " +
                           std::to_string(to);

@@ -109,9 +109,9 @@ int main(int argc, char **argv)
   }
   try {
     std::vector<vpImage<unsigned char>> small, vga;
-    small.reserve(500);
-    vga.reserve(500);
-    for (int k = 1; k <= 500; ++k) {
+    small.reserve(501);
+    vga.reserve(501);
+    for (int k = 1; k <= 501; ++k) {
       std::ostringstream s;
       s << dir << "/image." << std::setw(4) << std::setfill('0') << k << ".pgm";
       small.emplace_back();
