@@ -3,9 +3,9 @@
 // to 8, wherever plain vpDot2 (one vpDot2 per dot, initTracking(I, seed), then track()) keeps every dot,
 // hvs::DotTracker keeps them too and each of its centroids is within 1 px of vpDot2's or nearer the sequence's
 // independent reference (tests/sequence_check.h: the cube's dots followed by an instrument that the cube's model
-// fits; mire-2's square and its centre, the large disc). One test per sequence and setting, so that each can be run
-// alone; the premise (plain vpDot2 keeps every dot of mire-2 at every step) and the check's power (a shifted or lost
-// dot fails it) are tested apart.
+// fits; mire-2: each dot on the line through the large disc and the opposite dot). One test per sequence and setting,
+// so that each can be run alone; the premise (plain vpDot2 keeps every dot of mire-2 at every step) and the check's
+// power (a shifted or lost dot fails it) are tested apart.
 #include <gtest/gtest.h>
 
 #include <iostream>
@@ -80,8 +80,8 @@ TEST(SequenceCheck, Mire2BinarisedNeverWorseThanVpDot2)
   neverWorse(seq, binarised(), "binarised");
 }
 
-// The premise and the reference: plain vpDot2 keeps every dot of mire-2 at every step (within kept_px of the square's
-// geometry), and at step 1 the reference holds its dots to REF_RMS px RMS.
+// The premise: plain vpDot2 keeps every dot of mire-2 at every step (no loss, and every dot on every frame within
+// kept_px, 10 px, of its reference: it is 2.6 px at worst).
 TEST(SequenceCheck, PlainVpDot2KeepsEveryDotOfMire2)
 {
   const hvs_seq::Sequence seq = find("mire-2");
