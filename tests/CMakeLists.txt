@@ -70,6 +70,27 @@ if(TARGET hvs-reach-robot-example)
   add_test(NAME robot.reach-viper850 COMMAND hvs-reach-robot-example --robot viper850)
   set_tests_properties(robot.reach-viper850 PROPERTIES LABELS robot TIMEOUT 600
                        PASS_REGULAR_EXPRESSION "robot viper850 \\(odometry measured\\) after [0-9]+ iterations \\(reached\\): .*: converged")
+  # What the tracker sees, saved headless (--save-frames): the frames read back by libpng, their count, and each dot's
+  # mark at its centroid in its state's colour; on the uniform plane (the first and every 25th frame: 4 of 61) and on
+  # a card 1.5 mm beyond the dots with camera noise, where the guard falls back in some frames (saved too: 41 of 61).
+  add_executable(check_saved_frames check_saved_frames.cpp)
+  target_link_libraries(check_saved_frames PRIVATE ${VISP_LIBRARIES} halleyvs_warnings)
+  target_include_directories(check_saved_frames SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
+  add_test(NAME app.reach-robot-example.save-frames
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hvs-reach-robot-example> -DCHECK=$<TARGET_FILE:check_saved_frames>
+            -DARGS= -DITERATIONS=60 -DEVERY=25 -DEXPECT_SAVED=4 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/saved_frames_plane
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/test_saved_frames.cmake)
+  add_test(NAME app.reach-robot-example.save-frames-card
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hvs-reach-robot-example> -DCHECK=$<TARGET_FILE:check_saved_frames>
+            "-DARGS=--card-margin,1.5,--noise,3" -DITERATIONS=60 -DEVERY=25 -DMIN_FALLBACKS=1
+            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/saved_frames_card -P ${CMAKE_CURRENT_SOURCE_DIR}/test_saved_frames.cmake)
+  set_tests_properties(app.reach-robot-example.save-frames app.reach-robot-example.save-frames-card PROPERTIES
+                       LABELS app TIMEOUT 120)
+  # --display without an X display: one line naming it (exit 1), never a crash.
+  add_test(NAME app.reach-robot-example.display-without-x
+    COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY $<TARGET_FILE:hvs-reach-robot-example> --display --iterations 2)
+  set_tests_properties(app.reach-robot-example.display-without-x PROPERTIES LABELS app
+                       PASS_REGULAR_EXPRESSION "^hvs-reach-robot-example: --display: no X display \\(DISPLAY is not set\\)")
 endif()
 
 # The apps: smoke runs (help, short runs, same seed same CSV) and bad input (exit 2, one line, nothing lost).

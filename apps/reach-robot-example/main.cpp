@@ -19,17 +19,34 @@
 // --lag S. The loop ends when the task reports the goal reached (or stops at its dwell limit), and the robot
 // stops. Prints the stage changes, the final pose error against the project's tolerance (1 mm, 0.1 deg) and, for the
 // arm, each joint's excursion against its limits. Exits 1 if a dot is lost or the arm cannot reach the initial pose.
-// Writes nothing.
+// What the tracker sees (apps/common/tracker_view.h: each dot's centroid, window, border and state on the frame):
+//   --save-frames DIR  writes DIR/frame-init.png (the frame of initTracking()), DIR/frame-NNNNN.png (NNNNN the
+//                      iteration) every --save-every N iterations (default 25) and at every iteration where a dot was
+//                      re-detected or fell back to vpDot2's centroid, the frame where a dot was lost as
+//                      frame-NNNNN-lost.png (the last centroids on it), and DIR/frames.csv: one row per dot of each
+//                      frame-init / frame-NNNNN.png (frame,dot,u,v,state,reason; u, v the centroid drawn, px). DIR is
+//                      created; nothing else is written (apps/common/frame_folder.h);
+//   --display          shows every frame so in a vpDisplayX window (needs an X display: exits 1 naming it if none).
+// Without them it writes nothing.
 #include <algorithm>
 #include <cmath>
-#include <random>
+#include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <random>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+
+#include <visp3/core/vpConfig.h>
+#if defined(VISP_HAVE_X11)
+#include <visp3/gui/vpDisplayX.h>
+#endif
 
 #include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpExponentialMap.h>
@@ -44,8 +61,12 @@
 #include <visp3/robot/vpSimulatorViper850.h>
 
 #include <halleyvs/dot_tracker.h>
+#include <halleyvs/exception.h>
 #include <halleyvs/reach_task.h>
 #include <halleyvs/velocity_loop.h>
+
+#include "../common/frame_folder.h"
+#include "../common/tracker_view.h"
 
 namespace {
 
@@ -183,7 +204,9 @@ int main(int argc, char **argv)
 {
   unsigned int iterations = 5000, seed = 1, latency = 0;
   double card_margin_mm = 0.0, noise = 0.0, lag = 0.0;
-  std::string robot_name = "camera", odometry;
+  std::string robot_name = "camera", odometry, save_dir;
+  unsigned int save_every = 25;
+  bool display = false;
   CLI::App app{"Reach the paper's singular goal with hvs::ReachTask, rendered frames, hvs::DotTracker and a vpRobot"};
   app.add_option("--iterations", iterations, "largest number of iterations (0.04 s each)")->check(CLI::PositiveNumber);
   app.add_option("--robot", robot_name, "camera (vpSimulatorCamera) or viper850 (vpSimulatorViper850, headless)")
@@ -202,6 +225,13 @@ int main(int argc, char **argv)
       ->check(CLI::Range(0u, 25u));
   app.add_option("--lag", lag, "time constant of the robot's first-order velocity lag (s)")
       ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--save-frames", save_dir,
+                 "write what the tracker sees (PNG frames with each dot's centroid, window and state, frames.csv) "
+                 "into this folder, created if missing");
+  app.add_option("--save-every", save_every,
+                 "with --save-frames: every N-th frame, and every frame where a dot was re-detected or fell back")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--display", display, "show what the tracker sees live in a vpDisplayX window (needs an X display)");
   CLI11_PARSE(app, argc, argv);
   if (odometry.empty())
     odometry = robot_name == "viper850" ? "measured" : "commanded";
@@ -265,6 +295,82 @@ int main(int argc, char **argv)
     hvs::DotTracker tracker; // gray levels learnt from the seeds; a lost dot throws hvs::Exception naming it
     tracker.initTracking(I, seeds);
 
+    // What the tracker sees, saved (--save-frames) and shown (--display): apps/common/tracker_view.h.
+    std::optional<hvs_apps::FrameFolder> folder;
+    if (!save_dir.empty())
+      folder.emplace(save_dir);
+#if defined(VISP_HAVE_X11)
+    std::unique_ptr<vpDisplayX> window;
+#endif
+    vpImage<vpRGBa> view;
+    if (display) {
+      const char *x = std::getenv("DISPLAY");
+      if (x == nullptr || *x == '\0')
+        throw std::runtime_error("--display: no X display (DISPLAY is not set); --save-frames DIR saves the same "
+                                 "frames headless");
+#if defined(VISP_HAVE_X11)
+      hvs_apps::drawTrackerView(I, tracker, "initial frame", view);
+      try {
+        window = std::make_unique<vpDisplayX>(view, 0, 0, "hvs-reach-robot-example: what the tracker sees");
+      } catch (const vpException &e) {
+        throw std::runtime_error(std::string("--display: cannot open the X display '") + x +
+                                 "': " + e.getStringMessage());
+      }
+#else
+      throw std::runtime_error("--display: this ViSP has no X11 display (vpDisplayX)");
+#endif
+    }
+    std::string csv = "frame,dot,u,v,state,reason\n";
+    unsigned int saved = 0;
+    // The frame I as the tracker saw it: drawn, shown, and saved as frame-<label><suffix>.png when `due` or when a dot
+    // was re-detected or fell back in it; frames.csv gets its dots unless a suffix is given.
+    const auto show = [&](const std::string &label, bool due, const std::string &suffix, const std::string &title) {
+      const std::vector<hvs::DotStatus> &status = tracker.getStatus();
+      const bool event = std::any_of(status.begin(), status.end(),
+                                     [](const hvs::DotStatus &d) { return d.redetected || d.centroid_fallback; });
+      const bool save = folder && (due || event);
+      if (!save && !display)
+        return;
+      hvs_apps::drawTrackerView(I, tracker, title, view);
+#if defined(VISP_HAVE_X11)
+      if (window) {
+        vpDisplay::display(view);
+        vpDisplay::flush(view);
+      }
+#endif
+      if (!save)
+        return;
+      folder->writePng("frame-" + label + suffix + ".png", view);
+      ++saved;
+      if (!suffix.empty())
+        return; // frames.csv: the frames tracked
+      for (std::size_t i = 0; i < tracker.getDotCount(); ++i) {
+        const hvs::DotStatus d = i < status.size() ? status[i] : hvs::DotStatus();
+        std::string reason = d.fallback_reason;
+        for (std::size_t k = reason.find('"'); k != std::string::npos; k = reason.find('"', k + 2))
+          reason.insert(k, 1, '"');
+        std::ostringstream row;
+        row.precision(10);
+        row << label << ',' << i + 1 << ',' << tracker.getDot(i).getCog().get_u() << ','
+            << tracker.getDot(i).getCog().get_v() << ',' << hvs_apps::toString(hvs_apps::dotState(d)) << ",\"" << reason
+            << "\"\n";
+        csv += row.str();
+      }
+    };
+    const auto number = [](unsigned int it) {
+      char text[16];
+      std::snprintf(text, sizeof text, "%05u", it);
+      return std::string(text);
+    };
+    show("init", true, "", "initial frame (initTracking)");
+    const auto finish = [&]() {
+      if (!folder)
+        return;
+      folder->write("frames.csv", csv);
+      std::cout << "saved " << saved << " frames to " << save_dir << " (frames.csv: their centroids and states)"
+                << std::endl;
+    };
+
     hvs::ReachStage stage = task.getStage();
     unsigned int done = 0;
     for (unsigned int it = 0; it < iterations; ++it) {
@@ -272,7 +378,15 @@ int main(int argc, char **argv)
       // tracked: a pose read after that, 0.03 m/s times some milliseconds later, is not the frame's).
       const vpHomogeneousMatrix fMc = robot->fMc();
       render(robot->cMo());
-      const std::vector<vpImagePoint> cogs = tracker.track(I);
+      std::vector<vpImagePoint> cogs;
+      try {
+        cogs = tracker.track(I);
+      } catch (const hvs::Exception &e) {
+        show(number(it), true, "-lost", "frame " + std::to_string(it) + ": a dot lost (the last centroids drawn)");
+        finish();
+        throw;
+      }
+      show(number(it), it % save_every == 0, "", "frame " + std::to_string(it));
       const vpColVector v = odometry == "measured" ? task.computeControlLaw(cogs, fMc) : task.computeControlLaw(cogs);
       done = it + 1;
       if (task.getStage() != stage) {
@@ -293,6 +407,7 @@ int main(int argc, char **argv)
     const vpColVector e = vpExponentialMap::inverse(cdMc, 1.0);
     const double t_mm = 1e3 * cdMc.getTranslationVector().frobeniusNorm();
     const double r_deg = vpMath::deg(std::sqrt(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]));
+    finish();
     unsigned int fallbacks = tracker.getFallbacks();
     std::cout << "tracker: " << tracker.getRecoveries() << " re-detections, " << fallbacks
               << " centroids kept at vpDot2's (the gray-level window not one dot on a uniform background)" << std::endl;
