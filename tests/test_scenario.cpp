@@ -503,6 +503,45 @@ TEST(Scenario, ImageCentroidKey)
   EXPECT_EQ(parseError(image + R"(1}})"), R"(s.json: image.centroid: expected "binarised" or "gray-level", got 1)");
 }
 
+// image.card_margin and image.room_gray (issue 35): no card by default, and then neither key is written (the text
+// and the sweep's hash unchanged); read, written back together and read again equal; a bad value, room_gray without
+// a card, and a bad --card-margin are named.
+TEST(Scenario, ImageCardKeys)
+{
+  const std::string image = R"({"measurement": "image", "image": )";
+  const hvs::Scenario plain = hvs::parseScenario(image + "{}}");
+  EXPECT_FALSE(plain.image.card_margin);
+  const std::string text = hvs::scenarioToJson(plain);
+  EXPECT_EQ(text.find("card_margin"), std::string::npos);
+  EXPECT_EQ(text.find("room_gray"), std::string::npos);
+  const hvs::Scenario s = hvs::parseScenario(image + R"({"card_margin": 0.0015, "room_gray": 180}})");
+  ASSERT_TRUE(s.image.card_margin);
+  EXPECT_EQ(*s.image.card_margin, 0.0015);
+  EXPECT_EQ(s.image.room_gray, 180u);
+  const hvs::Scenario back = hvs::parseScenario(hvs::scenarioToJson(s));
+  ASSERT_TRUE(back.image.card_margin);
+  EXPECT_EQ(*back.image.card_margin, 0.0015);
+  EXPECT_EQ(back.image.room_gray, 180u);
+  EXPECT_EQ(hvs::parseScenario(image + R"({"card_margin": 0.001}})").image.room_gray, 200u);
+  EXPECT_EQ(parseError(image + R"({"card_margin": -0.001}})"),
+            "s.json: image.card_margin: must be a finite number in [0, 0.1] (m), got -0.001");
+  EXPECT_EQ(parseError(image + R"({"card_margin": 1.5}})"),
+            "s.json: image.card_margin: must be a finite number in [0, 0.1] (m), got 1.5");
+  EXPECT_EQ(parseError(image + R"({"card_margin": 0.001, "room_gray": 256}})"),
+            "s.json: image.room_gray: must be a gray level in [0, 255], got 256");
+  EXPECT_EQ(parseError(image + R"({"room_gray": 100}})"),
+            "s.json: image.room_gray: needs image.card_margin (the room is what lies beyond the card)");
+  hvs::Scenario o = plain;
+  hvs::ScenarioOverrides ov;
+  ov.card_margin = 2.0;
+  EXPECT_EQ(hvs_test::exceptionMessage([&] { hvs::applyOverrides(o, ov); }),
+            "--card-margin: must be a finite number in [0, 0.1] (m), got 2");
+  ov.card_margin = 0.001;
+  hvs::applyOverrides(o, ov);
+  ASSERT_TRUE(o.image.card_margin);
+  EXPECT_EQ(*o.image.card_margin, 0.001);
+}
+
 // ---- Hostile files (issue 24): what the fuzzers' few-kilobyte inputs never reached ----
 
 namespace {

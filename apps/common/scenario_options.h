@@ -42,10 +42,11 @@ struct ScenarioOptions {
   std::string scenario_file;                          // empty: the built-in defaults, which equal data/paper-fig2.json
   std::string iterations, seed, rest_frames, latency; // integers, parsed by parseDecimal()
   double noise_px = 0.0, odometry_error = 0.0, lambda = 0.0, lambda1 = 0.0, threshold = 0.0, damping = 0.0;
-  double time_constant = 0.0, kinematic_error = 0.0;
+  double time_constant = 0.0, kinematic_error = 0.0, card_margin = 0.0;
   std::string depth, measurement, goal, odometry;
   CLI::Option *o_measurement = nullptr, *o_odometry = nullptr, *o_rest = nullptr, *o_goal = nullptr;
-  CLI::Option *o_latency = nullptr, *o_time_constant = nullptr, *o_odometry_source = nullptr, *o_kinematic = nullptr;
+  CLI::Option *o_latency = nullptr, *o_time_constant = nullptr, *o_odometry_source = nullptr, *o_kinematic = nullptr,
+              *o_card = nullptr;
   CLI::Option *o_iterations = nullptr, *o_noise = nullptr, *o_seed = nullptr, *o_depth = nullptr, *o_lambda = nullptr,
               *o_lambda1 = nullptr, *o_threshold = nullptr, *o_damping = nullptr;
 
@@ -85,6 +86,9 @@ struct ScenarioOptions {
         app.add_option("--odometry", odometry,
                        "reach.odometry: what Reach and PBVS predict the motion with: commanded (their "
                        "twists) | declared (with the robot's latency and lag) | measured (its encoders)");
+    o_card = app.add_option("--card-margin", card_margin,
+                            "image.card_margin: the dots on a black card ending this far beyond their edges, in "
+                            "front of a bright room (m, 0 .. 0.1; measurement image)");
     o_lambda = app.add_option("--lambda", lambda, "servo.lambda: gain of every law (> 0)");
     o_lambda1 = app.add_option("--lambda1", lambda1, "servo.lambda1: inner gain of K, Ks, Ki (> 0)");
     o_threshold = app.add_option("--threshold", threshold, "servo.svd_threshold: relative SVD threshold, in (0, 1)");
@@ -122,6 +126,8 @@ struct ScenarioOptions {
       o.kinematic_error = kinematic_error;
     if (o_odometry_source->count())
       o.odometry = odometry;
+    if (o_card->count())
+      o.card_margin = card_margin;
     if (o_lambda->count())
       o.lambda = lambda;
     if (o_lambda1->count())

@@ -67,6 +67,13 @@ void checkNonNegative(const std::string &key, double value)
     fail(key, "must be a finite number >= 0, got " + num(value));
 }
 
+// A card's margin beyond the dots (m): 0 to 0.1 m (a larger one is a unit slip, mm for m).
+void checkCardMargin(const std::string &key, double value)
+{
+  if (!std::isfinite(value) || value < 0.0 || value > 0.1)
+    fail(key, "must be a finite number in [0, 0.1] (m), got " + num(value));
+}
+
 // A relative error: at most 0.5 (50 %). Beyond, Reach's prediction of the goal (goal_prediction.h) inverts a matrix
 // whose condition exceeds double precision (the fuzzer's --odometry-error 29100 made ViSP's LU abort).
 void checkAtMostHalf(const std::string &key, double value)
@@ -287,6 +294,10 @@ void validateImage(const Scenario &sc)
     fail("image.blur_sigma_px", "must be a finite number in [0, " + num(kMaxBlurPx) +
                                     "] (px; the work of one frame), got " + num(im.blur_sigma_px));
   checkFrames("image.desired_frames", im.desired_frames);
+  if (im.card_margin)
+    checkCardMargin("image.card_margin", *im.card_margin);
+  if (im.room_gray > 255)
+    fail("image.room_gray", "must be a gray level in [0, 255], got " + std::to_string(im.room_gray));
   if (sc.measurement != MeasurementMode::Image)
     return;
   if (sc.target != TargetKind::Points)
@@ -751,7 +762,8 @@ Scenario parseScenario(const std::string &json_text, const std::string &source)
   }
   if (const json *o = r.object(root, "image", "image")) {
     r.onlyKeys(*o, "image.",
-               {"dot_radius", "intensity_sigma", "blur_sigma_px", "desired_frames", "desired", "centroid"});
+               {"dot_radius", "intensity_sigma", "blur_sigma_px", "desired_frames", "desired", "centroid",
+                "card_margin", "room_gray"});
     r.read(*o, "dot_radius", "image.dot_radius", sc.image.dot_radius);
     r.read(*o, "intensity_sigma", "image.intensity_sigma", sc.image.intensity_sigma);
     r.read(*o, "blur_sigma_px", "image.blur_sigma_px", sc.image.blur_sigma_px);
@@ -768,6 +780,14 @@ Scenario parseScenario(const std::string &json_text, const std::string &source)
         r.error("image.centroid", "expected \"binarised\" or \"gray-level\", got " + shown(d));
       sc.image.gray_level_centroid = d.get<std::string>() == "gray-level";
     }
+    if (o->contains("card_margin")) {
+      double margin = 0.0;
+      r.read(*o, "card_margin", "image.card_margin", margin);
+      sc.image.card_margin = margin;
+    }
+    if (o->contains("room_gray") && !o->contains("card_margin"))
+      r.error("image.room_gray", "needs image.card_margin (the room is what lies beyond the card)");
+    r.readUnsigned(*o, "room_gray", "image.room_gray", sc.image.room_gray, 0);
   }
   if (const json *o = r.object(root, "reach", "reach")) {
     r.onlyKeys(*o, "reach.", {"goal", "teach_frames", "teach_iterations", "odometry", "camera"});
@@ -871,6 +891,10 @@ std::string scenarioToJson(const Scenario &sc)
                      {"desired", toString(sc.image.desired)}};
     if (sc.image.gray_level_centroid) // written only when set, so that the text (and the sweep's hash) is unchanged
       root["image"]["centroid"] = "gray-level";
+    if (sc.image.card_margin) { // written only when set, for the same reason
+      root["image"]["card_margin"] = *sc.image.card_margin;
+      root["image"]["room_gray"] = sc.image.room_gray;
+    }
   }
   // Written only when not the default, for the same reason.
   const ReachSpec reach_default;
@@ -947,6 +971,10 @@ void applyOverrides(Scenario &sc, const ScenarioOverrides &o)
   if (o.kinematic_error) {
     checkKinematicError("--kinematic-error", *o.kinematic_error);
     sc.robot.odometry.kinematic_error = *o.kinematic_error;
+  }
+  if (o.card_margin) {
+    checkCardMargin("--card-margin", *o.card_margin);
+    sc.image.card_margin = *o.card_margin;
   }
   if (o.lambda) {
     checkPositive("--lambda", *o.lambda);

@@ -20,7 +20,7 @@
  *     depth                                        "true" | "desired" | "pose" ("pose": point targets only)
  *     measurement                                  "gaussian" (exact projection + noise.sigma_px) | "image"
  *                                                  (rendered frames tracked by vpDot2; point targets only)
- *     image.{dot_radius, intensity_sigma, blur_sigma_px, desired_frames, desired, centroid}
+ *     image.{dot_radius, intensity_sigma, blur_sigma_px, desired_frames, desired, centroid, card_margin, room_gray}
  *                                                  the image sensor (ImageSpec); desired: "image" | "exact";
  *                                                  centroid: "binarised" | "gray-level"
  *     robot.odometry.{scale_error, hand_eye_deg}   the robot's execution error (OdometrySpec); 0: perfect
@@ -187,6 +187,13 @@ struct ImageSpec {
   /// chain; true ("gray-level"), hvs::DotTracker's first moment of the gray levels above the background
   /// (dot_tracker.h, step 5: without the binarisation's bias, docs/image-measurement.md)
   bool gray_level_centroid = false;
+  /// image.card_margin: the dots on a black card that ends this far beyond their edges (m), in [0, 0.1], in front of
+  /// a bright room (room_gray): the card is the points' convex hull grown by dot_radius + card_margin
+  /// (dot_renderer.h). Absent (the default): no card, the plane black everywhere; written back only when set.
+  std::optional<double> card_margin;
+  /// image.room_gray: the room's gray level beyond the card (0..255), with card_margin only. The chain's tracker
+  /// then holds the gray levels [(room_gray + 256) / 2, 255] (image_dot_sensor.h) instead of [128, 255].
+  unsigned int room_gray = 200;
 };
 
 /**
@@ -311,6 +318,7 @@ struct ScenarioOverrides {
   std::optional<double> time_constant;     ///< --time-constant: robot.time_constant_s
   std::optional<std::string> odometry;     ///< --odometry: reach.odometry
   std::optional<double> kinematic_error;   ///< --kinematic-error: robot.odometry.kinematic_error
+  std::optional<double> card_margin;       ///< --card-margin: image.card_margin
 };
 
 /**
