@@ -2,10 +2,12 @@
 // closed-form image of each dot's circle, their noise against its confidence interval, lost dots, determinism.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
 #include <visp3/core/vpMeterPixelConversion.h>
+#include <visp3/core/vpPixelMeterConversion.h>
 #include <visp3/core/vpPoint.h>
 
 #include <halleyvs/simulation/circle_target.h>
@@ -446,4 +448,155 @@ TEST(ImageSensor, GrayLevelCentroidIsAsPreciseUnderTheChainsNoise)
       EXPECT_LT(rms[1], rms[0]) << "z " << z;
     }
   }
+}
+
+namespace {
+
+// The card scene (image.card_margin): the paper's chain with the dots on a black card ending `margin` m beyond their
+// edges, in front of the room (image.room_gray 200).
+hvs::Scenario cardScenario(double margin, double intensity_sigma, bool gray)
+{
+  hvs::Scenario sc = imageScenario(intensity_sigma);
+  sc.image.card_margin = margin;
+  sc.image.gray_level_centroid = gray;
+  return sc;
+}
+
+// The distance (m) on the target plane z = 0 from (X, Y) to the triangle of the scenario's three points (0 inside):
+// written here again, apart from the renderer's hull.
+double triangleDistance(const hvs::Scenario &sc, double X, double Y)
+{
+  const auto &t = sc.target_points;
+  const auto cross = [](double ax, double ay, double bx, double by) { return ax * by - ay * bx; };
+  const double area = cross(t[1][0] - t[0][0], t[1][1] - t[0][1], t[2][0] - t[0][0], t[2][1] - t[0][1]);
+  bool inside = true;
+  double d = 1e9;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const auto &a = t[k], &b = t[(k + 1) % 3];
+    const double ex = b[0] - a[0], ey = b[1] - a[1], px = X - a[0], py = Y - a[1];
+    inside = inside && cross(ex, ey, px, py) * area >= 0.0;
+    const double s = std::clamp((px * ex + py * ey) / (ex * ex + ey * ey), 0.0, 1.0);
+    d = std::min(d, std::hypot(px - s * ex, py - s * ey));
+  }
+  return inside ? 0.0 : d;
+}
+
+// From the initial pose of the paper (8 mm, 1 deg) and from 20 mm, 4 deg away to the goal in `frames` frames: the
+// pose of frame f (translation and rotation interpolated).
+vpHomogeneousMatrix approach(unsigned int f, unsigned int frames)
+{
+  const double s = 1.0 - static_cast<double>(f) / (frames - 1);
+  return vpHomogeneousMatrix(0.02 * s, -0.015 * s, 0.5 + 0.01 * s, vpMath::rad(4.0 * s), vpMath::rad(-3.0 * s),
+                             vpMath::rad(2.0 * s));
+}
+
+} // namespace
+
+// The card scene's frames, noise-free, at 20 poses (the approach below and tilted ones): every pixel whose ray meets
+// the target plane more than 1.5 px (at f / Z px per m, over the tilt's cosine) beyond the card's edge is the room,
+// 200; every pixel more than 1.5 px inside it and 1.5 px away from every disc's square is the card, 0; the pixels
+// between are the anti-aliased edge. The plane points are found with ViSP's vpPixelMeterConversion and the
+// triangle's distance written again above.
+TEST(ImageSensor, TheCardSceneIsTheRoomBeyondTheCardsEdgeAndBlackOnIt)
+{
+  for (const double margin : {0.001, 0.0015, 0.01}) {
+    const hvs::Scenario sc = cardScenario(margin, 0.0, false);
+    hvs::DotRenderer renderer(sc, 0);
+    const vpCameraParameters cam(800, 800, 320, 240);
+    const double reach = sc.image.dot_radius + margin, R = sc.image.dot_radius;
+    unsigned long room = 0, card = 0;
+    for (unsigned int k = 0; k < 20; ++k) {
+      const vpHomogeneousMatrix cMo = k < 10 ? approach(9 * k, 90)
+                                             : vpHomogeneousMatrix(0.01, 0.01, 0.45, vpMath::rad(25.0 - 5.0 * (k - 10)),
+                                                                   vpMath::rad(10.0), vpMath::rad(3.0 * k));
+      vpImage<unsigned char> I;
+      renderer.render(cMo, k, I);
+      const vpHomogeneousMatrix oMc = cMo.inverse();
+      const double cosine = std::fabs(cMo[2][2]); // the plane's normal against the optical axis
+      for (unsigned int i = 0; i < I.getHeight(); ++i)
+        for (unsigned int j = 0; j < I.getWidth(); ++j) {
+          double x = 0, y = 0;
+          vpPixelMeterConversion::convertPoint(cam, j, i, x, y);
+          // The ray o + l d in the object frame, on z = 0.
+          const double d[3] = {oMc[0][0] * x + oMc[0][1] * y + oMc[0][2], oMc[1][0] * x + oMc[1][1] * y + oMc[1][2],
+                               oMc[2][0] * x + oMc[2][1] * y + oMc[2][2]};
+          const double l = -oMc[2][3] / d[2];
+          ASSERT_GT(l, 0.0);
+          const double X = oMc[0][3] + l * d[0], Y = oMc[1][3] + l * d[1];
+          const double Z = cMo[2][0] * X + cMo[2][1] * Y + cMo[2][3]; // the point's depth
+          const double px_per_m = 800.0 / Z * cosine, beyond = (triangleDistance(sc, X, Y) - reach) * px_per_m;
+          double near_square = 1e9; // distance to the nearest disc's square (side 4 R), in px
+          for (const auto &p : sc.target_points)
+            near_square =
+                std::min(near_square, (std::max(std::fabs(X - p[0]), std::fabs(Y - p[1])) - 2.0 * R) * px_per_m);
+          if (beyond > 1.5) {
+            ASSERT_EQ(I[i][j], 200) << "margin " << margin << " pose " << k << " pixel " << i << ", " << j;
+            ++room;
+          } else if (beyond < -1.5 && near_square > 1.5) {
+            ASSERT_EQ(I[i][j], 0) << "margin " << margin << " pose " << k << " pixel " << i << ", " << j;
+            ++card;
+          }
+        }
+    }
+    std::cout << "margin " << margin * 1e3 << " mm: " << room << " room pixels, " << card << " card pixels checked\n";
+    EXPECT_GT(card, 20u * 1000u);
+  }
+}
+
+// The chain on the card scene (image.card_margin 1 and 1.5 mm, the room 200): 150 frames approaching the goal, each
+// dot's centroid against the centre of its disc's image (closed form), with the binarised centroid (vpDot2's) and
+// the gray-level one on the same frames (one sensor each, the same noise stream). Both track without loss. Noise-free,
+// every gray-level centroid is within vpDot2's error: the bound to which
+// NoiseFreeCentroidsAreTheClosedFormEllipseCentresToPixelQuantization holds vpDot2's quantization (0.4 px worst, 0.15
+// px mean), and the worst binarised error of the same frames. Under noise of 10 gray levels (the card's threshold,
+// 228, is 27 levels from the dots' 255 and 28 from the room's 200), the RMS within 5 % of the binarised one's.
+// Printed: the errors, the re-detections, the fallbacks of step 5's guard (where the window reaches the room) and the
+// largest excess of a gray-level centroid's error over the binarised one's in the same frame (measured: 0.116 px at 1
+// mm and 0.097 px at 1.5 mm noise-free, 0.19 and 0.17 px under noise: centroids that the guard keeps and that the
+// room pulls a little).
+TEST(ImageSensor, TheCardSceneTracksWithoutLossAndTheGrayLevelCentroidStaysWithinVpDot2sError)
+{
+  const unsigned int frames = 150;
+  const vpCameraParameters cam(800, 800, 320, 240);
+  for (const double sigma : {0.0, 10.0})
+    for (const double margin : {0.001, 0.0015}) {
+      const hvs::Scenario sc[2] = {cardScenario(margin, sigma, false), cardScenario(margin, sigma, true)};
+      const auto target = hvs::makeTarget(sc[0]);
+      hvs::ImageDotSensor binarised(sc[0], *target, 3), gray(sc[1], *target, 3);
+      hvs::ImageDotSensor *sensor[2] = {&binarised, &gray};
+      double sum[2] = {0, 0}, ss[2] = {0, 0}, worst[2] = {0, 0}, excess = -1e9;
+      for (unsigned int f = 0; f < frames; ++f) {
+        const vpHomogeneousMatrix cMo = approach(f, frames);
+        double e[2][3];
+        for (int g = 0; g < 2; ++g) {
+          hvs::Measurement m;
+          const auto stop = sensor[g]->measure(cMo, m);
+          ASSERT_FALSE(stop) << (g ? "gray-level" : "binarised") << ", margin " << margin << ", sigma " << sigma
+                             << ", frame " << f << ": " << stop->reason;
+          for (std::size_t i = 0; i < 3; ++i) {
+            double u = 0, v = 0;
+            vpMeterPixelConversion::convertPoint(cam, m.xy[i][0], m.xy[i][1], u, v);
+            e[g][i] = vpImagePoint::distance(vpImagePoint(v, u), ellipseCentre(sc[g], i, cMo));
+            sum[g] += e[g][i];
+            ss[g] += e[g][i] * e[g][i];
+            worst[g] = std::max(worst[g], e[g][i]);
+          }
+        }
+        for (std::size_t i = 0; i < 3; ++i)
+          excess = std::max(excess, e[1][i] - e[0][i]);
+      }
+      for (int g = 0; g < 2; ++g)
+        std::cout << "card " << margin * 1e3 << " mm, noise " << sigma << ": " << (g ? "gray-level" : "binarised")
+                  << " centroid - disc image centre: mean " << sum[g] / (3.0 * frames) << " px, RMS "
+                  << std::sqrt(ss[g] / (3.0 * frames)) << " px, worst " << worst[g] << " px; "
+                  << sensor[g]->recoveries() << " re-detections, " << sensor[g]->fallbacks() << " fallbacks\n";
+      std::cout << "  gray-level error - binarised error, worst over the dots and frames: " << excess << " px\n";
+      if (sigma == 0.0) {
+        EXPECT_LT(worst[1], 0.4) << "margin " << margin;
+        EXPECT_LT(sum[1] / (3.0 * frames), 0.15) << "margin " << margin;
+        EXPECT_LE(worst[1], worst[0]) << "margin " << margin;
+      } else {
+        EXPECT_LE(std::sqrt(ss[1]), 1.05 * std::sqrt(ss[0])) << "margin " << margin;
+      }
+    }
 }

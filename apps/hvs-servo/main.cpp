@@ -57,7 +57,12 @@ int main(int argc, char **argv)
     if (sc.measurement == hvs::MeasurementMode::Image)
       std::cout << "measurement image: rendered frames tracked by vpDot2, dot radius " << sc.image.dot_radius
                 << " m, intensity noise " << sc.image.intensity_sigma << " gray levels, blur " << sc.image.blur_sigma_px
-                << " px, s* "
+                << " px"
+                << (sc.image.card_margin
+                        ? ", on a card " + hvs::formatNumber(*sc.image.card_margin) +
+                              " m beyond the dots in a room of gray " + std::to_string(sc.image.room_gray)
+                        : std::string())
+                << ", s* "
                 << (sc.image.desired == hvs::DesiredSource::Exact
                         ? std::string("exact")
                         : "from " + std::to_string(sc.image.desired_frames) + " frames")

@@ -17,6 +17,19 @@
  * every pixel of the dot and of its edge that vpDot2 reads; elsewhere the frame stays black. render(...,
  * everywhere = true) adds the same noise to every pixel: the pixels in the windows are the same byte for byte
  * (test). Only the pixels the last render wrote are cleared when the same frame is rendered into again.
+ *
+ * A card (image.card_margin): the plane is black only on a card, the points' convex hull on the target plane grown by
+ * dot_radius + card_margin, and the room beyond the card's edge is uniformly bright (image.room_gray), as a printed
+ * card on a wall or a table. The room fills every pixel of the frame that does not see the card (also where the plane
+ * is behind the camera), so every pixel the tracker may read, in the windows and in a re-detection's search area
+ * beyond them, is the room or the card. A pixel within 2 px of the card's edge (at the plane's scale f / Z, the tilt
+ * taken as under 60 deg) is covered by the room in the fraction of its 4 x 4 sub-pixels beyond it; the discs' squares
+ * are drawn first, so a square that reaches beyond the card (card_margin < dot_radius) is covered by the room
+ * there. What is modelled: a sharp-edged card, its edge anti-aliased as the discs are, the room's gray level
+ * uniform (no texture, no clutter, no shading); the blur and the noise are added only in the windows about the dots,
+ * as without a card (the blur from crops grown by the kernel's half width, so that each window's pixels are the blur
+ * of the whole frame): beyond the windows the room and the card are noise-free. The whole frame is written at
+ * every render. Without image.card_margin every frame is what it was before the key existed, byte for byte.
  */
 #pragma once
 
@@ -53,17 +66,23 @@ public:
   void render(const vpHomogeneousMatrix &cMo, std::uint64_t frame, vpImage<unsigned char> &I, bool everywhere = false);
 
   /// The noise windows of the last render() (one per disc drawn, the whole frame with `everywhere`): every pixel the
-  /// tracker reads; outside them the frame is black.
+  /// tracker reads about the dots; outside them the frame is black (without a card), or the card and the room.
   const std::vector<vpRect> &windows() const { return windows_; }
 
 private:
+  // With a card: every pixel of I beyond the card's edge at cMo covered by the room (see the file comment).
+  void paintRoom(const vpHomogeneousMatrix &cMo, vpImage<unsigned char> &I) const;
+
   Scenario sc_;
   std::uint64_t stream_;
   std::vector<vpImageSimulator> discs_;
   std::vector<std::array<std::array<double, 3>, 4>> corners_; // each disc's square on the target (m)
   vpImage<unsigned char> texture_;
-  std::vector<vpRect> windows_, dirty_;        // the last render's noise windows, and every pixel it wrote
-  const unsigned char *last_bitmap_ = nullptr; // the frame it wrote them in
+  std::vector<vpRect> windows_, dirty_;          // the last render's noise windows, and every pixel it wrote
+  const unsigned char *last_bitmap_ = nullptr;   // the frame it wrote them in
+  std::vector<std::array<double, 2>> card_hull_; // the card's hull in the plane's axes (m), empty without a card
+  double card_reach_ = 0.0;                      // dot_radius + card_margin (m)
+  std::array<std::array<double, 4>, 3> plane_{}; // row k: coordinate k of the plane's origin, axes e1, e2, normal
 };
 
 } // namespace hvs

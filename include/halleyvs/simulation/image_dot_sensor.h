@@ -8,7 +8,8 @@
  * first frame from the dots' known positions (the exact projections of the points) with the size of each projected
  * disc (diameter 2 px r / Z), each dot being the blob that vpDot2::searchDotsInArea() finds nearest the projection;
  * then, each frame, white dots on black as a careful ViSP user tracks them: the gray levels [128, 255] (the mid-gray
- * threshold between the black plane and the white discs) set again before every vpDot2::track() (vpDot2 moves them
+ * threshold between the black plane and the white discs; on a card, image.card_margin, [(room_gray + 256) / 2, 255],
+ * the threshold between the room and the discs) set again before every vpDot2::track() (vpDot2 moves them
  * after each frame: near 168 under the intensity noise, where a pixel inside the dot falls below it far more often),
  * size precision 0.65, no ellipsoid test (with it on, searchDotsInArea() refuses dots the size test accepts;
  * docs/image-measurement.md), the start from the predicted centroid, the gate, the target's rigidity and the gated
@@ -51,6 +52,8 @@ public:
   const vpImage<unsigned char> &frame() const { return I_; }
   /// Dots re-detected by searchDotsInArea() so far in this run (DotTracker::getRecoveries()).
   unsigned int recoveries() const { return tracker_.getRecoveries(); }
+  /// Centroids for which the tracker's guard kept vpDot2's so far in this run (DotTracker::getFallbacks()).
+  unsigned int fallbacks() const { return tracker_.getFallbacks(); }
 
 private:
   // Starts `tracker` at the exact projections at cMo in I.

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpImageFilter.h>
@@ -45,6 +47,46 @@ vpImage<unsigned char> discTexture(unsigned int texels)
   return T;
 }
 
+// The convex hull of the points q (Andrew's monotone chain), counter-clockwise, without repeated points: 1 or 2
+// points when they are one or collinear.
+std::vector<std::array<double, 2>> convexHull(std::vector<std::array<double, 2>> q)
+{
+  std::sort(q.begin(), q.end());
+  q.erase(std::unique(q.begin(), q.end()), q.end());
+  if (q.size() < 3)
+    return q;
+  const auto cross = [](const std::array<double, 2> &o, const std::array<double, 2> &a,
+                        const std::array<double, 2> &b) {
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+  };
+  std::vector<std::array<double, 2>> h(2 * q.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < q.size(); h[k++] = q[i++])
+    while (k >= 2 && cross(h[k - 2], h[k - 1], q[i]) <= 0.0)
+      --k;
+  for (std::size_t i = q.size() - 1, t = k + 1; i > 0; h[k++] = q[--i])
+    while (k >= t && cross(h[k - 2], h[k - 1], q[i - 1]) <= 0.0)
+      --k;
+  h.resize(k - 1);
+  return h;
+}
+
+// The distance from (a, b) to the convex polygon h (counter-clockwise; 0 inside).
+double hullDistance(const std::vector<std::array<double, 2>> &h, double a, double b)
+{
+  bool inside = h.size() >= 3;
+  double d2 = 1e300;
+  for (std::size_t k = 0; k < h.size(); ++k) {
+    const std::array<double, 2> &p = h[k], &q = h[(k + 1) % h.size()];
+    const double ex = q[0] - p[0], ey = q[1] - p[1], px = a - p[0], py = b - p[1];
+    inside = inside && ex * py - ey * px >= 0.0;
+    const double l2 = ex * ex + ey * ey;
+    const double s = l2 > 0.0 ? std::clamp((px * ex + py * ey) / l2, 0.0, 1.0) : 0.0;
+    d2 = std::min(d2, (px - s * ex) * (px - s * ex) + (py - s * ey) * (py - s * ey));
+  }
+  return inside ? 0.0 : std::sqrt(d2);
+}
+
 } // namespace
 
 DotRenderer::DotRenderer(const Scenario &sc, std::uint64_t stream) : sc_(sc), stream_(stream)
@@ -68,6 +110,22 @@ DotRenderer::DotRenderer(const Scenario &sc, std::uint64_t stream) : sc_(sc), st
   e2[0] = n[1] * e1[2] - n[2] * e1[1];
   e2[1] = n[2] * e1[0] - n[0] * e1[2];
   e2[2] = n[0] * e1[1] - n[1] * e1[0];
+  // The card: the points' convex hull in the plane's axes (about p0), grown by card_reach_.
+  if (sc.image.card_margin) {
+    card_reach_ = sc.image.dot_radius + *sc.image.card_margin;
+    std::vector<std::array<double, 2>> q;
+    for (const auto &p : P) {
+      double a = 0.0, b = 0.0;
+      for (int k = 0; k < 3; ++k) {
+        a += (p[k] - P[0][k]) * e1[k];
+        b += (p[k] - P[0][k]) * e2[k];
+      }
+      q.push_back({a, b});
+    }
+    card_hull_ = convexHull(q);
+    for (int k = 0; k < 3; ++k)
+      plane_[k] = {P[0][k], e1[k], e2[k], n[k]};
+  }
 
   // A texel per pixel of the desired frame, at the nearest dot.
   const vpHomogeneousMatrix cdMo = sc.desired_pose.matrix();
@@ -102,7 +160,7 @@ void DotRenderer::render(const vpHomogeneousMatrix &cMo, std::uint64_t frame, vp
 {
   const unsigned int W = sc_.camera.width, H = sc_.camera.height;
   // Black again: the whole frame when it is not the one rendered last, else only what the last render wrote.
-  if (I.getHeight() != H || I.getWidth() != W || I.bitmap != last_bitmap_ || dirty_.empty()) {
+  if (I.getHeight() != H || I.getWidth() != W || I.bitmap != last_bitmap_ || dirty_.empty() || !card_hull_.empty()) {
     I.resize(H, W, 0);
     I = 0;
   } else
@@ -165,22 +223,28 @@ void DotRenderer::render(const vpHomogeneousMatrix &cMo, std::uint64_t frame, vp
   else
     dirty_.insert(dirty_.end(), windows_.begin(), windows_.end());
 
-  // Blur, window by window (the frame is black outside the windows, so this is the blur of the whole frame).
+  if (!card_hull_.empty())
+    paintRoom(cMo, I);
+
+  // Blur, window by window (without a card the frame is black outside the windows, so this is the blur of the whole
+  // frame; with one, each window is blurred from a crop grown by the kernel's half width, so that its pixels are).
   if (sc_.image.blur_sigma_px > 0.0) {
     const unsigned int size = 2 * static_cast<unsigned int>(std::ceil(3.0 * sc_.image.blur_sigma_px)) + 1;
+    const unsigned int grow = card_hull_.empty() ? 0 : size / 2;
     for (const vpRect &r : windows_) {
-      const unsigned int i0 = static_cast<unsigned int>(r.getTop()), j0 = static_cast<unsigned int>(r.getLeft());
-      const unsigned int h_w = static_cast<unsigned int>(r.getBottom()) - i0 + 1,
-                         w_w = static_cast<unsigned int>(r.getRight()) - j0 + 1;
+      const unsigned int wi0 = static_cast<unsigned int>(r.getTop()), wj0 = static_cast<unsigned int>(r.getLeft());
+      const unsigned int wi1 = static_cast<unsigned int>(r.getBottom()), wj1 = static_cast<unsigned int>(r.getRight());
+      const unsigned int i0 = wi0 - std::min(wi0, grow), j0 = wj0 - std::min(wj0, grow);
+      const unsigned int h_w = std::min(H - 1, wi1 + grow) - i0 + 1, w_w = std::min(W - 1, wj1 + grow) - j0 + 1;
       vpImage<unsigned char> crop(h_w, w_w);
       for (unsigned int i = 0; i < h_w; ++i)
         for (unsigned int j = 0; j < w_w; ++j)
           crop[i][j] = I[i0 + i][j0 + j];
       vpImage<double> blurred;
       vpImageFilter::gaussianBlur(crop, blurred, size, sc_.image.blur_sigma_px);
-      for (unsigned int i = 0; i < h_w; ++i)
-        for (unsigned int j = 0; j < w_w; ++j)
-          I[i0 + i][j0 + j] = static_cast<unsigned char>(std::clamp(std::lround(blurred[i][j]), 0L, 255L));
+      for (unsigned int i = wi0; i <= wi1; ++i)
+        for (unsigned int j = wj0; j <= wj1; ++j)
+          I[i][j] = static_cast<unsigned char>(std::clamp(std::lround(blurred[i - i0][j - j0]), 0L, 255L));
     }
   }
 
@@ -207,6 +271,85 @@ void DotRenderer::render(const vpHomogeneousMatrix &cMo, std::uint64_t frame, vp
         const double g = row[j] + sigma * normal(base ^ (static_cast<std::uint64_t>(i) * W + j));
         row[j] = g <= 0.0 ? 0 : g >= 255.0 ? 255 : static_cast<unsigned char>(std::lround(g));
       }
+    }
+  }
+}
+
+void DotRenderer::paintRoom(const vpHomogeneousMatrix &cMo, vpImage<unsigned char> &I) const
+{
+  const unsigned int W = I.getWidth(), H = I.getHeight();
+  const double room = sc_.image.room_gray, reach = card_reach_;
+  const double px = sc_.camera.px, py = sc_.camera.py, u0 = sc_.camera.u0, v0 = sc_.camera.v0;
+  // The plane in the camera's frame: its origin o, axes e1, e2 and normal nc.
+  double o[3], e1[3], e2[3], nc[3];
+  for (int r = 0; r < 3; ++r) {
+    o[r] = cMo[r][3];
+    e1[r] = e2[r] = nc[r] = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      o[r] += cMo[r][k] * plane_[k][0];
+      e1[r] += cMo[r][k] * plane_[k][1];
+      e2[r] += cMo[r][k] * plane_[k][2];
+      nc[r] += cMo[r][k] * plane_[k][3];
+    }
+  }
+  const double no = nc[0] * o[0] + nc[1] * o[1] + nc[2] * o[2];
+  // The outer coverage of the room at the image point (x, y) (normalized), and the depth of the plane there.
+  const auto outside = [&](double x, double y, double &depth) {
+    const double nd = nc[0] * x + nc[1] * y + nc[2];
+    depth = nd != 0.0 ? no / nd : -1.0; // the ray (x, y, 1) meets the plane at depth no / (n . d)
+    if (!(depth > 0.0))
+      return std::numeric_limits<double>::infinity(); // the plane is not seen there: the room
+    const double X[3] = {depth * x - o[0], depth * y - o[1], depth - o[2]};
+    const double a = X[0] * e1[0] + X[1] * e1[1] + X[2] * e1[2], b = X[0] * e2[0] + X[1] * e2[1] + X[2] * e2[2];
+    return hullDistance(card_hull_, a, b) - reach; // > 0: beyond the card's edge (m)
+  };
+  // The card's image lies within the bounding box of its outline's samples (32 per hull point on the circle of radius
+  // `reach`: their chords fall short of the arcs by 0.5 % of reach), grown by 2 px; beyond it every pixel is the room.
+  // With a sample behind the camera, every pixel is tested.
+  double bu0 = 1e300, bu1 = -1e300, bv0 = 1e300, bv1 = -1e300;
+  bool whole = false;
+  for (const auto &h : card_hull_)
+    for (int k = 0; k < 32 && !whole; ++k) {
+      const double t = 2.0 * M_PI * k / 32.0, a = h[0] + reach * std::cos(t), b = h[1] + reach * std::sin(t);
+      const double X = o[0] + a * e1[0] + b * e2[0], Y = o[1] + a * e1[1] + b * e2[1], Z = o[2] + a * e1[2] + b * e2[2];
+      if (!(Z > 1e-6)) {
+        whole = true;
+        break;
+      }
+      bu0 = std::min(bu0, u0 + px * X / Z);
+      bu1 = std::max(bu1, u0 + px * X / Z);
+      bv0 = std::min(bv0, v0 + py * Y / Z);
+      bv1 = std::max(bv1, v0 + py * Y / Z);
+    }
+  const double f = std::max(px, py);
+  const unsigned char full = static_cast<unsigned char>(room);
+  for (unsigned int i = 0; i < H; ++i) {
+    unsigned char *row = I[i];
+    const bool row_in = whole || (i + 2.0 >= bv0 && i - 2.0 <= bv1);
+    for (unsigned int j = 0; j < W; ++j) {
+      if (!row_in || !(whole || (j + 2.0 >= bu0 && j - 2.0 <= bu1))) {
+        row[j] = full;
+        continue;
+      }
+      double depth = 0.0;
+      const double d = outside((j - u0) / px, (i - v0) / py, depth);
+      // Pixels more than 2 px (at f / depth px per m) from the edge are wholly on one side; the others are covered
+      // by the room in the fraction of their 4 x 4 sub-pixels beyond it (the plane's tilt taken as < 60 deg).
+      const double d_px = std::isinf(d) ? d : d * f / depth;
+      double cover = 0.0;
+      if (d_px >= 2.0)
+        cover = 1.0;
+      else if (d_px > -2.0) {
+        int n = 0;
+        for (int a = 0; a < 4; ++a)
+          for (int b = 0; b < 4; ++b) {
+            double z = 0.0;
+            n += outside((j - 0.375 + 0.25 * b - u0) / px, (i - 0.375 + 0.25 * a - v0) / py, z) > 0.0 ? 1 : 0;
+          }
+        cover = n / 16.0;
+      }
+      if (cover > 0.0)
+        row[j] = static_cast<unsigned char>(std::lround(cover * room + (1.0 - cover) * row[j]));
     }
   }
 }

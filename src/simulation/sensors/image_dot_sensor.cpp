@@ -15,13 +15,14 @@ namespace {
 constexpr std::uint64_t kTeachStream = 0x7465616368ull; // "teach": the desired frames' own noise stream
 
 // The tracker of the chain (dot_tracker.h): white dots on black, the gray levels [128, 255] (the mid-gray threshold
-// between the black plane and the white discs) held, the centroid image.centroid's (its window's margin at least the
-// blurred edge, 2 px + 3 blur sigmas); its other defaults are this chain's (see the header).
+// between the black plane and the white discs; with a card, [(room_gray + 256) / 2, 255], between the room and the
+// discs) held, the centroid image.centroid's (its window's margin at least the blurred edge, 2 px + 3 blur sigmas);
+// its other defaults are this chain's (see the header).
 DotTrackerParams chainParams(const ImageSpec &image)
 {
   DotTrackerParams p;
   p.learn_gray_levels = false;
-  p.gray_level_min = 128;
+  p.gray_level_min = ((image.card_margin ? image.room_gray : 0u) + 256u) / 2u; // 128 without a card
   p.gray_level_max = 255;
   p.gray_level_centroid = image.gray_level_centroid;
   p.centroid_margin_px = std::max(p.centroid_margin_px, 2.0 + 3.0 * image.blur_sigma_px); // the blurred edge inside
