@@ -8,7 +8,8 @@
 //   - the rows with a fallback reason add up to FALLBACKS (every frame with a fallback was saved);
 //   - each image is 640 px wide, the 640 x 480 frame on top (the insets below it), and at each dot's centroid
 //     (frames.csv's u, v rounded) the pixel is the colour of its state (tracked (0, 255, 0), re-detected (255, 165,
-//     0), fell-back (255, 0, 0)); the frame's bottom-right corner, where nothing is drawn, is gray (r = g = b).
+//     0), fell-back (255, 0, 0), hidden (128, 128, 128)); the frame's bottom-right corner, where nothing is drawn, is
+//     gray (r = g = b).
 // Prints what it checked; exits 1 naming the first failure.
 #include <cmath>
 #include <cstdio>
@@ -121,8 +122,10 @@ int main(int argc, char **argv)
   if (reasons != fallbacks)
     return failure(std::to_string(reasons) + " rows with a fallback, the tracker counted " + std::to_string(fallbacks));
 
-  const std::map<std::string, vpRGBa> colour = {
-      {"tracked", vpRGBa(0, 255, 0)}, {"re-detected", vpRGBa(255, 165, 0)}, {"fell-back", vpRGBa(255, 0, 0)}};
+  const std::map<std::string, vpRGBa> colour = {{"tracked", vpRGBa(0, 255, 0)},
+                                                {"re-detected", vpRGBa(255, 165, 0)},
+                                                {"fell-back", vpRGBa(255, 0, 0)},
+                                                {"hidden", vpRGBa(128, 128, 128)}};
   unsigned int marks = 0;
   for (const std::string &f : pngs) {
     const std::string name = "/frame-" + f + ".png";

@@ -553,7 +553,8 @@ TEST(ImageSensor, TheCardSceneIsTheRoomBeyondTheCardsEdgeAndBlackOnIt)
 // Printed: the errors, the re-detections, the fallbacks of step 5's guard (where the window reaches the room) and the
 // largest excess of a gray-level centroid's error over the binarised one's in the same frame (measured: 0.116 px at 1
 // mm and 0.097 px at 1.5 mm noise-free, 0.19 and 0.17 px under noise: centroids that the guard keeps and that the
-// room pulls a little).
+// room pulls a little). With the centroid before issue 35 (commit e0ab4ed's tracker: no guard, the window a disc) it
+// fails: gray-level mean 1.77 px and worst 2.98 px at 1 mm, 0.37 and 0.95 px at 1.5 mm, noise-free.
 TEST(ImageSensor, TheCardSceneTracksWithoutLossAndTheGrayLevelCentroidStaysWithinVpDot2sError)
 {
   const unsigned int frames = 150;
