@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include <visp3/core/vpImageFilter.h>
 #include <visp3/core/vpMeterPixelConversion.h>
 #include <visp3/core/vpPixelMeterConversion.h>
 #include <visp3/core/vpPoint.h>
@@ -600,4 +601,39 @@ TEST(ImageSensor, TheCardSceneTracksWithoutLossAndTheGrayLevelCentroidStaysWithi
         EXPECT_LE(std::sqrt(ss[1]), 1.05 * std::sqrt(ss[0])) << "margin " << margin;
       }
     }
+}
+
+// The card scene blurred (image.blur_sigma_px 1.5): in each noise window, away from the frame's border by the kernel's
+// half width, the renderer's pixels are those of ViSP's vpImageFilter::gaussianBlur() of the whole unblurred frame,
+// rounded, byte for byte (each window is blurred from a crop grown by that half width, where the room is not black);
+// beyond the windows the frame is the unblurred one. 10 poses of the approach.
+TEST(ImageSensor, TheCardSceneBlurredIsTheWholeFramesBlurInTheWindows)
+{
+  hvs::Scenario sharp = cardScenario(0.0015, 0.0, false), blurred = sharp;
+  blurred.image.blur_sigma_px = 1.5;
+  hvs::DotRenderer rs(sharp, 0), rb(blurred, 0);
+  const unsigned int size = 2 * static_cast<unsigned int>(std::ceil(3.0 * 1.5)) + 1, half = size / 2;
+  long compared = 0;
+  for (unsigned int k = 0; k < 10; ++k) {
+    const vpHomogeneousMatrix cMo = approach(10 * k, 100);
+    vpImage<unsigned char> S, B;
+    rs.render(cMo, k, S);
+    rb.render(cMo, k, B);
+    vpImage<double> whole;
+    vpImageFilter::gaussianBlur(S, whole, size, 1.5);
+    for (unsigned int i = 0; i < B.getHeight(); ++i)
+      for (unsigned int j = 0; j < B.getWidth(); ++j) {
+        bool inside = false;
+        for (const vpRect &r : rb.windows())
+          inside = inside || r.isInside(vpImagePoint(i, j));
+        if (!inside) {
+          ASSERT_EQ(B[i][j], S[i][j]) << "pose " << k << ", pixel (" << i << ", " << j << ") outside the windows";
+        } else if (i >= half && j >= half && i + half < B.getHeight() && j + half < B.getWidth()) {
+          ASSERT_EQ(B[i][j], std::clamp(std::lround(whole[i][j]), 0L, 255L))
+              << "pose " << k << ", pixel (" << i << ", " << j << ")";
+          ++compared;
+        }
+      }
+  }
+  EXPECT_GT(compared, 10L * 3 * 20 * 20);
 }
