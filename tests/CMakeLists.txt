@@ -70,6 +70,27 @@ if(TARGET hvs-reach-robot-example)
   add_test(NAME robot.reach-viper850 COMMAND hvs-reach-robot-example --robot viper850)
   set_tests_properties(robot.reach-viper850 PROPERTIES LABELS robot TIMEOUT 600
                        PASS_REGULAR_EXPRESSION "robot viper850 \\(odometry measured\\) after [0-9]+ iterations \\(reached\\): .*: converged")
+  # What the tracker sees, saved headless (--save-frames): the frames read back by libpng, their count, and each dot's
+  # mark at its centroid in its state's colour; on the uniform plane (the first and every 25th frame: 4 of 61) and on
+  # a card 1.5 mm beyond the dots with camera noise, where the guard falls back in some frames (saved too: 41 of 61).
+  add_executable(check_saved_frames check_saved_frames.cpp)
+  target_link_libraries(check_saved_frames PRIVATE ${VISP_LIBRARIES} halleyvs_warnings)
+  target_include_directories(check_saved_frames SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
+  add_test(NAME app.reach-robot-example.save-frames
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hvs-reach-robot-example> -DCHECK=$<TARGET_FILE:check_saved_frames>
+            -DARGS= -DITERATIONS=60 -DEVERY=25 -DEXPECT_SAVED=4 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/saved_frames_plane
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/test_saved_frames.cmake)
+  add_test(NAME app.reach-robot-example.save-frames-card
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hvs-reach-robot-example> -DCHECK=$<TARGET_FILE:check_saved_frames>
+            "-DARGS=--card-margin,1.5,--noise,3" -DITERATIONS=60 -DEVERY=25 -DMIN_FALLBACKS=1
+            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/saved_frames_card -P ${CMAKE_CURRENT_SOURCE_DIR}/test_saved_frames.cmake)
+  set_tests_properties(app.reach-robot-example.save-frames app.reach-robot-example.save-frames-card PROPERTIES
+                       LABELS app TIMEOUT 120)
+  # --display without an X display: one line naming it (exit 1), never a crash.
+  add_test(NAME app.reach-robot-example.display-without-x
+    COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY $<TARGET_FILE:hvs-reach-robot-example> --display --iterations 2)
+  set_tests_properties(app.reach-robot-example.display-without-x PROPERTIES LABELS app
+                       PASS_REGULAR_EXPRESSION "^hvs-reach-robot-example: --display: no X display \\(DISPLAY is not set\\)")
 endif()
 
 # The apps: smoke runs (help, short runs, same seed same CSV) and bad input (exit 2, one line, nothing lost).
@@ -78,6 +99,13 @@ if(HALLEYVS_BUILD_APPS)
     COMMAND ${CMAKE_COMMAND} -DSERVO=$<TARGET_FILE:hvs-servo> -DFIG2=$<TARGET_FILE:hvs-fig2> -DPLOT=ON
             -DDATA=${PROJECT_SOURCE_DIR}/data -DWORK=${CMAKE_CURRENT_BINARY_DIR}/apps_smoke -P ${CMAKE_CURRENT_SOURCE_DIR}/test_apps_smoke.cmake)
   set_tests_properties(apps.smoke PROPERTIES LABELS apps TIMEOUT 300)
+  # Reach under the image chain on the card scene (data/card-scene.json: a card 1.5 mm beyond the dots in a bright
+  # room, noise 10 gray levels, the gray-level centroid): converged (measured: 10 of 10 seeds 9001-9010).
+  add_test(NAME apps.servo-reach-card
+    COMMAND hvs-servo --scenario ${PROJECT_SOURCE_DIR}/data/card-scene.json --law Reach --seed 9001
+            --output ${CMAKE_CURRENT_BINARY_DIR}/servo-reach-card.csv)
+  set_tests_properties(apps.servo-reach-card PROPERTIES LABELS apps TIMEOUT 300
+                       PASS_REGULAR_EXPRESSION "on a card 0.0015 m beyond the dots in a room of gray 200.*status converged")
   # hvs_bad_input(<name> <app target> <stderr regex> <comma-separated args> [-DSTATUS=1 ...]): one case of
   # test_apps_bad_input.cmake; hvs-fig2 also gets --output-dir @WORK@ when its args give none, hvs-servo and
   # hvs-sweep --output @OUT@ (the file that must stay untouched).
@@ -117,6 +145,7 @@ if(HALLEYVS_BUILD_APPS)
     "threshold_zero|--threshold,0|--threshold: must be a finite number in \\(0, 1\\), got 0"
     "threshold_nan|--threshold,nan|--threshold: must be a finite number in \\(0, 1\\), got nan"
     "threshold_text|--threshold,1e-4x|Could not convert: --threshold = 1e-4x"
+    "card_margin_mm|--card-margin,1.5|^hvs-servo: --card-margin: must be a finite number in \\[0, 0.1\\] \\(m\\), got 1.5$"
     "iterations_negative|--iterations,-5|--iterations: must be an integer >= 1, got -5"
     "iterations_fraction|--iterations,1.5|--iterations: must be an integer >= 1, got 1.5"
     "iterations_text|--iterations,ten|--iterations: must be an integer >= 1, got ten"
