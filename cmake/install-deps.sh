@@ -19,6 +19,7 @@ packages=(
   python3-dev          # Python.h for that module (pybind11-dev does not depend on it)
   python3-numpy        # the module's arrays in and out
   python3-pytest       # its tests (tests/python, ctest label python)
+  python3-jsonschema   # test scenario.schema_validates: data/scenario.schema.json against the reader
   slurm-wlm munge      # tests/test_slurm_cluster.sh: a one-node Slurm cluster runs apps/hvs-sweep/slurm/
   parallel             # tests/test_sweep_parallel.sh: the README's GNU parallel line
   doxygen              # the API reference (cmake --build build --target doc)

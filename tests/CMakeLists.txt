@@ -18,6 +18,8 @@ halleyvs_add_test(test_numerical_features test_numerical_features.cpp)
 halleyvs_add_test(test_ellipse_fit test_ellipse_fit.cpp)
 halleyvs_add_test(test_scenario test_scenario.cpp)
 target_compile_definitions(test_scenario PRIVATE HVS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+halleyvs_add_test(test_scenario_keys test_scenario_keys.cpp)
+target_compile_definitions(test_scenario_keys PRIVATE HVS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 halleyvs_add_test(test_simulation test_simulation.cpp)
 target_compile_definitions(test_simulation PRIVATE HVS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 halleyvs_add_test(test_circle test_circle.cpp)
@@ -333,6 +335,28 @@ if(HALLEYVS_BUILD_APPS)
                 "--output-dir,@WORK@/out.csv/fig" -DSTATUS=1)
   hvs_bad_input(fig2.output_dir_is_a_file hvs-fig2 "^hvs-fig2: .*/out.csv: not a folder$"
                 "--output-dir,@WORK@/out.csv" -DSTATUS=1)
+
+  # The scenario format's JSON Schema and reference page are the table of keys' (scenario_keys.h), and the schema
+  # agrees with the reader on every shipped scenario, the fuzz corpus and the suite's good and bad scenarios.
+  foreach(kind_file IN ITEMS "schema|data/scenario.schema.json|schema_generated" "page|docs/scenario.md|reference_page")
+    string(REPLACE "|" ";" parts "${kind_file}")
+    list(GET parts 0 kind)
+    list(GET parts 1 file)
+    list(GET parts 2 name)
+    add_test(NAME scenario.${name}
+      COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hvs-scenario-reference> -DKIND=${kind}
+              -DFILE=${PROJECT_SOURCE_DIR}/${file} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/scenario_${name}
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_generated.cmake)
+    set_tests_properties(scenario.${name} PROPERTIES LABELS apps)
+  endforeach()
+  add_test(NAME scenario.schema_validates
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scenario_schema_check.py
+            ${PROJECT_SOURCE_DIR}/data/scenario.schema.json $<TARGET_FILE:hvs-scenario-reference>
+            ${PROJECT_SOURCE_DIR}/data/paper-fig2.json ${PROJECT_SOURCE_DIR}/data/centered-circle.json
+            ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/scenario ${hvs_bad_json_dir}
+            ${CMAKE_CURRENT_BINARY_DIR}/apps_bad_unknown_key.json ${CMAKE_CURRENT_BINARY_DIR}/apps_bad_type.json
+            ${CMAKE_CURRENT_SOURCE_DIR}/test_scenario.cpp ${CMAKE_CURRENT_SOURCE_DIR}/test_adversarial.cpp)
+  set_tests_properties(scenario.schema_validates PROPERTIES LABELS apps)
 
   # Ctrl-C: SIGINT / SIGTERM in the middle of long runs keep the earlier files and leave no temporary file.
   add_test(NAME apps.interrupt

@@ -335,20 +335,24 @@ TEST(Scenario, OverridesNameTheOption)
     set(o);
     return hvs_test::exceptionMessage([&] { hvs::applyOverrides(s, o); });
   };
-  EXPECT_EQ(bad([](auto &o) { o.lambda = -1; }), "--lambda: must be a finite number > 0, got -1");
-  EXPECT_EQ(bad([](auto &o) { o.lambda1 = std::nan(""); }), "--lambda1: must be a finite number > 0, got nan");
-  EXPECT_EQ(bad([](auto &o) { o.threshold = 2; }), "--threshold: must be a finite number in (0, 1), got 2");
-  EXPECT_EQ(bad([](auto &o) { o.iterations = 0; }), "--iterations: must be an integer >= 1, got 0");
-  EXPECT_EQ(bad([](auto &o) { o.noise_px = -1; }), "--noise-px: must be a finite number >= 0, got -1");
-  EXPECT_EQ(bad([](auto &o) { o.depth = "x"; }), "--depth: unknown depth mode 'x' (expected true, desired or pose)");
-  EXPECT_EQ(bad([](auto &o) { o.damping = -1; }), "--damping: must be a finite number >= 0, got -1");
-  EXPECT_EQ(bad([](auto &o) { o.rest_frames = 0; }), "--rest-frames: must be an integer in [1, 100000], got 0");
-  EXPECT_EQ(bad([](auto &o) { o.odometry_error = -0.5; }), "--odometry-error: must be a finite number >= 0, got -0.5");
-  EXPECT_EQ(bad([](auto &o) { o.goal = "cad"; }), "--goal: expected model, image or taught, got 'cad'");
+  EXPECT_EQ(bad([](auto &o) { o.number("--lambda", -1); }), "--lambda: must be a finite number > 0, got -1");
+  EXPECT_EQ(bad([](auto &o) { o.number("--lambda1", std::nan("")); }),
+            "--lambda1: must be a finite number > 0, got nan");
+  EXPECT_EQ(bad([](auto &o) { o.number("--threshold", 2); }), "--threshold: must be a finite number in (0, 1), got 2");
+  EXPECT_EQ(bad([](auto &o) { o.integer("--iterations", 0); }), "--iterations: must be an integer >= 1, got 0");
+  EXPECT_EQ(bad([](auto &o) { o.number("--noise-px", -1); }), "--noise-px: must be a finite number >= 0, got -1");
+  EXPECT_EQ(bad([](auto &o) { o.name("--depth", "x"); }),
+            "--depth: unknown depth mode 'x' (expected true, desired or pose)");
+  EXPECT_EQ(bad([](auto &o) { o.number("--damping", -1); }), "--damping: must be a finite number >= 0, got -1");
+  EXPECT_EQ(bad([](auto &o) { o.integer("--rest-frames", 0); }),
+            "--rest-frames: must be an integer in [1, 100000], got 0");
+  EXPECT_EQ(bad([](auto &o) { o.number("--odometry-error", -0.5); }),
+            "--odometry-error: must be a finite number >= 0, got -0.5");
+  EXPECT_EQ(bad([](auto &o) { o.name("--goal", "cad"); }), "--goal: expected model, image or taught, got 'cad'");
   for (const char *goal : {"image", "taught"}) {
     hvs::Scenario c = hvs::loadScenario(HVS_DATA_DIR "/centered-circle.json");
     hvs::ScenarioOverrides o;
-    o.goal = goal;
+    o.name("--goal", goal);
     EXPECT_EQ(hvs_test::exceptionMessage([&] { hvs::applyOverrides(c, o); }),
               std::string("--goal: '") + goal +
                   "' needs a point target (Reach learns a goal from points); this scenario's target is a circle: use "
@@ -357,7 +361,7 @@ TEST(Scenario, OverridesNameTheOption)
   {
     hvs::Scenario c = hvs::loadScenario(HVS_DATA_DIR "/centered-circle.json");
     hvs::ScenarioOverrides o;
-    o.depth = "pose";
+    o.name("--depth", "pose");
     EXPECT_EQ(hvs_test::exceptionMessage([&] { hvs::applyOverrides(c, o); }),
               "--depth: 'pose' needs a point target (the pose filter tracks three points); this scenario's target is "
               "a circle: use true or desired, got pose");
@@ -365,14 +369,14 @@ TEST(Scenario, OverridesNameTheOption)
 
   hvs::Scenario s;
   hvs::ScenarioOverrides o;
-  o.iterations = 7;
-  o.noise_px = 0.5;
-  o.seed = 9;
-  o.depth = "true";
-  o.lambda = 0.25;
-  o.lambda1 = 2;
-  o.threshold = 1e-3;
-  o.damping = 0.01;
+  o.integer("--iterations", 7);
+  o.number("--noise-px", 0.5);
+  o.seed("--seed", 9);
+  o.name("--depth", "true");
+  o.number("--lambda", 0.25);
+  o.number("--lambda1", 2);
+  o.number("--threshold", 1e-3);
+  o.number("--damping", 0.01);
   hvs::applyOverrides(s, o);
   EXPECT_EQ(s.servo.damping, 0.01);
   EXPECT_EQ(s.servo.iterations, 7u);
@@ -404,7 +408,7 @@ TEST(Scenario, OdometryKeys)
             "kinematic_error)");
   hvs::Scenario o = def;
   hvs::ScenarioOverrides ov;
-  ov.odometry_error = 0.005;
+  ov.number("--odometry-error", 0.005);
   hvs::applyOverrides(o, ov);
   EXPECT_EQ(o.robot.odometry.scale_error, 0.005);
 }
@@ -452,10 +456,10 @@ TEST(Scenario, RobotDynamicsAndTaskKeys)
             "scenario: unknown key 'reach.camera.fx' (known keys of reach.camera: px, py, u0, v0)");
   hvs::Scenario o = def;
   hvs::ScenarioOverrides ov;
-  ov.latency_frames = 2;
-  ov.time_constant = 0.08;
-  ov.odometry = "declared";
-  ov.kinematic_error = 0.001;
+  ov.integer("--latency-frames", 2);
+  ov.number("--time-constant", 0.08);
+  ov.name("--odometry", "declared");
+  ov.number("--kinematic-error", 0.001);
   hvs::applyOverrides(o, ov);
   EXPECT_EQ(o.robot.latency_frames, 2u);
   EXPECT_EQ(o.robot.time_constant_s, 0.08);
@@ -466,13 +470,13 @@ TEST(Scenario, RobotDynamicsAndTaskKeys)
     return hvs_test::exceptionMessage([&] { hvs::applyOverrides(x, b); });
   };
   hvs::ScenarioOverrides b1;
-  b1.latency_frames = -1;
+  b1.integer("--latency-frames", -1);
   EXPECT_EQ(bad(b1), "--latency-frames: must be an integer in [0, 1000], got -1");
   hvs::ScenarioOverrides b2;
-  b2.time_constant = std::nan("");
+  b2.number("--time-constant", std::nan(""));
   EXPECT_EQ(bad(b2), "--time-constant: must be a finite number in [0, 10] (s), got nan");
   hvs::ScenarioOverrides b3;
-  b3.odometry = "odo";
+  b3.name("--odometry", "odo");
   EXPECT_EQ(bad(b3), "--odometry: expected commanded, declared or measured, got 'odo'");
 }
 
@@ -639,7 +643,7 @@ TEST(Scenario, EveryKeyThatScalesTheWorkHasABound)
   // The options that set those keys have the same bounds.
   hvs::Scenario s;
   hvs::ScenarioOverrides o;
-  o.iterations = 10000001;
+  o.integer("--iterations", 10000001);
   EXPECT_EQ(hvs_test::exceptionMessage([&] { hvs::applyOverrides(s, o); }),
             "--iterations: must be at most 10000000 (the work of one run), got 10000001");
 }

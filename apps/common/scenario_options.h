@@ -1,9 +1,11 @@
-// The scenario options shared by the apps (hvs-servo, hvs-fig2): --scenario and the overrides of its
-// keys. Header-only, for the apps; the checks themselves live in the library (hvs::applyOverrides).
+// The scenario options shared by the apps (hvs-servo, hvs-fig2, hvs-sweep): --scenario and the overrides of its
+// keys, declared from the table of keys (scenario_keys.h). Header-only, for the apps; the checks themselves live in
+// the library (hvs::applyOverrides).
 #pragma once
 
 #include <charconv>
 #include <cstdint>
+#include <map>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -13,6 +15,7 @@
 #include <halleyvs/exception.h>
 #include <halleyvs/excerpt.h>
 #include <halleyvs/simulation/scenario.h>
+#include <halleyvs/simulation/scenario_keys.h>
 
 namespace hvs_apps {
 
@@ -38,58 +41,75 @@ inline long long parseDecimalIn(const std::string &text, const std::string &opti
   return value;
 }
 
+// The option of a key: its help is the key's path, its line of help, its unit and what it takes (one line).
+inline std::string optionHelp(const hvs::ScenarioKey &k)
+{
+  std::string takes = hvs::describeRange(k);
+  if (k.type == hvs::KeyType::Name) {
+    takes.clear();
+    for (const std::string &n : k.names)
+      takes += (takes.empty() ? "" : " | ") + n;
+  }
+  return k.path + ": " + k.help + " (" + (k.unit.empty() ? "" : k.unit + "; ") + takes + ")";
+}
+
+// --scenario and one option per key of the table that has one (hvs::scenarioKeys(), ScenarioKey::option), in the
+// table's order.
 struct ScenarioOptions {
-  std::string scenario_file;                          // empty: the built-in defaults, which equal data/paper-fig2.json
-  std::string iterations, seed, rest_frames, latency; // integers, parsed by parseDecimal()
-  double noise_px = 0.0, odometry_error = 0.0, lambda = 0.0, lambda1 = 0.0, threshold = 0.0, damping = 0.0;
-  double time_constant = 0.0, kinematic_error = 0.0;
-  std::string depth, measurement, goal, odometry;
-  CLI::Option *o_measurement = nullptr, *o_odometry = nullptr, *o_rest = nullptr, *o_goal = nullptr;
-  CLI::Option *o_latency = nullptr, *o_time_constant = nullptr, *o_odometry_source = nullptr, *o_kinematic = nullptr;
-  CLI::Option *o_iterations = nullptr, *o_noise = nullptr, *o_seed = nullptr, *o_depth = nullptr, *o_lambda = nullptr,
-              *o_lambda1 = nullptr, *o_threshold = nullptr, *o_damping = nullptr;
+  std::string scenario_file; // empty: the built-in defaults, which equal data/paper-fig2.json
+  struct Given {
+    const hvs::ScenarioKey *key = nullptr;
+    CLI::Option *option = nullptr;
+    double number = 0.0; // a Number key's value, read by CLI11
+    std::string text;    // the others': an integer parsed by parseDecimal(), or a name
+  };
+  std::map<std::string, Given> given; // by option
 
   void add(CLI::App &app)
   {
     app.add_option("--scenario", scenario_file,
                    "Scenario JSON file (default: the paper's Section V, built in; identical to data/paper-fig2.json)");
-    o_iterations =
-        app.add_option("--iterations", iterations, "servo.iterations: number of iterations (>= 1)")->type_name("INT");
-    o_noise = app.add_option("--noise-px", noise_px, "noise.sigma_px: image noise std on u and v (px, >= 0)");
-    o_seed = app.add_option("--seed", seed, "noise.seed: seed of the image noise (0 .. 2^64 - 1)")->type_name("UINT");
-    o_depth = app.add_option("--depth", depth, "depth: depth used in L and H: true | desired | pose");
-    o_measurement =
-        app.add_option("--measurement", measurement,
-                       "measurement: gaussian (exact projection + noise) | image (rendered frames, vpDot2)");
-    o_odometry = app.add_option("--odometry-error", odometry_error,
-                                "robot.odometry.scale_error: std of the relative error of each applied twist "
-                                "component (fraction, >= 0; 0.005 = 0.5 %)");
-    o_rest = app.add_option("--rest-frames", rest_frames,
-                            "servo.rest_frames: frames at rest before the servo, the pose filter initialised from "
-                            "their mean (>= 1; 1: the first frame alone)")
-                 ->type_name("INT");
-    o_goal = app.add_option("--goal", goal,
-                            "reach.goal: Reach's goal: model (cdMo given) | image (from s* alone, frames at rest at "
-                            "the goal) | taught (ReachTask::teachDesiredPose() at the goal)");
-    o_latency = app.add_option("--latency-frames", latency,
-                               "robot.latency_frames: a command is executed this many frames after it was computed "
-                               "(0 .. 1000)")
-                    ->type_name("INT");
-    o_time_constant =
-        app.add_option("--time-constant", time_constant,
-                       "robot.time_constant_s: first-order lag of the executed twist (s, 0 .. 10; 0: none)");
-    o_kinematic = app.add_option("--kinematic-error", kinematic_error,
-                                 "robot.odometry.kinematic_error: std of the relative error of each component of the "
-                                 "increments the encoders measure (fraction, 0 .. 0.5)");
-    o_odometry_source =
-        app.add_option("--odometry", odometry,
-                       "reach.odometry: what Reach and PBVS predict the motion with: commanded (their "
-                       "twists) | declared (with the robot's latency and lag) | measured (its encoders)");
-    o_lambda = app.add_option("--lambda", lambda, "servo.lambda: gain of every law (> 0)");
-    o_lambda1 = app.add_option("--lambda1", lambda1, "servo.lambda1: inner gain of K, Ks, Ki (> 0)");
-    o_threshold = app.add_option("--threshold", threshold, "servo.svd_threshold: relative SVD threshold, in (0, 1)");
-    o_damping = app.add_option("--damping", damping,
-                               "servo.damping: mu of DLS, KDLS, KiDLS (absolute, units of L) and LM (relative), >= 0");
+    for (const hvs::ScenarioKey &k : hvs::scenarioKeys()) {
+      if (k.option.empty())
+        continue;
+      Given &g = given[k.option];
+      g.key = &k;
+      if (k.type == hvs::KeyType::Number)
+        g.option = app.add_option(k.option, g.number, optionHelp(k));
+      else
+        g.option = app.add_option(k.option, g.text, optionHelp(k));
+      if (k.type == hvs::KeyType::Integer)
+        g.option->type_name("INT");
+      else if (k.type == hvs::KeyType::Seed)
+        g.option->type_name("UINT");
+    }
+  }
+
+  // The overrides of the options given. Throws hvs::Exception naming the option and the bad value.
+  hvs::ScenarioOverrides overrides() const
+  {
+    hvs::ScenarioOverrides o;
+    for (const hvs::ScenarioKey &k : hvs::scenarioKeys()) { // in the table's order, as applyOverrides()
+      const auto it = k.option.empty() ? given.end() : given.find(k.option);
+      if (it == given.end() || !it->second.option->count())
+        continue;
+      const std::string &name = it->first;
+      const Given &g = it->second;
+      switch (g.key->type) {
+      case hvs::KeyType::Number:
+        o.number(name, g.number);
+        break;
+      case hvs::KeyType::Integer: // any integer: applyOverrides() checks the range
+        o.integer(name, parseDecimal<long long>(g.text, name, hvs::firstRefusal(*g.key)));
+        break;
+      case hvs::KeyType::Seed:
+        o.seed(name, parseDecimal<std::uint64_t>(g.text, name, hvs::firstRefusal(*g.key)));
+        break;
+      default:
+        o.name(name, g.text);
+      }
+    }
+    return o;
   }
 
   // Loads the file (or the defaults) and applies the options given. Throws hvs::Exception naming the
@@ -97,40 +117,7 @@ struct ScenarioOptions {
   hvs::Scenario load() const
   {
     hvs::Scenario sc = scenario_file.empty() ? hvs::Scenario{} : hvs::loadScenario(scenario_file);
-    hvs::ScenarioOverrides o;
-    if (o_iterations->count()) // any integer: applyOverrides() checks the range
-      o.iterations = parseDecimal<long long>(iterations, "--iterations", "an integer >= 1");
-    if (o_noise->count())
-      o.noise_px = noise_px;
-    if (o_seed->count())
-      o.seed = parseDecimal<std::uint64_t>(seed, "--seed", "an integer in [0, 2^64)");
-    if (o_depth->count())
-      o.depth = depth;
-    if (o_measurement->count())
-      o.measurement = measurement;
-    if (o_rest->count())
-      o.rest_frames = parseDecimal<long long>(rest_frames, "--rest-frames", "an integer in [1, 100000]");
-    if (o_odometry->count())
-      o.odometry_error = odometry_error;
-    if (o_goal->count())
-      o.goal = goal;
-    if (o_latency->count()) // any integer: applyOverrides() checks the range
-      o.latency_frames = parseDecimal<long long>(latency, "--latency-frames", "an integer in [0, 1000]");
-    if (o_time_constant->count())
-      o.time_constant = time_constant;
-    if (o_kinematic->count())
-      o.kinematic_error = kinematic_error;
-    if (o_odometry_source->count())
-      o.odometry = odometry;
-    if (o_lambda->count())
-      o.lambda = lambda;
-    if (o_lambda1->count())
-      o.lambda1 = lambda1;
-    if (o_threshold->count())
-      o.threshold = threshold;
-    if (o_damping->count())
-      o.damping = damping;
-    hvs::applyOverrides(sc, o);
+    hvs::applyOverrides(sc, overrides());
     return sc;
   }
 };

@@ -138,7 +138,7 @@ inline std::optional<int> parseSweepArgs(int argc, const char *const *argv, Swee
     run.sc = so.load();
     if (o_max->count()) {
       hvs::ScenarioOverrides o;
-      o.iterations = parseDecimal<long long>(max_text, "--max-iterations", "an integer >= 1");
+      o.integer("--iterations", parseDecimal<long long>(max_text, "--max-iterations", "an integer >= 1"));
       try {
         hvs::applyOverrides(run.sc, o);
       } catch (const vpException &e) {

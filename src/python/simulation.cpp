@@ -1,6 +1,7 @@
 // halleyvs.Scenario, paper_scenario, load_scenario, run_servo, run_sweep (scenario.h, simulation.h, sweep.h,
 // controllers.h). The runs happen in C++ with the GIL released; run_servo's rows go straight into one column-major
 // float64 buffer that numpy then owns (one copy, no Python call per iteration).
+#include <cctype>
 #include <functional>
 #include <map>
 #include <memory>
@@ -14,6 +15,7 @@
 #include <halleyvs/exception.h>
 #include <halleyvs/information_bound.h>
 #include <halleyvs/simulation/scenario.h>
+#include <halleyvs/simulation/scenario_keys.h>
 #include <halleyvs/simulation/simulation.h>
 #include <halleyvs/simulation/sweep.h>
 
@@ -63,6 +65,55 @@ hvs::DesiredSource desiredSourceFromString(const std::string &text)
   if (text == "exact")
     return hvs::DesiredSource::Exact;
   throw hvs::Exception("image.desired: unknown source '" + text + "' (expected image or exact)");
+}
+
+bool centroidFromString(const std::string &text)
+{
+  if (text == "binarised")
+    return false;
+  if (text == "gray-level")
+    return true;
+  throw hvs::Exception("image.centroid: unknown centroid '" + text + "' (expected binarised or gray-level)");
+}
+
+// The docstring of a field, from its row of the table of keys (scenario_keys.h): its line of help, its unit and what
+// it takes, and the key ("gain of every law (1/s; a finite number > 0; scenario key servo.lambda)").
+std::string keyDoc(const std::string &path)
+{
+  const hvs::ScenarioKey &k = hvs::scenarioKey(path);
+  std::string doc = k.help + " (" + (k.unit.empty() ? "" : k.unit + "; ") + hvs::describeRange(k);
+  if (!k.option.empty())
+    doc += "; option " + k.option;
+  return doc + "; scenario key " + k.path + ")";
+}
+
+// The docstring of a section's class or attribute: the section's line of help (scenario key <path>).
+std::string sectionDoc(const std::string &path)
+{
+  std::string help = hvs::scenarioKey(path).help;
+  help[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(help[0])));
+  return help + " (scenario key " + path + ").";
+}
+
+// The table of keys as Python sees it (scenario_keys()): one dict per key.
+py::list scenarioKeysList()
+{
+  py::list out;
+  for (const hvs::ScenarioKey &k : hvs::scenarioKeys()) {
+    py::dict d;
+    d["path"] = k.path;
+    d["type"] = hvs::toString(k.type);
+    d["unit"] = k.unit;
+    d["takes"] = hvs::describeRange(k);
+    d["names"] = k.names;
+    d["default"] = hvs::defaultText(k);
+    d["only_when_set"] = k.only_when_set;
+    d["option"] = k.option;
+    d["help"] = k.help;
+    d["doc"] = k.type == hvs::KeyType::Object ? sectionDoc(k.path) : keyDoc(k.path);
+    out.append(d);
+  }
+  return out;
 }
 
 // The options run_servo() and run_sweep() share with the apps' command line (ScenarioOverrides, applied and checked
@@ -115,11 +166,16 @@ hvs::Scenario withOverrides(const hvs::Scenario &scenario, const Overrides &o)
 {
   hvs::Scenario sc = scenario;
   hvs::ScenarioOverrides so;
-  so.depth = o.depth;
-  so.noise_px = o.noise_px;
-  so.seed = o.seed;
-  so.iterations = o.iterations;
-  so.measurement = o.measurement;
+  if (o.depth)
+    so.name("--depth", *o.depth);
+  if (o.noise_px)
+    so.number("--noise-px", *o.noise_px);
+  if (o.seed)
+    so.seed("--seed", *o.seed);
+  if (o.iterations)
+    so.integer("--iterations", *o.iterations);
+  if (o.measurement)
+    so.name("--measurement", *o.measurement);
   withPythonNames([&] { hvs::applyOverrides(sc, so); }); // validates the scenario too
   return sc;
 }
@@ -266,83 +322,107 @@ void bindSimulation(py::module_ &m)
 {
   py::class_<hvs::PoseSpec>(m, "PoseSpec", "A pose cMo given as translation and theta-u rotation.")
       .def(py::init<>())
-      .def_readwrite("t", &hvs::PoseSpec::t, "translation (m), 3 numbers")
-      .def_readwrite("thetau_deg", &hvs::PoseSpec::thetau_deg, "theta-u rotation vector (deg), 3 numbers")
+      .def_readwrite("t", &hvs::PoseSpec::t, keyDoc("initial_pose.t").c_str())
+      .def_readwrite("thetau_deg", &hvs::PoseSpec::thetau_deg, keyDoc("initial_pose.thetau_deg").c_str())
       .def(
           "matrix", [](const hvs::PoseSpec &p) { return fromPose(p.matrix()); },
           "The (4, 4) homogeneous matrix (object frame to camera frame).");
-  py::class_<hvs::CameraSpec>(m, "CameraSpec", "Pinhole camera without distortion: u = u0 + px x, v = v0 + py y.")
+  py::class_<hvs::CameraSpec>(m, "CameraSpec", sectionDoc("camera").c_str())
       .def(py::init<>())
       .def_property("width", fieldGetter(&hvs::CameraSpec::width),
-                    unsignedSetter(&hvs::CameraSpec::width, "CameraSpec.width"), "image width (px), in [1, 4096]")
+                    unsignedSetter(&hvs::CameraSpec::width, "CameraSpec.width"), keyDoc("camera.width").c_str())
       .def_property("height", fieldGetter(&hvs::CameraSpec::height),
-                    unsignedSetter(&hvs::CameraSpec::height, "CameraSpec.height"), "image height (px), in [1, 4096]")
-      .def_readwrite("px", &hvs::CameraSpec::px, "focal length over pixel width (px), > 0")
-      .def_readwrite("py", &hvs::CameraSpec::py, "focal length over pixel height (px), > 0")
-      .def_readwrite("u0", &hvs::CameraSpec::u0, "principal point, column (px)")
-      .def_readwrite("v0", &hvs::CameraSpec::v0, "principal point, row (px)");
-  py::class_<hvs::CircleSpec>(m, "CircleSpec",
-                              "A circle target: centre, normal of its plane and radius (target frame).")
+                    unsignedSetter(&hvs::CameraSpec::height, "CameraSpec.height"), keyDoc("camera.height").c_str())
+      .def_readwrite("px", &hvs::CameraSpec::px, keyDoc("camera.px").c_str())
+      .def_readwrite("py", &hvs::CameraSpec::py, keyDoc("camera.py").c_str())
+      .def_readwrite("u0", &hvs::CameraSpec::u0, keyDoc("camera.u0").c_str())
+      .def_readwrite("v0", &hvs::CameraSpec::v0, keyDoc("camera.v0").c_str());
+  py::class_<hvs::CircleSpec>(m, "CircleSpec", sectionDoc("target.circle").c_str())
       .def(py::init<>())
-      .def_readwrite("center", &hvs::CircleSpec::center, "centre (m)")
-      .def_readwrite("normal", &hvs::CircleSpec::normal, "normal of its plane, non-zero (normalized on use)")
-      .def_readwrite("radius", &hvs::CircleSpec::radius, "radius (m), > 0")
+      .def_readwrite("center", &hvs::CircleSpec::center, keyDoc("target.circle.center").c_str())
+      .def_readwrite("normal", &hvs::CircleSpec::normal, keyDoc("target.circle.normal").c_str())
+      .def_readwrite("radius", &hvs::CircleSpec::radius, keyDoc("target.circle.radius").c_str())
       .def_property("contour_points", fieldGetter(&hvs::CircleSpec::contour_points),
                     unsignedSetter(&hvs::CircleSpec::contour_points, "CircleSpec.contour_points"),
-                    "points of the contour measured and fitted, >= 5");
-  py::class_<hvs::ServoSpec>(m, "ServoSpec", "Gains and timing of the servo (paper Section V).")
+                    keyDoc("target.circle.contour_points").c_str());
+  py::class_<hvs::ServoSpec>(m, "ServoSpec", sectionDoc("servo").c_str())
       .def(py::init<>())
-      .def_readwrite("lambda_", &hvs::ServoSpec::lambda, "gain of every law (1/s), > 0 (JSON key servo.lambda)")
-      .def_readwrite("lambda1", &hvs::ServoSpec::lambda1, "gain of the inner Newton step of K, Ks, Ki, > 0")
-      .def_readwrite("svd_threshold", &hvs::ServoSpec::svd_threshold, "relative SVD threshold, in (0, 1)")
-      .def_readwrite("damping", &hvs::ServoSpec::damping, "damping mu of DLS, LM, KDLS, KiDLS, >= 0")
-      .def_readwrite("sampling_time", &hvs::ServoSpec::sampling_time, "simulator sampling time (s), > 0")
+      .def_readwrite("lambda_", &hvs::ServoSpec::lambda, keyDoc("servo.lambda").c_str())
+      .def_readwrite("lambda1", &hvs::ServoSpec::lambda1, keyDoc("servo.lambda1").c_str())
+      .def_readwrite("svd_threshold", &hvs::ServoSpec::svd_threshold, keyDoc("servo.svd_threshold").c_str())
+      .def_readwrite("damping", &hvs::ServoSpec::damping, keyDoc("servo.damping").c_str())
+      .def_readwrite("sampling_time", &hvs::ServoSpec::sampling_time, keyDoc("servo.sampling_time").c_str())
       .def_property("iterations", fieldGetter(&hvs::ServoSpec::iterations),
-                    unsignedSetter(&hvs::ServoSpec::iterations, "ServoSpec.iterations"), "number of iterations, >= 1")
+                    unsignedSetter(&hvs::ServoSpec::iterations, "ServoSpec.iterations"),
+                    keyDoc("servo.iterations").c_str())
       .def_property("rest_frames", fieldGetter(&hvs::ServoSpec::rest_frames),
                     unsignedSetter(&hvs::ServoSpec::rest_frames, "ServoSpec.rest_frames"),
-                    "frames at rest at the initial pose before the servo (pose filter initialisation), >= 1");
-  py::class_<hvs::SaturationSpec>(m, "SaturationSpec", "Velocity saturation of vpSimulatorCamera.")
+                    keyDoc("servo.rest_frames").c_str());
+  py::class_<hvs::SaturationSpec>(m, "SaturationSpec", sectionDoc("saturation").c_str())
       .def(py::init<>())
-      .def_readwrite("max_translation", &hvs::SaturationSpec::max_translation, "max |v_i| (m/s), > 0")
-      .def_readwrite("max_rotation_deg", &hvs::SaturationSpec::max_rotation_deg, "max |w_i| (deg/s), > 0");
-  py::class_<hvs::NoiseSpec>(m, "NoiseSpec", "Gaussian image noise added to each pixel coordinate of each point.")
+      .def_readwrite("max_translation", &hvs::SaturationSpec::max_translation,
+                     keyDoc("saturation.max_translation").c_str())
+      .def_readwrite("max_rotation_deg", &hvs::SaturationSpec::max_rotation_deg,
+                     keyDoc("saturation.max_rotation_deg").c_str());
+  py::class_<hvs::NoiseSpec>(m, "NoiseSpec", sectionDoc("noise").c_str())
       .def(py::init<>())
-      .def_readwrite("sigma_px", &hvs::NoiseSpec::sigma_px, "standard deviation (px), >= 0")
+      .def_readwrite("sigma_px", &hvs::NoiseSpec::sigma_px, keyDoc("noise.sigma_px").c_str())
       .def_property("seed", fieldGetter(&hvs::NoiseSpec::seed), unsignedSetter(&hvs::NoiseSpec::seed, "NoiseSpec.seed"),
-                    "seed of the noise generator");
-  py::class_<hvs::ImageSpec>(m, "ImageSpec", "The image sensor (measurement 'image'): rendered dots tracked by vpDot2.")
+                    keyDoc("noise.seed").c_str());
+  py::class_<hvs::ImageSpec>(m, "ImageSpec", sectionDoc("image").c_str())
       .def(py::init<>())
-      .def_readwrite("dot_radius", &hvs::ImageSpec::dot_radius, "radius of each white disk on the target (m), > 0")
-      .def_readwrite("intensity_sigma", &hvs::ImageSpec::intensity_sigma, "std of the gray-level noise, >= 0")
-      .def_readwrite("blur_sigma_px", &hvs::ImageSpec::blur_sigma_px, "std of the Gaussian blur (px), >= 0")
+      .def_readwrite("dot_radius", &hvs::ImageSpec::dot_radius, keyDoc("image.dot_radius").c_str())
+      .def_readwrite("intensity_sigma", &hvs::ImageSpec::intensity_sigma, keyDoc("image.intensity_sigma").c_str())
+      .def_readwrite("blur_sigma_px", &hvs::ImageSpec::blur_sigma_px, keyDoc("image.blur_sigma_px").c_str())
       .def_property("desired_frames", fieldGetter(&hvs::ImageSpec::desired_frames),
                     unsignedSetter(&hvs::ImageSpec::desired_frames, "ImageSpec.desired_frames"),
-                    "frames averaged at the desired pose, >= 1")
+                    keyDoc("image.desired_frames").c_str())
       .def_property(
           "desired", [](const hvs::ImageSpec &s) { return hvs::toString(s.desired); },
           [](hvs::ImageSpec &s, const std::string &t) { s.desired = desiredSourceFromString(t); },
-          "where s* comes from: 'image' or 'exact'");
-  py::class_<hvs::OdometrySpec>(m, "OdometrySpec", "The robot's odometry error (0, 0: perfect).")
+          keyDoc("image.desired").c_str())
+      .def_property(
+          "centroid", [](const hvs::ImageSpec &s) { return s.gray_level_centroid ? "gray-level" : "binarised"; },
+          [](hvs::ImageSpec &s, const std::string &t) { s.gray_level_centroid = centroidFromString(t); },
+          keyDoc("image.centroid").c_str());
+  py::class_<hvs::OdometrySpec>(m, "OdometrySpec", sectionDoc("robot.odometry").c_str())
       .def(py::init<>())
-      .def_readwrite("scale_error", &hvs::OdometrySpec::scale_error,
-                     "std of the relative scale error of each twist component, >= 0")
-      .def_readwrite("hand_eye_deg", &hvs::OdometrySpec::hand_eye_deg, "angle of the hand-eye rotation error (deg)");
-  py::class_<hvs::RobotSpec>(m, "RobotSpec", "The robot (vpSimulatorCamera) beyond its saturation.")
+      .def_readwrite("scale_error", &hvs::OdometrySpec::scale_error, keyDoc("robot.odometry.scale_error").c_str())
+      .def_readwrite("hand_eye_deg", &hvs::OdometrySpec::hand_eye_deg, keyDoc("robot.odometry.hand_eye_deg").c_str())
+      .def_readwrite("kinematic_error", &hvs::OdometrySpec::kinematic_error,
+                     keyDoc("robot.odometry.kinematic_error").c_str());
+  py::class_<hvs::RobotSpec>(m, "RobotSpec", sectionDoc("robot").c_str())
       .def(py::init<>())
-      .def_readwrite("odometry", &hvs::RobotSpec::odometry, "its odometry error");
-  py::class_<hvs::ReachSpec>(m, "ReachSpec", "How Reach learns its goal (scenario key reach).")
+      .def_readwrite("odometry", &hvs::RobotSpec::odometry, sectionDoc("robot.odometry").c_str())
+      .def_property("latency_frames", fieldGetter(&hvs::RobotSpec::latency_frames),
+                    unsignedSetter(&hvs::RobotSpec::latency_frames, "RobotSpec.latency_frames"),
+                    keyDoc("robot.latency_frames").c_str())
+      .def_readwrite("time_constant_s", &hvs::RobotSpec::time_constant_s, keyDoc("robot.time_constant_s").c_str());
+  py::class_<hvs::TaskCameraSpec>(m, "TaskCameraSpec", sectionDoc("reach.camera").c_str())
+      .def(py::init<>())
+      .def_readwrite("px", &hvs::TaskCameraSpec::px, keyDoc("reach.camera.px").c_str())
+      .def_readwrite("py", &hvs::TaskCameraSpec::py, keyDoc("reach.camera.py").c_str())
+      .def_readwrite("u0", &hvs::TaskCameraSpec::u0, keyDoc("reach.camera.u0").c_str())
+      .def_readwrite("v0", &hvs::TaskCameraSpec::v0, keyDoc("reach.camera.v0").c_str());
+  py::class_<hvs::ReachSpec>(m, "ReachSpec", sectionDoc("reach").c_str())
       .def(py::init<>())
       .def_property(
           "goal", [](const hvs::ReachSpec &r) { return hvs::toString(r.goal); },
           [](hvs::ReachSpec &r, const std::string &g) { r.goal = hvs::goalSourceFromString(g, "reach.goal"); },
-          "'model' (cdMo given), 'image' (from s* alone) or 'taught' (ReachTask.teach_desired_pose())")
+          keyDoc("reach.goal").c_str())
       .def_property("teach_frames", fieldGetter(&hvs::ReachSpec::teach_frames),
                     unsignedSetter(&hvs::ReachSpec::teach_frames, "ReachSpec.teach_frames"),
-                    "frames at rest at the desired pose for s*")
+                    keyDoc("reach.teach_frames").c_str())
       .def_property("teach_iterations", fieldGetter(&hvs::ReachSpec::teach_iterations),
                     unsignedSetter(&hvs::ReachSpec::teach_iterations, "ReachSpec.teach_iterations"),
-                    "the teaching's limit of iterations");
+                    keyDoc("reach.teach_iterations").c_str())
+      .def_property(
+          "odometry", [](const hvs::ReachSpec &r) { return hvs::toString(r.odometry); },
+          [](hvs::ReachSpec &r, const std::string &o) {
+            r.odometry = hvs::odometrySourceFromString(o, "reach.odometry");
+          },
+          keyDoc("reach.odometry").c_str())
+      .def_readwrite("camera", &hvs::ReachSpec::camera, sectionDoc("reach.camera").c_str());
 
   py::class_<hvs::Scenario>(
       m, "Scenario",
@@ -359,25 +439,25 @@ and by every run (ValueError naming the key and the value).)doc")
       .def_property(
           "target_points", &pointsArray,
           [](hvs::Scenario &s, const Array &a) { s.target_points = toRows3(a, "target_points"); },
-          "target points in the target frame (m), an (N, 3) array")
-      .def_readwrite("circle", &hvs::Scenario::circle, "the target when target == 'circle'")
-      .def_readwrite("desired_pose", &hvs::Scenario::desired_pose, "cdMo, the goal")
-      .def_readwrite("initial_pose", &hvs::Scenario::initial_pose, "cMo at the start")
-      .def_readwrite("camera", &hvs::Scenario::camera, "the camera's intrinsics and image size")
-      .def_readwrite("servo", &hvs::Scenario::servo, "the gains and the iterations")
-      .def_readwrite("saturation", &hvs::Scenario::saturation, "the simulator's velocity limits")
-      .def_readwrite("noise", &hvs::Scenario::noise, "the image noise and its seed")
+          (keyDoc("target.points") + ", an (N, 3) array").c_str())
+      .def_readwrite("circle", &hvs::Scenario::circle, sectionDoc("target.circle").c_str())
+      .def_readwrite("desired_pose", &hvs::Scenario::desired_pose, sectionDoc("desired_pose").c_str())
+      .def_readwrite("initial_pose", &hvs::Scenario::initial_pose, sectionDoc("initial_pose").c_str())
+      .def_readwrite("camera", &hvs::Scenario::camera, sectionDoc("camera").c_str())
+      .def_readwrite("servo", &hvs::Scenario::servo, sectionDoc("servo").c_str())
+      .def_readwrite("saturation", &hvs::Scenario::saturation, sectionDoc("saturation").c_str())
+      .def_readwrite("noise", &hvs::Scenario::noise, sectionDoc("noise").c_str())
       .def_property(
           "depth", [](const hvs::Scenario &s) { return hvs::toString(s.depth); },
           [](hvs::Scenario &s, const std::string &t) { s.depth = hvs::depthModeFromString(t); },
-          "where the depths in L and H come from: 'true', 'desired' or 'pose' (the pose filter)")
+          keyDoc("depth").c_str())
       .def_property(
           "measurement", [](const hvs::Scenario &s) { return hvs::toString(s.measurement); },
           [](hvs::Scenario &s, const std::string &t) { s.measurement = hvs::measurementModeFromString(t); },
-          "'gaussian' (exact projection + noise) or 'image' (rendered frames tracked by vpDot2)")
-      .def_readwrite("image", &hvs::Scenario::image, "the image sensor, when measurement is 'image'")
-      .def_readwrite("robot", &hvs::Scenario::robot, "the robot's odometry error")
-      .def_readwrite("reach", &hvs::Scenario::reach, "how Reach learns its goal")
+          keyDoc("measurement").c_str())
+      .def_readwrite("image", &hvs::Scenario::image, sectionDoc("image").c_str())
+      .def_readwrite("robot", &hvs::Scenario::robot, sectionDoc("robot").c_str())
+      .def_readwrite("reach", &hvs::Scenario::reach, sectionDoc("reach").c_str())
       .def("validate", &hvs::validateScenario,
            "Checks every field; raises ValueError naming the key and the bad value.")
       .def("to_json", &hvs::scenarioToJson, "The scenario as JSON text with every key (what load_scenario() reads).")
@@ -388,6 +468,10 @@ and by every run (ValueError naming the key and the value).)doc")
           "The names of the per-iteration columns (hvs-servo's CSV header, hvs::csvHeader()); with predictions\n"
           "(Reach and PBVS) the last two are pred_t_mm and pred_r_deg.");
 
+  m.def("scenario_keys", &scenarioKeysList,
+        "The table of the scenario format (scenario_keys.h): one dict per key with its path, type, unit, what it\n"
+        "takes, its names, its default (JSON text), only_when_set, its option, its help and the docstring of its\n"
+        "attribute.");
   m.def(
       "paper_scenario", [] { return hvs::Scenario{}; },
       "The paper's experiment (Section V and Fig. 2), equal to data/paper-fig2.json: three points, singular goal,\n"

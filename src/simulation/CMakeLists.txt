@@ -1,6 +1,9 @@
 # halleyvs::simulation: the simulated experiment of the paper, on the core. Keep one source per line.
 add_library(halleyvs_simulation
   scenario.cpp
+  scenario_keys.cpp
+  scenario_json.cpp
+  scenario_reference.cpp
   controllers/reach.cpp
   controllers/task_view.cpp
   controllers/goal_teaching.cpp

@@ -2,6 +2,8 @@
 app formats it: 10 significant digits), run_sweep against hvs-sweep's CSV byte for byte, the scenario's attributes
 against the JSON file, and the rows coming back as views of one buffer (one copy)."""
 import csv
+import functools
+import json
 import subprocess
 
 import numpy as np
@@ -75,6 +77,41 @@ def test_scenario_attributes(tmp_path):
     b = halleyvs.run_servo(s2, "Ki")
     for k in a.rows:
         np.testing.assert_array_equal(a.rows[k], b.rows[k])
+
+
+def attribute_of(path):
+    """The attribute of a Scenario that holds the scenario key `path` (the Python names: target_points, circle,
+    lambda_), written here from the bindings' conventions, not taken from the library."""
+    names = {"target.points": "target_points", "target.circle": "circle", "servo.lambda": "servo.lambda_"}
+    if path in names:
+        return names[path]
+    return path.replace("target.circle.", "circle.", 1)
+
+
+def test_scenario_keys_are_the_attributes():
+    """Every key of the table (halleyvs.scenario_keys()) is an attribute of Scenario, with the table's default and the
+    table's docstring; a key added to the table without its attribute fails here."""
+    sc = halleyvs.paper_scenario()
+    keys = halleyvs.scenario_keys()
+    docs = {k["path"]: k["doc"] for k in keys}
+    assert len(keys) >= 60 and keys[0]["path"] == "description" and sc.reach.camera is None
+    for k in keys:
+        if k["type"] == "text" or k["path"] == "target":  # no attribute; Scenario.target is the kind
+            continue
+        *sections, leaf = attribute_of(k["path"]).split(".")
+        optional = k["path"].startswith("reach.camera.")  # a section None until given: its class's defaults
+        holder = halleyvs.TaskCameraSpec() if optional else functools.reduce(getattr, sections, sc)
+        doc = getattr(type(holder), leaf).__doc__
+        # desired_pose and initial_pose share PoseSpec, documented by initial_pose's keys; target_points adds its shape
+        table_doc = docs.get(k["path"].replace("desired_pose.", "initial_pose.", 1))
+        assert doc.startswith(table_doc), (k["path"], doc, table_doc)
+        if k["type"] == "object":
+            continue
+        value = getattr(holder, leaf)
+        got = value.tolist() if isinstance(value, np.ndarray) else value
+        expected = getattr(sc.camera, leaf) if optional else json.loads(k["default"])
+        assert got == expected, (k["path"], got, expected)
+        assert k["help"] in doc
 
 
 def test_run_sweep_is_hvs_sweeps_csv(tmp_path):

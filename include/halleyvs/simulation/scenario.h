@@ -4,26 +4,9 @@
  *        one servo run, loaded from a JSON file (data/paper-fig2.json is the paper's Section V).
  *
  * Every field has the paper's value as its default, so `Scenario{}` is the paper's experiment and a
- * file only needs the keys it changes. Keys (all optional; an unknown key is an error):
- *
- *     description                                  free text (string), ignored
- *     target.points                                [[X, Y, Z], ...] in the target frame (m), >= 3
- *     target.circle.{center, normal, radius, contour_points}
- *                                                  instead of points: a circle (m, target frame), seen as the
- *                                                  ellipse features (xc, yc, n20, n11, n02) of vpFeatureEllipse
- *     desired_pose.t, desired_pose.thetau_deg      cdMo: translation (m), theta-u rotation (deg)
- *     initial_pose.t, initial_pose.thetau_deg      cMo at the start
- *     camera.{width, height, px, py, u0, v0}       pixels; no distortion
- *     servo.{lambda, lambda1, svd_threshold, damping, sampling_time, iterations, rest_frames}
- *     saturation.{max_translation, max_rotation_deg}   m/s, deg/s (vpSimulatorCamera's defaults)
- *     noise.{sigma_px, seed}                       Gaussian image noise (px), seed of its generator
- *     depth                                        "true" | "desired" | "pose" ("pose": point targets only)
- *     measurement                                  "gaussian" (exact projection + noise.sigma_px) | "image"
- *                                                  (rendered frames tracked by vpDot2; point targets only)
- *     image.{dot_radius, intensity_sigma, blur_sigma_px, desired_frames, desired, centroid}
- *                                                  the image sensor (ImageSpec); desired: "image" | "exact";
- *                                                  centroid: "binarised" | "gray-level"
- *     robot.odometry.{scale_error, hand_eye_deg}   the robot's execution error (OdometrySpec); 0: perfect
+ * file only needs the keys it changes; an unknown key is an error. The keys, with their types, units, ranges,
+ * defaults and options, are the table of scenario_keys.h (scenarioKeys()); docs/scenario.md lists them, and
+ * data/scenario.schema.json is their JSON Schema.
  *
  * Validation happens before any work (validateScenario()); each error throws hvs::Exception whose
  * message starts with the key and ends with the bad value, e.g.
@@ -33,6 +16,7 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -293,29 +277,36 @@ Scenario loadScenario(const std::string &path);
 /// The scenario as JSON text with every key (what loadScenario() reads back to the same values).
 std::string scenarioToJson(const Scenario &scenario);
 
-/// Command-line overrides of a scenario; each set field replaces the scenario's value.
-struct ScenarioOverrides {
-  std::optional<long long> iterations;     ///< --iterations: servo.iterations
-  std::optional<double> noise_px;          ///< --noise-px: noise.sigma_px
-  std::optional<std::uint64_t> seed;       ///< --seed: noise.seed
-  std::optional<std::string> depth;        ///< --depth: depth
-  std::optional<double> lambda;            ///< --lambda: servo.lambda
-  std::optional<double> lambda1;           ///< --lambda1: servo.lambda1
-  std::optional<double> threshold;         ///< --threshold: servo.svd_threshold
-  std::optional<double> damping;           ///< --damping: servo.damping
-  std::optional<std::string> measurement;  ///< --measurement: measurement
-  std::optional<double> odometry_error;    ///< --odometry-error: robot.odometry.scale_error
-  std::optional<long long> rest_frames;    ///< --rest-frames: servo.rest_frames
-  std::optional<std::string> goal;         ///< --goal: reach.goal
-  std::optional<long long> latency_frames; ///< --latency-frames: robot.latency_frames
-  std::optional<double> time_constant;     ///< --time-constant: robot.time_constant_s
-  std::optional<std::string> odometry;     ///< --odometry: reach.odometry
-  std::optional<double> kinematic_error;   ///< --kinematic-error: robot.odometry.kinematic_error
+/**
+ * @brief Command-line overrides of a scenario: values for options of the table of keys (ScenarioKey::option in
+ *        scenario_keys.h: "--lambda", "--iterations", ...), each replacing its key's value. The setter is the key's
+ *        type: number() a Number key, integer() an Integer key (any long long: applyOverrides() checks the range),
+ *        seed() a Seed key, name() a Name key; another option or type throws hvs::Exception.
+ */
+class ScenarioOverrides
+{
+public:
+  /// One option's value (the member of its type).
+  struct Value {
+    double number = 0.0;    ///< number()'s
+    long long integer = 0;  ///< integer()'s
+    std::uint64_t seed = 0; ///< seed()'s
+    std::string name;       ///< name()'s
+  };
+  void number(const std::string &option, double value);           ///< a Number key's option ("--lambda")
+  void integer(const std::string &option, long long value);       ///< an Integer key's option ("--iterations")
+  void seed(const std::string &option, std::uint64_t value);      ///< a Seed key's option ("--seed")
+  void name(const std::string &option, const std::string &value); ///< a Name key's option ("--depth")
+  /// The value given to `option`, or nullptr.
+  const Value *find(const std::string &option) const;
+
+private:
+  std::map<std::string, Value> values_;
 };
 
 /**
- * @brief Applies the overrides, then validates the result. A bad override throws hvs::Exception naming
- *        the option, e.g. `--lambda: must be a finite number > 0, got nan`.
+ * @brief Applies the overrides in the order of the table of keys, then validates the result. A bad override throws
+ *        hvs::Exception naming the option, e.g. `--lambda: must be a finite number > 0, got nan`.
  */
 void applyOverrides(Scenario &scenario, const ScenarioOverrides &overrides);
 
