@@ -30,3 +30,11 @@ add_test(NAME python.install
           -DPYTHON=${Python3_EXECUTABLE} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install.cmake)
 set_tests_properties(python.install PROPERTIES LABELS "python;install" TIMEOUT 600)
+
+# The documented commands that run in seconds, rerun against the numbers their pages quote (tests/docs_commands.py).
+if(TARGET hvs-fig2)
+  add_test(NAME docs.commands
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/docs_commands.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/docs_commands)
+  set_tests_properties(docs.commands PROPERTIES LABELS "python;docs" TIMEOUT 600)
+endif()
