@@ -190,11 +190,11 @@ Row name(std::string path, int (*get)(const Scenario &), void (*set)(Scenario &,
   return r;
 }
 
-#define HVS_FIELD(f)                                                                                                   \
-  [](Scenario & s) -> auto &                                                                                           \
-  {                                                                                                                    \
-    return s.f;                                                                                                        \
-  }
+// The accessor of a field of Scenario, and the index getter and setter of an enum field (a member path cannot be
+// parenthesized, hence the NOLINTs).
+// NOLINTNEXTLINE(bugprone-macro-parentheses)
+#define HVS_FIELD(f) ([](Scenario & s) -> auto & { return s.f; })
+// NOLINTNEXTLINE(bugprone-macro-parentheses)
 #define HVS_ENUM(T, f)                                                                                                 \
   [](const Scenario &s) { return static_cast<int>(s.f); }, [](Scenario &s, int i) { s.f = static_cast<T>(i); }
 

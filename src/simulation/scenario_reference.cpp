@@ -102,7 +102,7 @@ ojson objectSchema(const std::string &path, const std::string &description)
   return s;
 }
 
-std::string cell(std::string text)
+std::string cell(const std::string &text)
 {
   std::string out;
   for (char c : text)
