@@ -58,8 +58,8 @@ int main(int argc, char **argv)
       std::cout << "measurement image: rendered frames tracked by vpDot2, dot radius " << sc.image.dot_radius
                 << " m, intensity noise " << sc.image.intensity_sigma << " gray levels, blur " << sc.image.blur_sigma_px
                 << " px"
-                << (sc.image.card_margin
-                        ? ", on a card " + hvs::formatNumber(*sc.image.card_margin) +
+                << (sc.image.hasCard()
+                        ? ", on a card " + hvs::formatNumber(sc.image.card_margin) +
                               " m beyond the dots in a room of gray " + std::to_string(sc.image.room_gray)
                         : std::string())
                 << ", s* "

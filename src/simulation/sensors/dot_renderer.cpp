@@ -111,8 +111,8 @@ DotRenderer::DotRenderer(const Scenario &sc, std::uint64_t stream) : sc_(sc), st
   e2[1] = n[2] * e1[0] - n[0] * e1[2];
   e2[2] = n[0] * e1[1] - n[1] * e1[0];
   // The card: the points' convex hull in the plane's axes (about p0), grown by card_reach_.
-  if (sc.image.card_margin) {
-    card_reach_ = sc.image.dot_radius + *sc.image.card_margin;
+  if (sc.image.hasCard()) {
+    card_reach_ = sc.image.dot_radius + sc.image.card_margin;
     std::vector<std::array<double, 2>> q;
     for (const auto &p : P) {
       double a = 0.0, b = 0.0;

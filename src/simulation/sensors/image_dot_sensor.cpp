@@ -22,7 +22,7 @@ DotTrackerParams chainParams(const ImageSpec &image)
 {
   DotTrackerParams p;
   p.learn_gray_levels = false;
-  p.gray_level_min = ((image.card_margin ? image.room_gray : 0u) + 256u) / 2u; // 128 without a card
+  p.gray_level_min = ((image.hasCard() ? image.room_gray : 0u) + 256u) / 2u; // 128 without a card
   p.gray_level_max = 255;
   p.gray_level_centroid = image.gray_level_centroid;
   p.lost_frames = 0; // the paper's chain: a dot the tracker cannot measure ends the run (lost-tracking)
