@@ -93,6 +93,8 @@ json contextOf(const hvs::ScenarioKey &k)
   }
   if (k.path.rfind("image.", 0) == 0)
     doc["measurement"] = "image";
+  if (k.path == "image.room_gray") // the room is what lies beyond a card
+    doc["image"]["card_margin"] = 0.0015;
   return doc;
 }
 

@@ -19,6 +19,9 @@
 // --lag S. The loop ends when the task reports the goal reached (or stops at its dwell limit), and the robot
 // stops. Prints the stage changes, the final pose error against the project's tolerance (1 mm, 0.1 deg) and, for the
 // arm, each joint's excursion against its limits. Exits 1 if a dot is lost or the arm cannot reach the initial pose.
+// Occlusions (--hide DOT:FROM:FRAMES, repeatable): a black disc over dot DOT's image (0: every dot) from iteration
+// FROM for FRAMES frames; the tracker reports the dot hidden (DotTracker::getVisible()) and the task corrects with
+// the dots it still sees (ReachTask::computeControlLaw(cogs, visible[, fMc])). Prints each dot's frames hidden.
 // What the tracker sees (apps/common/tracker_view.h: each dot's centroid, window, border and state on the frame):
 //   --save-frames DIR  writes DIR/frame-init.png (the frame of initTracking()), DIR/frame-NNNNN.png (NNNNN the
 //                      iteration) every --save-every N iterations (default 25) and at every iteration where a dot was
@@ -35,6 +38,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <cstdio>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -207,6 +211,7 @@ int main(int argc, char **argv)
   std::string robot_name = "camera", odometry, save_dir;
   unsigned int save_every = 25;
   bool display = false;
+  std::vector<std::string> hides;
   CLI::App app{"Reach the paper's singular goal with hvs::ReachTask, rendered frames, hvs::DotTracker and a vpRobot"};
   app.add_option("--iterations", iterations, "largest number of iterations (0.04 s each)")->check(CLI::PositiveNumber);
   app.add_option("--robot", robot_name, "camera (vpSimulatorCamera) or viper850 (vpSimulatorViper850, headless)")
@@ -231,10 +236,28 @@ int main(int argc, char **argv)
   app.add_option("--save-every", save_every,
                  "with --save-frames: every N-th frame, and every frame where a dot was re-detected or fell back")
       ->check(CLI::PositiveNumber);
+  app.add_option(
+      "--hide", hides,
+      "DOT:FROM:FRAMES, repeatable: something passes in front of dot DOT (1..3; 0: every dot) from iteration "
+      "FROM for FRAMES frames (a black disc over it)");
   app.add_flag("--display", display, "show what the tracker sees live in a vpDisplayX window (needs an X display)");
   CLI11_PARSE(app, argc, argv);
   if (odometry.empty())
     odometry = robot_name == "viper850" ? "measured" : "commanded";
+  struct Occlusion {
+    unsigned int dot, from, frames; // dot 0: every dot
+  };
+  std::vector<Occlusion> occlusions;
+  for (const std::string &h : hides) {
+    unsigned int d = 0, f = 0, n = 0;
+    char tail = 0;
+    if (std::sscanf(h.c_str(), "%u:%u:%u%c", &d, &f, &n, &tail) != 3 || d > 3 || n == 0) {
+      std::cerr << "hvs-reach-robot-example: --hide: expected DOT:FROM:FRAMES (DOT 0..3, FRAMES >= 1), got '" << h
+                << "'" << std::endl;
+      return 2;
+    }
+    occlusions.push_back({d, f, n});
+  }
 
   try {
     const double dt = 0.04;
@@ -371,13 +394,35 @@ int main(int argc, char **argv)
                 << std::endl;
     };
 
+    std::vector<unsigned int> hidden_frames(points.size(), 0); // frames each dot was reported hidden
+    // An occluder (--hide): a black disc over each hidden dot's image (its imaged radius + 3 px).
+    const auto occlude = [&](unsigned int it, const vpHomogeneousMatrix &cMo) {
+      for (const Occlusion &o : occlusions)
+        if (it >= o.from && it < o.from + o.frames)
+          for (std::size_t i = 0; i < points.size(); ++i) {
+            if (o.dot != 0 && o.dot != i + 1)
+              continue;
+            vpPoint p = points[i];
+            p.track(cMo);
+            vpImagePoint c;
+            vpMeterPixelConversion::convertPoint(cam, p.get_x(), p.get_y(), c);
+            const double r = cam.get_px() * kDotRadius / p.get_Z() + 3.0;
+            for (int v = static_cast<int>(c.get_v() - r); v <= static_cast<int>(c.get_v() + r) + 1; ++v)
+              for (int u = static_cast<int>(c.get_u() - r); u <= static_cast<int>(c.get_u() + r) + 1; ++u)
+                if (u >= 0 && v >= 0 && u < static_cast<int>(I.getWidth()) && v < static_cast<int>(I.getHeight()) &&
+                    std::hypot(u - c.get_u(), v - c.get_v()) <= r)
+                  I[static_cast<unsigned int>(v)][static_cast<unsigned int>(u)] = 0;
+          }
+    };
     hvs::ReachStage stage = task.getStage();
     unsigned int done = 0;
     for (unsigned int it = 0; it < iterations; ++it) {
       // The frame's exposure: the robot's pose read with it (the arm's thread moves on while the frame is rendered and
       // tracked: a pose read after that, 0.03 m/s times some milliseconds later, is not the frame's).
       const vpHomogeneousMatrix fMc = robot->fMc();
-      render(robot->cMo());
+      const vpHomogeneousMatrix cMo = robot->cMo();
+      render(cMo);
+      occlude(it, cMo);
       std::vector<vpImagePoint> cogs;
       try {
         cogs = tracker.track(I);
@@ -387,7 +432,12 @@ int main(int argc, char **argv)
         throw;
       }
       show(number(it), it % save_every == 0, "", "frame " + std::to_string(it));
-      const vpColVector v = odometry == "measured" ? task.computeControlLaw(cogs, fMc) : task.computeControlLaw(cogs);
+      // The dots the tracker measured in this frame: the task corrects with those and predicts the others.
+      const std::vector<bool> &visible = tracker.getVisible();
+      for (std::size_t i = 0; i < visible.size(); ++i)
+        hidden_frames[i] += visible[i] ? 0 : 1;
+      const vpColVector v =
+          odometry == "measured" ? task.computeControlLaw(cogs, visible, fMc) : task.computeControlLaw(cogs, visible);
       done = it + 1;
       if (task.getStage() != stage) {
         stage = task.getStage();
@@ -409,6 +459,10 @@ int main(int argc, char **argv)
     const double r_deg = vpMath::deg(std::sqrt(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]));
     finish();
     unsigned int fallbacks = tracker.getFallbacks();
+    std::cout << "frames hidden per dot:";
+    for (unsigned int h : hidden_frames)
+      std::cout << " " << h;
+    std::cout << std::endl;
     std::cout << "tracker: " << tracker.getRecoveries() << " re-detections, " << fallbacks
               << " centroids kept at vpDot2's (the gray-level window not one dot on a uniform background)" << std::endl;
     std::cout << "robot " << robot_name << " (odometry " << odometry << ") after " << done << " iterations ("

@@ -72,12 +72,18 @@ void bindDotTracker(py::module_ &m)
       .def_readwrite("gray_level_centroid", &P::gray_level_centroid,
                      "True: each centroid the first moment of the gray levels above the background; False: vpDot2's")
       .def_readwrite("centroid_margin_px", &P::centroid_margin_px,
-                     "the gray-level centroid's window: the dot's disc grown by this (px), >= 2");
+                     "the gray-level centroid's window: the dot's binarised blob grown by this (px), >= 2")
+      .def_readwrite("centroid_max_shift_px", &P::centroid_max_shift_px,
+                     "the guard: farthest the gray-level centroid may be from vpDot2's (px), > 0")
+      .def_readwrite("lost_frames", &P::lost_frames,
+                     "a dot hidden for more than this many frames in a row is lost (track raises); 0: at once");
 
   py::class_<hvs::DotTracker>(m, "DotTracker",
                               "The N dots of one rigid planar target tracked by vpDot2 (dot_tracker.h): "
-                              "init_tracking(image, seeds), then track(image) per frame. A lost dot raises "
-                              "ValueError naming the dot and the reason; the tracker keeps its last state.")
+                              "init_tracking(image, seeds), then track(image) per frame. A dot it cannot measure "
+                              "is hidden (visible False, its centroid the prediction); one hidden for more than "
+                              "lost_frames frames raises ValueError naming the dot, how long and why; the tracker "
+                              "keeps its last state.")
       .def(py::init<const P &>(), py::arg("params") = P())
       .def(
           "init_tracking",
@@ -97,7 +103,36 @@ void bindDotTracker(py::module_ &m)
           py::arg("image"), "The centroids in the next frame (an (H, W) uint8 array): an (N, 2) array of (u, v) px.")
       .def_property_readonly(
           "cogs", [](const hvs::DotTracker &t) { return fromPoints(t.getCogs()); }, "the last centroids, (N, 2) (u, v)")
-      .def_property_readonly("recoveries", &hvs::DotTracker::getRecoveries, "dots re-detected since init_tracking");
+      .def_property_readonly("recoveries", &hvs::DotTracker::getRecoveries, "dots re-detected since init_tracking")
+      .def_property_readonly(
+          "visible",
+          [](const hvs::DotTracker &t) {
+            const std::vector<bool> &v = t.getVisible();
+            py::array_t<bool> out(static_cast<py::ssize_t>(v.size()));
+            for (std::size_t i = 0; i < v.size(); ++i)
+              out.mutable_at(static_cast<py::ssize_t>(i)) = v[i];
+            return out;
+          },
+          "which dots the last frame measured, an (N,) bool array (a hidden one's centroid is its prediction)")
+      .def_property_readonly(
+          "status",
+          [](const hvs::DotTracker &t) {
+            py::list out;
+            for (const hvs::DotStatus &s : t.getStatus()) {
+              py::dict d;
+              d["visible"] = s.visible;
+              d["hidden_frames"] = s.hidden_frames;
+              d["redetected"] = s.redetected;
+              d["centroid_fallback"] = s.centroid_fallback;
+              d["fallback_reason"] = s.fallback_reason;
+              out.append(d);
+            }
+            return out;
+          },
+          "what the tracker did with each dot in the last frame: a list of dicts (visible, hidden_frames, redetected, "
+          "centroid_fallback, fallback_reason)")
+      .def_property_readonly("fallbacks", &hvs::DotTracker::getFallbacks,
+                             "centroids for which the guard kept vpDot2's, since init_tracking");
 }
 
 } // namespace hvs_py

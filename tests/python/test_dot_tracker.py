@@ -70,10 +70,19 @@ def test_bad_inputs_name_the_value():
         tracker.init_tracking(img, [40, 40, 1])
     with pytest.raises(ValueError, match="the seed of dot 1 is outside the 160 x 120 image"):
         tracker.init_tracking(img, [[200, 40]])
+    params = halleyvs.DotTrackerParams()
+    params.lost_frames = 1
+    tracker = halleyvs.DotTracker(params)
     tracker.init_tracking(img, [[40, 40]])
-    with pytest.raises(ValueError, match="dot 1 could not be found again"):
+    # A black frame: the dot is hidden (its prediction returned) for lost_frames frames, then lost.
+    assert np.allclose(tracker.track(np.zeros((120, 160), np.uint8)), [[40.0, 40.0]])
+    assert tracker.visible.dtype == np.bool_ and not tracker.visible[0]
+    assert tracker.status[0]["hidden_frames"] == 1
+    with pytest.raises(ValueError, match="dot 1 hidden for 2 frames"):
         tracker.track(np.zeros((120, 160), np.uint8))
     assert np.allclose(tracker.cogs, [[40.0, 40.0]])  # the last state kept
+    assert tracker.track(img)[0] == pytest.approx([40.0, 40.0], abs=0.01)
+    assert tracker.visible[0] and tracker.fallbacks == 0
     params = halleyvs.DotTrackerParams()
     params.sigma_forget = 0.0
     with pytest.raises(ValueError, match=r"sigma_forget must be in \(0, 1\], got 0"):
