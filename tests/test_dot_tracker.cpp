@@ -24,28 +24,12 @@
 #include <halleyvs/dot_tracker.h>
 #include <halleyvs/exception.h>
 
+#include "cube_frames.h"
 #include "exception_message.h"
 
 namespace {
 
-const std::string kCube = std::string(HVS_VISP_IMAGES_DIR) + "/cube/image.";
-
-std::string frameFile(int k)
-{
-  std::ostringstream s;
-  s << kCube << std::setw(4) << std::setfill('0') << k << ".pgm";
-  return s.str();
-}
-
-bool haveCube()
-{
-  return std::ifstream(frameFile(0)).good();
-}
-
-#define HVS_REQUIRE_CUBE()                                                                                             \
-  if (!haveCube())                                                                                                     \
-  GTEST_SKIP() << "the cube sequence is not at " << frameFile(0)                                                       \
-               << " (install visp-images-data, or configure with -DHALLEYVS_VISP_IMAGES_DIR=<ViSP-images>)"
+using hvs_test::cubeFrame;
 
 // The example's intrinsics (px = py = 600, u0 = 192, v0 = 144) and model: the corners of a square of side 2 L, L = 4
 // cm; the ring's other dots at a third of the side.
@@ -135,7 +119,7 @@ double reprojection(const std::vector<vpImagePoint> &ip, const std::vector<vpPoi
 void trackCube(const DotSet &set, int step, const hvs::DotTrackerParams &params = {}, int first = 0)
 {
   vpImage<unsigned char> I;
-  vpImageIo::read(I, frameFile(first));
+  vpImageIo::read(I, cubeFrame(first));
   hvs::DotTracker tracker(params);
   tracker.initTracking(I, set.seeds);
   std::vector<vpDot2> plain(set.seeds.size());
@@ -149,7 +133,7 @@ void trackCube(const DotSet &set, int step, const hvs::DotTrackerParams &params 
   bool plain_on = true;
   int last = first;
   for (int k = first + step; k < 80; k += step) {
-    vpImageIo::read(I, frameFile(k));
+    vpImageIo::read(I, cubeFrame(k));
     std::vector<vpImagePoint> c;
     try {
       c = tracker.track(I);
@@ -298,14 +282,14 @@ TEST(DotTracker, GrayLevelCentroidsFitTheCubeModelCloser)
       p.gray_level_centroid = mode == 1;
       hvs::DotTracker tracker(p);
       vpImage<unsigned char> I;
-      vpImageIo::read(I, frameFile(0));
+      vpImageIo::read(I, cubeFrame(0));
       tracker.initTracking(I, set.seeds);
       vpHomogeneousMatrix cMo;
       reprojection(tracker.getCogs(), set.model, cMo, true);
       double sum = 0.0;
       int count = 0;
       for (int k = 1; k < 80; ++k) {
-        vpImageIo::read(I, frameFile(k));
+        vpImageIo::read(I, cubeFrame(k));
         const std::vector<vpImagePoint> c = tracker.track(I);
         reprojection(c, set.model, cMo, false);
         for (std::size_t i = 0; i < c.size(); ++i) {

@@ -23,22 +23,12 @@
 #include <halleyvs/dot_tracker.h>
 #include <halleyvs/exception.h>
 
+#include "cube_frames.h"
 #include "exception_message.h"
 
 namespace {
 
-const std::string kCube = std::string(HVS_VISP_IMAGES_DIR) + "/cube/image.";
-
-std::string frameFile(int k)
-{
-  std::ostringstream s;
-  s << kCube << std::setw(4) << std::setfill('0') << k << ".pgm";
-  return s.str();
-}
-
-#define HVS_REQUIRE_CUBE()                                                                                             \
-  if (!std::ifstream(frameFile(0)).good())                                                                             \
-  GTEST_SKIP() << "the cube sequence is not at " << frameFile(0) << " (install visp-images-data)"
+using hvs_test::cubeFrame;
 
 // The 4 corner dots, clockwise from the top left (as test_dot_tracker.cpp seeds them), and their hand-checked
 // centroids from frame 70 on (at rest).
@@ -62,12 +52,12 @@ const std::vector<std::vector<vpImagePoint>> &reference()
   static std::vector<std::vector<vpImagePoint>> ref;
   if (ref.empty()) {
     vpImage<unsigned char> I;
-    vpImageIo::read(I, frameFile(0));
+    vpImageIo::read(I, cubeFrame(0));
     hvs::DotTracker t;
     t.initTracking(I, kSeeds);
     ref.push_back(t.getCogs());
     for (int k = 1; k < 80; ++k) {
-      vpImageIo::read(I, frameFile(k));
+      vpImageIo::read(I, cubeFrame(k));
       ref.push_back(t.track(I));
     }
   }
@@ -79,11 +69,11 @@ void run(const hvs::DotTrackerParams &params, const std::function<void(int, vpIm
          const std::function<void(int, const hvs::DotTracker &, const std::vector<vpImagePoint> &)> &check)
 {
   vpImage<unsigned char> I;
-  vpImageIo::read(I, frameFile(0));
+  vpImageIo::read(I, cubeFrame(0));
   hvs::DotTracker t(params);
   t.initTracking(I, kSeeds);
   for (int k = 1; k < 80; ++k) {
-    vpImageIo::read(I, frameFile(k));
+    vpImageIo::read(I, cubeFrame(k));
     paint(k, I);
     check(k, t, t.track(I));
   }
@@ -149,11 +139,12 @@ TEST(DotTrackerOcclusion, EveryDotHiddenAtOnceIsFoundAgainTogether)
               << "dot " << i + 1 << " at frame " << k << ": " << c[i].get_u() << ", " << c[i].get_v()
               << " (the unpainted track: " << ref[static_cast<std::size_t>(k)][i].get_u() << ", "
               << ref[static_cast<std::size_t>(k)][i].get_v() << ")";
-          if (hidden)
+          if (hidden) {
             worst_hidden = std::max(worst_hidden, vpImagePoint::distance(c[i], ref[static_cast<std::size_t>(k)][i]));
-          else if (k > to)
+          } else if (k > to) {
             EXPECT_LT(vpImagePoint::distance(c[i], ref[static_cast<std::size_t>(k)][i]), 0.1)
                 << "dot " << i + 1 << " at frame " << k;
+          }
         }
         last = c;
       });

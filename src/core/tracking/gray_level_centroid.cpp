@@ -34,7 +34,7 @@ void fillBlob(const vpDot2 &d, int left, int top, cv::Mat &mask, unsigned char v
 // The q-quantile of values (0 <= q <= 1), by nth_element on a copy.
 double quantile(std::vector<double> values, double q)
 {
-  const std::size_t k = static_cast<std::size_t>(q * static_cast<double>(values.size() - 1) + 0.5);
+  const std::size_t k = static_cast<std::size_t>(std::lround(q * static_cast<double>(values.size() - 1)));
   std::nth_element(values.begin(), values.begin() + static_cast<long>(k), values.end());
   return values[k];
 }
