@@ -1,7 +1,8 @@
 /**
  * @file dot_tracker.h
  * @brief hvs::DotTracker: the N dots of one rigid planar target tracked on a camera's frames by ViSP's vpDot2, in
- *        ViSP's shape (initTracking(I, seeds), then track(I) per frame); a lost dot throws hvs::Exception naming it.
+ *        ViSP's shape (initTracking(I, seeds), then track(I) per frame); a dot it cannot see is hidden (getVisible())
+ *        and predicted, one hidden past lost_frames throws hvs::Exception naming it.
  *
  * Each frame, for every dot:
  *   1. the prediction: the last centroid plus the last displacement; vpDot2 starts there (setCog()), with its gray
@@ -13,6 +14,8 @@
  *      nearer the last frame's is kept;
  *   2. the gate: the centroid vpDot2 returns is kept only within gate(i) of the prediction (half the dot's size,
  *      gate_sigmas RMS prediction errors and gate_floor_px) and nearer its own prediction than any other dot's;
+ *      with fewer than 3 dots kept (params.rigid, 3 dots or more: nothing to check them against), only within the
+ *      rigidity's tolerance of its prediction;
  *   3. the rigidity (params.rigid, with 3 or more dots kept): the points of a planar target move from frame to frame by
  *      one homography. The largest set of kept dots that one motion explains within the tolerance is found
  *      (hypotheses: the similarity of every pair; then the full motion refitted on that set: a homography with 5
@@ -46,13 +49,20 @@
  *      (src/core/tracking/gray_level_centroid.h gives each rule). Step 5 changes only the centroids returned
  *      (track(), getCogs(), getDot(i)'s): steps 1 to 4 work on vpDot2's, so which blob is each dot does not depend
  *      on it.
- * A dot is lost (hvs::Exception, code vpException::fatalError, the message naming the dot, the reason and where it
- * was looked for) when no candidate is found for it, when its bounding box touches the image border (it leaves the
- * image), when the bounding boxes of two dots meet (they merge), or (params.rigid, 3 dots or more) when a dot is
- * further than the tolerance from where the motion of the others puts it even after step 4 ran with no dot kept. A
- * loss leaves the tracker as it was after the last frame it tracked. Broken contracts (an empty seed list, a seed
- * outside the image, a frame of another size, track() before initTracking(), bad params) throw hvs::Exception with
- * code badValue, dimensionError or notInitialized.
+ * A dot is hidden in a frame (getVisible()[i] false; getStatus()[i].hidden_frames counts the frames in a row) when
+ * no candidate is found for it, when its bounding box touches the image border (it leaves the image), when the
+ * bounding boxes of two dots meet (both: they merge), when (params.rigid, 3 dots or more) it is further than the
+ * tolerance from where the motion of the others puts it even after step 4 ran with no dot kept, or when fewer than
+ * 2 dots of a target of 3 or more were found (one dot alone, or two whose distance or direction changed by more than
+ * 15 % or 0.15 rad: nothing checks them). Its centroid is then its prediction: where the visible dots' motion
+ * carries it from the last frame every dot was seen, by its own motion when none is visible; its gate grows with
+ * the time hidden. It is found again, at the next frames, only where the kept dots' motion puts it (step 4): a
+ * hypothesis that would move kept dots confirmed by their own prediction is not admitted, and any other must place
+ * min(n, 3) dots by a motion a rigid target makes in a frame. A dot hidden for more than params.lost_frames frames
+ * in a row is lost: track() throws hvs::Exception (code vpException::fatalError, the message naming each such dot,
+ * how long it was hidden and why) and leaves the tracker as it was after the last frame it tracked. Broken contracts
+ * (an empty seed list, a seed outside the image, a frame of another size, track() before initTracking(), bad params)
+ * throw hvs::Exception with code badValue, dimensionError or notInitialized.
  *
  * initTracking(I, seeds): seeds[i] is a pixel inside dot i, in the order of the target model's points. Each dot is
  * the blob that vpDot2 traces from the seed and from the 2 pixels above and below it (a noise pixel inside the dot
