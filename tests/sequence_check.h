@@ -49,6 +49,8 @@
 #include <halleyvs/dot_tracker.h>
 #include <halleyvs/exception.h>
 
+#include "pose_fit.h"
+
 namespace hvs_seq {
 
 /// The file of frame k in folder: image.%04d.pgm, as ViSP's sequences.
@@ -177,20 +179,8 @@ private:
 inline std::vector<vpImagePoint> reprojected(const std::vector<vpImagePoint> &ip, const std::vector<vpPoint> &model,
                                              const vpCameraParameters &cam)
 {
-  vpPose pose;
-  for (std::size_t i = 0; i < model.size(); ++i) {
-    vpPoint P = model[i];
-    double x = 0, y = 0;
-    vpPixelMeterConversion::convertPoint(cam, ip[i], x, y);
-    P.set_x(x);
-    P.set_y(y);
-    pose.addPoint(P);
-  }
-  vpHomogeneousMatrix a, b;
-  pose.computePose(vpPose::DEMENTHON, a);
-  pose.computePose(vpPose::LAGRANGE, b);
-  vpHomogeneousMatrix cMo = pose.computeResidual(a) < pose.computeResidual(b) ? a : b;
-  pose.computePose(vpPose::VIRTUAL_VS, cMo);
+  vpHomogeneousMatrix cMo;
+  hvs_test::fitPose(ip, model, cam, cMo, true);
   std::vector<vpImagePoint> out;
   for (vpPoint P : model) {
     P.track(cMo);

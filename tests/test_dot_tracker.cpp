@@ -25,6 +25,7 @@
 #include <halleyvs/exception.h>
 
 #include "cube_frames.h"
+#include "pose_fit.h"
 #include "exception_message.h"
 
 namespace {
@@ -86,22 +87,7 @@ DotSet ring()
 double reprojection(const std::vector<vpImagePoint> &ip, const std::vector<vpPoint> &model, vpHomogeneousMatrix &cMo,
                     bool first)
 {
-  vpPose pose;
-  for (std::size_t i = 0; i < model.size(); ++i) {
-    vpPoint P = model[i];
-    double x = 0, y = 0;
-    vpPixelMeterConversion::convertPoint(kCam, ip[i], x, y);
-    P.set_x(x);
-    P.set_y(y);
-    pose.addPoint(P);
-  }
-  if (first) {
-    vpHomogeneousMatrix a, b;
-    pose.computePose(vpPose::DEMENTHON, a);
-    pose.computePose(vpPose::LAGRANGE, b);
-    cMo = pose.computeResidual(a) < pose.computeResidual(b) ? a : b;
-  }
-  pose.computePose(vpPose::VIRTUAL_VS, cMo);
+  hvs_test::fitPose(ip, model, kCam, cMo, first);
   double worst = 0.0;
   for (std::size_t i = 0; i < model.size(); ++i) {
     vpPoint P = model[i];

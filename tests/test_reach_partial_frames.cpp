@@ -614,6 +614,19 @@ TEST(ReachPartialFrames, HiddenDotsStillReachTheGoalOnAnArmWithLatencyAndLag)
   checkCases(Robot::Arm, 20);
 }
 
+namespace {
+// A ReachTask on the paper's target, camera and goal, 0.1 px of image noise, the defaults otherwise.
+hvs::ReachTask paperTask()
+{
+  hvs::ReachTask t;
+  t.setTarget(paperTarget());
+  t.setCameraParameters(kCam);
+  t.setImageNoise(0.1);
+  t.setDesiredPose(kGoal);
+  return t;
+}
+} // namespace
+
 // Every dot visible: the twists of computeControlLaw(cogs) and computeControlLaw(cogs, fMc) (pixels) and of the
 // vpFeaturePoint forms, bit for bit, over a whole noisy run to reached; the estimate and covariance too.
 TEST(ReachPartialFrames, AllVisibleGivesTheOldOverloadsTwistsBitForBit)
@@ -622,15 +635,7 @@ TEST(ReachPartialFrames, AllVisibleGivesTheOldOverloadsTwistsBitForBit)
   for (const bool measured : {false, true}) {
     std::mt19937 rng(3737);
     std::normal_distribution<double> noise(0.0, 0.1);
-    const auto make = [&] {
-      hvs::ReachTask t;
-      t.setTarget(target);
-      t.setCameraParameters(kCam);
-      t.setImageNoise(0.1);
-      t.setDesiredPose(kGoal);
-      return t;
-    };
-    hvs::ReachTask a = make(), b = make(), c = make(), d = make();
+    hvs::ReachTask a = paperTask(), b = paperTask(), c = paperTask(), d = paperTask();
     // The arm with latency and lag for the measured pose; for the commanded odometry an exact one (no latency, lag
     // nor errors: each twist executed for one period).
     hvs_test::LabArm arm = measured ? hvs_test::LabArm(paperInitial(), 3, 0.1, 0.005, 0.002, rng)
@@ -711,15 +716,7 @@ TEST(ReachPartialFrames, AHiddenDotsCentroidNeverChangesTheResult)
 TEST(ReachPartialFrames, TheRestCountsOnlyFullFrames)
 {
   const std::vector<vpPoint> target = paperTarget();
-  const auto make = [&] {
-    hvs::ReachTask t;
-    t.setTarget(target);
-    t.setCameraParameters(kCam);
-    t.setImageNoise(0.1);
-    t.setDesiredPose(kGoal);
-    return t;
-  };
-  hvs::ReachTask a = make(), b = make();
+  hvs::ReachTask a = paperTask(), b = paperTask();
   std::mt19937 rng(5);
   std::normal_distribution<double> noise(0.0, 0.1 / 800);
   const vpHomogeneousMatrix cMo = paperInitial();
