@@ -326,7 +326,10 @@ TEST(Reach, ReachTaskInAUserLoopGivesTheSimulationsTwists)
   ASSERT_GT(rec.states.size(), 300u); // the run ends when the task reports the goal reached
   ASSERT_EQ(reach.stage(), static_cast<int>(hvs::ReachStage::Reached)); // the run went through every stage
 
-  hvs::ReachTask task;
+  hvs::ReachParams told; // the user knows the camera exactly, as the scenario tells its task (reach.focal_sigma 0)
+  told.focal_sigma = 0.0;
+  told.time_offset_sigma = 0.0;
+  hvs::ReachTask task(told);
   task.setTarget({vpPoint(0, 0, 0), vpPoint(0.06, 0, 0), vpPoint(0, 0.06, 0)});
   task.setCameraParameters(vpCameraParameters(800, 800, 320, 240));
   task.setImageNoise(0.1);

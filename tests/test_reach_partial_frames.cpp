@@ -39,6 +39,14 @@
 
 namespace {
 
+// The tests' cameras are known exactly: the task is told so (ReachParams::focal_sigma 0; test_reach_calibration.cpp
+// tells it a little wrong).
+hvs::ReachParams knownCamera(hvs::ReachParams p = {})
+{
+  p.focal_sigma = 0.0;
+  return p;
+}
+
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Points2 = std::vector<std::array<double, 2>>;
@@ -397,9 +405,9 @@ OccludedRun runOccluded(const std::vector<Occlusion> &occlusions, Robot robot, u
   const std::vector<vpPoint> target = paperTarget();
   std::mt19937 rng(seed);
   std::normal_distribution<double> noise(0.0, sigma_px);
-  hvs::ReachParams p;
+  hvs::ReachParams p = knownCamera();
   if (robot == Robot::Arm)
-    p.odometry_error = 0.002; // the arm's kinematic error (its encoders)
+    p.encoder_error = 0.002; // the arm's kinematic error (its encoders)
   hvs::ReachTask task(p);
   task.setTarget(target);
   task.setCameraParameters(kCam);
@@ -618,7 +626,7 @@ namespace {
 // A ReachTask on the paper's target, camera and goal, 0.1 px of image noise, the defaults otherwise.
 hvs::ReachTask paperTask()
 {
-  hvs::ReachTask t;
+  hvs::ReachTask t(knownCamera());
   t.setTarget(paperTarget());
   t.setCameraParameters(kCam);
   t.setImageNoise(0.1);
@@ -754,7 +762,7 @@ TEST(ReachPartialFrames, TheRestCountsOnlyFullFrames)
 TEST(ReachPartialFrames, BlindTheTaskHoldsAndItsCovarianceGrows)
 {
   const std::vector<vpPoint> target = paperTarget();
-  hvs::ReachTask task;
+  hvs::ReachTask task(knownCamera());
   task.setTarget(target);
   task.setCameraParameters(kCam);
   task.setImageNoise(0.1);
@@ -808,7 +816,7 @@ TEST(ReachPartialFrames, BlindTheTaskHoldsAndItsCovarianceGrows)
 TEST(ReachPartialFrames, BadVisibilityNamesTheSizes)
 {
   using hvs_test::exceptionMessage;
-  hvs::ReachTask t;
+  hvs::ReachTask t(knownCamera());
   EXPECT_EQ(t.getDwellFrames(), 0U); // no target yet: none (the count is per target point)
   EXPECT_EQ(t.getVisibility().visible, 0U);
   t.setTarget(paperTarget());

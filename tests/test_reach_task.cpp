@@ -26,6 +26,14 @@
 
 namespace {
 
+// The tests' cameras are known exactly: the task is told so (ReachParams::focal_sigma 0; test_reach_calibration.cpp
+// tells it a little wrong).
+hvs::ReachParams knownCamera(hvs::ReachParams p = {})
+{
+  p.focal_sigma = 0.0;
+  return p;
+}
+
 const vpCameraParameters kCam(800, 800, 320, 240);
 
 // An equilateral triangle of circumradius 5 cm in the plane Z = 0, centred at the origin.
@@ -116,7 +124,7 @@ LoopEnd runLoop(hvs::ReachTask &task, const std::vector<vpPoint> &pts, const vpH
 
 hvs::ReachTask configured(const std::vector<vpPoint> &pts, const vpHomogeneousMatrix &cdMo)
 {
-  hvs::ReachTask task;
+  hvs::ReachTask task(knownCamera());
   task.setTarget(pts);
   task.setCameraParameters(kCam);
   task.setImageNoise(0.01); // the filter's model; the images are exact
@@ -145,7 +153,7 @@ TEST(ReachTask, ReachesTheSingularGoalOfAnEquilateralTarget)
   const vpHomogeneousMatrix cdMo = pointOnAxis(pts);
   ASSERT_EQ(rankAt(pts, cdMo), 5U); // the goal is singular
   hvs::ReachTask task = configured(pts, cdMo);
-  hvs::ReachParams p;
+  hvs::ReachParams p = knownCamera();
   p.plan_waypoint = false;
   task.setParams(p);
   const LoopEnd end = runLoop(task, pts, nearby(cdMo), cdMo, 2000);
@@ -163,7 +171,7 @@ TEST(ReachTask, ReachesTheGoalOfFourCoplanarPoints)
                                     vpPoint(-0.1, 0.1, 0)};
   const vpHomogeneousMatrix cdMo(0, 0, 0.75, 0, 0, 0);
   ASSERT_EQ(rankAt(pts, cdMo), 6U);
-  hvs::ReachParams p;
+  hvs::ReachParams p = knownCamera();
   p.waypoint_depth = 0.5; // the square stays in a 640 x 480 image
   hvs::ReachTask task(p);
   task.setTarget(pts);
@@ -265,7 +273,7 @@ Dwell dwellOf(const hvs::ReachParams &p, double sigma_px, unsigned int limit)
 TEST(ReachTask, TheDwellEndsOnTheCovarianceFourTimesSoonerWithHalfTheNoise)
 {
   for (const double odometry : {0.0, 0.005}) {
-    hvs::ReachParams p;
+    hvs::ReachParams p = knownCamera();
     p.plan_waypoint = false; // the same waypoint at both noises (the planner's depends on the noise)
     p.odometry_error = odometry;
     const Dwell a = dwellOf(p, 0.4, 40000), b = dwellOf(p, 0.2, 40000);
@@ -291,7 +299,7 @@ TEST(ReachTask, TheDwellEndsOnTheCovarianceFourTimesSoonerWithHalfTheNoise)
 // scale errors move the camera by pure translations, which the goal's image sees entirely; test_goal_prediction.)
 TEST(ReachTask, ACovarianceThatNeverShrinksEndsAtTheDwellLimit)
 {
-  hvs::ReachParams p;
+  hvs::ReachParams p = knownCamera();
   p.process_noise_t = 1e-4;
   p.process_noise_r = 1e-4;
   p.dwell_max = 3000;
@@ -340,7 +348,7 @@ TEST(ReachTask, ATargetOfMorePointsThanItsBoundIsRefused)
   std::vector<vpPoint> pts;
   for (int i = 0; i < 1000; ++i) // on a helix: no two coincide, the first three are not collinear
     pts.emplace_back(0.1 * std::cos(0.1 * i), 0.1 * std::sin(0.1 * i), 0.001 * i);
-  hvs::ReachTask t;
+  hvs::ReachTask t(knownCamera());
   t.setTarget(pts);
   EXPECT_NO_THROW(hvs::ThreePointPoseEstimator(pts, {}));
   pts.resize(1000000, vpPoint(0.5, 0.5, 0.5));
@@ -358,7 +366,7 @@ TEST(ReachTask, BadInputNamesTheValue)
   using hvs_test::exceptionMessage;
   const std::vector<vpPoint> pts = equilateral();
   const vpHomogeneousMatrix cdMo = pointOnAxis(pts);
-  hvs::ReachTask t;
+  hvs::ReachTask t(knownCamera());
   EXPECT_EQ(exceptionMessage([&] {
               t.setTarget({vpPoint(0, 0, 0), vpPoint(0.1, 0, 0)});
             }),
@@ -460,7 +468,7 @@ TEST(ReachTask, ATaughtGoalNoiseFreeWithPerfectOdometryIsTheDesiredPose)
   const std::vector<vpPoint> pts = {vpPoint(0, 0, 0), vpPoint(0.06, 0, 0), vpPoint(0, 0.06, 0)};
   const vpHomogeneousMatrix cdMo(0, 0, 0.5, 0, 0, 0);
   ASSERT_EQ(rankAt(pts, cdMo), 5U);
-  hvs::ReachTask task;
+  hvs::ReachTask task(knownCamera());
   task.setTarget(pts);
   task.setCameraParameters(kCam);
   task.setImageNoise(0.1);
@@ -552,7 +560,8 @@ TEST(ReachTask, ATaughtGoalFileNamesWhatIsWrong)
 namespace {
 
 // The paper's target, goal and camera, told `sigma_px`, in a 640 x 480 image; `radii` its dots' (empty: points).
-hvs::ReachTask paperTask(double sigma_px, const std::vector<double> &radii = {}, const hvs::ReachParams &p = {})
+hvs::ReachTask paperTask(double sigma_px, const std::vector<double> &radii = {},
+                         const hvs::ReachParams &p = knownCamera())
 {
   const std::vector<vpPoint> pts = {vpPoint(0, 0, 0), vpPoint(0.06, 0, 0), vpPoint(0, 0.06, 0)};
   hvs::ReachTask task(p);
@@ -655,7 +664,7 @@ TEST(WaypointPlan, MoreNoiseGoesNearerAndThePredictedDwellBoundsTheTasks)
 // and the task takes the user's waypoint (waypoint_fraction, waypoint_depth).
 TEST(WaypointPlan, TheWorkspaceBoundsTheWaypoint)
 {
-  hvs::ReachParams p;
+  hvs::ReachParams p = knownCamera();
   const hvs::WaypointPlan free = paperTask(0.5, {}, p).getWaypointPlan();
   p.workspace_max[2] = -0.2;
   const hvs::WaypointPlan bounded = paperTask(0.5, {}, p).getWaypointPlan();
@@ -708,7 +717,7 @@ TEST(ReachTask, BadRadiiAndImageSizeAreNamed)
 {
   using hvs_test::exceptionMessage;
   const std::vector<vpPoint> pts = {vpPoint(0, 0, 0), vpPoint(0.06, 0, 0), vpPoint(0, 0.06, 0)};
-  hvs::ReachTask t;
+  hvs::ReachTask t(knownCamera());
   EXPECT_EQ(exceptionMessage([&] {
               t.setTarget(pts, {0.004, 0.004});
             }),

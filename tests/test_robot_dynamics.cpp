@@ -195,7 +195,9 @@ RunEnd runOnArm(Odometry odometry, unsigned int latency, double tau, unsigned in
       vpHomogeneousMatrix(0.006, -0.004, 0.01, vpMath::rad(1.0), vpMath::rad(-0.7), vpMath::rad(0.5)) * goal();
   hvs_test::LabArm arm(cMo0, latency, tau, 0.005, 0.002, rng);
   hvs::ReachParams p;
-  p.odometry_error = odometry == Odometry::Measured ? 0.002 : 0.005;
+  p.odometry_error = 0.005;
+  p.encoder_error = 0.002; // the arm's kinematic error (kappa), told as it is
+  p.focal_sigma = 0.0;     // the camera is known exactly (test_reach_calibration.cpp: told a little wrong)
   if (odometry == Odometry::Declared) {
     p.latency_frames = latency;
     p.time_constant = tau;

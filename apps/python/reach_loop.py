@@ -22,7 +22,9 @@ args = parser.parse_args()
 
 sc = halleyvs.paper_scenario()  # the scene: three points, the singular goal cdMo, the initial pose p_i, the camera
 cam, dt, points = sc.camera, sc.servo.sampling_time, sc.target_points
-task = halleyvs.ReachTask()
+params = halleyvs.ReachParams()
+params.focal_sigma = 0.0  # the camera is the simulated one exactly (a lab's: keep the 1 % default and give fMc)
+task = halleyvs.ReachTask(params)
 task.set_target(points)
 task.set_camera_parameters(cam.px, cam.py, cam.u0, cam.v0)
 task.set_image_noise(args.noise_px)

@@ -24,4 +24,5 @@
 #include <halleyvs/reach_task.h>
 #include <halleyvs/teach_by_showing.h>
 #include <halleyvs/velocity_loop.h>
+#include <halleyvs/declared_dynamics.h>
 #include <halleyvs/version.h>

@@ -42,6 +42,25 @@
  *
  * the prior of eps being N(0, scale_prior^2 I), uncorrelated with the first pose.
  *
+ * With the camera's focal scale in the state (PoseEstimatorParams::focal_prior > 0): the points are measured with
+ * intrinsics whose focal lengths are 1 / c times the camera's (a calibration error common to px and py), so a frame
+ * measures z = c h(x); c is constant, its prior N(1, focal_prior^2), and the first pose's error is correlated with it
+ * as the image fit demands: the pose that fits the first frame moves by J dc when c moves by dc (J measured by
+ * refitting the frame with c = 1 + 1e-4), so P0 = [P + J s^2 J^T, J s^2; s^2 J^T, s^2], s = focal_prior. Without a
+ * metric motion c cannot be told from the depth (a target twice as far away and a focal twice as long give the same
+ * image); with the robot's measured motion it can.
+ *
+ * With the encoders' time offset in the state (PoseEstimatorParams::time_offset_prior > 0): the pose the filter
+ * carries is the camera's at the time the motion was measured, and each frame was exposed delta seconds before that.
+ * The camera at the exposure is the filter's displaced back by delta along the step's twist v (constant over the
+ * step): cexpMo = exp(delta v) cMo, so
+ *
+ *     z = c h(exp(delta v) cMo),   H = [c L Ad(exp(delta v))   0   h   -c L v]   (pose, scale errors, focal, offset)
+ *
+ * L and h at the exposure's pose; delta constant, its prior N(0, time_offset_prior^2). The state is held as named
+ * blocks (the pose's error twist, the odometry's scale errors, the focal scale, the time offset), each with its prior
+ * and its Jacobians; the correction below is written once for any of them.
+ *
  * A partial frame (update(v, dt, xy, visible)): a point not seen drops its two rows from z, h, L and R, and the
  * correction runs on the rest (the NIS then has 2 x visible degrees of freedom); a frame without any point is the
  * prediction alone, P- growing by the motion's transport and Q. What a hidden point was given is never read.
@@ -91,6 +110,12 @@ struct PoseEstimatorParams {
   /// The odometry's scale errors in the state: > 0 adds eps (6, the relative error of each twist component, the
   /// robot applying diag(1 + eps) v) to the state, prior N(0, scale_prior^2), constant; 0: not estimated.
   double scale_prior = 0.0;
+  /// The camera's focal scale in the state: > 0 adds c (the camera's focal length over the one the measurements were
+  /// normalized with, common to px and py) to the state, prior N(1, focal_prior^2), constant; 0: c = 1, not estimated.
+  double focal_prior = 0.0;
+  /// The encoders' time offset in the state (s): > 0 adds delta (how long after a frame's exposure the motion given
+  /// with it was measured) to the state, prior N(0, time_offset_prior^2), constant; 0: delta = 0, not estimated.
+  double time_offset_prior = 0.0;
   /// A target of dots: the radius of each point's disc (m, finite, >= 0; 0: a point), one per target point; empty
   /// (the default): points. The measurement of a dot is then the centroid of its disc's image, the centre of the
   /// image ellipse (circleImageCentre(), circle_image.h), not the projection of its centre.
@@ -211,6 +236,14 @@ public:
   void addProcessNoise(const std::array<double, 6> &q);
   /// The estimated scale errors eps (6; zero when PoseEstimatorParams::scale_prior is 0).
   std::array<double, 6> scaleEstimate() const { return eps_; }
+  /// The estimated focal scale c (the file comment; 1 when PoseEstimatorParams::focal_prior is 0).
+  double focalScale() const { return focal_; }
+  /// Its standard deviation (0 when not estimated).
+  double focalScaleSigma() const;
+  /// The estimated time offset delta (s; the file comment; 0 when PoseEstimatorParams::time_offset_prior is 0).
+  double timeOffset() const { return offset_; }
+  /// Its standard deviation (s; 0 when not estimated).
+  double timeOffsetSigma() const;
 
   const vpHomogeneousMatrix &cMo() const { return cMo_; }           ///< current estimate (object to camera)
   vpMatrix covariance() const;                                      ///< 6 x 6 covariance of the error twist (m, rad)
@@ -223,17 +256,16 @@ public:
 private:
   vpHomogeneousMatrix updateMasked(const vpColVector &v_applied, double dt,
                                    const std::vector<std::array<double, 2>> &xy, const std::vector<bool> *visible);
-  vpHomogeneousMatrix updateWithScale(const vpColVector &v_applied, double dt,
-                                      const std::vector<std::array<double, 2>> &xy, const std::vector<bool> *visible);
   vpHomogeneousMatrix initializeWithSigma(const std::vector<std::array<double, 2>> &xy,
                                           const vpHomogeneousMatrix &cMo_prior, double sigma);
 
   std::vector<vpPoint> target_;
   PoseEstimatorParams params_;
   vpHomogeneousMatrix cMo_;
-  std::array<double, 36> P_{};  // row-major covariance of the error twist
   std::array<double, 6> eps_{}; // the scale errors' estimate (scale_prior > 0)
-  std::vector<double> Pa_;      // row-major 12 x 12 covariance of (error twist, scale error) when scale_prior > 0
+  double focal_ = 1.0;          // the focal scale's estimate (focal_prior > 0)
+  double offset_ = 0.0;         // the time offset's estimate (time_offset_prior > 0)
+  std::vector<double> P_;       // row-major covariance of the error state, its blocks in the order of the file comment
   bool initialized_ = false;
   PoseUpdateInfo last_update_;
   PoseInitInfo init_info_;

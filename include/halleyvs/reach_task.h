@@ -62,6 +62,23 @@
  *     the robot executes, its command delayed and lagged;
  *   - commanded: the ideal robot, each twist executed at once for one sampling period.
  *
+ * What the task is told a little wrong (its calibration; docs/reach.md, "Calibration"):
+ *   - the focal length (ReachParams::focal_sigma, default 1 %): a focal length f too long reads the target f farther,
+ *     and a goal given in metres is reached about 5 mm per percent away, consistently with every image. With the
+ *     measured pose the filter estimates the focal scale online (pose_estimator.h), from the metric motion against
+ *     the image's (a trip of 0.34 m measured to encoder_error); without it the scale cannot be told from the depth,
+ *     so the stated uncertainty goes into every prediction at the goal and into the final rule, and where it alone
+ *     exceeds the tolerance the dwell ends DwellLimit. A goal taught by showing is learnt in the task's own
+ *     calibration and carries none of it;
+ *   - the encoders' time offset (ReachParams::time_offset_sigma, default 0.04 s): with the measured pose the filter
+ *     estimates how long after a frame's exposure its fMc was read, the frame's camera interpolated back along the
+ *     measured motion;
+ *   - the declared dynamics (ReachParams::dynamics_error, default 20 % of the time constant): their process noise
+ *     covers a time constant that much off and a lag applied once per frame (declared_dynamics.h);
+ *   - the measured motion itself (ReachParams::encoder_error, default 0.05 %): in place of odometry_error, and of the
+ *     filter's per-step execution error, once the first frame gives fMc.
+ * getCalibration() reports the focal scale and the time offset as estimated.
+ *
  * The innovation monitor. When the robot does not move as the filter predicts, the image says so: the innovations
  * come out biased. Under a consistent model the normalized innovation squared (NIS, pose_estimator.h) of a frame is
  * chi-square with as many degrees of freedom as the rows it used (2N for a full frame), and its sum over the last
@@ -109,6 +126,7 @@
 #include <visp3/core/vpPoint.h>
 #include <visp3/visual_features/vpFeaturePoint.h>
 
+#include <halleyvs/declared_dynamics.h>
 #include <halleyvs/goal_prediction.h>
 #include <halleyvs/taught_goal.h>
 #include <halleyvs/velocity_loop.h>
@@ -155,10 +173,31 @@ struct ReachParams {
   /// of the commanded motion (0.005: 0.5 %), or of the measured increments when fMc is given (the arm's kinematic
   /// error), finite, in [0, 0.5].
   double odometry_error = 0.005;
+  /// The error of the robot's measured motion (computeControlLaw(..., fMc)): 1 sigma of a constant relative error of
+  /// each component of the measured increments, finite, in [0, 0.5]. Default 0.0005 (0.05 %): a calibrated arm's
+  /// kinematic model, whose link lengths are known to a tenth of a millimetre and its joints' offsets to a few
+  /// hundredths of a degree (0.3 m of motion is then measured to about 0.15 mm); the velocity a robot executes of a
+  /// command (odometry_error) is known ten times less well. The prediction, the filter and the planner use it in place
+  /// of odometry_error once the first frame gives fMc.
+  double encoder_error = 0.0005;
+  /// What the user knows of the camera's focal length: 1 sigma of its relative error (0.01: 1 %, a lab's usual
+  /// calibration), finite, in [0, 0.5]. With the measured pose the filter estimates the focal scale online from the
+  /// metric motion (pose_estimator.h; getCalibration()), this its prior; without it the scale cannot be told from the
+  /// depth, and this uncertainty is added to every prediction at the goal and to the final rule: a task told 1 %
+  /// cannot claim 1 mm at 0.5 m, and never reports Reached (set 0 for a camera known exactly). 0: known exactly.
+  double focal_sigma = 0.01;
+  /// The encoders' time offset (s): 1 sigma of the delay between a frame's exposure and the measured pose given with it
+  /// (finite, in [0, 1]). With the measured pose the filter estimates it online (pose_estimator.h), this its prior;
+  /// 0: the pose is stamped with the exposure exactly. Default 0.04 s (one frame at 25 Hz).
+  double time_offset_sigma = 0.04;
   /// The robot's dynamics, declared (the file comment; velocity_loop.h): a command is executed latency_frames
   /// frames after it was computed, through a first-order lag of time_constant (s). Used when fMc is not given.
   unsigned int latency_frames = 0;
   double time_constant = 0.0; ///< the lag's time constant (s), finite and >= 0; 0 with latency 0: the ideal robot
+  /// The declared dynamics' uncertainty: the time constant's relative error, in [0, 1). The filter's process noise
+  /// covers the motion the robot would make with a time constant this much off either way, or smoothing its command
+  /// once per frame rather than continuously (declared_dynamics.h); a latency off by a frame is refused instead.
+  double dynamics_error = 0.2;
   unsigned int consistency_window = 25; ///< frames of the innovation monitor's window (>= 1)
   /// The monitor's bound in standard normal deviates (> 0): 5 is a false alarm of 2.9e-7 per window.
   double consistency_z = 5.0;
@@ -188,8 +227,11 @@ enum class ReachStage {
   Dwell = 2,      ///< at the waypoint
   ToGoal = 3,     ///< on the way to the goal, and holding it until the rule of Reached holds
   Reached = 4,    ///< the goal reached by the task's rule (the file comment); it keeps holding it
-  DwellLimit = 5, ///< the dwell reached dwell_max before the prediction did: the camera is held at the waypoint
-  Taught = 6,     ///< teaching: the goal learnt and the camera back at it (teachDesiredPose())
+  /// The dwell reached dwell_max before the prediction did, or cannot: what it cannot learn of the focal length (the
+  /// stated ReachParams::focal_sigma, without the measured pose) alone exceeds the tolerance. The camera is held at
+  /// the waypoint
+  DwellLimit = 5,
+  Taught = 6, ///< teaching: the goal learnt and the camera back at it (teachDesiredPose())
   /// The rule of Reached (or Taught) held, but the motion model was inconsistent with the image during the run
   /// (getConsistency()): not reported; the task keeps holding the goal as estimated
   Unconfirmed = 7
@@ -217,6 +259,19 @@ struct ReachVisibility {
   unsigned int blind_frames = 0;   ///< frames in a row without any dot, up to the last (0 when it saw one)
   unsigned int partial_frames = 0; ///< frames of the run with at least one dot hidden (blind ones included)
   unsigned int blind_total = 0;    ///< frames of the run without any dot
+};
+
+/// What the task's filter learnt of its calibration (ReachParams::focal_sigma, time_offset_sigma; getCalibration()).
+struct ReachCalibration {
+  bool focal_estimated = false; ///< the focal scale is in the filter's state (the measured pose, focal_sigma > 0)
+  /// The camera's focal length over the one the task was told (setCameraParameters()): 1.01 when the told one is 1 %
+  /// too short. Its prior mean 1.
+  double focal_scale = 1.0;
+  double focal_scale_sigma = 0.0; ///< its 1 sigma: the estimate's, or focal_sigma when not estimated
+  bool offset_estimated =
+      false;                ///< the time offset is in the filter's state (the measured pose, time_offset_sigma > 0)
+  double time_offset = 0.0; ///< how long after a frame's exposure its pose was measured (s)
+  double time_offset_sigma = 0.0; ///< its 1 sigma (s): the estimate's, or 0 when not estimated
 };
 
 /// "rest", "to-waypoint", "dwell", "to-goal", "reached", "dwell-limit", "taught" or "unconfirmed".
@@ -330,6 +385,9 @@ public:
   const ReachVisibility &getVisibility() const { return visibility_; }
   /// Whether this run has been given the robot's measured pose (computeControlLaw(..., fMc)).
   bool usesMeasuredPose() const { return measured_; }
+  /// The camera's focal scale and the encoders' time offset as the filter knows them after the last frame (before
+  /// the filter starts: their priors).
+  ReachCalibration getCalibration() const;
   /// The innovation monitor after the last frame (the file comment).
   const MotionConsistency &getConsistency() const { return consistency_; }
 
@@ -379,7 +437,8 @@ private:
   vpColVector motion(const vpHomogeneousMatrix *fMc); // the twist of the motion since the last frame (over dt)
   void monitor(double nis, unsigned int rows);        // the innovation monitor (the file comment)
   vpColVector step(const vpHomogeneousMatrix *fMc);
-  PoseSigma predictAtGoal() const;            // goal_prediction.h from the filter's estimate and covariance
+  PoseSigma predictAtGoal() const; // goal_prediction.h from the filter's estimate and covariance
+  vpMatrix focalCovariance(const vpHomogeneousMatrix &cgMo) const; // the focal scale's part of the error at cgMo
   TaughtGoal carriedGoal() const;             // teaching: the estimate carried back to the start, corrected by s*
   vpHomogeneousMatrix waypointOfGoal() const; // the waypoint of cdMo_ (cdMo_ itself without one)
   bool hasWaypoint() const;                   // planned, or the user's fraction and depth not both 0
@@ -407,6 +466,7 @@ private:
   vpMatrix L_goal_;              // the interaction matrix at the goal (the run's first frame; not while teaching)
   vpColVector v_max_;            // empty: no limits
   bool has_target_ = false, has_camera_ = false, has_goal_ = false;
+  bool metric_goal_ = false; // the goal a pose given in metres (setDesiredPose(cdMo)), not learnt in the calibration
 
   // The run.
   std::unique_ptr<ThreePointPoseEstimator> filter_;
@@ -419,11 +479,13 @@ private:
   unsigned int seen_count_ = 0;  // how many
   ReachVisibility visibility_;
   PoseSigma predicted_;
-  std::array<double, 6> trip_{};   // the motion predicted since the stage began (m, rad), each component
-  VelocityLoop dynamics_;          // the declared dynamics (ideal: the commanded twists)
-  bool measured_ = false;          // the run gives fMc
-  unsigned int measured_from_ = 0; // the frame (from 0) that first gave it
-  vpHomogeneousMatrix fMc_prev_;   // the last fMc given
+  std::array<double, 6> trip_{};       // the motion predicted since the stage began (m, rad), each component
+  DeclaredDynamics dynamics_;          // the declared dynamics (ideal: the commanded twists)
+  std::array<double, 6> dynamics_q_{}; // the declared dynamics' error over the last step (declared_dynamics.h)
+  bool measured_ = false;              // the run gives fMc
+  double motion_error_ = -1.0;         // the run's odometry error: encoder_error when its first frame gave fMc
+  unsigned int measured_from_ = 0;     // the frame (from 0) that first gave it
+  vpHomogeneousMatrix fMc_prev_;       // the last fMc given
   MotionConsistency consistency_;
   std::vector<double> nis_;            // the monitor's window (a ring of consistency_window NIS)
   std::vector<unsigned int> nis_rows_; // the rows (degrees of freedom) of each NIS of the ring

@@ -31,6 +31,7 @@ add_library(halleyvs_core
   pose/spd_inverse.cpp
   pose/taught_goal.cpp
   robot/velocity_loop.cpp
+  robot/declared_dynamics.cpp
   tasks/reach_task.cpp
   tasks/servo.cpp
   tasks/waypoint_plan.cpp

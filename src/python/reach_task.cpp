@@ -125,6 +125,18 @@ void bindReachTask(py::module_ &m)
       .def_readwrite("odometry_error", &hvs::ReachParams::odometry_error,
                      "the robot's odometry error the prediction assumes: 1 sigma of a constant relative error of\n"
                      "each component of the commanded motion, >= 0")
+      .def_readwrite("encoder_error", &hvs::ReachParams::encoder_error,
+                     "the error of the robot's measured motion (with fMc): 1 sigma of a constant relative error of\n"
+                     "each component of the measured increments, in [0, 0.5] (default 0.0005)")
+      .def_readwrite("focal_sigma", &hvs::ReachParams::focal_sigma,
+                     "1 sigma of the relative error of the focal length the task is told, in [0, 0.5] (default 0.01):\n"
+                     "estimated online with fMc, else added to every prediction at the goal; 0: known exactly")
+      .def_readwrite("time_offset_sigma", &hvs::ReachParams::time_offset_sigma,
+                     "1 sigma of the encoders' delay after a frame's exposure (s), in [0, 1] (default 0.04):\n"
+                     "estimated online with fMc; 0: the pose is stamped with the exposure")
+      .def_readwrite("dynamics_error", &hvs::ReachParams::dynamics_error,
+                     "the declared time constant's relative error, in [0, 1) (default 0.2): the filter's process\n"
+                     "noise covers it and a lag applied once per frame")
       .def_property("teach_frames", fieldGetter(&hvs::ReachParams::teach_frames),
                     unsignedSetter(&hvs::ReachParams::teach_frames, "ReachParams.teach_frames"),
                     "teaching: frames at rest at the goal for s* (>= rest_frames)")
@@ -323,6 +335,23 @@ The setters raise once the run is under way, until reset(). Bad input raises Val
           "What the task saw of the target after the last frame: a dict of visible (dots measured), holding (no dot\n"
           "seen: the filter only predicted and the twist is zero), blind_frames (in a row), partial_frames and\n"
           "blind_total (over the run).")
+      .def_property_readonly(
+          "calibration",
+          [](const hvs::ReachTask &self) {
+            const hvs::ReachCalibration c = self.getCalibration();
+            py::dict d;
+            d["focal_estimated"] = c.focal_estimated;
+            d["focal_scale"] = c.focal_scale;
+            d["focal_scale_sigma"] = c.focal_scale_sigma;
+            d["offset_estimated"] = c.offset_estimated;
+            d["time_offset"] = c.time_offset;
+            d["time_offset_sigma"] = c.time_offset_sigma;
+            return d;
+          },
+          "The camera's focal scale and the encoders' time offset as the filter knows them after the last frame: a\n"
+          "dict of focal_estimated, focal_scale (the camera's focal length over the told one), focal_scale_sigma,\n"
+          "offset_estimated, time_offset (s, how long after its exposure a frame's pose was read) and\n"
+          "time_offset_sigma.")
       .def_property_readonly("uses_measured_pose", &hvs::ReachTask::usesMeasuredPose,
                              "Whether this run has been given the robot's measured pose fMc.")
       .def_property_readonly(

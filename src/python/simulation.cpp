@@ -426,6 +426,8 @@ void bindSimulation(py::module_ &m)
             r.odometry = hvs::odometrySourceFromString(o, "reach.odometry");
           },
           keyDoc("reach.odometry").c_str())
+      .def_readwrite("focal_sigma", &hvs::ReachSpec::focal_sigma, keyDoc("reach.focal_sigma").c_str())
+      .def_readwrite("time_offset_sigma", &hvs::ReachSpec::time_offset_sigma, keyDoc("reach.time_offset_sigma").c_str())
       .def_readwrite("camera", &hvs::ReachSpec::camera, sectionDoc("reach.camera").c_str());
 
   py::class_<hvs::Scenario>(

@@ -367,6 +367,18 @@ std::vector<ScenarioKey> makeTable()
            "what the filter predicts the motion with: its twists, with the robot's latency and lag, or its encoders")
           .onlyWhenSet()
           .option("--odometry"),
+      number("reach.focal_sigma", HVS_FIELD(reach.focal_sigma), "fraction", closed(0, 0.5),
+             "what the task is told of its focal length: 1 sigma of its relative error (ReachParams::focal_sigma; "
+             "estimated online with the measured pose, else added to the prediction); 0: known exactly, the "
+             "simulated camera's own unless reach.camera is given")
+          .onlyWhenSet()
+          .option("--focal-sigma"),
+      number("reach.time_offset_sigma", HVS_FIELD(reach.time_offset_sigma), "s", closed(0, 1, "s"),
+             "what the task is told of its encoders' time offset: 1 sigma of the delay between a frame's exposure "
+             "and the measured pose given with it (ReachParams::time_offset_sigma; estimated online with the "
+             "measured pose); 0: stamped with the exposure")
+          .onlyWhenSet()
+          .option("--time-offset-sigma"),
       section("reach.camera", "the intrinsics the task is told (its calibration); none: the camera's own")
           .present(taskCameraGiven)
           .enter([](Scenario &s) {

@@ -19,7 +19,9 @@ int main()
   const vpHomogeneousMatrix cMo0(0.0022, 0.001, 0.501, vpMath::rad(0.8), vpMath::rad(0.4), vpMath::rad(0.6));
   const vpCameraParameters cam(800, 800, 320, 240);
 
-  hvs::ReachTask task;
+  hvs::ReachParams params;
+  params.focal_sigma = 0.0; // the camera is the simulated one exactly (a lab's: keep the 1 % default and give fMc)
+  hvs::ReachTask task(params);
   task.setTarget(points);
   task.setCameraParameters(cam);
   task.setImageNoise(0.01);

@@ -16,6 +16,7 @@ def configured(sc, sigma_px):
     cam = sc.camera
     params = halleyvs.ReachParams()
     params.odometry_error = sc.robot.odometry.scale_error  # the robot's specification; the plan's dwell depends on it
+    params.focal_sigma = sc.reach.focal_sigma  # what the scenario tells its task of the camera (0: known exactly)
     task = halleyvs.ReachTask(params)
     task.set_target(sc.target_points)
     task.set_camera_parameters(cam.px, cam.py, cam.u0, cam.v0)

@@ -216,6 +216,12 @@ struct ReachSpec {
   /// The camera's intrinsics as the task is told them (reach.camera); none: the camera's own (a perfect calibration).
   /// The task converts the measured pixels with these.
   std::optional<TaskCameraSpec> camera;
+  /// What the task is told of its focal length (ReachParams::focal_sigma): 1 sigma of its relative error, in [0, 0.5];
+  /// 0 (the default): known exactly, as the simulated camera is unless reach.camera says otherwise.
+  double focal_sigma = 0.0;
+  /// What the task is told of its encoders' time offset (ReachParams::time_offset_sigma, s), in [0, 1]; 0 (the
+  /// default): stamped with the exposure, as the simulated robot's are unless they are delayed.
+  double time_offset_sigma = 0.0;
   unsigned int teach_frames = 500;       ///< frames at rest at the desired pose for s* (image, taught), >= rest_frames
   unsigned int teach_iterations = 40000; ///< the teaching's own limit of iterations (taught), >= 1
 };

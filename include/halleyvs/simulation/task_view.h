@@ -55,4 +55,11 @@ private:
 /// `params` kept.
 ReachParams robotReachParams(const Scenario &scenario, ReachParams params);
 
+/// What the scenario tells the task of its calibration, over `params` (hvs::ReachController applies it to any params):
+/// focal_sigma and time_offset_sigma from reach.focal_sigma and reach.time_offset_sigma (0 by default: the task is
+/// told the simulated camera and encoders stamped with the frame, the truth unless reach.camera or a delay say
+/// otherwise), and with reach.odometry measured encoder_error = params.odometry_error (the simulation's convention:
+/// odometry_error is the error of the motion the task predicts with).
+ReachParams toldParams(const Scenario &scenario, ReachParams params);
+
 } // namespace hvs

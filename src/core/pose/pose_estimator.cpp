@@ -82,12 +82,6 @@ vpColVector toVp(const Vec6 &e)
   return v;
 }
 
-/// Index of entry (i, j) of a row-major 12 x 12 matrix.
-std::size_t at12(int i, int j)
-{
-  return 12 * static_cast<std::size_t>(i) + static_cast<std::size_t>(j);
-}
-
 /// exp(d)^-1 * M: the pose seen from the camera displaced by the twist d.
 vpHomogeneousMatrix displace(const vpHomogeneousMatrix &M, const Vec6 &d)
 {
@@ -386,14 +380,116 @@ ObjectModel objectModel(const std::vector<vpPoint> &target, const PoseEstimatorP
   return m;
 }
 
-Mat6 loadP(const std::array<double, 36> &a)
+/// The filter's error state as named blocks (the file comment), each where it lies in x (-1: not estimated):
+///   pose   e, 6: the error twist of the pose, cMo_true = exp(e)^-1 cMo;
+///   scale  deps, 6: the odometry's scale errors (scale_prior > 0), the robot applying diag(1 + eps) v;
+///   focal  dc, 1: the camera's focal scale (focal_prior > 0), a frame measuring c h;
+///   offset ddelta, 1: the encoders' time offset (time_offset_prior > 0), each frame exposed delta before its motion.
+struct Blocks {
+  int scale = -1, focal = -1, offset = -1;
+  int size = 6; // the pose's 6 first
+  explicit Blocks(const PoseEstimatorParams &p)
+  {
+    if (p.scale_prior > 0.0) {
+      scale = size;
+      size += 6;
+    }
+    if (p.focal_prior > 0.0)
+      focal = size++;
+    if (p.time_offset_prior > 0.0)
+      offset = size++;
+  }
+};
+
+/// The nominal state the error state is about: the pose, and the blocks' values.
+struct Nominal {
+  vpHomogeneousMatrix cMo;
+  std::array<double, 6> eps{};
+  double focal = 1.0, offset = 0.0;
+};
+
+/// The nominal state moved by the error-state step d (the pose displaced by its block, the others added).
+Nominal applyStep(const Nominal &x, const VecX &d, const Blocks &b)
 {
-  return Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(a.data());
+  Nominal y = x;
+  y.cMo = displace(x.cMo, d.head<6>());
+  if (b.scale >= 0)
+    for (int k = 0; k < 6; ++k)
+      y.eps[static_cast<std::size_t>(k)] += d[b.scale + k];
+  if (b.focal >= 0)
+    y.focal += d[b.focal];
+  if (b.offset >= 0)
+    y.offset += d[b.offset];
+  return y;
 }
 
-void storeP(const Mat6 &P, std::array<double, 36> &a)
+MatX loadP(const std::vector<double> &a, int n)
 {
-  Eigen::Map<Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(a.data()) = 0.5 * (P + P.transpose());
+  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(a.data(), n, n);
+}
+
+void storeP(const MatX &P, std::vector<double> &a)
+{
+  a.resize(static_cast<std::size_t>(P.size()));
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(a.data(), P.rows(), P.cols()) =
+      0.5 * (P + P.transpose());
+}
+
+/// The prediction of one step (the file comment): the nominal state moved by the twist the robot applied (diag(1 +
+/// eps) v with the scale block), the error state transported, F = [Ad diag(v dt); 0 I] on (pose, scale) and the
+/// identity on the constant blocks, and the random walk Q on the pose.
+struct Prediction {
+  Nominal x;
+  MatX P;
+  vpColVector v; // the twist applied over the step, as the filter models it
+};
+
+Prediction predict(const Nominal &x, const MatX &P, const Blocks &b, const PoseEstimatorParams &p,
+                   const vpColVector &v_applied, double dt)
+{
+  Prediction out;
+  out.v = v_applied;
+  if (b.scale >= 0)
+    for (unsigned int k = 0; k < 6; ++k)
+      out.v[k] = (1.0 + x.eps[k]) * v_applied[k];
+  const vpHomogeneousMatrix Einv = vpExponentialMap::direct(out.v, dt).inverse();
+  out.x = x;
+  out.x.cMo = Einv * x.cMo;
+  MatX F = MatX::Identity(b.size, b.size);
+  F.topLeftCorner<6, 6>() = adjoint(Einv);
+  if (b.scale >= 0)
+    for (int k = 0; k < 6; ++k)
+      F(k, b.scale + k) = v_applied[static_cast<unsigned int>(k)] * dt;
+  const std::array<double, 2> q = stepNoise(p, out.v, dt);
+  out.P = F * P * F.transpose();
+  for (int k = 0; k < 3; ++k) {
+    out.P(k, k) += q[0];
+    out.P(k + 3, k + 3) += q[1];
+  }
+  return out;
+}
+
+/// The measurement of the visible points at the nominal state x (the file comment): h of the pose at the exposure,
+/// exp(delta v) cMo, times c; H its Jacobian in the error state (pose, scale, focal, offset blocks). Returns the
+/// smallest depth (<= 0: a point behind the camera).
+double measure(const Nominal &x, const Blocks &b, const vpColVector &v, const ObjectModel &oP, VecX &h, MatX &H)
+{
+  MatX L;
+  const bool offset = b.offset >= 0 && x.offset != 0.0;
+  const vpHomogeneousMatrix T = offset ? vpExponentialMap::direct(v, x.offset) : vpHomogeneousMatrix();
+  const double zmin = project(offset ? T * x.cMo : x.cMo, oP, h, L);
+  H = MatX::Zero(h.size(), b.size);
+  H.leftCols(6) = offset ? MatX(L * adjoint(T)) : L;
+  if (b.offset >= 0)
+    H.col(b.offset) = -(L * toVec6(v));
+  if (b.focal >= 0) {
+    H.col(b.focal) = h;
+    H.leftCols(6) *= x.focal;
+    if (b.offset >= 0)
+      H.col(b.offset) *= x.focal;
+    h *= x.focal;
+  }
+  return zmin;
 }
 
 Mat6 priorCovariance(const PoseEstimatorParams &p)
@@ -410,36 +506,29 @@ void checkParam(double value, const char *name, bool strictly_positive)
          std::string(name) + " must be finite and " + (strictly_positive ? "> 0" : ">= 0") + ", got " + str(value));
 }
 
-/// The iterated correction of one update (the file comment), written once for the pose alone (N = 6) and for the pose
-/// with the odometry's scale errors (N = 12): Gauss-Newton on the MAP cost, linearised at each iterate d_i,
-///   d_{i+1} = K_i (z - h(exp(d_i)^-1 cMo-) + H_i d_i),  K_i = P- H_i^T (H_i P- H_i^T + R)^-1,  H = [L 0],
-/// then the Joseph form P = (I - K H) P- (I - K H)^T + K R K^T. The image sees the pose, the first six states, only.
-template <int N> struct Correction {
-  Eigen::Matrix<double, N, 1> d = Eigen::Matrix<double, N, 1>::Zero(); ///< the step from the prediction
-  Eigen::Matrix<double, N, N> P;                                       ///< the corrected covariance
-  PoseUpdateInfo info;                                                 ///< nis (at the prediction) and iterations
+/// The iterated correction of one update (the file comment), written once for every block: Gauss-Newton on the MAP
+/// cost, linearised at each iterate d_i,
+///   d_{i+1} = K_i (z - h(x- + d_i) + H_i d_i),  K_i = P- H_i^T (H_i P- H_i^T + R)^-1,
+/// then the Joseph form P = (I - K H) P- (I - K H)^T + K R K^T.
+struct Correction {
+  VecX d;              ///< the step from the prediction, in the error state
+  MatX P;              ///< the corrected covariance
+  PoseUpdateInfo info; ///< nis (at the prediction) and iterations
 };
 
-template <int N>
-Correction<N> correct(const vpHomogeneousMatrix &cMo_pred, const Eigen::Matrix<double, N, N> &Pp, const ObjectModel &oP,
-                      const VecX &z, double r2, unsigned int iterations)
+Correction correct(const Prediction &pred, const Blocks &b, const ObjectModel &oP, const VecX &z, double r2,
+                   unsigned int iterations)
 {
-  using MatN = Eigen::Matrix<double, N, N>;
   const auto m = static_cast<Eigen::Index>(z.size());
-  Correction<N> c;
+  const MatX &Pp = pred.P;
+  Correction c;
+  c.d = VecX::Zero(b.size);
   MatX K, H;
   VecX h;
   for (unsigned int it = 0; it < iterations; ++it) {
-    MatX L;
-    if (project(displace(cMo_pred, c.d.template head<6>()), oP, h, L) <= 0.0)
+    if (measure(applyStep(pred.x, c.d, b), b, pred.v, oP, h, H) <= 0.0)
       fail("update", "the estimate puts a target point behind the camera (the filter diverged; re-initialize)",
            vpException::fatalError);
-    if constexpr (N == 6) {
-      H = L;
-    } else {
-      H = MatX::Zero(m, N);
-      H.leftCols(6) = L;
-    }
     MatX S = H * Pp * H.transpose();
     S.diagonal().array() += r2;
     const Eigen::LDLT<MatX> Sf(S);
@@ -448,26 +537,16 @@ Correction<N> correct(const vpHomogeneousMatrix &cMo_pred, const Eigen::Matrix<d
       const VecX innov = z - h;
       c.info.nis = innov.dot(Sf.solve(innov));
     }
-    const Eigen::Matrix<double, N, 1> dn = K * (z - h + H * c.d);
+    const VecX dn = K * (z - h + H * c.d);
     const double step = (dn - c.d).norm();
     c.d = dn;
     c.info.iterations = it + 1;
     if (step < 1e-12)
       break;
   }
-  const MatN IKH = MatN::Identity() - K * H;
-  const MatN P = IKH * Pp * IKH.transpose() + r2 * K * K.transpose(); // constructed: Eigen then evaluates it as before
-  c.P = P;
+  const MatX IKH = MatX::Identity(b.size, b.size) - K * H;
+  c.P = IKH * Pp * IKH.transpose() + r2 * K * K.transpose();
   return c;
-}
-
-/// RMS of z - h(cMo) (normalized coordinates).
-double residualRms(const vpHomogeneousMatrix &cMo, const ObjectModel &oP, const VecX &z)
-{
-  VecX hf;
-  MatX Lf;
-  project(cMo, oP, hf, Lf);
-  return std::sqrt((z - hf).squaredNorm() / static_cast<double>(z.size()));
 }
 
 } // namespace
@@ -521,6 +600,9 @@ ThreePointPoseEstimator::ThreePointPoseEstimator(std::vector<vpPoint> target, co
   checkParam(p.prior_sigma_t, "prior_sigma_t", true);
   checkParam(p.prior_sigma_r, "prior_sigma_r", true);
   checkParam(p.consistency_gate, "consistency_gate", true);
+  checkParam(p.scale_prior, "scale_prior", false);
+  checkParam(p.focal_prior, "focal_prior", false);
+  checkParam(p.time_offset_prior, "time_offset_prior", false);
   if (p.iterations == 0)
     fail("ThreePointPoseEstimator", "iterations must be >= 1, got 0");
   if (p.init_iterations == 0)
@@ -603,17 +685,30 @@ vpHomogeneousMatrix ThreePointPoseEstimator::initializeWithSigma(const Points2 &
     const Mat6 info = L.transpose() * L / (sigma * sigma) + P_prior.inverse();
     P = info.inverse();
   }
-  cMo_ = chosen.M;
-  storeP(P, P_);
-  if (params_.scale_prior > 0.0) { // the pose block, and the scales' prior
-    Pa_.assign(144, 0.0);
-    for (int i = 0; i < 6; ++i) {
-      for (int j = 0; j < 6; ++j)
-        Pa_[at12(i, j)] = P(i, j);
-      Pa_[at12(i + 6, i + 6)] = params_.scale_prior * params_.scale_prior;
-    }
-    eps_.fill(0.0);
+  // The error state's prior (the file comment): the pose's, the scale errors' N(0, scale_prior^2), the focal scale's
+  // N(1, focal_prior^2) with the pose's correlation J s^2, the time offset's N(0, time_offset_prior^2).
+  const Blocks b(params_);
+  MatX Pa = MatX::Zero(b.size, b.size);
+  Pa.topLeftCorner<6, 6>() = P;
+  if (b.scale >= 0)
+    Pa.block(b.scale, b.scale, 6, 6).diagonal().setConstant(params_.scale_prior * params_.scale_prior);
+  if (b.focal >= 0) {
+    const double s2 = params_.focal_prior * params_.focal_prior, dc = 1e-4;
+    double rms = 0.0; // the pose that fits the frame had the focal scale been 1 + dc: z / (1 + dc)
+    const vpHomogeneousMatrix Mc = refine(chosen.M, oP, z / (1.0 + dc), params_.init_iterations, rms);
+    const Vec6 J = errorTwist(chosen.M, Mc) / dc;
+    Pa.topLeftCorner<6, 6>() += s2 * J * J.transpose();
+    Pa.block(0, b.focal, 6, 1) = s2 * J;
+    Pa.block(b.focal, 0, 1, 6) = s2 * J.transpose();
+    Pa(b.focal, b.focal) = s2;
   }
+  if (b.offset >= 0)
+    Pa(b.offset, b.offset) = params_.time_offset_prior * params_.time_offset_prior;
+  cMo_ = chosen.M;
+  eps_.fill(0.0);
+  focal_ = 1.0;
+  offset_ = 0.0;
+  storeP(Pa, P_);
   init_info_ = chosen.info;
   last_update_ = PoseUpdateInfo{};
   last_update_.residual_rms = chosen.info.residual_rms;
@@ -649,98 +744,58 @@ vpHomogeneousMatrix ThreePointPoseEstimator::updateMasked(const vpColVector &v_a
   if (allVisible(visible))
     visible = nullptr; // a full frame: the update of every point, exactly
 
-  if (params_.scale_prior > 0.0)
-    return updateWithScale(v_applied, dt, xy, visible);
-  // Prediction with the applied twist; the error twist is transported to the new camera frame.
-  const vpHomogeneousMatrix E = vpExponentialMap::direct(v_applied, dt);
-  const vpHomogeneousMatrix Einv = E.inverse();
-  const vpHomogeneousMatrix cMo_pred = Einv * cMo_;
-  const Mat6 Ad = adjoint(Einv);
-  const std::array<double, 2> q = stepNoise(params_, v_applied, dt);
-  Vec6 qd;
-  qd << q[0], q[0], q[0], q[1], q[1], q[1];
-  const Mat6 Pp = Ad * loadP(P_) * Ad.transpose() + Mat6(qd.asDiagonal());
+  // Prediction with the applied twist; the error state is transported to the new camera frame.
+  const Blocks b(params_);
+  const Nominal x{cMo_, eps_, focal_, offset_};
+  const Prediction pred = predict(x, loadP(P_, b.size), b, params_, v_applied, dt);
+  const auto keep = [this](const Nominal &y, const MatX &P) {
+    cMo_ = y.cMo;
+    eps_ = y.eps;
+    focal_ = y.focal;
+    offset_ = y.offset;
+    storeP(P, P_);
+  };
 
   // Iterated correction: Gauss-Newton on the MAP cost, linearised at each iterate, on the visible points' rows.
   const ObjectModel all = objectModel(target_, params_);
   const ObjectModel oP = visible ? visibleModel(all, *visible) : all;
   if (oP.size() == 0) { // nothing seen: the prediction alone
-    cMo_ = cMo_pred;
-    storeP(Pp, P_);
+    keep(pred.x, pred.P);
     last_update_ = PoseUpdateInfo{};
     return cMo_;
   }
   const VecX z = stack(visible ? visiblePoints(xy, *visible) : xy);
-  const Correction<6> c =
-      correct<6>(cMo_pred, Pp, oP, z, params_.sigma_image * params_.sigma_image, params_.iterations);
-  cMo_ = displace(cMo_pred, c.d);
-  storeP(c.P, P_);
+  const Correction c = correct(pred, b, oP, z, params_.sigma_image * params_.sigma_image, params_.iterations);
+  keep(applyStep(pred.x, c.d, b), c.P);
   last_update_ = c.info;
-  last_update_.residual_rms = residualRms(cMo_, oP, z);
-  last_update_.rows = static_cast<unsigned int>(z.size());
-  return cMo_;
-}
-
-// The same filter with the scale errors eps in the state, x = (e, deps): the robot applies diag(1 + eps) v, so
-//   cMo- = exp(diag(1 + eps) v dt)^-1 cMo,  e' = Ad e + diag(v dt) deps,  F = [Ad diag(v dt); 0 I],
-// the image sees the pose only (H = [L 0]), and eps is constant (no process noise).
-vpHomogeneousMatrix ThreePointPoseEstimator::updateWithScale(const vpColVector &v_applied, double dt, const Points2 &xy,
-                                                             const std::vector<bool> *visible)
-{
-  using Mat12 = Eigen::Matrix<double, 12, 12>;
-  vpColVector v(6);
-  for (unsigned int k = 0; k < 6; ++k)
-    v[k] = (1.0 + eps_[k]) * v_applied[k];
-  const vpHomogeneousMatrix Einv = vpExponentialMap::direct(v, dt).inverse();
-  const vpHomogeneousMatrix cMo_pred = Einv * cMo_;
-  Mat12 F = Mat12::Identity();
-  F.topLeftCorner<6, 6>() = adjoint(Einv);
-  for (int k = 0; k < 6; ++k)
-    F(k, 6 + k) = v_applied[static_cast<unsigned int>(k)] * dt;
-  const std::array<double, 2> q = stepNoise(params_, v, dt);
-  Mat12 P0;
-  for (int i = 0; i < 12; ++i)
-    for (int j = 0; j < 12; ++j)
-      P0(i, j) = Pa_[at12(i, j)];
-  Mat12 Pp = F * P0 * F.transpose();
-  for (int k = 0; k < 3; ++k) {
-    Pp(k, k) += q[0];
-    Pp(k + 3, k + 3) += q[1];
-  }
-  const ObjectModel all = objectModel(target_, params_);
-  const ObjectModel oP = visible ? visibleModel(all, *visible) : all;
-  const auto keep = [this](const Mat12 &P) {
-    for (int i = 0; i < 12; ++i)
-      for (int j = 0; j < 12; ++j)
-        Pa_[at12(i, j)] = 0.5 * (P(i, j) + P(j, i));
-    storeP(Mat6(P.topLeftCorner<6, 6>()), P_);
-  };
-  if (oP.size() == 0) { // nothing seen: the prediction alone (eps unchanged)
-    cMo_ = cMo_pred;
-    keep(Pp);
-    last_update_ = PoseUpdateInfo{};
-    return cMo_;
-  }
-  const VecX z = stack(visible ? visiblePoints(xy, *visible) : xy);
-  const Correction<12> c =
-      correct<12>(cMo_pred, Pp, oP, z, params_.sigma_image * params_.sigma_image, params_.iterations);
-  cMo_ = displace(cMo_pred, c.d.head<6>());
-  for (int k = 0; k < 6; ++k)
-    eps_[static_cast<std::size_t>(k)] += c.d(6 + k);
-  keep(c.P);
-  last_update_ = c.info;
-  last_update_.residual_rms = residualRms(cMo_, oP, z);
+  VecX h; // the residual at the corrected state, as the frame measures it
+  MatX H;
+  measure({cMo_, eps_, focal_, offset_}, b, pred.v, oP, h, H);
+  last_update_.residual_rms = std::sqrt((z - h).squaredNorm() / static_cast<double>(z.size()));
   last_update_.rows = static_cast<unsigned int>(z.size());
   return cMo_;
 }
 
 vpMatrix ThreePointPoseEstimator::covariance() const
 {
+  const auto n = static_cast<std::size_t>(Blocks(params_).size);
   vpMatrix C(6, 6);
   for (unsigned int i = 0; i < 6; ++i)
     for (unsigned int j = 0; j < 6; ++j)
-      C[i][j] = P_[6 * i + j];
+      C[i][j] = P_.empty() ? 0.0 : P_[n * i + j];
   return C;
+}
+
+double ThreePointPoseEstimator::focalScaleSigma() const
+{
+  const Blocks b(params_);
+  return b.focal < 0 || P_.empty() ? 0.0 : std::sqrt(P_[static_cast<std::size_t>((b.size + 1) * b.focal)]);
+}
+
+double ThreePointPoseEstimator::timeOffsetSigma() const
+{
+  const Blocks b(params_);
+  return b.offset < 0 || P_.empty() ? 0.0 : std::sqrt(P_[static_cast<std::size_t>((b.size + 1) * b.offset)]);
 }
 
 void ThreePointPoseEstimator::addProcessNoise(const std::array<double, 6> &q)
@@ -751,11 +806,9 @@ void ThreePointPoseEstimator::addProcessNoise(const std::array<double, 6> &q)
     if (!std::isfinite(q[j]) || q[j] < 0.0)
       fail("addProcessNoise",
            "variance " + std::to_string(j + 1) + " must be finite and >= 0, got " + formatNumber(q[j]));
-  for (std::size_t j = 0; j < 6; ++j) {
-    P_[7 * j] += q[j]; // the diagonal of the row-major 6 x 6
-    if (!Pa_.empty())
-      Pa_[13 * j] += q[j];
-  }
+  const auto n = static_cast<std::size_t>(Blocks(params_).size);
+  for (std::size_t j = 0; j < 6; ++j)
+    P_[(n + 1) * j] += q[j]; // the pose block's diagonal, in the row-major n x n
 }
 
 std::vector<double> ThreePointPoseEstimator::depths() const

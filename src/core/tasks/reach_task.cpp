@@ -185,9 +185,16 @@ void ReachTask::setParams(const ReachParams &p)
   for (const auto &[name, value] : noises)
     if (!std::isfinite(value) || value < 0.0)
       fail("setParams", std::string(name) + " must be a finite number >= 0, got " + formatNumber(value));
-  if (p.odometry_error > 0.5) // beyond, the prediction at the goal inverts a matrix below double precision's reach
-    fail("setParams",
-         "odometry_error must be <= 0.5 (a relative error of 50 %), got " + formatNumber(p.odometry_error));
+  if (!std::isfinite(p.dynamics_error) || p.dynamics_error < 0.0 || p.dynamics_error >= 1.0)
+    fail("setParams", "dynamics_error must be in [0, 1), got " + formatNumber(p.dynamics_error));
+  const std::pair<const char *, double> fractions[] = {
+      {"odometry_error", p.odometry_error}, {"encoder_error", p.encoder_error}, {"focal_sigma", p.focal_sigma}};
+  for (const auto &[name, value] : fractions) // beyond 0.5, the prediction inverts a matrix below double's reach
+    if (!std::isfinite(value) || value < 0.0 || value > 0.5)
+      fail("setParams",
+           std::string(name) + " must be in [0, 0.5] (a relative error of at most 50 %), got " + formatNumber(value));
+  if (!std::isfinite(p.time_offset_sigma) || p.time_offset_sigma < 0.0 || p.time_offset_sigma > 1.0)
+    fail("setParams", "time_offset_sigma must be in [0, 1] (s), got " + formatNumber(p.time_offset_sigma));
   if (p.latency_frames > 1000)
     fail("setParams", "latency_frames must be <= 1000, got " + std::to_string(p.latency_frames));
   p_ = p;
@@ -299,6 +306,7 @@ void ReachTask::setDesiredPose(const vpHomogeneousMatrix &cdMo)
   cdMo_ = cdMo;
   goal_cov_ = vpMatrix(6, 6, 0.0);
   has_goal_ = true;
+  metric_goal_ = true;
   teaching_ = false;
 }
 
@@ -318,6 +326,7 @@ void ReachTask::setDesiredPose(const TaughtGoal &goal)
                                    std::to_string(i) + ", " + std::to_string(j) + ") is " + formatNumber(C[i][j]));
   setDesiredPose(goal.cdMo);
   goal_cov_ = C;
+  metric_goal_ = false; // learnt in the task's own calibration: a focal error moves it with the estimate
 }
 
 void ReachTask::teachDesiredPose(const vpHomogeneousMatrix &rough)
@@ -335,6 +344,7 @@ void ReachTask::teachDesiredPose(const vpHomogeneousMatrix &rough)
     fail("teachDesiredPose", "the teaching needs a waypoint (plan_waypoint is false, waypoint_fraction and "
                              "waypoint_depth are 0)");
   teaching_ = true;
+  metric_goal_ = false;
   has_goal_ = false;
   goal_cov_ = vpMatrix(6, 6, 0.0);
 }
@@ -369,6 +379,7 @@ void ReachTask::reset()
   predicted_ = {};
   trip_.fill(0.0);
   measured_ = false;
+  motion_error_ = -1.0;
   consistency_ = {};
   nis_.clear();
   monitored_ = 0;
@@ -444,7 +455,7 @@ WaypointPlanInput ReachTask::planInput() const
   in.tolerance_mm = p_.tolerance_mm;
   in.tolerance_deg = p_.tolerance_deg;
   in.sigmas = p_.sigmas;
-  in.odometry_error = p_.odometry_error;
+  in.odometry_error = motion_error_ >= 0.0 ? motion_error_ : p_.odometry_error; // the run's, once it started
   in.goal_frames = p_.goal_frames;
   in.dwell_min = p_.dwell_min;
   in.dwell_max = p_.dwell_max;
@@ -635,6 +646,7 @@ vpColVector ReachTask::run(const std::vector<vpFeaturePoint> &points, const std:
              " did not); call reset() to start a run without it",
          vpException::notInitialized);
   if (frames_ == 0) { // the first frame: the run's filter and waypoint from the settings
+    motion_error_ = fMc ? p_.encoder_error : p_.odometry_error;
     double Z = 0.0;
     if (!teaching_) { // teaching: the waypoint once the goal is first estimated (step())
       if (const std::size_t i = firstBehind(target_, cdMo_, Z))
@@ -646,15 +658,20 @@ vpColVector ReachTask::run(const std::vector<vpFeaturePoint> &points, const std:
     PoseEstimatorParams ep;
     ep.process_noise_t = p_.process_noise_t;
     ep.process_noise_r = p_.process_noise_r;
-    ep.process_noise_rel = p_.process_noise_rel;
+    // The per-step relative error: the execution's of a commanded twist, or the encoders' of a measured increment
+    // (there is no execution error in a motion that was measured).
+    ep.process_noise_rel = fMc ? p_.encoder_error : p_.process_noise_rel;
     ep.sigma_image = sigma_px_ / std::sqrt(cam_.get_px() * cam_.get_py());
-    ep.scale_prior = p_.estimate_scale ? p_.odometry_error : 0.0;
+    ep.scale_prior = p_.estimate_scale ? motion_error_ : 0.0;
+    // The calibration the metric motion reveals (pose_estimator.h): with the measured pose only.
+    ep.focal_prior = fMc ? p_.focal_sigma : 0.0;
+    ep.time_offset_prior = fMc ? p_.time_offset_sigma : 0.0;
     ep.disc_radii = getTargetRadii();
     filter_ = std::make_unique<ThreePointPoseEstimator>(target_, ep);
     stage_after_rest_ = hasWaypoint() ? ReachStage::ToWaypoint : ReachStage::ToGoal;
     xy_.resize(target_.size());
     sstar_.assign(target_.size(), {0.0, 0.0});
-    dynamics_ = VelocityLoop(p_.latency_frames, p_.time_constant, dt_);
+    dynamics_ = DeclaredDynamics(p_.latency_frames, p_.time_constant, dt_, p_.dynamics_error);
   }
   for (std::size_t i = 0; i < points.size(); ++i)
     xy_[i] = {points[i].get_x(), points[i].get_y()};
@@ -682,8 +699,11 @@ vpColVector ReachTask::motion(const vpHomogeneousMatrix *fMc)
 {
   if (fMc && measured_) // measured: the increment between the two exposures
     return vpExponentialMap::inverse(fMc_prev_.inverse() * *fMc, dt_);
-  if (!dynamics_.ideal()) // declared: what the robot executed of the commands
-    return vpExponentialMap::inverse(dynamics_.step(v_prev_), dt_);
+  if (!dynamics_.ideal()) { // declared: what the robot executed of the commands, and the model's error
+    const DynamicsStep d = dynamics_.step(v_prev_);
+    dynamics_q_ = d.variance;
+    return d.twist;
+  }
   return v_prev_; // commanded: the ideal robot
 }
 
@@ -741,12 +761,50 @@ PoseSigma ReachTask::predictAtGoal() const
 {
   if (teaching_) { // the goal the teaching would learn now, carried back and corrected by s*
     const vpHomogeneousMatrix cdMo_A = c0Mc_ * filter_->cMo();
-    return poseSigma(fuseGoalImage(carryToGoal(filter_->covariance(), filter_->cMo(), cdMo_A, p_.odometry_error),
-                                   target_, cdMo_A, normalizedSigma(), p_.teach_frames));
+    return poseSigma(fuseGoalImage(carryToGoal(filter_->covariance(), filter_->cMo(), cdMo_A, motion_error_), target_,
+                                   cdMo_A, normalizedSigma(), p_.teach_frames) +
+                     focalCovariance(cdMo_A));
   }
-  return poseSigma(fuseGoalImage(carryToGoal(filter_->covariance(), filter_->cMo(), cdMo_, p_.odometry_error), L_goal_,
+  return poseSigma(fuseGoalImage(carryToGoal(filter_->covariance(), filter_->cMo(), cdMo_, motion_error_), L_goal_,
                                  normalizedSigma(), p_.goal_frames) +
-                   goal_cov_);
+                   goal_cov_ + focalCovariance(cdMo_));
+}
+
+vpMatrix ReachTask::focalCovariance(const vpHomogeneousMatrix &cgMo) const
+{
+  // The image at cgMo scaled by 1 + dc is fitted by the pose moved by J dc, J = L^+ h (h the points' projections, L
+  // their interaction matrix there; at a singular goal the pseudo-inverse leaves the null twist out, which the scale
+  // does not move at first order): the scale's sigma s adds s^2 J J^T to the error there.
+  // A goal taught by showing is learnt in the task's own calibration: the same error moves the goal and the estimate.
+  const double s = filter_ && filter_->params().focal_prior > 0.0 ? filter_->focalScaleSigma() : p_.focal_sigma;
+  if (s == 0.0 || !metric_goal_)
+    return vpMatrix(6, 6, 0.0);
+  vpColVector h(2 * static_cast<unsigned int>(target_.size()));
+  for (std::size_t i = 0; i < target_.size(); ++i) {
+    vpPoint q = target_[i];
+    q.track(cgMo);
+    h[static_cast<unsigned int>(2 * i)] = q.get_x();
+    h[static_cast<unsigned int>(2 * i + 1)] = q.get_y();
+  }
+  const vpColVector J = goalInteractionMatrix(target_, cgMo).pseudoInverse(1e-4) * h;
+  return (s * s) * (J * J.t());
+}
+
+ReachCalibration ReachTask::getCalibration() const
+{
+  ReachCalibration c;
+  c.focal_scale_sigma = p_.focal_sigma;
+  if (!hasPoseEstimate())
+    return c;
+  const PoseEstimatorParams &ep = filter_->params();
+  c.focal_estimated = ep.focal_prior > 0.0;
+  c.offset_estimated = ep.time_offset_prior > 0.0;
+  c.focal_scale = filter_->focalScale();
+  if (c.focal_estimated)
+    c.focal_scale_sigma = filter_->focalScaleSigma();
+  c.time_offset = filter_->timeOffset();
+  c.time_offset_sigma = filter_->timeOffsetSigma();
+  return c;
 }
 
 TaughtGoal ReachTask::carriedGoal() const
@@ -805,15 +863,17 @@ vpColVector ReachTask::step(const vpHomogeneousMatrix *fMc)
   // the error of a stage's trip s X_j on component j, X the motion commanded since the stage began; its variance
   // grows by s^2 (X_j'^2 - X_j^2) over the step (ReachParams::odometry_error; the filter's own model is white).
   // With estimate_scale the filter has the scale errors in its state instead (pose_estimator.h).
-  if (p_.odometry_error > 0.0 && !p_.estimate_scale) {
-    std::array<double, 6> q{};
+  std::array<double, 6> q = dynamics_q_; // the declared dynamics' error (declared_dynamics.h; 0 otherwise)
+  dynamics_q_.fill(0.0);
+  if (motion_error_ > 0.0 && !p_.estimate_scale) {
     for (unsigned int j = 0; j < 6; ++j) {
       const double x = trip_[j] + moved[j] * dt_;
-      q[j] = std::max(0.0, p_.odometry_error * p_.odometry_error * (x * x - trip_[j] * trip_[j]));
+      q[j] += std::max(0.0, motion_error_ * motion_error_ * (x * x - trip_[j] * trip_[j]));
       trip_[j] = x;
     }
-    filter_->addProcessNoise(q);
   }
+  if (std::any_of(q.begin(), q.end(), [](double x) { return x > 0.0; }))
+    filter_->addProcessNoise(q);
   if (full)
     filter_->update(moved, dt_, xy_);
   else // the visible dots' rows only; none: the prediction alone
@@ -833,7 +893,9 @@ vpColVector ReachTask::step(const vpHomogeneousMatrix *fMc)
   const bool at_goal = stage_ == ReachStage::ToGoal || stage_ == ReachStage::Reached || stage_ == ReachStage::Taught ||
                        stage_ == ReachStage::Unconfirmed;
   if (at_goal) { // the filter's own covariance, here (and the goal's)
-    predicted_ = poseSigma(filter_->covariance() + goal_cov_);
+    // Without the focal scale in the state, its stated uncertainty (ReachParams::focal_sigma) comes on top.
+    predicted_ = poseSigma(filter_->covariance() + goal_cov_ +
+                           (filter_->params().focal_prior > 0.0 ? vpMatrix(6, 6, 0.0) : focalCovariance(cdMo_)));
     if (stage_ == ReachStage::ToGoal) {
       // Teaching: back at the learnt goal. Else: there, and known to be there.
       const bool there = withinOf(cMo, cdMo_, p_.tolerance_mm / 10.0, p_.tolerance_deg / 10.0) &&
@@ -857,7 +919,10 @@ vpColVector ReachTask::step(const vpHomogeneousMatrix *fMc)
           goal_cov_ = g.covariance;
           has_goal_ = true;
         }
-      } else if (dwelt_dots_ >= n * p_.dwell_max) {
+      } else if (dwelt_dots_ >= n * p_.dwell_max ||
+                 (dwelt_dots_ >= n * p_.dwell_min && !within(poseSigma(focalCovariance(cdMo_)), 1.0))) {
+        // The dwell's limit, or no dwell can reach the tolerance: what it cannot learn of the focal length (the
+        // stated focal_sigma without the measured pose) alone exceeds it.
         stage_ = ReachStage::DwellLimit;
       }
     }

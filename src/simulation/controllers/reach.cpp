@@ -12,7 +12,8 @@
 namespace hvs {
 
 ReachController::ReachController(const Scenario &sc, const ReachParams &p, std::string name)
-    : name_(std::move(name)), task_(p), view_(sc), measured_(sc.reach.odometry == OdometrySource::Measured)
+    : name_(std::move(name)), task_(toldParams(sc, p)), view_(sc),
+      measured_(sc.reach.odometry == OdometrySource::Measured)
 {
   if (sc.target != TargetKind::Points)
     throw Exception(vpException::badValue, "hvs::ReachController: needs a point target, got circle");
@@ -109,12 +110,20 @@ std::optional<Stop> ReachController::finished() const
                     std::to_string(c.flagged_at) + " above its bound; worst window " + formatNumber(c.worst_ratio) +
                     " times the bound)"};
   }
-  if (task_.getStage() == ReachStage::DwellLimit)
+  if (task_.getStage() == ReachStage::DwellLimit) {
+    const std::string tolerance =
+        " (tolerance " + formatNumber(p.tolerance_mm) + " mm, " + formatNumber(p.tolerance_deg) + " deg)";
+    if (task_.getDwellFrames() < p.dwell_max) // reach_task.h: the focal length's stated uncertainty alone exceeds it
+      return Stop{RunStatus::DwellLimit,
+                  "the dwell stopped after " + std::to_string(task_.getDwellFrames()) +
+                      " frames: the focal length told to " + formatNumber(100.0 * p.focal_sigma) +
+                      " % (reach.focal_sigma) cannot be learnt without the measured pose, and alone predicts the "
+                      "goal to " +
+                      formatNumber(p.sigmas) + " sigma " + sigmas(task_.getPredictedError()) + tolerance};
     return Stop{RunStatus::DwellLimit, "the dwell reached its limit of " + std::to_string(p.dwell_max) +
                                            " frames with the goal predicted to " + formatNumber(p.sigmas) + " sigma " +
-                                           sigmas(task_.getPredictedError()) + " (tolerance " +
-                                           formatNumber(p.tolerance_mm) + " mm, " + formatNumber(p.tolerance_deg) +
-                                           " deg)"};
+                                           sigmas(task_.getPredictedError()) + tolerance};
+  }
   return std::nullopt;
 }
 

@@ -46,4 +46,13 @@ ReachParams robotReachParams(const Scenario &sc, ReachParams p)
   return p;
 }
 
+ReachParams toldParams(const Scenario &sc, ReachParams p)
+{
+  p.focal_sigma = sc.reach.focal_sigma;
+  p.time_offset_sigma = sc.reach.time_offset_sigma;
+  if (sc.reach.odometry == OdometrySource::Measured)
+    p.encoder_error = p.odometry_error; // the simulation's convention: odometry_error is the error of the motion used
+  return p;
+}
+
 } // namespace hvs
