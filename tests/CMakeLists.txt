@@ -88,6 +88,12 @@ if(TARGET hvs-reach-robot-example)
             -DWORK=${CMAKE_CURRENT_BINARY_DIR}/saved_frames_card -P ${CMAKE_CURRENT_SOURCE_DIR}/test_saved_frames.cmake)
   set_tests_properties(app.reach-robot-example.save-frames app.reach-robot-example.save-frames-card PROPERTIES
                        LABELS app TIMEOUT 120)
+  # The calibration errors (issue 36): bad values refused naming them, and a short run of each option whose log says it
+  # took effect (tests/test_example_calibration.cmake).
+  add_test(NAME app.reach-robot-example.calibration-errors
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hvs-reach-robot-example>
+            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/example_calibration -P ${CMAKE_CURRENT_SOURCE_DIR}/test_example_calibration.cmake)
+  set_tests_properties(app.reach-robot-example.calibration-errors PROPERTIES LABELS app TIMEOUT 300)
   # --display without an X display: one line naming it (exit 1), never a crash.
   add_test(NAME app.reach-robot-example.display-without-x
     COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY $<TARGET_FILE:hvs-reach-robot-example> --display --iterations 2)

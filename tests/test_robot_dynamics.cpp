@@ -1,6 +1,7 @@
 // A robot's dynamics (velocity_loop.h) and hvs::ReachTask on them (reach_task.h), linking halleyvs::core only:
 //   - hvs::VelocityLoop against the closed form of a delayed first-order lag (a translation, a rotation about one
-//     axis) and against a fine integration of a general twist;
+//     axis) and against a fine integration of a general twist; its lag applied once per frame against the closed
+//     form of the discrete lag's geometric sum;
 //   - ReachTask in a user's loop on a lab arm that the test models on its own (a command executed L frames late
 //     through a first-order lag, integrated at the midpoints of 200 substeps; a constant execution scale error;
 //     encoders whose increments carry a constant kinematic error): with the arm's measured pose it reaches the goal and
@@ -125,6 +126,57 @@ TEST(VelocityLoop, AGeneralTwistConvergesToAFineIntegration)
   }
 }
 
+// The lag applied once per frame (equation (4)), a constant translation from rest, 2 frames of latency, tau = 0.1 s:
+// after m periods of the command's execution, the twist is u (1 - a^m), a = exp(-dt / tau), the continuous lag's at
+// that time, and the distance travelled u dt (m - a (1 - a^m) / (1 - a)) (the geometric sum of the held twists), to
+// 1e-15 m; with a rotation about one axis the angle turned follows the same sum.
+TEST(VelocityLoop, ALagAppliedPerFrameFollowsItsClosedForm)
+{
+  const double dt = 0.04, tau = 0.1, a = std::exp(-dt / tau);
+  hvs::VelocityLoop loop(2, tau, dt, 8, hvs::LagModel::PerFrame);
+  EXPECT_EQ(loop.lagModel(), hvs::LagModel::PerFrame);
+  EXPECT_FALSE(loop.ideal());
+  const vpColVector u = twist(0.02, -0.01, 0.03, 0, 0, 0);
+  vpHomogeneousMatrix wMc;
+  for (int n = 0; n < 40; ++n) {
+    wMc = wMc * loop.step(u);
+    const double m = std::max(0, n + 1 - 2); // periods the command has been executed
+    const double distance = dt * (m - a * (1.0 - std::pow(a, m)) / (1.0 - a));
+    for (unsigned int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(wMc[k][3], u[k] * distance, 1e-15) << "period " << n;
+      EXPECT_NEAR(loop.executed()[k], u[k] * (1.0 - std::exp(-m * dt / tau)), 1e-15) << "period " << n;
+    }
+    if (m >= 1) { // ahead of the continuous lag (lagDistance) by a part of a period's motion
+      EXPECT_GT(wMc[2][3], lagDistance(u[2], m * dt, tau) + 1e-6);
+    }
+  }
+  const double w = vpMath::rad(5);
+  const vpColVector axis = twist(0, 0, 0, 2.0 / 3.0, -1.0 / 3.0, 2.0 / 3.0);
+  hvs::VelocityLoop turn(0, tau, dt, 8, hvs::LagModel::PerFrame);
+  vpHomogeneousMatrix R;
+  for (int n = 1; n <= 30; ++n) {
+    R = R * turn.step(w * axis);
+    const vpColVector xi = vpExponentialMap::inverse(R, 1.0);
+    for (unsigned int k = 0; k < 3; ++k)
+      EXPECT_NEAR(xi[k + 3], axis[k + 3] * w * dt * (n - a * (1.0 - std::pow(a, n)) / (1.0 - a)), 1e-14);
+  }
+  EXPECT_STREQ(hvs::toString(hvs::LagModel::PerFrame), "per_frame");
+  EXPECT_STREQ(hvs::toString(hvs::LagModel::Continuous), "continuous");
+}
+
+// Without a lag the per-frame model is the continuous one: each command executed as it is, L frames late.
+TEST(VelocityLoop, PerFrameWithoutALagIsTheDelayedCommand)
+{
+  hvs::VelocityLoop a(1, 0.0, 0.04, 8, hvs::LagModel::PerFrame), b(1, 0.0, 0.04);
+  const vpColVector u = twist(0.01, 0.02, -0.03, 0.1, -0.2, 0.05);
+  for (int n = 0; n < 3; ++n) {
+    const vpHomogeneousMatrix D = a.step(u), E = b.step(u);
+    for (unsigned int i = 0; i < 4; ++i)
+      for (unsigned int j = 0; j < 4; ++j)
+        EXPECT_EQ(D[i][j], E[i][j]);
+  }
+}
+
 // Latency 0 and no lag: the ideal robot, D = exp(dt u) exactly (vpExponentialMap::direct, as vpSimulatorCamera).
 TEST(VelocityLoop, TheIdealLoopIsTheExponentialOfTheCommand)
 {
@@ -145,6 +197,7 @@ TEST(VelocityLoop, BadInputNamesTheValue)
   EXPECT_MESSAGE(hvs::VelocityLoop(0, std::nan(""), 0.04), "got nan");
   EXPECT_MESSAGE(hvs::VelocityLoop(0, 0.1, 0.0), "period must be a finite number > 0 (s), got 0");
   EXPECT_MESSAGE(hvs::VelocityLoop(0, 0.1, 0.04, 0), "substeps must be >= 1, got 0");
+  EXPECT_MESSAGE(hvs::VelocityLoop(0, 0.1, 0.04, 8, static_cast<hvs::LagModel>(7)), "unknown lag model 7");
   hvs::VelocityLoop loop(1, 0.1, 0.04);
   EXPECT_MESSAGE(loop.step(vpColVector(5, 0.0)), "expected a twist of 6 components, got 5");
   EXPECT_MESSAGE(loop.step(twist(0, 0, std::nan(""), 0, 0, 0)), "component 3 of the command is not finite");

@@ -12,13 +12,32 @@
 // What the task's filter predicts the motion with (--odometry): measured, the robot's own pose read at each frame's
 // exposure and given to computeControlLaw(cogs, fMc) (the arm: its joints' getPosition(ARTICULAR_FRAME), the forward
 // kinematics get_fMe() and the hand-eye get_eMc(); the free camera: its getPosition()), whatever the robot's latency
-// and lag; or commanded, the task's own twists (the ideal robot). Default: measured on the arm, commanded on the
-// camera. The robot executes each twist --latency L frames late through a first-order lag of --lag T s
-// (hvs::VelocityLoop; default 0 and 0: as sent). Options: --iterations N (at most, default 5000, 0.04 s each),
-// --robot camera|viper850, --odometry measured|commanded, --card-margin MM, --noise STD, --seed N, --latency L,
-// --lag S. The loop ends when the task reports the goal reached (or stops at its dwell limit), and the robot
-// stops. Prints the stage changes, the final pose error against the project's tolerance (1 mm, 0.1 deg) and, for the
-// arm, each joint's excursion against its limits. Exits 1 if a dot is lost or the arm cannot reach the initial pose.
+// and lag; commanded, the task's own twists (the ideal robot); or declared, the task's own twists through the robot's
+// dynamics as the task is told them (ReachParams::latency_frames = --latency, time_constant = --lag). Default:
+// measured on the arm, commanded on the camera. The robot executes each twist --latency L frames late through a
+// first-order lag of --lag T s (hvs::VelocityLoop; default 0 and 0: as sent), applied continuously, or with
+// --lag-per-frame once per frame (v_n = v_{n-1} + (1 - exp(-dt / T)) (u_n - v_{n-1}), held over the period:
+// velocity_loop.h's LagModel::PerFrame), a robot whose controller smooths its command at the frame rate; the task is
+// told the same latency and lag either way. Options: --iterations N (at most, default 5000, 0.04 s each),
+// --robot camera|viper850, --odometry measured|commanded|declared, --card-margin MM, --noise STD, --seed N,
+// --latency L, --lag S, --lag-per-frame. The loop ends when the task reports the goal reached (or stops at its dwell
+// limit), and the robot stops. Prints the stage changes, the final pose error against the project's tolerance (1 mm,
+// 0.1 deg), what the task was told against the truth and, for the arm, each joint's excursion against its limits.
+// Exits 1 if a dot is lost or the arm cannot reach the initial pose.
+// A lab's calibration errors (issue 36), what the task is told a little wrong:
+//   --focal-error PCT  the task is told px and py (1 + PCT / 100) times the camera's (ReachTask::setCameraParameters;
+//                      the frames are rendered with the true camera, the tracker works in pixels); -50 <= PCT <= 50;
+//   --u0-error PX, --v0-error PX  the principal point it is told, PX pixels off the camera's (|PX| <= 100);
+//   --encoder-delay D  (a real number, 0 <= D <= 25 frames; --robot camera and --odometry measured only) the pose given
+//                      with a frame is the robot's D periods after that frame's exposure: encoders read when the image
+//                      reaches the task, not stamped with its exposure. The frame then reaches the task ceil(D)
+//                      periods after its exposure, so the loop has ceil(D) frames of image latency on top of the
+//                      robot's --latency (the twist computed from frame n is sent at t_{n + ceil(D)}), and the task is
+//                      not told (in measured mode its prediction is the measured increments, whose timing it takes to
+//                      be the frames'). For a fractional D the pose read at t_n + D dt is the free camera's true
+//                      pose then: fMc(t_k) exp(f dt v_k), k = n + floor(D), f = D - floor(D), v_k the constant twist
+//                      vpSimulatorCamera executed over period k (log of that period's motion). The arm's real-time
+//                      thread keeps no such record: --robot viper850 refuses the option.
 // Occlusions (--hide DOT:FROM:FRAMES, repeatable): a black disc over dot DOT's image (0: every dot) from iteration
 // FROM for FRAMES frames; the tracker reports the dot hidden (DotTracker::getVisible()) and the task corrects with
 // the dots it still sees (ReachTask::computeControlLaw(cogs, visible[, fMc])). Prints each dot's frames hidden.
@@ -35,6 +54,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <deque>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -202,24 +222,34 @@ private:
   vpColVector qmin_, qmax_, q_lo_, q_hi_;
 };
 
+// x as std::ostream writes it (6 significant digits, no trailing zeros).
+std::string text(double x)
+{
+  std::ostringstream out;
+  out << x;
+  return out.str();
+}
+
 } // namespace
 
 int main(int argc, char **argv)
 {
   unsigned int iterations = 5000, seed = 1, latency = 0;
   double card_margin_mm = 0.0, noise = 0.0, lag = 0.0;
+  double focal_error_pct = 0.0, u0_error = 0.0, v0_error = 0.0, encoder_delay = 0.0;
   std::string robot_name = "camera", odometry, save_dir;
   unsigned int save_every = 25;
-  bool display = false;
+  bool display = false, lag_per_frame = false;
   std::vector<std::string> hides;
   CLI::App app{"Reach the paper's singular goal with hvs::ReachTask, rendered frames, hvs::DotTracker and a vpRobot"};
   app.add_option("--iterations", iterations, "largest number of iterations (0.04 s each)")->check(CLI::PositiveNumber);
   app.add_option("--robot", robot_name, "camera (vpSimulatorCamera) or viper850 (vpSimulatorViper850, headless)")
       ->check(CLI::IsMember({"camera", "viper850"}));
   app.add_option("--odometry", odometry,
-                 "measured (the robot's pose given to the task each frame) or commanded (the task's own twists); "
-                 "default: measured on viper850, commanded on camera")
-      ->check(CLI::IsMember({"measured", "commanded"}));
+                 "measured (the robot's pose given to the task each frame), commanded (the task's own twists) or "
+                 "declared (its twists through the --latency and --lag it is told); default: measured on viper850, "
+                 "commanded on camera")
+      ->check(CLI::IsMember({"measured", "commanded", "declared"}));
   app.add_option("--card-margin", card_margin_mm,
                  "the dots on a black card ending this far beyond their edges (mm) in a bright room; 0: a black plane")
       ->check(CLI::Range(0.0, 50.0));
@@ -230,6 +260,19 @@ int main(int argc, char **argv)
       ->check(CLI::Range(0u, 25u));
   app.add_option("--lag", lag, "time constant of the robot's first-order velocity lag (s)")
       ->check(CLI::Range(0.0, 1.0));
+  app.add_flag("--lag-per-frame", lag_per_frame,
+               "the robot applies its lag once per frame, held over the period, instead of continuously (needs --lag)");
+  app.add_option("--focal-error", focal_error_pct,
+                 "the task is told px and py (1 + PCT / 100) times the camera's (%, -50..50)")
+      ->check(CLI::Range(-50.0, 50.0));
+  app.add_option("--u0-error", u0_error, "the task is told the principal point's u0 this far off (px)")
+      ->check(CLI::Range(-100.0, 100.0));
+  app.add_option("--v0-error", v0_error, "the task is told the principal point's v0 this far off (px)")
+      ->check(CLI::Range(-100.0, 100.0));
+  app.add_option("--encoder-delay", encoder_delay,
+                 "the pose given with a frame is the robot's this many periods after its exposure (frames, real, "
+                 "0..25; --robot camera and --odometry measured)")
+      ->check(CLI::Range(0.0, 25.0));
   app.add_option("--save-frames", save_dir,
                  "write what the tracker sees (PNG frames with each dot's centroid, window and state, frames.csv) "
                  "into this folder, created if missing");
@@ -244,6 +287,20 @@ int main(int argc, char **argv)
   CLI11_PARSE(app, argc, argv);
   if (odometry.empty())
     odometry = robot_name == "viper850" ? "measured" : "commanded";
+  const auto refuse = [](const std::string &why) {
+    std::cerr << "hvs-reach-robot-example: " << why << std::endl;
+    return 2;
+  };
+  if (lag_per_frame && lag == 0.0)
+    return refuse("--lag-per-frame: the robot has no lag to apply per frame (--lag 0); give --lag T > 0");
+  if (encoder_delay > 0.0 && odometry != "measured")
+    return refuse("--encoder-delay " + text(encoder_delay) +
+                  ": it delays the measured pose given with each frame, but --odometry is " + odometry +
+                  " (give --odometry measured)");
+  if (encoder_delay > 0.0 && robot_name == "viper850")
+    return refuse("--encoder-delay " + text(encoder_delay) +
+                  ": not implemented for --robot viper850 (its real-time thread keeps no record of the poses between "
+                  "two readings); use --robot camera");
   struct Occlusion {
     unsigned int dot, from, frames; // dot 0: every dot
   };
@@ -267,11 +324,21 @@ int main(int argc, char **argv)
     // Its initial pose, 8.1 mm and 1.1 deg from the goal: p_i = (2.2, 1, 501) mm, (0.8, 0.4, 0.6) deg.
     const vpHomogeneousMatrix cMo0(0.0022, 0.001, 0.501, vpMath::rad(0.8), vpMath::rad(0.4), vpMath::rad(0.6));
     const vpCameraParameters cam(800, 800, 320, 240);
+    // What the task is told of the camera (--focal-error, --u0-error, --v0-error): the frames keep the true one.
+    const double focal_scale = 1.0 + focal_error_pct / 100.0;
+    const vpCameraParameters told(focal_scale * cam.get_px(), focal_scale * cam.get_py(), cam.get_u0() + u0_error,
+                                  cam.get_v0() + v0_error);
 
     hvs::ReachTask task;
     // The dots as discs: the filter measures the centroid of each disc's image, as vpDot2 does (reach_task.h).
     task.setTarget(points, std::vector<double>(points.size(), kDotRadius));
-    task.setCameraParameters(cam);
+    task.setCameraParameters(told);
+    if (odometry == "declared") { // the robot's dynamics as the task is told them
+      hvs::ReachParams params = task.getParams();
+      params.latency_frames = latency;
+      params.time_constant = lag;
+      task.setParams(params);
+    }
     task.setImageSize(640, 480);
     task.setImageNoise(0.1); // the std the filter assumes for a tracked centroid (px)
     task.setSamplingTime(dt);
@@ -295,7 +362,9 @@ int main(int argc, char **argv)
         for (unsigned int k = 0; k < I.getSize(); ++k)
           I.bitmap[k] = static_cast<unsigned char>(std::clamp(std::lround(I.bitmap[k] + noise * gauss(rng)), 0L, 255L));
     };
-    hvs::VelocityLoop dynamics(latency, lag, dt); // what the robot does with the twists it is sent
+    // What the robot does with the twists it is sent.
+    hvs::VelocityLoop dynamics(latency, lag, dt, 8,
+                               lag_per_frame ? hvs::LagModel::PerFrame : hvs::LagModel::Continuous);
 
     std::unique_ptr<Robot> robot;
     Viper850 *arm = nullptr;
@@ -415,12 +484,33 @@ int main(int argc, char **argv)
           }
     };
     hvs::ReachStage stage = task.getStage();
-    unsigned int done = 0;
+    unsigned int done = 0, exposed = 0, given = 0; // iterations run; frames exposed, and given to the task
+    // --encoder-delay D: the frames tracked, waiting to reach the task ceil(D) periods after their exposure, and the
+    // robot's last two poses on the period grid (the pose D periods after an exposure lies between them).
+    struct Tracked {
+      std::vector<vpImagePoint> cogs;
+      std::vector<bool> visible;
+      vpHomogeneousMatrix fMc; // the pose read at the exposure (used without a delay)
+    };
+    const unsigned int delay_frames = static_cast<unsigned int>(std::ceil(encoder_delay));
+    const double delay_whole = std::floor(encoder_delay), delay_fraction = encoder_delay - delay_whole;
+    std::deque<Tracked> arriving;
+    std::deque<vpHomogeneousMatrix> grid; // fMc at t_{it-1} and t_it
+    const auto send = [&](const vpColVector &v) {
+      // The robot's own dynamics: the mean twist it executes over this period (exactly its motion, exp(dt v)).
+      robot->setVelocity(dynamics.ideal() ? v : vpExponentialMap::inverse(dynamics.step(v), dt));
+      robot->endIteration();
+    };
     for (unsigned int it = 0; it < iterations; ++it) {
       // The frame's exposure: the robot's pose read with it (the arm's thread moves on while the frame is rendered and
       // tracked: a pose read after that, 0.03 m/s times some milliseconds later, is not the frame's).
-      const vpHomogeneousMatrix fMc = robot->fMc();
+      const vpHomogeneousMatrix fMc_exposure = robot->fMc();
       const vpHomogeneousMatrix cMo = robot->cMo();
+      if (encoder_delay > 0.0) {
+        grid.push_back(fMc_exposure);
+        if (grid.size() > 2)
+          grid.pop_front();
+      }
       render(cMo);
       occlude(it, cMo);
       std::vector<vpImagePoint> cogs;
@@ -432,12 +522,32 @@ int main(int argc, char **argv)
         throw;
       }
       show(number(it), it % save_every == 0, "", "frame " + std::to_string(it));
+      arriving.push_back({cogs, tracker.getVisible(), fMc_exposure});
+      ++exposed;
+      if (arriving.size() <= delay_frames) { // no frame has reached the task yet: the robot is sent nothing
+        send(vpColVector(6, 0.0));
+        continue;
+      }
+      const Tracked frame = arriving.front();
+      arriving.pop_front();
+      ++given;
+      // The pose read when the frame reaches the task: the exposure's, or (--encoder-delay D) the robot's at
+      // t_n + D dt, n = it - ceil(D): t_it itself for a whole D, else between t_{it-1} and t_it along period it-1's
+      // constant twist.
+      vpHomogeneousMatrix fMc = frame.fMc;
+      if (encoder_delay > 0.0) {
+        fMc = grid.back();
+        if (delay_fraction > 0.0) {
+          const vpColVector v_period = vpExponentialMap::inverse(grid.front().inverse() * grid.back(), dt);
+          fMc = grid.front() * vpExponentialMap::direct(v_period, delay_fraction * dt);
+        }
+      }
       // The dots the tracker measured in this frame: the task corrects with those and predicts the others.
-      const std::vector<bool> &visible = tracker.getVisible();
+      const std::vector<bool> &visible = frame.visible;
       for (std::size_t i = 0; i < visible.size(); ++i)
         hidden_frames[i] += visible[i] ? 0 : 1;
-      const vpColVector v =
-          odometry == "measured" ? task.computeControlLaw(cogs, visible, fMc) : task.computeControlLaw(cogs, visible);
+      const vpColVector v = odometry == "measured" ? task.computeControlLaw(frame.cogs, visible, fMc)
+                                                   : task.computeControlLaw(frame.cogs, visible);
       done = it + 1;
       if (task.getStage() != stage) {
         stage = task.getStage();
@@ -448,9 +558,7 @@ int main(int argc, char **argv)
         robot->setVelocity(vpColVector(6, 0.0)); // the task is done: the robot stops
         break;
       }
-      // The robot's own dynamics: the mean twist it executes over this period (exactly its motion, exp(dt v)).
-      robot->setVelocity(dynamics.ideal() ? v : vpExponentialMap::inverse(dynamics.step(v), dt));
-      robot->endIteration();
+      send(v);
     }
 
     const vpHomogeneousMatrix cdMc = cdMo * robot->cMo().inverse();
@@ -473,6 +581,25 @@ int main(int argc, char **argv)
     if (!mc.consistent) // why the task did not report reached (reach_task.h's innovation monitor)
       std::cout << "the motion model was inconsistent with the image from frame " << mc.flagged_at
                 << " (the worst window's NIS " << mc.worst_ratio << " times its bound)" << std::endl;
+    // What the task was told against the truth (a run's log says its conditions).
+    std::cout << "camera told: px " << told.get_px() << " py " << told.get_py() << " u0 " << told.get_u0() << " v0 "
+              << told.get_v0() << "; true: px " << cam.get_px() << " py " << cam.get_py() << " u0 " << cam.get_u0()
+              << " v0 " << cam.get_v0() << " (focal error " << focal_error_pct << " %, principal point off by ("
+              << u0_error << ", " << v0_error << ") px)" << std::endl;
+    std::cout << "measured pose: "
+              << (odometry != "measured"
+                      ? std::string("not given")
+                      : "read " + text(encoder_delay) + " frames (" + text(1e3 * encoder_delay * dt) +
+                            " ms) after each frame's exposure, told 0; the frames reach the task " +
+                            std::to_string(delay_frames) + " frames after their exposure (" + std::to_string(given) +
+                            " of " + std::to_string(exposed) + " frames given)")
+              << std::endl;
+    std::cout << "dynamics told: "
+              << (odometry == "declared" ? "latency " + std::to_string(task.getParams().latency_frames) +
+                                               " frames, lag " + text(task.getParams().time_constant) + " s"
+                                         : std::string("none (") + odometry + ")")
+              << "; true: latency " << latency << " frames, lag " << lag << " s applied "
+              << (lag_per_frame ? "once per frame" : "continuously") << std::endl;
     if (arm)
       arm->printExcursions();
   } catch (const vpException &e) {

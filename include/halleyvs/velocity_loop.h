@@ -20,6 +20,16 @@
  *        makes v = u at once and D = exp(dt u_{n-L}); with L = 0 too, D = exp(dt u_n): the ideal robot, which
  *        executes each command at once for exactly one period.
  *
+ *        Per frame (LagModel::PerFrame): a robot whose controller smooths its command once per period instead, the
+ *        discrete first-order lag of the same time constant, its output held over the period:
+ *
+ *            v_{n+1} = v_n + (1 - exp(-dt / tau)) (u - v_n),   D = exp(dt v_{n+1}),   u = u_{n - L}            (4)
+ *
+ *        v_{n+1} is the continuous lag's (2) at the end of the period, executed over the whole period: from rest
+ *        under a constant u, with a = exp(-dt / tau), the twist after n periods is u (1 - a^n), as (2) gives it at
+ *        t_n, and the distance travelled u dt (n - a (1 - a^n) / (1 - a)), ahead of the continuous lag's
+ *        u (t_n - tau (1 - a^n)).
+ *
  * It is the simulated robot's motion (robot.h, robot.latency_frames and robot.time_constant_s) and what
  * hvs::ReachTask predicts with when the robot's dynamics are declared (ReachParams::latency_frames, time_constant).
  */
@@ -32,6 +42,15 @@
 
 namespace hvs {
 
+/// How the lag is applied (the file comment): continuously, equation (3), or once per period, equation (4).
+enum class LagModel {
+  Continuous = 0, ///< tau dv/dt + v = u within the period (3): a velocity loop faster than the frames
+  PerFrame = 1    ///< v_{n+1} = v_n + (1 - exp(-dt / tau)) (u - v_n), held over the period (4)
+};
+
+/// "continuous" or "per_frame".
+const char *toString(LagModel model);
+
 /// A robot's velocity loop: latency and first-order lag (see the file comment). Starts at rest, every past command 0.
 class VelocityLoop
 {
@@ -42,14 +61,16 @@ public:
    * @param latency_frames L: periods between a command and its execution.
    * @param time_constant tau (s), finite and >= 0 (0: no lag).
    * @param dt the period (s), finite and > 0.
-   * @param substeps K of equation (3), >= 1.
+   * @param substeps K of equation (3), >= 1 (unused per frame).
+   * @param model the lag applied continuously (3) or once per period (4).
    * Throws hvs::Exception naming the bad value.
    */
-  VelocityLoop(unsigned int latency_frames, double time_constant, double dt, unsigned int substeps = 8);
+  VelocityLoop(unsigned int latency_frames, double time_constant, double dt, unsigned int substeps = 8,
+               LagModel model = LagModel::Continuous);
 
   /**
    * @brief Sends the command u of this frame (6, camera frame, m/s and rad/s, finite) and moves one period: returns
-   *        D, the camera's displacement c_n M c_{n+1} over [t_n, t_{n+1}) by equation (3).
+   *        D, the camera's displacement c_n M c_{n+1} over [t_n, t_{n+1}) by equation (3), or (4) per frame.
    */
   vpHomogeneousMatrix step(const vpColVector &u);
   /// The executed twist v(t_{n+1}) at the end of the last period (6; zero before the first step()).
@@ -59,12 +80,14 @@ public:
   unsigned int latencyFrames() const { return latency_; } ///< L
   double timeConstant() const { return tau_; }            ///< tau (s)
   double period() const { return dt_; }                   ///< dt (s)
+  LagModel lagModel() const { return model_; }            ///< how the lag is applied
   /// Back to rest: every past command and the executed twist 0.
   void reset();
 
 private:
   unsigned int latency_ = 0, substeps_ = 8;
   double tau_ = 0.0, dt_ = 0.04;
+  LagModel model_ = LagModel::Continuous;
   std::deque<vpColVector> queue_; // the last L commands, oldest first
   vpColVector v_;                 // the executed twist
 };

@@ -10,10 +10,16 @@
 
 namespace hvs {
 
+const char *toString(LagModel model)
+{
+  return model == LagModel::PerFrame ? "per_frame" : "continuous";
+}
+
 VelocityLoop::VelocityLoop() : v_(6, 0.0) {}
 
-VelocityLoop::VelocityLoop(unsigned int latency_frames, double time_constant, double dt, unsigned int substeps)
-    : latency_(latency_frames), substeps_(substeps), tau_(time_constant), dt_(dt), v_(6, 0.0)
+VelocityLoop::VelocityLoop(unsigned int latency_frames, double time_constant, double dt, unsigned int substeps,
+                           LagModel model)
+    : latency_(latency_frames), substeps_(substeps), tau_(time_constant), dt_(dt), model_(model), v_(6, 0.0)
 {
   // Precondition: tau finite and >= 0, dt finite and > 0, substeps >= 1.
   if (!std::isfinite(time_constant) || time_constant < 0.0)
@@ -23,6 +29,8 @@ VelocityLoop::VelocityLoop(unsigned int latency_frames, double time_constant, do
     throw Exception("hvs::VelocityLoop: the period must be a finite number > 0 (s), got " + formatNumber(dt));
   if (substeps == 0)
     throw Exception("hvs::VelocityLoop: substeps must be >= 1, got 0");
+  if (model != LagModel::Continuous && model != LagModel::PerFrame)
+    throw Exception("hvs::VelocityLoop: unknown lag model " + std::to_string(static_cast<int>(model)));
   reset();
 }
 
@@ -51,6 +59,10 @@ vpHomogeneousMatrix VelocityLoop::step(const vpColVector &u_now)
   if (tau_ == 0.0) { // no lag: v = u at once
     v_ = u;
     return vpExponentialMap::direct(u, dt_);
+  }
+  if (model_ == LagModel::PerFrame) { // equation (4): the lag's step once per period, held over it
+    v_ = v_ + (1.0 - std::exp(-dt_ / tau_)) * (u - v_);
+    return vpExponentialMap::direct(v_, dt_);
   }
   const double h = dt_ / substeps_, decay = std::exp(-h / tau_), mean = (tau_ / h) * (1.0 - decay);
   vpHomogeneousMatrix D;
