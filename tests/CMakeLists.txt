@@ -107,6 +107,13 @@ if(HALLEYVS_BUILD_APPS)
     COMMAND ${CMAKE_COMMAND} -DSERVO=$<TARGET_FILE:hvs-servo> -DFIG2=$<TARGET_FILE:hvs-fig2> -DPLOT=ON
             -DDATA=${PROJECT_SOURCE_DIR}/data -DWORK=${CMAKE_CURRENT_BINARY_DIR}/apps_smoke -P ${CMAKE_CURRENT_SOURCE_DIR}/test_apps_smoke.cmake)
   set_tests_properties(apps.smoke PROPERTIES LABELS apps TIMEOUT 300)
+  # The calibration errors in hvs-servo (issue 36): the run's log says its conditions (their effect on the loop:
+  # test_pipeline's Pipeline.TheLoopGivesEachFrameLateWithThePoseReadThen and RobotEncodersReadLate...).
+  add_test(NAME apps.servo-calibration-errors
+    COMMAND hvs-servo --law Reach --odometry measured --encoder-delay 1.5 --focal-error -1 --lag-model per_frame
+            --time-constant 0.1 --iterations 40 --output ${CMAKE_CURRENT_BINARY_DIR}/servo-calibration.csv)
+  set_tests_properties(apps.servo-calibration-errors PROPERTIES LABELS apps TIMEOUT 120
+                       PASS_REGULAR_EXPRESSION "calibration: the task told px 792 py 792 u0 320 v0 240 \\(focal error -1 %, the camera's px 800 u0 320 v0 240\\); encoders read 1.5 frames after each exposure \\(told 0\\); the robot's lag applied once per frame\nstatus max-iterations after 40 iterations")
   # Reach under the image chain on the card scene (data/card-scene.json: a card 1.5 mm beyond the dots in a bright
   # room, noise 10 gray levels, the gray-level centroid): converged (measured: 10 of 10 seeds 9001-9010).
   add_test(NAME apps.servo-reach-card
@@ -208,6 +215,20 @@ if(HALLEYVS_BUILD_APPS)
                 "--latency-frames,-1")
   hvs_bad_input(fig2.kinematic hvs-fig2 "^hvs-fig2: --kinematic-error: must be a finite number in .0, 0.5., got 1$"
                 "--kinematic-error,1")
+  # The calibration errors (issue 36): the encoders' delay, the lag model and the focal error the task is told.
+  hvs_bad_input(servo.encoder_delay hvs-servo
+                "^hvs-servo: --encoder-delay: must be a finite number in .0, 25. .frames., got -0.5$" "--encoder-delay,-0.5")
+  hvs_bad_input(servo.encoder_delay_taught hvs-servo
+                "^hvs-servo: robot.odometry.delay_frames: a goal taught .reach.goal taught. reads the encoders at each exposure; late encoders need reach.goal model or image, got 1$"
+                "--encoder-delay,1,--goal,taught")
+  hvs_bad_input(servo.lag_model hvs-servo
+                "^hvs-servo: --lag-model: expected continuous or per_frame, got 'smooth'$" "--lag-model,smooth")
+  hvs_bad_input(servo.focal_error hvs-servo
+                "^hvs-servo: --focal-error: must be a finite number in .-50, 50. .%., got 50$" "--focal-error,50")
+  hvs_bad_input(fig2.focal_error hvs-fig2
+                "^hvs-fig2: --focal-error: must be a finite number in .-50, 50. .%., got nan$" "--focal-error,nan")
+  hvs_bad_input(fig2.encoder_delay hvs-fig2
+                "^hvs-fig2: --encoder-delay: must be a finite number in .0, 25. .frames., got 26$" "--encoder-delay,26")
   if(TARGET hvs-sweep)
     hvs_bad_input(sweep.odometry hvs-sweep "^hvs-sweep: --odometry-error: must be a finite number >= 0, got inf$"
                   "--odometry-error,inf")

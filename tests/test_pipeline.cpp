@@ -356,6 +356,117 @@ TEST(Pipeline, RobotEncodersReportThePoseWithTheirKinematicError)
   }
 }
 
+// Encoders read late (robot.odometry.delay_frames D, robot.h): the reading given as a frame reaches the controller is
+// the true pose D periods after that frame's exposure. The ideal robot under a constant twist v (a translation and a
+// rotation): the reading after period n is fMw wMc0 exp((n - 1 + f) dt v) (a constant twist's motions compose), to
+// 1e-15, for D = 1.5 (f = 0.5) and 2.25; for a whole D it is measuredPose(). Through a latency and a continuous lag,
+// a translation's reading follows the closed form u (s - tau (1 - exp(-s / tau))) at the reading's time. With a
+// kinematic error, the reading within a period is diag(1 + kappa) of the true motion since the period's start, the
+// same kappa as the increments between exposures.
+TEST(Pipeline, RobotEncodersReadLateGiveThePoseAtThatTime)
+{
+  const vpColVector v({0.01, -0.02, 0.005, 0.03, -0.01, 0.02});
+  for (double D : {1.5, 2.25, 2.0}) {
+    SCOPED_TRACE(D);
+    hvs::Scenario sc;
+    sc.robot.odometry.delay_frames = D;
+    hvs::SimulatedRobot robot(sc);
+    EXPECT_EQ(robot.frameLatency(), static_cast<unsigned int>(std::ceil(D)));
+    const double dt = sc.servo.sampling_time, f = D - std::floor(D);
+    const vpHomogeneousMatrix wMc0 = sc.initial_pose.matrix().inverse();
+    for (int n = 1; n <= 6; ++n) {
+      robot.apply(v);
+      const vpHomogeneousMatrix got = robot.delayedReading();
+      const vpHomogeneousMatrix want =
+          f == 0.0 ? robot.measuredPose() : hvs::baseFrame() * wMc0 * vpExponentialMap::direct(v, (n - 1 + f) * dt);
+      for (unsigned int i = 0; i < 4; ++i)
+        for (unsigned int j = 0; j < 4; ++j)
+          EXPECT_NEAR(got[i][j], want[i][j], 1e-15) << "period " << n;
+    }
+  }
+  hvs::Scenario sc;
+  sc.robot.odometry.delay_frames = 0.3;
+  sc.robot.latency_frames = 1;
+  sc.robot.time_constant_s = 0.1;
+  hvs::SimulatedRobot lagged(sc);
+  const vpHomogeneousMatrix fMc0 = lagged.measuredPose();
+  const vpColVector u({0.02, -0.01, 0.015, 0, 0, 0});
+  for (int n = 1; n <= 12; ++n) {
+    lagged.apply(u);
+    const vpHomogeneousMatrix c0Mc = fMc0.inverse() * lagged.delayedReading();
+    const double s = std::max(0.0, (n - 1 + 0.3 - 1) * sc.servo.sampling_time), tau = 0.1;
+    for (unsigned int k = 0; k < 3; ++k)
+      EXPECT_NEAR(c0Mc[k][3], u[k] * (s - tau * (1.0 - std::exp(-s / tau))), 1e-15) << "period " << n;
+  }
+  sc = hvs::Scenario{};
+  sc.robot.odometry.delay_frames = 0.5;
+  sc.robot.odometry.kinematic_error = 0.01;
+  hvs::SimulatedRobot robot(sc, 0);
+  for (int n = 0; n < 3; ++n) {
+    const vpHomogeneousMatrix f0 = robot.measuredPose(), c0 = robot.cMo();
+    robot.apply(v);
+    const vpColVector whole = vpExponentialMap::inverse(f0.inverse() * robot.measuredPose(), 1.0);
+    const vpColVector half = vpExponentialMap::inverse(f0.inverse() * robot.delayedReading(), 1.0);
+    const vpColVector truth = vpExponentialMap::inverse(c0 * robot.cMo().inverse(), 1.0);
+    for (unsigned int k = 0; k < 6; ++k) {
+      EXPECT_NEAR(half[k] / (0.5 * truth[k]), whole[k] / truth[k], 1e-9) << k;
+      EXPECT_NE(half[k], 0.5 * truth[k]) << k;
+    }
+  }
+}
+
+// The loop with encoders read late (simulation.h): a controller that sends a constant twist v and records what it is
+// given. Its k-th step gets the features of the exposure at t_k (ViSP's projection of the true pose then, no noise)
+// and the encoders' pose at t_k + D dt, the robot having been sent nothing for the first ceil(D) periods:
+// wMc(t) = wMc0 exp(max(0, t - ceil(D) dt) v). D = 1.5 and 1.
+TEST(Pipeline, TheLoopGivesEachFrameLateWithThePoseReadThen)
+{
+  class Recorder final : public hvs::Controller
+  {
+  public:
+    std::vector<vpColVector> s;
+    std::vector<vpHomogeneousMatrix> fMc;
+    vpColVector v{0.002, -0.001, 0.001, 0.004, -0.002, 0.003};
+    hvs::LawResult step(const hvs::ServoState &state) override
+    {
+      s.push_back(state.s);
+      hvs::LawResult r;
+      r.v = v;
+      r.control_matrix = state.L;
+      return r;
+    }
+    bool usesHessians() const override { return false; }
+    std::string name() const override { return "recorder"; }
+    bool usesMeasuredPose() const override { return true; }
+    void measurePose(const vpHomogeneousMatrix &m) override { fMc.push_back(m); }
+  };
+  for (double D : {1.5, 1.0}) {
+    SCOPED_TRACE(D);
+    hvs::Scenario sc;
+    sc.noise.sigma_px = 0.0;
+    sc.depth = hvs::DepthMode::True;
+    sc.servo.iterations = 12;
+    sc.robot.odometry.delay_frames = D;
+    Recorder c;
+    const hvs::RunSummary sum = hvs::runServo(sc, c);
+    const unsigned int late = static_cast<unsigned int>(std::ceil(D));
+    ASSERT_EQ(c.s.size(), 12u - late);
+    ASSERT_EQ(sum.iterations, 12u);
+    const double dt = sc.servo.sampling_time;
+    const vpHomogeneousMatrix wMc0 = sc.initial_pose.matrix().inverse();
+    const auto wMc = [&](double t) { return wMc0 * vpExponentialMap::direct(c.v, std::max(0.0, t - late * dt)); };
+    for (std::size_t k = 0; k < c.s.size(); ++k) {
+      const ViSPProjection p = vispProjection(sc.target_points, wMc(k * dt).inverse());
+      for (unsigned int i = 0; i < p.s.size(); ++i)
+        EXPECT_NEAR(c.s[k][i], p.s[i], 1e-14) << "frame " << k;
+      const vpHomogeneousMatrix want = hvs::baseFrame() * wMc((k + D) * dt);
+      for (unsigned int i = 0; i < 4; ++i)
+        for (unsigned int j = 0; j < 4; ++j)
+          EXPECT_NEAR(c.fMc[k][i][j], want[i][j], 1e-14) << "frame " << k;
+    }
+  }
+}
+
 // CircleTarget: the image does not change with a turn about the axis, and its pose errors ignore that turn.
 TEST(Pipeline, CircleTargetPoseErrorsIgnoreTheTurnAboutItsAxis)
 {

@@ -164,6 +164,50 @@ TEST(VelocityLoop, ALagAppliedPerFrameFollowsItsClosedForm)
   EXPECT_STREQ(hvs::toString(hvs::LagModel::Continuous), "continuous");
 }
 
+// The displacement within the last period (lastStepUntil(s)): a constant translation from rest through 1 frame of
+// latency and a lag of 0.1 s applied continuously, at s = 0, 0.3 dt, 0.5 dt, 0.77 dt and dt of each period, follows the
+// closed form u (t - tau (1 - exp(-t / tau))) at t = the time since the command reached the joints (to 1e-15 m, with
+// 1, 3 or 8 substeps: a translation keeps its direction); per frame, it is the held twist times s; without a lag the
+// command times s. At s = dt it is step()'s displacement exactly.
+TEST(VelocityLoop, TheDisplacementWithinAPeriodFollowsTheClosedForm)
+{
+  const double dt = 0.04, tau = 0.1, a = std::exp(-dt / tau);
+  const vpColVector u = twist(0.02, -0.01, 0.03, 0, 0, 0);
+  for (unsigned int substeps : {1u, 3u, 8u}) {
+    hvs::VelocityLoop loop(1, tau, dt, substeps), per_frame(1, tau, dt, substeps, hvs::LagModel::PerFrame),
+        none(1, 0.0, dt);
+    vpHomogeneousMatrix wMc, wMc_per_frame;
+    for (int n = 0; n < 12; ++n) {
+      const vpHomogeneousMatrix D = loop.step(u);
+      per_frame.step(u);
+      none.step(u);
+      const double start = std::max(0, n - 1) * dt; // the time since the command reached the joints, at t_n
+      for (double f : {0.0, 0.3, 0.5, 0.77, 1.0}) {
+        const vpHomogeneousMatrix M = wMc * loop.lastStepUntil(f * dt);
+        const double t = n >= 1 ? start + f * dt : 0.0;
+        const double m = std::max(0, n - 1);                         // periods executed before this one, per frame
+        const double held = n >= 1 ? 1.0 - std::pow(a, m + 1) : 0.0; // the twist held over this period, over u
+        const vpHomogeneousMatrix P = wMc_per_frame * per_frame.lastStepUntil(f * dt);
+        const vpHomogeneousMatrix E = none.lastStepUntil(f * dt);
+        for (unsigned int k = 0; k < 3; ++k) {
+          EXPECT_NEAR(M[k][3], lagDistance(u[k], t, tau), 1e-15) << "substeps " << substeps << ", period " << n;
+          EXPECT_NEAR(P[k][3] - wMc_per_frame[k][3], u[k] * held * f * dt, 1e-15) << "period " << n;
+          EXPECT_NEAR(E[k][3], n >= 1 ? u[k] * f * dt : 0.0, 1e-15) << "period " << n;
+        }
+      }
+      const vpHomogeneousMatrix whole = loop.lastStepUntil(dt);
+      for (unsigned int i = 0; i < 4; ++i)
+        for (unsigned int j = 0; j < 4; ++j)
+          EXPECT_EQ(whole[i][j], D[i][j]);
+      wMc = wMc * D;
+      wMc_per_frame = wMc_per_frame * per_frame.lastStepUntil(dt);
+    }
+  }
+  hvs::VelocityLoop loop(0, tau, dt);
+  EXPECT_MESSAGE(loop.lastStepUntil(-0.01), "time into the period must be in [0, 0.04] (s), got -0.01");
+  EXPECT_MESSAGE(loop.lastStepUntil(0.05), "got 0.05");
+}
+
 // Without a lag the per-frame model is the continuous one: each command executed as it is, L frames late.
 TEST(VelocityLoop, PerFrameWithoutALagIsTheDelayedCommand)
 {

@@ -405,7 +405,7 @@ TEST(Scenario, OdometryKeys)
   EXPECT_EQ(back.robot.odometry.hand_eye_deg, 0.5);
   EXPECT_EQ(hvs_test::exceptionMessage([] { hvs::parseScenario(R"({"robot": {"odometry": {"scale": 1}}})"); }),
             "scenario: unknown key 'robot.odometry.scale' (known keys of robot.odometry: scale_error, hand_eye_deg, "
-            "kinematic_error)");
+            "kinematic_error, delay_frames)");
   hvs::Scenario o = def;
   hvs::ScenarioOverrides ov;
   ov.number("--odometry-error", 0.005);

@@ -179,8 +179,8 @@ TEST(ScenarioKeys, EveryKeyIsKnownEverywhere)
       EXPECT_EQ(json::parse(hvs::valueText(k, o)), other);
     }
   }
-  EXPECT_GE(keys, 47); // every key but description
-  EXPECT_GE(options, 16);
+  EXPECT_GE(keys, 49); // every key but description
+  EXPECT_GE(options, 18);
 }
 
 // The table's order is the writer's, and every section comes before its keys.
@@ -226,6 +226,16 @@ TEST(ScenarioKeys, RangesReadAsTheirRefusals)
             "scenario: robot.odometry.scale_error: must be at most 0.5 (a relative error of 50 %), got 0.6");
   EXPECT_EQ(msg(R"({"image": {"blur_sigma_px": 21}})"),
             "scenario: image.blur_sigma_px: must be a finite number in [0, 20] (px; the work of one frame), got 21");
+  EXPECT_EQ(msg(R"({"robot": {"odometry": {"delay_frames": 26}}})"),
+            "scenario: robot.odometry.delay_frames: must be a finite number in [0, 25] (frames), got 26");
+  EXPECT_EQ(msg(R"({"robot": {"lag_model": "smooth"}})"),
+            "scenario: robot.lag_model: expected continuous or per_frame, got 'smooth'");
+  EXPECT_EQ(msg(R"({"robot": {"odometry": {"delay_frames": 1}}, "reach": {"goal": "taught"}})"),
+            "scenario: robot.odometry.delay_frames: a goal taught (reach.goal taught) reads the encoders at each "
+            "exposure; late encoders need reach.goal model or image, got 1");
+  // The lag model's names are velocity_loop.h's.
+  for (hvs::LagModel m : {hvs::LagModel::Continuous, hvs::LagModel::PerFrame})
+    EXPECT_EQ(hvs::lagModelFromString(hvs::toString(m), "k"), m);
   EXPECT_EQ(msg(R"({"image": {"centroid": "mean"}})"),
             "scenario: image.centroid: expected \"binarised\" or \"gray-level\", got \"mean\"");
 }

@@ -14,6 +14,7 @@
 #include <halleyvs/simulation/controllers.h>
 #include <halleyvs/exception.h>
 #include <halleyvs/excerpt.h>
+#include <halleyvs/format_number.h>
 #include <halleyvs/simulation/scenario.h>
 #include <halleyvs/simulation/scenario_keys.h>
 
@@ -64,11 +65,19 @@ struct ScenarioOptions {
     std::string text;    // the others': an integer parsed by parseDecimal(), or a name
   };
   std::map<std::string, Given> given; // by option
+  // --focal-error PCT: reach.camera's px and py (1 + PCT / 100) times camera.px and camera.py (after the file and the
+  // key options), its u0 and v0 reach.camera's when given, else the camera's. Not a key: it sets one from another.
+  double focal_error_pct = 0.0;
+  CLI::Option *focal_error = nullptr;
 
   void add(CLI::App &app)
   {
     app.add_option("--scenario", scenario_file,
                    "Scenario JSON file (default: the paper's Section V, built in; identical to data/paper-fig2.json)");
+    focal_error =
+        app.add_option("--focal-error", focal_error_pct,
+                       "reach.camera: the task told px and py (1 + PCT / 100) times camera.px and camera.py, "
+                       "its principal point reach.camera's or the camera's (%; a finite number in (-50, 50))");
     for (const hvs::ScenarioKey &k : hvs::scenarioKeys()) {
       if (k.option.empty())
         continue;
@@ -118,6 +127,18 @@ struct ScenarioOptions {
   {
     hvs::Scenario sc = scenario_file.empty() ? hvs::Scenario{} : hvs::loadScenario(scenario_file);
     hvs::applyOverrides(sc, overrides());
+    if (focal_error && focal_error->count()) {
+      if (!(focal_error_pct > -50.0 && focal_error_pct < 50.0)) // NaN too
+        throw hvs::Exception("--focal-error: must be a finite number in (-50, 50) (%), got " +
+                             hvs::formatNumber(focal_error_pct));
+      const double scale = 1.0 + focal_error_pct / 100.0;
+      hvs::TaskCameraSpec told =
+          sc.reach.camera.value_or(hvs::TaskCameraSpec{sc.camera.px, sc.camera.py, sc.camera.u0, sc.camera.v0});
+      told.px = scale * sc.camera.px;
+      told.py = scale * sc.camera.py;
+      sc.reach.camera = told;
+      hvs::validateScenario(sc);
+    }
     return sc;
   }
 };

@@ -16,6 +16,28 @@
 #include "../common/interrupt.h"
 #include "options.h"
 
+namespace {
+
+// What the task is told wrong and how the robot differs (issue 36), when any is set: one line, else nothing.
+std::string calibrationLine(const hvs::Scenario &sc)
+{
+  std::string line;
+  if (const auto &c = sc.reach.camera)
+    line += "the task told px " + hvs::formatNumber(c->px) + " py " + hvs::formatNumber(c->py) + " u0 " +
+            hvs::formatNumber(c->u0) + " v0 " + hvs::formatNumber(c->v0) + " (focal error " +
+            hvs::formatNumber(100.0 * (c->px / sc.camera.px - 1.0)) + " %, the camera's px " +
+            hvs::formatNumber(sc.camera.px) + " u0 " + hvs::formatNumber(sc.camera.u0) + " v0 " +
+            hvs::formatNumber(sc.camera.v0) + ")";
+  if (sc.robot.odometry.delay_frames > 0.0)
+    line += std::string(line.empty() ? "" : "; ") + "encoders read " +
+            hvs::formatNumber(sc.robot.odometry.delay_frames) + " frames after each exposure (told 0)";
+  if (sc.robot.lag_model == hvs::LagModel::PerFrame)
+    line += std::string(line.empty() ? "" : "; ") + "the robot's lag applied once per frame";
+  return line.empty() ? line : "calibration: " + line + "\n";
+}
+
+} // namespace
+
 int main(int argc, char **argv)
 {
   hvs_apps::ServoRun run;
@@ -78,8 +100,8 @@ int main(int argc, char **argv)
                             hvs::formatNumber(sc.robot.time_constant_s) + " s, encoders' kinematic error " +
                             hvs::formatNumber(sc.robot.odometry.kinematic_error) + "; Reach's odometry " +
                             hvs::toString(sc.reach.odometry) + "\n")
-              << "status " << hvs::toString(m.status) << (m.reason.empty() ? "" : " (" + m.reason + ")") << " after "
-              << m.iterations << " iterations\n";
+              << calibrationLine(sc) << "status " << hvs::toString(m.status)
+              << (m.reason.empty() ? "" : " (" + m.reason + ")") << " after " << m.iterations << " iterations\n";
     if (m.iterations == 0) // nothing was measured: no errors to report (never "t_err 0 mm")
       std::cout << "final: not measured (the run stopped before its first iteration)\n";
     else

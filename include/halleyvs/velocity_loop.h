@@ -73,6 +73,13 @@ public:
    *        D, the camera's displacement c_n M c_{n+1} over [t_n, t_{n+1}) by equation (3), or (4) per frame.
    */
   vpHomogeneousMatrix step(const vpColVector &u);
+  /**
+   * @brief The camera's displacement over the first s seconds of the last period, c_n M c(t_n + s), 0 <= s <= dt
+   *        (identity before the first step()): the same model as step() stopped at s, (3) over the whole substeps
+   *        before s, then the exact mean of (2) over the rest (per frame: exp(s v_{n+1}); no lag: exp(s u)). At
+   *        s = dt it is step()'s D. Throws hvs::Exception naming s outside [0, dt].
+   */
+  vpHomogeneousMatrix lastStepUntil(double s) const;
   /// The executed twist v(t_{n+1}) at the end of the last period (6; zero before the first step()).
   const vpColVector &executed() const { return v_; }
   /// Whether the loop is the ideal robot (L = 0 and tau = 0): step(u) is exp(dt u).
@@ -90,6 +97,7 @@ private:
   LagModel model_ = LagModel::Continuous;
   std::deque<vpColVector> queue_; // the last L commands, oldest first
   vpColVector v_;                 // the executed twist
+  vpColVector u_last_, v_start_;  // the last period's input and its executed twist at the start (lastStepUntil)
 };
 
 } // namespace hvs

@@ -394,14 +394,19 @@ void bindSimulation(py::module_ &m)
       .def_readwrite("scale_error", &hvs::OdometrySpec::scale_error, keyDoc("robot.odometry.scale_error").c_str())
       .def_readwrite("hand_eye_deg", &hvs::OdometrySpec::hand_eye_deg, keyDoc("robot.odometry.hand_eye_deg").c_str())
       .def_readwrite("kinematic_error", &hvs::OdometrySpec::kinematic_error,
-                     keyDoc("robot.odometry.kinematic_error").c_str());
+                     keyDoc("robot.odometry.kinematic_error").c_str())
+      .def_readwrite("delay_frames", &hvs::OdometrySpec::delay_frames, keyDoc("robot.odometry.delay_frames").c_str());
   py::class_<hvs::RobotSpec>(m, "RobotSpec", sectionDoc("robot").c_str())
       .def(py::init<>())
       .def_readwrite("odometry", &hvs::RobotSpec::odometry, sectionDoc("robot.odometry").c_str())
       .def_property("latency_frames", fieldGetter(&hvs::RobotSpec::latency_frames),
                     unsignedSetter(&hvs::RobotSpec::latency_frames, "RobotSpec.latency_frames"),
                     keyDoc("robot.latency_frames").c_str())
-      .def_readwrite("time_constant_s", &hvs::RobotSpec::time_constant_s, keyDoc("robot.time_constant_s").c_str());
+      .def_readwrite("time_constant_s", &hvs::RobotSpec::time_constant_s, keyDoc("robot.time_constant_s").c_str())
+      .def_property(
+          "lag_model", [](const hvs::RobotSpec &r) { return std::string(hvs::toString(r.lag_model)); },
+          [](hvs::RobotSpec &r, const std::string &m) { r.lag_model = hvs::lagModelFromString(m, "robot.lag_model"); },
+          keyDoc("robot.lag_model").c_str());
   py::class_<hvs::TaskCameraSpec>(m, "TaskCameraSpec", sectionDoc("reach.camera").c_str())
       .def(py::init<>())
       .def_readwrite("px", &hvs::TaskCameraSpec::px, keyDoc("reach.camera.px").c_str())

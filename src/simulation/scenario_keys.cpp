@@ -402,6 +402,15 @@ std::vector<ScenarioKey> makeTable()
              "first-order lag of the executed twist (0: none)")
           .onlyWhenSet()
           .option("--time-constant"),
+      number("robot.odometry.delay_frames", HVS_FIELD(robot.odometry.delay_frames), "frames", closed(0, 25, "frames"),
+             "the encoders read this many periods after each frame's exposure (fractional: between two periods, "
+             "along the true motion), as the frame reaches the controller, ceil(delay_frames) periods late")
+          .onlyWhenSet()
+          .option("--encoder-delay"),
+      name("robot.lag_model", HVS_ENUM(LagModel, robot.lag_model), {"continuous", "per_frame"}, "lag model",
+           Style::Expected, "the lag applied continuously, or once per frame and held over the period")
+          .onlyWhenSet()
+          .option("--lag-model"),
   };
 }
 
@@ -794,6 +803,11 @@ OdometrySource odometrySourceFromString(const std::string &name, const std::stri
 std::string toString(DesiredSource source)
 {
   return nameOf("image.desired", static_cast<int>(source));
+}
+
+LagModel lagModelFromString(const std::string &name, const std::string &key)
+{
+  return static_cast<LagModel>(format::parseName(scenarioKey("robot.lag_model"), name, key));
 }
 
 } // namespace hvs

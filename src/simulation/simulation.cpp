@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <deque>
 #include <fstream>
 #include <limits>
 #include <mutex>
@@ -147,6 +148,14 @@ RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions
   Measurement m;
   DepthEstimate d;
   vpColVector v_sent(6, 0.0);
+  // Frames that reach the controller late (robot.odometry.delay_frames: robot.h): each frame's features and depths,
+  // queued at its exposure for frameLatency() periods.
+  struct Arriving {
+    ServoState state;
+    DepthEstimate d;
+  };
+  std::deque<Arriving> arriving;
+  Arriving current;
   // The frames at rest before the servo (servo.rest_frames - 1; iteration 0's frame is the last of them).
   for (unsigned int k = 1; k < sc.servo.rest_frames; ++k) {
     if (const std::optional<Stop> stop = sensor->measure(robot.cMo(), m)) {
@@ -171,10 +180,27 @@ RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions
       recorder.stop(*stop, it, cMo);
       break;
     }
-    // 5. Control (with the robot's encoders read at this frame's exposure, for a controller that takes them).
+    // 4b. A frame that reaches the controller late: the one exposed frameLatency() periods ago, if any yet (until
+    // then the robot is sent nothing, and no row is recorded).
+    const ServoState *given = &state;
+    const DepthEstimate *given_d = &d;
+    if (robot.frameLatency() > 0) {
+      arriving.push_back({state, d});
+      if (arriving.size() <= robot.frameLatency()) {
+        v_sent = vpColVector(6, 0.0);
+        robot.apply(v_sent);
+        continue;
+      }
+      current = std::move(arriving.front());
+      arriving.pop_front();
+      given = &current.state;
+      given_d = &current.d;
+    }
+    // 5. Control (with the robot's encoders read at this frame's exposure, for a controller that takes them; read as
+    // the frame reaches it when it comes late).
     if (controller.usesMeasuredPose())
-      controller.measurePose(robot.measuredPose());
-    const LawResult res = controller.step(state);
+      controller.measurePose(robot.frameLatency() > 0 ? robot.delayedReading() : robot.measuredPose());
+    const LawResult res = controller.step(*given);
     recorder.notePrediction(controller.predictedError());
     recorder.notePlannedExcursion(controller.plannedImageError());
     bool finite = res.v.size() == 6;
@@ -186,7 +212,7 @@ RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions
     }
     // 6. Record, classify, move.
     const SaturatedTwist sent = robot.saturate(res.v);
-    if (recorder.record(it, res, state, cMo, d, sent.saturated))
+    if (recorder.record(it, res, *given, cMo, *given_d, sent.saturated))
       break;
     if (const std::optional<Stop> end = controller.finished()) {
       recorder.finish(*end, it, cMo);

@@ -25,6 +25,16 @@
  * xi = log(wMc_n^-1 wMc_{n+1}), is read as diag(1 + kappa) xi, kappa_j = kinematic_error m_j, m_1..m_6 standard
  * normals drawn once per run from GaussianPairs(noise.seed, noise_stream ^ kKinematicStream), then chained:
  * fMc_{n+1} = fMc_n exp(diag(1 + kappa) xi). Only with kinematic_error = 0 is the reading exact (fMw wMc).
+ *
+ * Its lag applied once per frame (robot.lag_model per_frame): VelocityLoop's LagModel::PerFrame, equation (4).
+ *
+ * Encoders read late (robot.odometry.delay_frames D >= 0): a lab whose encoders are read when the frame reaches the
+ * controller, not stamped with its exposure. The frame exposed at t_n reaches it ceil(D) periods later (the loop,
+ * simulation.h), and the pose given with it is the reading at t_n + D dt (delayedReading()): for a whole D the
+ * reading of that period's start; otherwise the reading fraction f = D - floor(D) into the last period, the true
+ * pose there wMc(t_k) M(f dt), M the period's motion stopped at f dt (the ideal robot: exp(f dt v_applied), the
+ * constant twist vpSimulatorCamera executed; with a latency or a lag: VelocityLoop::lastStepUntil()), read with the
+ * same kinematic error as the increment from the period's start: fMc(t_k) exp(diag(1 + kappa) log M).
  */
 #pragma once
 
@@ -75,6 +85,13 @@ public:
   vpColVector distort(const vpColVector &v) const;
   /// What its encoders report now (the file comment): fMc, the camera in the base frame, with its kinematic error.
   const vpHomogeneousMatrix &measuredPose() const { return fMc_; }
+  /// Periods between a frame's exposure and its reaching the controller: ceil(robot.odometry.delay_frames).
+  unsigned int frameLatency() const { return frame_latency_; }
+  /**
+   * @brief What its encoders report when the frame exposed frameLatency() periods ago reaches the controller: the
+   *        reading at that exposure + D periods (the file comment). measuredPose() when D is whole.
+   */
+  vpHomogeneousMatrix delayedReading() const;
 
 private:
   void readEncoders(); // fMc_ after a motion
@@ -86,7 +103,12 @@ private:
   VelocityLoop loop_;                             // latency and lag (ideal: none)
   std::array<double, 6> kappa_{1, 1, 1, 1, 1, 1}; // 1 + kappa_j: the encoders' kinematic error
   bool exact_encoders_ = true;
-  vpHomogeneousMatrix wMc_read_, fMc_; // the pose at the last reading, and what the encoders reported
+  vpHomogeneousMatrix wMc_read_, fMc_;        // the pose at the last reading, and what the encoders reported
+  unsigned int frame_latency_ = 0;            // ceil(D)
+  double delay_fraction_ = 0.0;               // D - floor(D)
+  double dt_ = 0.04;                          // the period (s)
+  vpHomogeneousMatrix wMc_start_, fMc_start_; // the pose and the reading at the last period's start
+  vpColVector applied_;                       // the twist applied over the last period (the ideal robot's)
 };
 
 } // namespace hvs

@@ -25,6 +25,8 @@
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpPoint.h>
 
+#include <halleyvs/velocity_loop.h>
+
 namespace hvs {
 
 /// Where the depths Z used in L and in the Hessians come from.
@@ -96,6 +98,10 @@ DepthMode depthModeFromString(const std::string &text, const std::string &who = 
 
 /// "points" or "circle".
 std::string toString(TargetKind kind);
+
+/// The LagModel named `name` ("continuous" or "per_frame", velocity_loop.h's toString()); throws hvs::Exception naming
+/// `key` ("robot.lag_model", "--lag-model") otherwise.
+LagModel lagModelFromString(const std::string &name, const std::string &key);
 
 /// A pose cMo given as translation and theta-u rotation.
 struct PoseSpec {
@@ -194,6 +200,9 @@ struct OdometrySpec {
   /// std of the encoders' kinematic error (fraction, finite, in [0, 0.5]): the measured pose's increments carry a
   /// constant relative error kappa_j ~ N(0, kinematic_error) on each component (robot.h)
   double kinematic_error = 0.0;
+  /// The encoders' delay (frames, finite, in [0, 25]): the pose given with a frame is the one read D periods after
+  /// its exposure, when the frame reaches the controller ceil(D) periods after it (simulation.h's loop; robot.h)
+  double delay_frames = 0.0;
 };
 
 /// The intrinsics a task is told (its calibration), apart from the camera's own (CameraSpec).
@@ -225,6 +234,8 @@ struct RobotSpec {
   OdometrySpec odometry;           ///< its odometry error
   unsigned int latency_frames = 0; ///< a command is executed this many frames after it was computed, in [0, 1000]
   double time_constant_s = 0.0;    ///< the first-order lag of the executed twist (s), finite, in [0, 10]; 0: none
+  /// How the lag is applied: continuously, or once per frame and held over the period (velocity_loop.h)
+  LagModel lag_model = LagModel::Continuous;
 };
 
 /// One experiment. The defaults are the paper's (Section V; noise level and iterations chosen, see above).

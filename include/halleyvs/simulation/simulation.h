@@ -15,7 +15,12 @@
  *   4. linearize: the target (target.h) gives L and H at the measurement and those depths: analytic for points,
  *      numerical for a circle (at the depth source's pose; L*, H* with "desired"; H left zero for a controller
  *      that does not read it);
- *   5. control: v = controller.step(state) (controller.h; a law through LawController);
+ *   5. control: v = controller.step(state) (controller.h; a law through LawController). With encoders read late
+ *      (robot.odometry.delay_frames D > 0, robot.h) the frame reaches the controller ceil(D) periods after its
+ *      exposure: the state of steps 2-4 is queued, the controller steps on the one exposed ceil(D) iterations ago
+ *      with the encoders' reading at that exposure + D periods (SimulatedRobot::delayedReading()), and until the
+ *      first frame arrives the robot is sent nothing and no row is recorded (the rows' pose errors are the pose's
+ *      now, their features the frame's);
  *   6. record and move: the row of iteration n is delivered and classified (RunRecorder, run_recorder.h); v is
  *      saturated exactly as vpSimulatorCamera does (vpRobot::saturateVelocities, one scale for the whole twist)
  *      and applied, with the robot's odometry error (robot.odometry, robot.h); the depth source gets the

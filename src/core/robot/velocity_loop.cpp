@@ -38,6 +38,8 @@ void VelocityLoop::reset()
 {
   queue_.assign(latency_, vpColVector(6, 0.0));
   v_ = vpColVector(6, 0.0);
+  u_last_ = vpColVector(6, 0.0);
+  v_start_ = vpColVector(6, 0.0);
 }
 
 vpHomogeneousMatrix VelocityLoop::step(const vpColVector &u_now)
@@ -56,6 +58,8 @@ vpHomogeneousMatrix VelocityLoop::step(const vpColVector &u_now)
     u = queue_.front();
     queue_.pop_front();
   }
+  u_last_ = u;
+  v_start_ = v_;
   if (tau_ == 0.0) { // no lag: v = u at once
     v_ = u;
     return vpExponentialMap::direct(u, dt_);
@@ -71,6 +75,32 @@ vpHomogeneousMatrix VelocityLoop::step(const vpColVector &u_now)
     D = D * vpExponentialMap::direct(u + mean * dv, h); // equation (3)
     v_ = u + decay * dv;
   }
+  return D;
+}
+
+vpHomogeneousMatrix VelocityLoop::lastStepUntil(double s) const
+{
+  // Precondition: 0 <= s <= dt.
+  if (!(s >= 0.0 && s <= dt_))
+    throw Exception("hvs::VelocityLoop::lastStepUntil: the time into the period must be in [0, " + formatNumber(dt_) +
+                    "] (s), got " + formatNumber(s));
+  if (tau_ == 0.0)
+    return vpExponentialMap::direct(u_last_, s);
+  if (model_ == LagModel::PerFrame)
+    return vpExponentialMap::direct(v_, s); // the twist held over the period
+  const double h = dt_ / substeps_, decay = std::exp(-h / tau_), mean = (tau_ / h) * (1.0 - decay);
+  vpHomogeneousMatrix D;
+  vpColVector v = v_start_;
+  unsigned int k = 0;
+  const bool whole = s == dt_;
+  for (; k < substeps_ && (whole || (k + 1) * h <= s); ++k) { // the whole substeps before s, as step()
+    const vpColVector dv = v - u_last_;
+    D = D * vpExponentialMap::direct(u_last_ + mean * dv, h);
+    v = u_last_ + decay * dv;
+  }
+  const double r = s - k * h; // the rest of s in substep k: the exact mean of (2) over [0, r]
+  if (k < substeps_ && r > 0.0)
+    D = D * vpExponentialMap::direct(u_last_ + (tau_ / r) * (1.0 - std::exp(-r / tau_)) * (v - u_last_), r);
   return D;
 }
 

@@ -17,7 +17,11 @@ vpHomogeneousMatrix baseFrame()
 }
 
 SimulatedRobot::SimulatedRobot(const Scenario &sc, std::uint64_t noise_stream)
-    : v_max_(6), loop_(sc.robot.latency_frames, sc.robot.time_constant_s, sc.servo.sampling_time, 20)
+    : v_max_(6),
+      loop_(sc.robot.latency_frames, sc.robot.time_constant_s, sc.servo.sampling_time, 20, sc.robot.lag_model),
+      frame_latency_(static_cast<unsigned int>(std::ceil(sc.robot.odometry.delay_frames))),
+      delay_fraction_(sc.robot.odometry.delay_frames - std::floor(sc.robot.odometry.delay_frames)),
+      dt_(sc.servo.sampling_time), applied_(6, 0.0)
 {
   const OdometrySpec &od = sc.robot.odometry;
   perfect_ = od.scale_error == 0.0 && od.hand_eye_deg == 0.0;
@@ -52,6 +56,8 @@ SimulatedRobot::SimulatedRobot(const Scenario &sc, std::uint64_t noise_stream)
   }
   wMc_read_ = robot_.getPosition();
   fMc_ = baseFrame() * wMc_read_;
+  wMc_start_ = wMc_read_;
+  fMc_start_ = fMc_;
 }
 
 void SimulatedRobot::readEncoders()
@@ -106,11 +112,30 @@ vpColVector SimulatedRobot::distort(const vpColVector &v) const
 void SimulatedRobot::apply(const vpColVector &v)
 {
   const vpColVector applied = perfect_ ? v : saturate(distort(v)).v;
+  if (frame_latency_ > 0) { // what delayedReading() interpolates from
+    wMc_start_ = wMc_read_;
+    fMc_start_ = fMc_;
+    applied_ = applied;
+  }
   if (loop_.ideal())
     robot_.setVelocity(vpRobot::CAMERA_FRAME, applied);
   else // the velocity loop's motion over the period (velocity_loop.h)
     robot_.setPosition(robot_.getPosition() * loop_.step(applied));
   readEncoders();
+}
+
+vpHomogeneousMatrix SimulatedRobot::delayedReading() const
+{
+  if (delay_fraction_ == 0.0)
+    return fMc_;
+  const double s = delay_fraction_ * dt_;
+  const vpHomogeneousMatrix M = loop_.ideal() ? vpExponentialMap::direct(applied_, s) : loop_.lastStepUntil(s);
+  if (exact_encoders_)
+    return baseFrame() * (wMc_start_ * M);
+  vpColVector xi = vpExponentialMap::inverse(M, 1.0);
+  for (unsigned int j = 0; j < 6; ++j)
+    xi[j] *= kappa_[j];
+  return fMc_start_ * vpExponentialMap::direct(xi, 1.0);
 }
 
 } // namespace hvs
