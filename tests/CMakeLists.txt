@@ -513,6 +513,19 @@ if(HALLEYVS_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
 
+# The calibration study (apps/studies/calibration_study.cpp, issue 36): a quick subset, its table on stdout and its
+# files in its folder; an unknown condition refused with the list, nothing written.
+if(TARGET calibration_study)
+  add_test(NAME study.calibration.smoke
+    COMMAND $<TARGET_FILE:calibration_study> --output-dir ${CMAKE_CURRENT_BINARY_DIR}/calibration_study --seeds 2
+            --conditions focal+1,delay1,declared-per-frame --quiet)
+  set_tests_properties(study.calibration.smoke PROPERTIES LABELS app TIMEOUT 300
+                       PASS_REGULAR_EXPRESSION "[|] focal[+]1 [|] px, py [+]1 % [|] camera.px, py [|] [0-2]/2 [|].*[|] delay1 [|].*[|] declared-per-frame [|].*wrote .*/calibration.csv, calibration.md and runs.csv")
+  hvs_bad_input(study.calibration_condition calibration_study
+                "^calibration_study: --conditions: unknown condition 'focal[+]3' [(]expected focal-2, .*, declared-per-frame[)]$"
+                "--conditions,focal+3,--output-dir,@WORK@")
+endif()
+
 # The fuzz targets' corpora replayed (fuzz.replay.*); the fuzzing itself is tests/run.sh --fuzz SECONDS.
 add_subdirectory(fuzz)
 

@@ -15,6 +15,9 @@ halleyvs_add_study(sstar_study)    # how precisely s* taught from N frames defin
 halleyvs_add_study(pose_study)     # the pose estimators in closed loop (options in its header)
 halleyvs_add_study(image_study)    # the image sensor's centroid noise and perspective bias (docs/image-measurement.md)
 halleyvs_add_study(reach_dynamics_study) # Reach on a robot's latency, lag, odometry and calibration (docs/reach.md)
+# Reach told a focal length, a principal point, the encoders' timing or the dynamics a little wrong (issue 36).
+halleyvs_add_study(calibration_study)
+target_link_libraries(calibration_study PRIVATE CLI11::CLI11)
 # hvs::DotTracker on ViSP's cube sequence, drawn (docs/image-measurement.md); halleyvs::core alone.
 add_executable(cube_tracking cube_tracking.cpp)
 target_link_libraries(cube_tracking PRIVATE halleyvs::core halleyvs_warnings)
