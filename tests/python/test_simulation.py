@@ -139,3 +139,29 @@ def test_run_sweep_is_hvs_sweeps_csv(tmp_path):
     one = halleyvs.run_sweep(halleyvs.paper_scenario(), laws=["C", "Ki"], radii_mm=[1, 5], angles_deg=[0.5],
                              poses=2, seeds=2, seed=4, iterations=60, threads=1)
     assert one.csv() == text
+
+
+def test_late_encoders_and_the_lag_per_frame(tmp_path):
+    """robot.odometry.delay_frames and robot.lag_model from Python: the run is hvs-servo's with --encoder-delay and
+    --lag-model (the same rows, the first frame reaching the task ceil(1.5) = 2 iterations late), a bad name is a
+    ValueError naming the key."""
+    sc = halleyvs.paper_scenario()
+    sc.reach.odometry = "measured"
+    sc.robot.time_constant_s = 0.1
+    sc.robot.odometry.delay_frames = 1.5
+    sc.robot.lag_model = "per_frame"
+    assert sc.robot.lag_model == "per_frame"
+    with pytest.raises(ValueError, match="robot.lag_model: expected continuous or per_frame, got 'smooth'"):
+        sc.robot.lag_model = "smooth"
+    out = tmp_path / "late.csv"
+    subprocess.run([env_path("HVS_SERVO"), "--law", "Reach", "--odometry", "measured", "--time-constant", "0.1",
+                    "--encoder-delay", "1.5", "--lag-model", "per_frame", "--iterations", "60", "--output", str(out)],
+                   check=True, capture_output=True, text=True)
+    with open(out, newline="") as f:
+        table = list(csv.reader(f))
+    header, lines = table[0], table[1:]
+    r = halleyvs.run_servo(sc, "Reach", iterations=60)
+    assert lines[0][0] == "2" and len(lines) == 58
+    for name in ("iter", "vx", "t_err_mm"):
+        j = header.index(name)
+        assert [csv_text(x) for x in r.rows[name]] == [row[j] for row in lines], name
