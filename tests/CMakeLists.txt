@@ -69,7 +69,7 @@ endif()
 if(TARGET hvs-reach-robot-example)
   add_test(NAME app.reach-robot-example COMMAND hvs-reach-robot-example)
   set_tests_properties(app.reach-robot-example PROPERTIES LABELS app TIMEOUT 300
-                       PASS_REGULAR_EXPRESSION "robot camera \\(odometry commanded\\) after [0-9]+ iterations \\(reached\\): .*: converged")
+                       PASS_REGULAR_EXPRESSION "robot camera \\(odometry measured\\) after [0-9]+ iterations \\(reached\\): .*: converged")
   add_test(NAME robot.reach-viper850 COMMAND hvs-reach-robot-example --robot viper850)
   set_tests_properties(robot.reach-viper850 PROPERTIES LABELS robot TIMEOUT 600
                        PASS_REGULAR_EXPRESSION "robot viper850 \\(odometry measured\\) after [0-9]+ iterations \\(reached\\): .*: converged")
@@ -89,6 +89,12 @@ if(TARGET hvs-reach-robot-example)
             -DWORK=${CMAKE_CURRENT_BINARY_DIR}/saved_frames_card -P ${CMAKE_CURRENT_SOURCE_DIR}/test_saved_frames.cmake)
   set_tests_properties(app.reach-robot-example.save-frames app.reach-robot-example.save-frames-card PROPERTIES
                        LABELS app TIMEOUT 120)
+  # The calibration errors (issue 36): bad values refused naming them, and a short run of each option whose log says it
+  # took effect (tests/test_example_calibration.cmake).
+  add_test(NAME app.reach-robot-example.calibration-errors
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hvs-reach-robot-example>
+            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/example_calibration -P ${CMAKE_CURRENT_SOURCE_DIR}/test_example_calibration.cmake)
+  set_tests_properties(app.reach-robot-example.calibration-errors PROPERTIES LABELS app TIMEOUT 300)
   # --display without an X display: one line naming it (exit 1), never a crash.
   add_test(NAME app.reach-robot-example.display-without-x
     COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY $<TARGET_FILE:hvs-reach-robot-example> --display --iterations 2)
@@ -102,6 +108,13 @@ if(HALLEYVS_BUILD_APPS)
     COMMAND ${CMAKE_COMMAND} -DSERVO=$<TARGET_FILE:hvs-servo> -DFIG2=$<TARGET_FILE:hvs-fig2> -DPLOT=ON
             -DDATA=${PROJECT_SOURCE_DIR}/data -DWORK=${CMAKE_CURRENT_BINARY_DIR}/apps_smoke -P ${CMAKE_CURRENT_SOURCE_DIR}/test_apps_smoke.cmake)
   set_tests_properties(apps.smoke PROPERTIES LABELS apps TIMEOUT 300)
+  # The calibration errors in hvs-servo (issue 36): the run's log says its conditions (their effect on the loop:
+  # test_pipeline's Pipeline.TheLoopGivesEachFrameLateWithThePoseReadThen and RobotEncodersReadLate...).
+  add_test(NAME apps.servo-calibration-errors
+    COMMAND hvs-servo --law Reach --odometry measured --encoder-delay 1.5 --focal-error -1 --lag-model per_frame
+            --time-constant 0.1 --iterations 40 --output ${CMAKE_CURRENT_BINARY_DIR}/servo-calibration.csv)
+  set_tests_properties(apps.servo-calibration-errors PROPERTIES LABELS apps TIMEOUT 120
+                       PASS_REGULAR_EXPRESSION "calibration: the task told px 792 py 792 u0 320 v0 240 \\(focal error -1 %, the camera's px 800 u0 320 v0 240\\); encoders read 1.5 frames after each exposure \\(told 0\\); the robot's lag applied once per frame\nstatus max-iterations after 40 iterations")
   # Reach under the image chain on the card scene (data/card-scene.json: a card 1.5 mm beyond the dots in a bright
   # room, noise 10 gray levels, the gray-level centroid): converged (measured: 10 of 10 seeds 9001-9010).
   add_test(NAME apps.servo-reach-card
@@ -203,6 +216,20 @@ if(HALLEYVS_BUILD_APPS)
                 "--latency-frames,-1")
   hvs_bad_input(fig2.kinematic hvs-fig2 "^hvs-fig2: --kinematic-error: must be a finite number in .0, 0.5., got 1$"
                 "--kinematic-error,1")
+  # The calibration errors (issue 36): the encoders' delay, the lag model and the focal error the task is told.
+  hvs_bad_input(servo.encoder_delay hvs-servo
+                "^hvs-servo: --encoder-delay: must be a finite number in .0, 25. .frames., got -0.5$" "--encoder-delay,-0.5")
+  hvs_bad_input(servo.encoder_delay_taught hvs-servo
+                "^hvs-servo: robot.odometry.delay_frames: a goal taught .reach.goal taught. reads the encoders at each exposure; late encoders need reach.goal model or image, got 1$"
+                "--encoder-delay,1,--goal,taught")
+  hvs_bad_input(servo.lag_model hvs-servo
+                "^hvs-servo: --lag-model: expected continuous or per_frame, got 'smooth'$" "--lag-model,smooth")
+  hvs_bad_input(servo.focal_error hvs-servo
+                "^hvs-servo: --focal-error: must be a finite number in .-50, 50. .%., got 50$" "--focal-error,50")
+  hvs_bad_input(fig2.focal_error hvs-fig2
+                "^hvs-fig2: --focal-error: must be a finite number in .-50, 50. .%., got nan$" "--focal-error,nan")
+  hvs_bad_input(fig2.encoder_delay hvs-fig2
+                "^hvs-fig2: --encoder-delay: must be a finite number in .0, 25. .frames., got 26$" "--encoder-delay,26")
   if(TARGET hvs-sweep)
     hvs_bad_input(sweep.odometry hvs-sweep "^hvs-sweep: --odometry-error: must be a finite number >= 0, got inf$"
                   "--odometry-error,inf")
@@ -485,6 +512,19 @@ endif()
 # The Python package (pytest, label python), when the module is built.
 if(HALLEYVS_BUILD_PYTHON)
   add_subdirectory(python)
+endif()
+
+# The calibration study (apps/studies/calibration_study.cpp, issue 36): a quick subset, its table on stdout and its
+# files in its folder; an unknown condition refused with the list, nothing written.
+if(TARGET calibration_study)
+  add_test(NAME study.calibration.smoke
+    COMMAND $<TARGET_FILE:calibration_study> --output-dir ${CMAKE_CURRENT_BINARY_DIR}/calibration_study --seeds 2
+            --conditions focal+1,delay1,declared-per-frame --quiet)
+  set_tests_properties(study.calibration.smoke PROPERTIES LABELS app TIMEOUT 300
+                       PASS_REGULAR_EXPRESSION "[|] focal[+]1 [|] px, py [+]1 % [|] camera.px, py [|] [0-2]/2 [|].*[|] delay1 [|].*[|] declared-per-frame [|].*wrote .*/calibration.csv, calibration.md and runs.csv")
+  hvs_bad_input(study.calibration_condition calibration_study
+                "^calibration_study: --conditions: unknown condition 'focal[+]3' [(]expected focal-2, .*, declared-per-frame[)]$"
+                "--conditions,focal+3,--output-dir,@WORK@")
 endif()
 
 # The fuzz targets' corpora replayed (fuzz.replay.*); the fuzzing itself is tests/run.sh --fuzz SECONDS.

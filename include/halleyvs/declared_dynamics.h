@@ -13,7 +13,8 @@
  *
  *   - the time constant off by r either way:  xi^+_n, xi^-_n of VelocityLoop(L, tau (1 + r)), VelocityLoop(L, tau (1 -
  *     r)) under the same commands;
- *   - the lag applied once per frame instead of continuously (a robot that smooths its command at each period):
+ *   - the lag applied once per frame instead of continuously (a robot that smooths its command at each period),
+ *     VelocityLoop's LagModel::PerFrame, equation (4) there:
  *
  *         w_{n+1} = w_n + a (u_{n-L} - w_n),   a = 1 - exp(-dt / tau),   held over the period: xi^f_n = w_{n+1}     (2)
  *
@@ -27,7 +28,6 @@
 #pragma once
 
 #include <array>
-#include <deque>
 
 #include <visp3/core/vpColVector.h>
 
@@ -63,10 +63,8 @@ public:
   double relativeError() const { return r_; } ///< r
 
 private:
-  VelocityLoop model_, slower_, faster_;
-  double r_ = 0.0, a_ = 1.0;
-  std::deque<vpColVector> queue_; // the last L commands, oldest first (equation (2))
-  vpColVector w_;                 // the per-frame lag's executed twist
+  VelocityLoop model_, slower_, faster_, per_frame_; // (1), the time constant off either way, equation (2)
+  double r_ = 0.0;
 };
 
 } // namespace hvs
