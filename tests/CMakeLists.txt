@@ -31,6 +31,7 @@ halleyvs_add_test(test_information_bound test_information_bound.cpp)
 halleyvs_add_test(test_reach test_reach.cpp)
 halleyvs_add_test(test_trajectory_metrics test_trajectory_metrics.cpp)
 halleyvs_add_test(test_image_sensor test_image_sensor.cpp)
+halleyvs_add_test(test_occlusions test_occlusions.cpp)
 halleyvs_add_test(test_servo test_servo.cpp)
 halleyvs_add_test(test_teach_by_showing test_teach_by_showing.cpp)
 # hvs::ReachTask in a user's loop: linked with halleyvs::core alone, as a robot program is.
@@ -108,6 +109,16 @@ if(HALLEYVS_BUILD_APPS)
             --output ${CMAKE_CURRENT_BINARY_DIR}/servo-reach-card.csv)
   set_tests_properties(apps.servo-reach-card PROPERTIES LABELS apps TIMEOUT 300
                        PASS_REGULAR_EXPRESSION "on a card 0.0015 m beyond the dots in a room of gray 200.*status converged")
+  # Occlusions (issue 37): Reach with dot 2 hidden 15 frames and every dot 8 frames, the point sensor and the image
+  # chain; the CSV's visibility columns exactly the option's frames, reached within 1 mm / 0.1 deg, the scenario key
+  # the same CSV byte for byte, the rows before the first occlusion those of the run without (servo_occlusions_check.py).
+  add_test(NAME apps.servo-occlusions
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/servo_occlusions_check.py $<TARGET_FILE:hvs-servo>
+            ${CMAKE_CURRENT_BINARY_DIR}/servo_occlusions)
+  add_test(NAME apps.servo-occlusions-image
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/servo_occlusions_check.py $<TARGET_FILE:hvs-servo>
+            ${CMAKE_CURRENT_BINARY_DIR}/servo_occlusions_image --measurement image)
+  set_tests_properties(apps.servo-occlusions apps.servo-occlusions-image PROPERTIES LABELS apps TIMEOUT 300)
   # hvs_bad_input(<name> <app target> <stderr regex> <comma-separated args> [-DSTATUS=1 ...]): one case of
   # test_apps_bad_input.cmake; hvs-fig2 also gets --output-dir @WORK@ when its args give none, hvs-servo and
   # hvs-sweep --output @OUT@ (the file that must stay untouched).
@@ -169,6 +180,21 @@ if(HALLEYVS_BUILD_APPS)
     "missing_file|--scenario,@WORK@/none.json|none.json: cannot read the scenario file"
     "bad_json|--scenario,@WORK@/out.csv|out.csv: invalid JSON")
   hvs_bad_option_cases(servo hvs-servo ${hvs_bad_servo})
+  # --hide (scenario key occlusions, issue 37): the form, each field's range, and the laws that need every point.
+  set(hvs_bad_hide
+    "form|--law,Reach,--hide,2:60|^hvs-servo: --hide: expected DOT:FROM:FRAMES, three integers .DOT 1-based, 0: every dot. FROM the first iteration hidden, >= 1. FRAMES >= 1., got '2:60'$"
+    "form_text|--law,Reach,--hide,2:sixty:15|^hvs-servo: --hide: expected DOT:FROM:FRAMES, .*, got '2:sixty:15'$"
+    "form_four|--law,Reach,--hide,2:60:15:1|^hvs-servo: --hide: expected DOT:FROM:FRAMES, .*, got '2:60:15:1'$"
+    "dot|--law,Reach,--hide,4:60:15|^hvs-servo: --hide 4:60:15: the dot must be an integer in .0, 3. .1-based. 0: every dot. the target has 3 points., got 4$"
+    "from|--law,Reach,--hide,2:0:15|^hvs-servo: --hide 2:0:15: from must be an integer in .1, 10000000. .iteration 0 sees every dot: the tracker and the filters start there., got 0$"
+    "frames|--law,Reach,--hide,2:60:-3|^hvs-servo: --hide 2:60:-3: frames must be an integer in .1, 10000000., got -3$"
+    "second|--law,Reach,--hide,2:60:15,--hide,1:10:0|^hvs-servo: --hide 1:10:0: frames must be an integer in .1, 10000000., got 0$"
+    "law|--law,C,--hide,2:60:15|^hvs-servo: occlusions: law C needs every point in every frame. only Reach and PBVS take partial frames .ReachTask::computeControlLaw.points, visible..: remove the occlusions or run Reach, got ..2,60,15..$"
+    "circle|--scenario,${PROJECT_SOURCE_DIR}/data/centered-circle.json,--hide,1:60:15|^hvs-servo: --hide: needs a point target .a hidden dot is one of target.points.. this scenario's target is a circle$")
+  hvs_bad_option_cases(servo.hide hvs-servo ${hvs_bad_hide})
+  hvs_bad_input(fig2.hide_law hvs-fig2
+                "^hvs-fig2: --laws: law 'C': occlusions: law C needs every point in every frame. only Reach and PBVS"
+                "--laws,C,Reach,--hide,2:60:15")
   # --odometry-error (robot.odometry.scale_error) in every app that reads a scenario.
   hvs_bad_input(servo.odometry hvs-servo "^hvs-servo: --odometry-error: must be a finite number >= 0, got -0.01$"
                 "--odometry-error,-0.01")

@@ -24,7 +24,7 @@ import jsonschema
 # Refusals the schema cannot judge: relations between keys, and what json.loads resolves first.
 NOT_JUDGEABLE = ("invalid JSON", "given twice", "nests arrays and objects", "collinear", "behind the camera",
                  "outside the image", "overlap", "needs a point target", "not an ellipse", "non-zero vector",
-                 "cannot read")
+                 "cannot read", "the target has")
 # A seed is an integer the reader takes only as one (2, not 2.0 or -0): JSON Schema's integer is a number without a
 # fractional part, so it cannot tell them apart.
 NOT_JUDGEABLE_RE = re.compile(r"noise\.seed: (expected an integer|must be an integer >= 0), got -?[0-9]+(\.0*)?$")

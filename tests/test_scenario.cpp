@@ -240,7 +240,7 @@ TEST(Scenario, EachErrorNamesKeyAndValue)
       {R"({"servo": {"lamda": 0.5}})", "unknown key 'servo.lamda' (known keys of servo: lambda, lambda1, "
                                        "svd_threshold, damping, sampling_time, iterations, rest_frames)"},
       {R"({"nosie": {}})", "unknown key 'nosie' (known keys: description, target, desired_pose, initial_pose, camera, "
-                           "servo, saturation, noise, depth, measurement, image, robot, reach)"},
+                           "servo, saturation, noise, depth, measurement, image, occlusions, robot, reach)"},
       {R"([1, 2])", "expected a JSON object at the top, got [1,2]"},
       {R"({"servo": {"damping": -0.003}})", "servo.damping: must be a finite number >= 0, got -0.003"},
       {R"({"target": {"points": [[0, 0, 0], [0.06, 0, 0], [0, 0.06, 0]], "circle": {}}})",
@@ -543,6 +543,99 @@ TEST(Scenario, ImageCardKeys)
   ok.number("--card-margin", 0.001);
   hvs::applyOverrides(o, ok);
   EXPECT_EQ(o.image.card_margin, 0.001);
+}
+
+// occlusions (issue 37), one row of the table: none by default, and then not written (the text and the sweep's hash
+// unchanged); read, written back and read again equal; each refusal names the entry, the field and the value, in the
+// file and through --hide.
+TEST(Scenario, OcclusionsKey)
+{
+  const hvs::Scenario plain;
+  EXPECT_TRUE(plain.occlusions.empty());
+  EXPECT_EQ(hvs::scenarioToJson(plain).find("occlusions"), std::string::npos);
+  const hvs::Scenario s = hvs::parseScenario(R"({"occlusions": [[2, 60, 15], [0, 150.0, 8]]})");
+  ASSERT_EQ(s.occlusions.size(), 2u);
+  EXPECT_EQ(s.occlusions[0], (hvs::Occlusion{2, 60, 15}));
+  EXPECT_EQ(s.occlusions[1], (hvs::Occlusion{0, 150, 8}));
+  EXPECT_NE(hvs::scenarioToJson(s).find("\"occlusions\": [\n    [\n      2,\n      60,\n      15\n    ],"),
+            std::string::npos)
+      << hvs::scenarioToJson(s);
+  EXPECT_EQ(hvs::parseScenario(hvs::scenarioToJson(s)).occlusions, s.occlusions);
+  // Which dot, which iterations: [from, from + frames), dot 0 every dot.
+  EXPECT_FALSE(s.occlusions[0].hides(1, 59));
+  EXPECT_TRUE(s.occlusions[0].hides(1, 60));
+  EXPECT_TRUE(s.occlusions[0].hides(1, 74));
+  EXPECT_FALSE(s.occlusions[0].hides(1, 75));
+  EXPECT_FALSE(s.occlusions[0].hides(0, 60));
+  EXPECT_TRUE(s.occlusions[1].hides(0, 150) && s.occlusions[1].hides(2, 157) && !s.occlusions[1].hides(2, 158));
+
+  const std::pair<const char *, const char *> bad[] = {
+      {R"({"occlusions": 5})", "s.json: occlusions: expected an array of [dot, from, frames], got 5"},
+      {R"({"occlusions": [[1, 60]]})",
+       "s.json: occlusions[0]: expected an array [dot, from, frames] of 3 integers, got [1,60]"},
+      {R"({"occlusions": [[1, 60, 15], [1, 60.5, 15]]})",
+       "s.json: occlusions[1]: expected an array [dot, from, frames] of 3 integers, got [1,60.5,15]"},
+      {R"({"occlusions": [[1, 60, "15"]]})",
+       "s.json: occlusions[0]: expected an array [dot, from, frames] of 3 integers, got [1,60,\"15\"]"},
+      {R"({"occlusions": [[4, 60, 15]]})", "s.json: occlusions[0]: the dot must be an integer in [0, 3] (1-based; 0: "
+                                           "every dot; the target has 3 points), got 4"},
+      {R"({"occlusions": [[-1, 60, 15]]})", "s.json: occlusions[0]: the dot must be an integer in [0, 1000] (1-based; "
+                                            "0: every dot; a target has at most 1000 points), got -1"},
+      {R"({"occlusions": [[1, 0, 15]]})", "s.json: occlusions[0]: from must be an integer in [1, 10000000] (iteration "
+                                          "0 sees every dot: the tracker and the filters start there), got 0"},
+      {R"({"occlusions": [[1, 60, -3]]})", "s.json: occlusions[0]: frames must be an integer in [1, 10000000], got -3"},
+      {R"({"occlusions": [[1, 60, 0]]})", "s.json: occlusions[0]: frames must be an integer in [1, 10000000], got 0"},
+      {R"({"occlusions": [[1, 60, 10000001]]})",
+       "s.json: occlusions[0]: frames must be an integer in [1, 10000000], got 10000001"},
+      {R"({"occlusions": [[1, 60, 1e30]]})",
+       "s.json: occlusions[0]: frames must be an integer in [1, 10000000], got 1e+30"},
+      {R"({"target": {"circle": {}}, "depth": "true", "occlusions": [[1, 60, 15]]})",
+       "s.json: occlusions: needs a point target (a hidden dot is one of target.points); this target is a circle, got "
+       "[[1,60,15]]"},
+  };
+  for (const auto &c : bad)
+    EXPECT_EQ(parseError(c.first), c.second) << c.first;
+  std::string many = R"({"occlusions": [)";
+  for (int k = 0; k < 1001; ++k)
+    many += (k ? ", " : "") + std::string("[1, 60, 1]");
+  EXPECT_EQ(parseError(many + "]}"), "s.json: occlusions: at most 1000 occlusions (the work of one frame), got 1001");
+  EXPECT_EQ(parseError(R"({"occlusions": []})"), "(no hvs::Exception)");
+  // A target of 4 points takes dot 4; set in C++ (or Python), validateScenario() checks it against the target.
+  hvs::Scenario four;
+  four.target_points.push_back({0.06, 0.06, 0.0});
+  four.occlusions = {{4, 10, 5}};
+  EXPECT_NO_THROW(hvs::validateScenario(four));
+  four.occlusions = {{5, 10, 5}};
+  EXPECT_EQ(
+      hvs_test::exceptionMessage([&] { hvs::validateScenario(four); }),
+      "occlusions[0]: the dot must be an integer in [0, 4] (1-based; 0: every dot; the target has 4 points), got 5");
+
+  // --hide: the option replaces the list; each refusal names the option and the text.
+  hvs::Scenario o;
+  hvs::ScenarioOverrides ov;
+  ov.occlusions("--hide", {{2, 60, 15}, {0, 150, 8}}, {"2:60:15", "0:150:8"});
+  hvs::applyOverrides(o, ov);
+  EXPECT_EQ(o.occlusions, s.occlusions);
+  const auto overrideError = [](long long dot, long long from, long long frames, const std::string &text) {
+    hvs::Scenario x;
+    hvs::ScenarioOverrides v;
+    v.occlusions("--hide", {{dot, from, frames}}, {text});
+    return hvs_test::exceptionMessage([&] { hvs::applyOverrides(x, v); });
+  };
+  EXPECT_EQ(overrideError(4, 60, 15, "4:60:15"), "--hide 4:60:15: the dot must be an integer in [0, 3] (1-based; 0: "
+                                                 "every dot; the target has 3 points), got 4");
+  EXPECT_EQ(overrideError(1, 60, -2, "1:60:-2"), "--hide 1:60:-2: frames must be an integer in [1, 10000000], got -2");
+  EXPECT_EQ(overrideError(1, 4294967297LL, 2, "1:4294967297:2"),
+            "--hide 1:4294967297:2: from must be an integer in [1, 10000000] (iteration 0 sees every dot: the tracker "
+            "and the filters start there), got 4294967297");
+  hvs::Scenario circle = hvs::parseScenario(R"({"target": {"circle": {}}, "depth": "true"})");
+  hvs::ScenarioOverrides oc;
+  oc.occlusions("--hide", {{1, 60, 15}}, {"1:60:15"});
+  EXPECT_EQ(hvs_test::exceptionMessage([&] { hvs::applyOverrides(circle, oc); }),
+            "--hide: needs a point target (a hidden dot is one of target.points); this scenario's target is a circle");
+  hvs::ScenarioOverrides wrong;
+  EXPECT_EQ(hvs_test::exceptionMessage([&] { wrong.occlusions("--lambda", {}); }),
+            "ScenarioOverrides: --lambda takes a number, not a occlusions");
 }
 
 // ---- Hostile files (issue 24): what the fuzzers' few-kilobyte inputs never reached ----

@@ -75,6 +75,8 @@ json otherValue(const hvs::ScenarioKey &k)
     v.push_back({0.06, 0.06, 0.0});
     return v;
   }
+  case hvs::KeyType::OcclusionList: // dot 2 for 15 frames from iteration 60, every dot for 8 from 150
+    return json::array({json::array({2, 60, 15}), json::array({0, 150, 8})});
   case hvs::KeyType::Object:
   case hvs::KeyType::Text:
     break;
@@ -113,6 +115,8 @@ json badValue(const hvs::ScenarioKey &k)
     return "no-such-name";
   case hvs::KeyType::Vector3:
     return {1, 2};
+  case hvs::KeyType::OcclusionList: // from iteration 0, which sees every dot
+    return json::array({json::array({2, 0, 15})});
   default:
     return json::object();
   }
@@ -155,7 +159,9 @@ TEST(ScenarioKeys, EveryKeyIsKnownEverywhere)
       json bad = contextOf(k);
       setPath(bad, k.path, badValue(k));
       const std::string msg = hvs_test::exceptionMessage([&] { hvs::parseScenario(bad.dump(), "s.json"); });
-      EXPECT_EQ(msg.rfind("s.json: " + k.path + ": ", 0), 0u) << bad.dump() << " gave " << msg;
+      // A list's refusal names the element ("occlusions[0]: ...").
+      const std::string named = k.path + (k.type == hvs::KeyType::OcclusionList ? "[0]" : "") + ": ";
+      EXPECT_EQ(msg.rfind("s.json: " + named, 0), 0u) << bad.dump() << " gave " << msg;
     }
     // Its option sets it, and its range check names the option.
     if (!k.option.empty()) {
@@ -171,6 +177,9 @@ TEST(ScenarioKeys, EveryKeyIsKnownEverywhere)
         break;
       case hvs::KeyType::Seed:
         ov.seed(k.option, other.get<std::uint64_t>());
+        break;
+      case hvs::KeyType::OcclusionList:
+        ov.occlusions(k.option, other.get<std::vector<std::array<long long, 3>>>());
         break;
       default:
         ov.name(k.option, other.get<std::string>());

@@ -3,10 +3,12 @@
 // the library (hvs::applyOverrides).
 #pragma once
 
+#include <array>
 #include <charconv>
 #include <cstdint>
 #include <map>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -41,6 +43,29 @@ inline long long parseDecimalIn(const std::string &text, const std::string &opti
   return value;
 }
 
+// "DOT:FROM:FRAMES" (an occlusion, scenario key occlusions) as three decimal integers, any sign: applyOverrides()
+// checks their ranges. Throws hvs::Exception "<option>: expected DOT:FROM:FRAMES (...), got '<text>'".
+inline std::array<long long, 3> parseOcclusion(const std::string &text, const std::string &option)
+{
+  const std::string what = "DOT:FROM:FRAMES, three integers (DOT 1-based, 0: every dot; FROM the first iteration "
+                           "hidden, >= 1; FRAMES >= 1)";
+  std::array<long long, 3> out{};
+  std::size_t from = 0;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const std::size_t colon = k < 2 ? text.find(':', from) : text.size();
+    if (colon == std::string::npos || (k == 2 && text.find(':', from) != std::string::npos))
+      throw hvs::Exception(option + ": expected " + what + ", got '" + hvs::excerpt(text) + "'");
+    const std::string part = text.substr(from, colon - from);
+    try {
+      out[k] = parseDecimal<long long>(part, option, "");
+    } catch (const hvs::Exception &) {
+      throw hvs::Exception(option + ": expected " + what + ", got '" + hvs::excerpt(text) + "'");
+    }
+    from = colon + 1;
+  }
+  return out;
+}
+
 // The option of a key: its help is the key's path, its line of help, its unit and what it takes (one line).
 inline std::string optionHelp(const hvs::ScenarioKey &k)
 {
@@ -60,8 +85,9 @@ struct ScenarioOptions {
   struct Given {
     const hvs::ScenarioKey *key = nullptr;
     CLI::Option *option = nullptr;
-    double number = 0.0; // a Number key's value, read by CLI11
-    std::string text;    // the others': an integer parsed by parseDecimal(), or a name
+    double number = 0.0;            // a Number key's value, read by CLI11
+    std::string text;               // the others': an integer parsed by parseDecimal(), or a name
+    std::vector<std::string> texts; // an OcclusionList key's: one DOT:FROM:FRAMES per occurrence (parseOcclusion())
   };
   std::map<std::string, Given> given; // by option
 
@@ -76,6 +102,10 @@ struct ScenarioOptions {
       g.key = &k;
       if (k.type == hvs::KeyType::Number)
         g.option = app.add_option(k.option, g.number, optionHelp(k));
+      else if (k.type == hvs::KeyType::OcclusionList) // repeatable, one value per occurrence
+        g.option = app.add_option(k.option, g.texts, optionHelp(k) + "; repeatable")
+                       ->type_name("DOT:FROM:FRAMES")
+                       ->allow_extra_args(false);
       else
         g.option = app.add_option(k.option, g.text, optionHelp(k));
       if (k.type == hvs::KeyType::Integer)
@@ -105,6 +135,13 @@ struct ScenarioOptions {
       case hvs::KeyType::Seed:
         o.seed(name, parseDecimal<std::uint64_t>(g.text, name, hvs::firstRefusal(*g.key)));
         break;
+      case hvs::KeyType::OcclusionList: { // applyOverrides() checks the ranges, naming each text
+        std::vector<std::array<long long, 3>> list;
+        for (const std::string &t : g.texts)
+          list.push_back(parseOcclusion(t, name));
+        o.occlusions(name, list, g.texts);
+        break;
+      }
       default:
         o.name(name, g.text);
       }

@@ -80,6 +80,12 @@ int main(int argc, char **argv)
                             hvs::toString(sc.reach.odometry) + "\n")
               << "status " << hvs::toString(m.status) << (m.reason.empty() ? "" : " (" + m.reason + ")") << " after "
               << m.iterations << " iterations\n";
+    if (!sc.occlusions.empty()) {
+      std::cout << "occlusions: frames hidden per dot (as the sensor reported them):";
+      for (std::size_t i = 0; i < sc.target_points.size(); ++i)
+        std::cout << " " << (i < m.hidden_frames.size() ? m.hidden_frames[i] : 0u);
+      std::cout << "; frames with a dot hidden " << m.partial_frames << "\n";
+    }
     if (m.iterations == 0) // nothing was measured: no errors to report (never "t_err 0 mm")
       std::cout << "final: not measured (the run stopped before its first iteration)\n";
     else
@@ -98,6 +104,10 @@ int main(int argc, char **argv)
         if (task.hasPoseEstimate()) {
           const hvs::PoseSigma s = task.getPredictedError();
           std::cout << "; predicted 1 sigma " << s.t_mm << " mm, " << s.r_deg << " deg";
+        }
+        if (!sc.occlusions.empty()) {
+          const hvs::ReachVisibility &vis = task.getVisibility();
+          std::cout << "; partial frames " << vis.partial_frames << " (blind " << vis.blind_total << ")";
         }
         const hvs::MotionConsistency &c = task.getConsistency();
         if (!c.consistent)

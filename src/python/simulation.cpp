@@ -3,6 +3,7 @@
 // float64 buffer that numpy then owns (one copy, no Python call per iteration).
 #include <cctype>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -462,6 +463,28 @@ and by every run (ValueError naming the key and the value).)doc")
       .def_readwrite("image", &hvs::Scenario::image, sectionDoc("image").c_str())
       .def_readwrite("robot", &hvs::Scenario::robot, sectionDoc("robot").c_str())
       .def_readwrite("reach", &hvs::Scenario::reach, sectionDoc("reach").c_str())
+      .def_property(
+          "occlusions",
+          [](const hvs::Scenario &s) {
+            std::vector<std::array<unsigned int, 3>> out;
+            for (const hvs::Occlusion &o : s.occlusions)
+              out.push_back({o.dot, o.from, o.frames});
+            return out;
+          },
+          [](hvs::Scenario &s, const std::vector<std::array<long long, 3>> &list) {
+            std::vector<hvs::Occlusion> out;
+            for (std::size_t i = 0; i < list.size(); ++i) {
+              for (long long v : list[i])
+                if (v < 0 || v > static_cast<long long>(std::numeric_limits<unsigned int>::max()))
+                  throw hvs::Exception("occlusions[" + std::to_string(i) +
+                                       "]: must be [dot, from, frames] of integers in [0, 2^32), got " +
+                                       std::to_string(v));
+              out.push_back({static_cast<unsigned int>(list[i][0]), static_cast<unsigned int>(list[i][1]),
+                             static_cast<unsigned int>(list[i][2])});
+            }
+            s.occlusions = out;
+          },
+          (keyDoc("occlusions") + ", a list of [dot, from, frames]").c_str())
       .def("validate", &hvs::validateScenario,
            "Checks every field; raises ValueError naming the key and the bad value.")
       .def("to_json", &hvs::scenarioToJson, "The scenario as JSON text with every key (what load_scenario() reads).")
@@ -504,6 +527,10 @@ and by every run (ValueError naming the key and the value).)doc")
       .def_readonly("peak_v_mps", &hvs::RunSummary::peak_v_mps, "max |(vx, vy, vz)| before saturation (m/s)")
       .def_readonly("peak_w_dps", &hvs::RunSummary::peak_w_dps, "max |(wx, wy, wz)| before saturation (deg/s)")
       .def_readonly("max_depth_err_mm", &hvs::RunSummary::max_depth_err_mm, "max |Z used - Z true| (mm)")
+      .def_readonly("hidden_frames", &hvs::RunSummary::hidden_frames,
+                    "with occlusions: the rows in which the sensor did not measure each point (empty otherwise)")
+      .def_readonly("partial_frames", &hvs::RunSummary::partial_frames,
+                    "with occlusions: the rows in which some point was not measured")
       .def(
           "csv", [](const hvs::RunSummary &s) { return hvs::summaryCsvFields(s); },
           "The summary's values as hvs-fig2's summary.csv writes them (summary_csv_header()).");

@@ -232,6 +232,17 @@ void ScenarioOverrides::name(const std::string &option, const std::string &value
   values_[option].name = value;
 }
 
+void ScenarioOverrides::occlusions(const std::string &option, const std::vector<std::array<long long, 3>> &value,
+                                   const std::vector<std::string> &texts)
+{
+  optionKey(option, KeyType::OcclusionList);
+  if (!texts.empty() && texts.size() != value.size())
+    throw Exception(vpException::dimensionError, "ScenarioOverrides: " + option + ": " + std::to_string(value.size()) +
+                                                     " occlusions but " + std::to_string(texts.size()) + " texts");
+  values_[option].occlusions = value;
+  values_[option].occlusion_texts = texts;
+}
+
 const ScenarioOverrides::Value *ScenarioOverrides::find(const std::string &option) const
 {
   const auto it = values_.find(option);
@@ -259,6 +270,23 @@ void applyOverrides(Scenario &sc, const ScenarioOverrides &o)
     case KeyType::Name:
       k.set_name(sc, format::parseName(k, v->name, k.option));
       break;
+    case KeyType::OcclusionList: {
+      if (!v->occlusions.empty() && sc.target != TargetKind::Points)
+        fail(k.option, "needs a point target (a hidden dot is one of target.points); this scenario's target is a "
+                       "circle");
+      format::checkOcclusionCount(k, v->occlusions.size(), k.option);
+      std::vector<Occlusion> list;
+      for (std::size_t i = 0; i < v->occlusions.size(); ++i) {
+        const std::array<long long, 3> &o = v->occlusions[i];
+        format::checkOcclusion(o, sc.target_points.size(),
+                               k.option + (v->occlusion_texts.empty() ? "[" + std::to_string(i) + "]"
+                                                                      : " " + excerpt(v->occlusion_texts[i])));
+        list.push_back(
+            {static_cast<unsigned int>(o[0]), static_cast<unsigned int>(o[1]), static_cast<unsigned int>(o[2])});
+      }
+      k.occlusions(sc) = list;
+      break;
+    }
     default:
       throw Exception(vpException::fatalError, k.path + ": an option of a " + toString(k.type) + " key");
     }

@@ -38,6 +38,14 @@ void checkNumber(const KeyRange &range, double value, const std::string &name);
 /// Checks an Integer's value (an option's long long, before it is narrowed) against its range.
 void checkInteger(const KeyRange &range, long long value, const std::string &name);
 
+/// The count of an OcclusionList key's entries within its range (at most key.range.hi); the refusal names `name`.
+void checkOcclusionCount(const ScenarioKey &key, std::size_t count, const std::string &name);
+/// One occlusion [dot, from, frames]: the dot in [0, points] (points 0: not known yet, then up to the most points a
+/// target has), from and frames in [1, 10000000]. The refusal names `name` ("occlusions[0]", "--hide 4:60:15") and the
+/// field, and quotes the value as `texts` gives it (the file's text), or as the integer.
+void checkOcclusion(const std::array<long long, 3> &occlusion, std::size_t points, const std::string &name,
+                    const std::array<std::string, 3> *texts = nullptr);
+
 /// The checks of the options that relate their value to other keys (ScenarioKey::override_check; scenario.cpp): a depth
 /// "pose", a measurement "image", a goal from the image each need a point target.
 void depthOptionNeedsPoints(const Scenario &sc, const std::string &option);

@@ -2,9 +2,11 @@
 // every type checked, each message naming the key and the value; written back in the table's order.
 #include <halleyvs/simulation/scenario.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <vector>
 
@@ -217,6 +219,20 @@ private:
     return static_cast<unsigned int>(value);
   }
 
+  // An integer (an integral float such as 60.0 too) as a long long, clamped to +-2^62 (which every range refuses);
+  // none if it is not one.
+  static std::optional<long long> wholeNumber(const json &v)
+  {
+    constexpr long long kBig = 1LL << 62;
+    if (v.is_number_unsigned())
+      return v.get<unsigned long long>() > static_cast<unsigned long long>(kBig) ? kBig : v.get<long long>();
+    if (v.is_number_integer())
+      return std::max(v.get<long long>(), -kBig);
+    if (v.is_number_float() && std::isfinite(v.get<double>()) && std::floor(v.get<double>()) == v.get<double>())
+      return static_cast<long long>(std::clamp(v.get<double>(), -static_cast<double>(kBig), static_cast<double>(kBig)));
+    return std::nullopt;
+  }
+
   std::array<double, 3> triple(const json &v, const std::string &key) const
   {
     if (!v.is_array() || v.size() != 3)
@@ -271,6 +287,38 @@ private:
       for (std::size_t i = 0; i < v.size(); ++i)
         pts.push_back(triple(v[i], key + "[" + std::to_string(i) + "]"));
       k.points(sc) = pts;
+      return;
+    }
+    case KeyType::OcclusionList: {
+      if (!v.is_array())
+        error(key, "expected an array of [dot, from, frames], got " + shown(v));
+      try {
+        format::checkOcclusionCount(k, v.size(), key);
+      } catch (const Exception &e) {
+        throw Exception(vpException::badValue, source_ + ": " + e.getStringMessage());
+      }
+      std::vector<Occlusion> list;
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        const std::string at = key + "[" + std::to_string(i) + "]";
+        std::array<long long, 3> o{};
+        bool integers = v[i].is_array() && v[i].size() == 3;
+        for (std::size_t j = 0; j < 3 && integers; ++j) {
+          const std::optional<long long> n = wholeNumber(v[i][j]);
+          integers = n.has_value();
+          o[j] = n.value_or(0);
+        }
+        if (!integers)
+          error(at, "expected an array [dot, from, frames] of 3 integers, got " + shown(v[i]));
+        const std::array<std::string, 3> texts{shown(v[i][0]), shown(v[i][1]), shown(v[i][2])};
+        try {
+          format::checkOcclusion(o, 0, at, &texts); // the dot against the target's points: validateScenario()
+        } catch (const Exception &e) {
+          throw Exception(vpException::badValue, source_ + ": " + e.getStringMessage());
+        }
+        list.push_back(
+            {static_cast<unsigned int>(o[0]), static_cast<unsigned int>(o[1]), static_cast<unsigned int>(o[2])});
+      }
+      k.occlusions(sc) = list;
       return;
     }
     case KeyType::Object:

@@ -241,6 +241,8 @@ bool taskCameraGiven(const Scenario &s)
 constexpr double kMaxIterations = 10000000; // minutes at 10-20 us each
 constexpr double kMaxFrames = 100000;       // frames at rest
 constexpr double kMaxImageSide = 4096;      // hvs-fig2 renders the camera images (4K UHD is 3840 x 2160)
+constexpr double kMaxOcclusions = 1000;     // each frame looks at every occlusion
+constexpr double kMaxPoints = 1000;         // target.points
 
 std::vector<ScenarioKey> makeTable()
 {
@@ -249,13 +251,22 @@ std::vector<ScenarioKey> makeTable()
                     "the target's points in the target frame, measured in this order (default: the paper's right "
                     "isosceles triangle of legs 0.06 m)");
   points.k.points = HVS_FIELD(target_points);
-  points.k.range = closed(3, 1000);
+  points.k.range = closed(3, kMaxPoints);
   points.k.range.hi_why = frame_work;
   points.present(pointTarget);
   Row description = base("description", KeyType::Text, "", "free text, ignored");
   Row seed = base("noise.seed", KeyType::Seed, "", "seed of the noise generator (simulation.h: the stream scheme)");
   seed.k.seed = HVS_FIELD(noise.seed);
   seed.option("--seed");
+  Row occlusions =
+      base("occlusions", KeyType::OcclusionList, "",
+           "what hides dots for a while: [dot (1-based; 0: every dot), from iteration, for frames], several "
+           "allowed; a hidden dot is not measured (image: a black disc over it, which the tracker reports "
+           "hidden); Reach and PBVS only (ReachTask's partial frames): the other laws refuse it");
+  occlusions.k.occlusions = HVS_FIELD(occlusions);
+  occlusions.k.range = closed(0, kMaxOcclusions);
+  occlusions.k.range.hi_why = frame_work;
+  occlusions.onlyWhenSet().option("--hide");
   return {
       description,
       section("target", "what the camera looks at: points, or a circle instead").exclusive(),
@@ -348,6 +359,7 @@ std::vector<ScenarioKey> makeTable()
       integer("image.room_gray", HVS_FIELD(image.room_gray), "gray level", closed(0, 255),
               "the room's gray level beyond the card (with image.card_margin only; written back with it)")
           .written(imageCard),
+      occlusions,
       section("robot", "the robot (vpSimulatorCamera) beyond its saturation: its dynamics and its odometry"),
       section("reach", "how Reach (and PBVS) learn their goal, and what they are told of the robot and the camera"),
       name("reach.goal", HVS_ENUM(GoalSource, reach.goal), {"model", "image", "taught"}, "goal source", Style::Expected,
@@ -485,6 +497,31 @@ void format::checkInteger(const KeyRange &r, long long v, const std::string &nam
     format::fail(name, "must be " + upperText(r, true) + ", got " + std::to_string(v));
 }
 
+void format::checkOcclusionCount(const ScenarioKey &key, std::size_t count, const std::string &name)
+{
+  if (static_cast<double>(count) > key.range.hi)
+    format::fail(name, "at most " + integerText(key.range.hi) + " occlusions" + why(key.range.hi_why) + ", got " +
+                           std::to_string(count));
+}
+
+void format::checkOcclusion(const std::array<long long, 3> &o, std::size_t points, const std::string &name,
+                            const std::array<std::string, 3> *texts)
+{
+  const auto got = [&](std::size_t k) { return texts != nullptr ? (*texts)[k] : std::to_string(o[k]); };
+  const long long dots = points == 0 ? static_cast<long long>(kMaxPoints) : static_cast<long long>(points);
+  if (o[0] < 0 || o[0] > dots)
+    format::fail(name, "the dot must be an integer in [0, " + std::to_string(dots) + "] (1-based; 0: every dot; " +
+                           (points == 0 ? std::string("a target has at most ") + std::to_string(dots) + " points"
+                                        : "the target has " + std::to_string(dots) + " points") +
+                           "), got " + got(0));
+  const auto max = static_cast<long long>(kMaxIterations);
+  if (o[1] < 1 || o[1] > max)
+    format::fail(name, "from must be an integer in [1, " + std::to_string(max) +
+                           "] (iteration 0 sees every dot: the tracker and the filters start there), got " + got(1));
+  if (o[2] < 1 || o[2] > max)
+    format::fail(name, "frames must be an integer in [1, " + std::to_string(max) + "], got " + got(2));
+}
+
 namespace {
 
 void checkVector(const ScenarioKey &key, const std::array<double, 3> &v, const std::string &name)
@@ -572,6 +609,12 @@ nlohmann::ordered_json valueJson(const ScenarioKey &key, const Scenario &sc)
       pts.push_back(arr(p));
     return pts;
   }
+  case KeyType::OcclusionList: {
+    ojson list = ojson::array();
+    for (const Occlusion &o : key.occlusions(s))
+      list.push_back(ojson::array({o.dot, o.from, o.frames}));
+    return list;
+  }
   case KeyType::Object:
   case KeyType::Text:
     break;
@@ -625,6 +668,8 @@ std::string toString(KeyType type)
     return "vector3";
   case KeyType::PointList:
     return "points";
+  case KeyType::OcclusionList:
+    return "occlusions";
   }
   return "?";
 }
@@ -682,6 +727,11 @@ std::string firstRefusal(const ScenarioKey &key)
     return std::string("an array of 3 finite numbers") + (r.nonzero ? ", not all 0" : "");
   case KeyType::PointList:
     return integerText(r.lo) + " to " + integerText(r.hi) + " arrays [X, Y, Z] of finite numbers, not collinear";
+  case KeyType::OcclusionList:
+    return integerText(r.lo) + " to " + integerText(r.hi) +
+           " arrays [dot, from, frames] of integers: dot in [0, the target's points] (0: every dot), from and frames "
+           "in [1, " +
+           integerText(kMaxIterations) + "]";
   case KeyType::Text:
     return "a string";
   case KeyType::Object:
@@ -725,6 +775,19 @@ void checkKey(const ScenarioKey &key, const Scenario &sc, const std::string &nam
                              std::to_string(pts.size()));
     for (std::size_t i = 0; i < pts.size(); ++i)
       checkVector(key, pts[i], name + "[" + std::to_string(i) + "]");
+    return;
+  }
+  case KeyType::OcclusionList: {
+    const std::vector<Occlusion> &list = key.occlusions(s);
+    if (list.empty())
+      return;
+    if (sc.target != TargetKind::Points)
+      format::fail(name, "needs a point target (a hidden dot is one of target.points); this target is a circle, got " +
+                             excerpt(valueText(key, sc)));
+    format::checkOcclusionCount(key, list.size(), name);
+    for (std::size_t i = 0; i < list.size(); ++i)
+      format::checkOcclusion({list[i].dot, list[i].from, list[i].frames}, sc.target_points.size(),
+                             name + "[" + std::to_string(i) + "]");
     return;
   }
   case KeyType::Name: {

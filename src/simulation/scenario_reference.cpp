@@ -75,6 +75,23 @@ ojson leafSchema(const ScenarioKey &k)
     s["minItems"] = static_cast<long long>(k.range.lo);
     s["maxItems"] = static_cast<long long>(k.range.hi);
     break;
+  case KeyType::OcclusionList: {
+    // [dot, from, frames]: the dot up to the most points a target has (the reader checks it against the target's).
+    const auto field = [](const char *what, long long lo, long long hi) {
+      return ojson{{"description", what}, {"type", "integer"}, {"minimum", lo}, {"maximum", hi}};
+    };
+    const long long points = static_cast<long long>(scenarioKey("target.points").range.hi);
+    const long long iterations = static_cast<long long>(scenarioKey("servo.iterations").range.hi);
+    s["type"] = "array";
+    s["items"] = {{"type", "array"},
+                  {"prefixItems",
+                   {field("dot (1-based; 0: every dot)", 0, points),
+                    field("from: the first iteration hidden", 1, iterations), field("frames", 1, iterations)}},
+                  {"items", false},
+                  {"minItems", 3}};
+    s["maxItems"] = static_cast<long long>(k.range.hi);
+    break;
+  }
   case KeyType::Object:
     break;
   }
@@ -142,7 +159,18 @@ std::string scenarioReference()
        "hvs-servo, hvs-fig2 and hvs-sweep that overrides it. A key marked *when set* is written back by "
        "`scenarioToJson()` (hvs-fig2's `scenario.json`, the sweep's scenario hash) only when it differs from its "
        "default, so that earlier "
-       "scenarios keep their text and the sweep's hash.\n";
+       "scenarios keep their text and the sweep's hash.\n\n"
+       "Occlusions (`occlusions`, option `--hide DOT:FROM:FRAMES`, repeatable): dot DOT (1-based, in the order of "
+       "`target.points`; 0: every dot) is hidden from iteration FROM (the CSV's `iter`, >= 1: iteration 0 and the "
+       "frames at rest see every dot) for FRAMES iterations. A hidden dot is not measured: the point sensors report "
+       "its last measured point instead (its noise is drawn all the same, so that the other dots see the noise of "
+       "the run without occlusions); the image sensor paints a black disc over its image, and its tracker, then a "
+       "lab's (`DotTrackerParams::lost_frames` 25 instead of 0), reports it hidden and ends the run `lost-tracking` "
+       "only after 25 frames in a row. Only Reach and PBVS take such partial frames "
+       "(`ReachTask::computeControlLaw(points, visible)`); every other law needs every point in every frame and "
+       "refuses a scenario with occlusions (`occlusions: law C needs every point in every frame; ...`) rather than "
+       "run on held or predicted points. With occlusions the per-iteration CSV ends with the columns "
+       "`visible1`..`visibleN` (1: measured).\n";
   for (const ScenarioKey &s : scenarioKeys()) {
     if (s.type != KeyType::Object && !parentPath(s.path).empty())
       continue;
@@ -163,6 +191,8 @@ std::string scenarioReference()
       std::string def = k.type == KeyType::Text ? "" : "`" + defaultText(k) + "`";
       if (k.type == KeyType::PointList)
         def = "the paper's triangle";
+      if (k.type == KeyType::OcclusionList)
+        def = "`[]` (none)";
       if (!k.default_text.empty())
         def = "`" + k.default_text + "`'s";
       std::string help = k.help;

@@ -26,8 +26,10 @@
 
 #include <halleyvs/simulation/depth_source.h>
 #include <halleyvs/exception.h>
+#include <halleyvs/excerpt.h>
 #include <halleyvs/simulation/robot.h>
 #include <halleyvs/simulation/run_recorder.h>
+#include <halleyvs/simulation/scenario_keys.h>
 #include <halleyvs/simulation/sensor.h>
 #include <halleyvs/simulation/target.h>
 
@@ -131,10 +133,20 @@ vpImage<unsigned char> renderDots(const Scenario &sc, const vpHomogeneousMatrix 
   return I;
 }
 
+std::string partialFramesRefusal(const std::string &law, const Scenario &sc)
+{
+  return "occlusions: law " + law +
+         " needs every point in every frame; only Reach and PBVS take partial frames (ReachTask::computeControlLaw("
+         "points, visible)): remove the occlusions or run Reach, got " +
+         excerpt(valueText(scenarioKey("occlusions"), sc));
+}
+
 // ---------------------------------------------------------------------------------------------------
 RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions &options, const RowCallback &on_row)
 {
   validateScenario(sc);
+  if (!sc.occlusions.empty() && !controller.takesPartialFrames())
+    throw Exception(vpException::badValue, partialFramesRefusal(controller.name(), sc));
   const vpHomogeneousMatrix cdMo = sc.desired_pose.matrix();
   const std::unique_ptr<Target> target = makeTarget(sc);
   const std::unique_ptr<Sensor> sensor = makeSensor(sc, *target, options.noise_stream);
@@ -161,6 +173,7 @@ RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions
     // 2.-4. Measure, depths, linearize.
     std::optional<Stop> stop = sensor->measure(cMo, m);
     recorder.noteRecoveries(m.recoveries);
+    recorder.noteVisibility(m.visible);
     if (!stop)
       stop = depth->estimate(it, m, cMo, v_sent, d);
     if (!stop) {
@@ -174,6 +187,8 @@ RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions
     // 5. Control (with the robot's encoders read at this frame's exposure, for a controller that takes them).
     if (controller.usesMeasuredPose())
       controller.measurePose(robot.measuredPose());
+    if (!m.visible.empty())
+      controller.measureVisibility(m.visible);
     const LawResult res = controller.step(state);
     recorder.notePrediction(controller.predictedError());
     recorder.notePlannedExcursion(controller.plannedImageError());
@@ -223,6 +238,9 @@ std::string csvHeader(const Scenario &sc, bool predictions)
     h += ",recoveries";
   if (predictions)
     h += ",pred_t_mm,pred_r_deg";
+  if (!sc.occlusions.empty())
+    for (std::size_t k = 1; k <= n_points; ++k)
+      h += ",visible" + std::to_string(k);
   return h;
 }
 
@@ -246,6 +264,8 @@ std::vector<double> csvValues(const IterationRow &r)
     out.push_back(static_cast<double>(*r.recoveries));
   if (r.predicted)
     out.insert(out.end(), r.predicted->begin(), r.predicted->end());
+  for (bool seen : r.visible)
+    out.push_back(seen ? 1.0 : 0.0);
   return out;
 }
 

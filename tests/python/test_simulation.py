@@ -88,6 +88,37 @@ def attribute_of(path):
     return path.replace("target.circle.", "circle.", 1)
 
 
+def test_occlusions(tmp_path):
+    """Scenario.occlusions (scenario key occlusions, issue 37): set as a list of [dot, from, frames], the run's
+    visibility columns are 0 exactly there (written out here from the key's meaning), the summary counts them, and
+    run_servo's rows are hvs-servo --hide's CSV; the laws that need every point raise ValueError."""
+    sc = halleyvs.paper_scenario()
+    assert sc.occlusions == []
+    sc.occlusions = [[2, 60, 15], (0, 150, 8)]
+    assert sc.occlusions == [[2, 60, 15], [0, 150, 8]]
+    r = halleyvs.run_servo(sc, "Reach", seed=9002)
+    it = r.rows["iter"]
+    for dot in (1, 2, 3):
+        hidden = ((dot == 2) & (it >= 60) & (it <= 74)) | ((it >= 150) & (it <= 157))
+        np.testing.assert_array_equal(r.rows[f"visible{dot}"], np.where(hidden, 0.0, 1.0))
+    assert r.summary.hidden_frames == [8, 23, 8] and r.summary.partial_frames == 23
+    assert r.status == "converged" and r.summary.t_err_mm <= 1.0 and r.summary.r_err_deg <= 0.1
+    out = tmp_path / "hide.csv"
+    subprocess.run([env_path("HVS_SERVO"), "--law", "Reach", "--seed", "9002", "--hide", "2:60:15", "--hide",
+                    "0:150:8", "--output", str(out)], check=True, capture_output=True, text=True)
+    with open(out, newline="") as f:
+        table = list(csv.reader(f))
+    assert list(r.rows) == table[0] and len(table) - 1 == len(it)
+    assert [csv_text(x) for x in r.rows["visible2"]] == [row[table[0].index("visible2")] for row in table[1:]]
+    with pytest.raises(ValueError, match=r"^occlusions: law C needs every point in every frame"):
+        halleyvs.run_servo(sc, "C")
+    sc.occlusions = [[4, 60, 15]]
+    with pytest.raises(ValueError, match=r"^occlusions\[0\]: the dot must be an integer in \[0, 3\]"):
+        sc.validate()
+    with pytest.raises(ValueError, match=r"^occlusions\[0\]: must be \[dot, from, frames\] of integers"):
+        sc.occlusions = [[1, -60, 15]]
+
+
 def test_scenario_keys_are_the_attributes():
     """Every key of the table (halleyvs.scenario_keys()) is an attribute of Scenario, with the table's default and the
     table's docstring; a key added to the table without its attribute fails here."""

@@ -10,6 +10,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <visp3/core/vpHomogeneousMatrix.h>
 
@@ -40,6 +41,12 @@ public:
    *        decides (converged if the tolerances held, wrong-pose otherwise). Any other status ends the run with it.
    */
   virtual std::optional<Stop> finished() const { return std::nullopt; }
+  /// Whether the controller takes partial frames (measureVisibility()): a frame where some point was not measured
+  /// (scenario key occlusions). Default: no; runServo() then refuses a scenario with occlusions.
+  virtual bool takesPartialFrames() const { return false; }
+  /// Before step(), when the scenario has occlusions: which points this frame measured (Measurement::visible); the
+  /// features of the others (ServoState::s) are not measurements. Default: ignored.
+  virtual void measureVisibility(const std::vector<bool> &visible) { (void)visible; }
   /// Whether the controller reads the robot's measured pose (measurePose()). Default: no.
   virtual bool usesMeasuredPose() const { return false; }
   /// Before step(), when usesMeasuredPose(): what the robot's encoders report at this frame's exposure, fMc (the

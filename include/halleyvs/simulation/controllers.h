@@ -20,8 +20,9 @@ std::vector<std::string> controllerNames();
 
 /**
  * @brief A fresh controller called `name` (one of controllerNames()) for one run of `scenario`, with the gains of
- *        lawParams(scenario). Throws hvs::Exception listing the valid names otherwise, or for a stateful controller
- *        on a circle target.
+ *        lawParams(scenario). Throws hvs::Exception listing the valid names otherwise, for a stateful controller
+ *        on a circle target, or for a law that needs every point in every frame (all but Reach and PBVS) on a
+ *        scenario with occlusions (partialFramesRefusal()).
  */
 std::unique_ptr<Controller> makeController(const std::string &name, const Scenario &scenario);
 

@@ -6,7 +6,7 @@
  *   - PoseFilterDepth ("pose", the paper's choice): ThreePointPoseEstimator (pose_estimator.h), initialised at the
  *     first frame (with servo.rest_frames > 1: the mean of the frames at rest and the first frame) with the desired
  *     pose as prior, then predicted with the twist the loop sent at the previous iteration and corrected with the
- *     measured image points.
+ *     measured image points (with occlusions, the visible ones: Measurement::visible).
  */
 #pragma once
 

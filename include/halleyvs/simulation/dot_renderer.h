@@ -30,6 +30,12 @@
  * as without a card (the blur from crops grown by the kernel's half width, so that each window's pixels are the blur
  * of the whole frame): beyond the windows the room and the card are noise-free. The whole frame is written at
  * every render. Without image.card_margin every frame is what it was before the key existed, byte for byte.
+ *
+ * An occluder (render(..., visible), scenario key occlusions): something black in front of a hidden dot, drawn over
+ * the dots, the card and the room and before the blur and the noise, as the camera sees an object in front of the
+ * target: a black disc (0) about the projection of the dot's centre, of radius f R (1 + |x| + |y|) / (Z - R) + 2 px
+ * (every point of the disc images within f R (1 + |x| + |y|) / (Z - R) of it, and 2 px cover the anti-aliased edge),
+ * inside the dot's noise window. Without `visible` nothing is drawn over the dots.
  */
 #pragma once
 
@@ -62,8 +68,10 @@ public:
    * @param frame the frame's number in the noise stream
    * @param I the frame (out, resized)
    * @param everywhere add the noise to every pixel instead of the windows about the dots
+   * @param visible when given, one flag per point: a dot with false is hidden behind an occluder (the file comment)
    */
-  void render(const vpHomogeneousMatrix &cMo, std::uint64_t frame, vpImage<unsigned char> &I, bool everywhere = false);
+  void render(const vpHomogeneousMatrix &cMo, std::uint64_t frame, vpImage<unsigned char> &I, bool everywhere = false,
+              const std::vector<bool> *visible = nullptr);
 
   /// The noise windows of the last render() (one per disc drawn, the whole frame with `everywhere`): every pixel the
   /// tracker reads about the dots; outside them the frame is black (without a card), or the card and the room.
@@ -79,6 +87,7 @@ private:
   std::vector<std::array<std::array<double, 3>, 4>> corners_; // each disc's square on the target (m)
   vpImage<unsigned char> texture_;
   std::vector<vpRect> windows_, dirty_;          // the last render's noise windows, and every pixel it wrote
+  std::vector<std::array<double, 3>> occluders_; // the last render's occluders: u, v, radius (px)
   const unsigned char *last_bitmap_ = nullptr;   // the frame it wrote them in
   std::vector<std::array<double, 2>> card_hull_; // the card's hull in the plane's axes (m), empty without a card
   double card_reach_ = 0.0;                      // dot_radius + card_margin (m)

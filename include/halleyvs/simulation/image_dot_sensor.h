@@ -17,6 +17,12 @@
  * The run ends `lost-tracking`, naming the dot and the frame, when the tracker loses a dot (its bounding box touches
  * the image border, no candidate within its window, two dots merge, or it drifts from the others' motion).
  *
+ * Occlusions (scenario key occlusions, FrameOcclusions): the frame is rendered with a black disc over each hidden
+ * dot (DotRenderer's occluder), and the tracker is a lab's (DotTrackerParams::lost_frames at its default, 25 frames):
+ * a dot it cannot measure is hidden, its centroid its prediction, and Measurement::visible is its getVisible(). The
+ * run then ends `lost-tracking` only for a dot hidden more than lost_frames frames in a row. Without occlusions the
+ * chain is the paper's: lost_frames 0, the first dot the tracker cannot measure ends the run.
+ *
  * s*: with image.desired "image", the mean centroid of image.desired_frames frames rendered at the desired pose
  * (their own noise stream) and each tracked by fresh trackers, as a user records s* by showing the goal; with
  * "exact", the exact projection.
@@ -69,6 +75,8 @@ private:
   DotTracker tracker_;
   vpImage<unsigned char> I_;
   std::uint64_t frame_ = 0;
+  FrameOcclusions occlusions_;
+  std::vector<bool> seen_; // the dots this frame shows (not hidden by an occluder)
 };
 
 /**

@@ -8,10 +8,16 @@
  * Noise stream: std::mt19937_64 seeded with splitmix64(splitmix64(noise.seed) ^ noise_stream); one Box-Muller pair
  * per imaged point per frame, in order (simulation.h gives the scheme). A point behind the camera or out of the
  * image stops the run (`diverged`), naming the point and its pixel coordinates.
+ *
+ * Occlusions (FrameOcclusions, point targets): a hidden point's pair is drawn all the same and the point checked in
+ * front and in the image as every other (it is there, behind the occluder), but not measured: m.visible says so and
+ * its m.xy is its last measured point (the frames at rest and iteration 0 see every point).
  */
 #pragma once
 
+#include <array>
 #include <memory>
+#include <vector>
 
 #include <halleyvs/simulation/sensor.h>
 
@@ -39,6 +45,9 @@ private:
   CameraSpec camera_;
   double sigma_px_;
   std::unique_ptr<Noise> noise_;
+  FrameOcclusions occlusions_;
+  std::uint64_t frame_ = 0;                 // frames measured so far
+  std::vector<std::array<double, 2>> held_; // each point's last measured xy (with occlusions)
 };
 
 } // namespace hvs

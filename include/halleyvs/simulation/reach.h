@@ -20,6 +20,11 @@
  * robot.odometry.kinematic_error is then the task's odometry_error. The measured points are given to the task in the
  * intrinsics it is told (reach.camera; the camera's own by default): a calibration error is its to bear.
  *
+ * Occlusions (scenario key occlusions): the loop gives each frame's visibility (measureVisibility()), and the task
+ * takes the partial frame (ReachTask::computeControlLaw(points, visible[, fMc])): it corrects with the dots measured,
+ * predicts the others with the motion, holds still without any (reach_task.h). The teaching of reach.goal happens
+ * before the run and sees every dot.
+ *
  * The run ends when the task does: stage Reached ends it (the truth then says converged or wrong-pose), stage
  * DwellLimit ends it `dwell-limit`, stage Unconfirmed (the goal held but the motion model inconsistent) ends it with
  * the truth's status and a reason that says the task did not report it. The waypoint must be servoable: every target
@@ -54,6 +59,10 @@ public:
   std::optional<std::array<double, 2>> predictedError() const override;
   /// Reached: a Stop of status Converged; DwellLimit: `dwell-limit`; none otherwise.
   std::optional<Stop> finished() const override;
+  /// It takes partial frames (scenario key occlusions): measureVisibility() before step() gives the task the dots
+  /// measured (ReachTask::computeControlLaw(points, visible[, fMc])).
+  bool takesPartialFrames() const override { return true; }
+  void measureVisibility(const std::vector<bool> &visible) override { visible_ = visible; }
   bool usesMeasuredPose() const override { return measured_; }
   void measurePose(const vpHomogeneousMatrix &fMc) override { fMc_ = fMc; }
   /// With a planned waypoint (ReachParams::plan_waypoint), from the trip to the waypoint on: the plan's largest RMS
@@ -78,9 +87,10 @@ private:
   std::vector<vpFeaturePoint> points_;
   std::vector<std::array<double, 2>> xy_;
   std::optional<GoalTeaching> teaching_;
-  TaskView view_;           // the camera as the task is told it
-  bool measured_ = false;   // reach.odometry measured
-  vpHomogeneousMatrix fMc_; // the robot's measured pose of this frame
+  TaskView view_;             // the camera as the task is told it
+  bool measured_ = false;     // reach.odometry measured
+  vpHomogeneousMatrix fMc_;   // the robot's measured pose of this frame
+  std::vector<bool> visible_; // the dots measured in this frame (with occlusions; empty: every dot)
 };
 
 } // namespace hvs

@@ -26,6 +26,9 @@ public:
               const DepthEstimate &depths, bool saturated);
   /// The sensor's recoveries so far (Measurement::recoveries), for the next record() and the summary.
   void noteRecoveries(std::optional<unsigned int> recoveries);
+  /// The sensor's visibility of this frame (Measurement::visible; empty without occlusions), for the next record()
+  /// and the summary's counts of frames hidden.
+  void noteVisibility(const std::vector<bool> &visible);
   /// The controller's prediction for the next record() (Controller::predictedError()).
   void notePrediction(std::optional<std::array<double, 2>> predicted) { row_.predicted = predicted; }
   /// The controller's planned excursion for the next record() (Controller::plannedImageError()): the blow-up bound is

@@ -121,6 +121,9 @@ struct IterationRow {
   /// The controller's predicted 1 sigma of its error at the goal (Controller::predictedError(), mm and deg; NaN
   /// before its filter starts): the CSV columns pred_t_mm, pred_r_deg, for the controllers that predict only
   std::optional<std::array<double, 2>> predicted;
+  /// With occlusions (scenario key occlusions): whether the sensor measured each point in this frame
+  /// (Measurement::visible), the CSV columns visible1..visibleN; empty otherwise
+  std::vector<bool> visible;
 };
 
 /// How a run went.
@@ -141,6 +144,9 @@ struct RunSummary {
   /// Time of the first row from which the pose tolerances (StatusCriteria) held to the last row (s, from row 0);
   /// < 0 when the last row is not within them
   double time_to_goal_s = -1.0;
+  /// With occlusions: the rows in which the sensor did not measure each point (IterationRow::visible); empty otherwise
+  std::vector<unsigned int> hidden_frames;
+  unsigned int partial_frames = 0; ///< with occlusions: the rows in which some point was not measured
 };
 
 /// Options of one run that are not part of the scenario.

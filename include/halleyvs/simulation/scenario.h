@@ -227,6 +227,25 @@ struct RobotSpec {
   double time_constant_s = 0.0;    ///< the first-order lag of the executed twist (s), finite, in [0, 10]; 0: none
 };
 
+/**
+ * @brief Something passes between the camera and the target (scenario key occlusions, option --hide): dot `dot` is
+ *        hidden from iteration `from` for `frames` iterations, [from, from + frames). A hidden dot is not measured:
+ *        the point sensors do not report it, the image sensor paints a black disc over its image and its tracker
+ *        reports it hidden (simulation.h). Iteration 0 (and the frames at rest before it) sees every dot: the tracker
+ *        and the filters start there.
+ */
+struct Occlusion {
+  unsigned int dot = 0;    ///< the dot (1-based, in the order of target.points); 0: every dot
+  unsigned int from = 1;   ///< the first iteration hidden, >= 1 (the CSV's iter)
+  unsigned int frames = 1; ///< how many iterations, >= 1
+  /// Whether it hides dot `i` (0-based) at iteration `it`.
+  bool hides(std::size_t i, unsigned int it) const
+  {
+    return (dot == 0 || dot == i + 1) && it >= from && it - from < frames;
+  }
+  bool operator==(const Occlusion &o) const { return dot == o.dot && from == o.from && frames == o.frames; }
+};
+
 /// One experiment. The defaults are the paper's (Section V; noise level and iterations chosen, see above).
 struct Scenario {
   TargetKind target = TargetKind::Points; ///< which of target_points and circle is the target
@@ -246,6 +265,9 @@ struct Scenario {
   ImageSpec image; ///< the image sensor, when measurement is "image"
   RobotSpec robot; ///< the robot's odometry error (perfect by default)
   ReachSpec reach; ///< how Reach learns its goal
+  /// What hides dots for a while (Occlusion), in any order, overlapping or not; none by default. Only the
+  /// controllers that take partial frames (Reach, PBVS) run with them.
+  std::vector<Occlusion> occlusions;
 };
 
 /**
@@ -290,7 +312,8 @@ std::string scenarioToJson(const Scenario &scenario);
  * @brief Command-line overrides of a scenario: values for options of the table of keys (ScenarioKey::option in
  *        scenario_keys.h: "--lambda", "--iterations", ...), each replacing its key's value. The setter is the key's
  *        type: number() a Number key, integer() an Integer key (any long long: applyOverrides() checks the range),
- *        seed() a Seed key, name() a Name key; another option or type throws hvs::Exception.
+ *        seed() a Seed key, name() a Name key, occlusions() an OcclusionList key (each [dot, from, frames] any long
+ *        long, checked likewise); another option or type throws hvs::Exception.
  */
 class ScenarioOverrides
 {
@@ -301,11 +324,18 @@ public:
     long long integer = 0;  ///< integer()'s
     std::uint64_t seed = 0; ///< seed()'s
     std::string name;       ///< name()'s
+    /// occlusions()'s: [dot, from, frames] each, in the order given, and the text each was read from (for messages)
+    std::vector<std::array<long long, 3>> occlusions;
+    std::vector<std::string> occlusion_texts; ///< occlusions()'s texts ("2:60:15"), one per entry
   };
   void number(const std::string &option, double value);           ///< a Number key's option ("--lambda")
   void integer(const std::string &option, long long value);       ///< an Integer key's option ("--iterations")
   void seed(const std::string &option, std::uint64_t value);      ///< a Seed key's option ("--seed")
   void name(const std::string &option, const std::string &value); ///< a Name key's option ("--depth")
+  /// An OcclusionList key's option ("--hide"): the whole list, each entry [dot, from, frames] and the text it was
+  /// given as (`texts`, one per entry, or empty), which a refusal quotes.
+  void occlusions(const std::string &option, const std::vector<std::array<long long, 3>> &value,
+                  const std::vector<std::string> &texts = {});
   /// The value given to `option`, or nullptr.
   const Value *find(const std::string &option) const;
 

@@ -28,17 +28,18 @@ namespace hvs {
 
 /// What a key holds.
 enum class KeyType {
-  Object,   ///< an object of keys (a section: "servo"; its rows follow under its path)
-  Text,     ///< free text (a JSON string), ignored
-  Number,   ///< a double; a JSON number
-  Integer,  ///< an unsigned int; a JSON integer (an integral float such as 640.0 is accepted)
-  Seed,     ///< an unsigned 64-bit integer
-  Name,     ///< one of ScenarioKey::names (a JSON string)
-  Vector3,  ///< three numbers [a, b, c]
-  PointList ///< an array of [X, Y, Z]
+  Object,       ///< an object of keys (a section: "servo"; its rows follow under its path)
+  Text,         ///< free text (a JSON string), ignored
+  Number,       ///< a double; a JSON number
+  Integer,      ///< an unsigned int; a JSON integer (an integral float such as 640.0 is accepted)
+  Seed,         ///< an unsigned 64-bit integer
+  Name,         ///< one of ScenarioKey::names (a JSON string)
+  Vector3,      ///< three numbers [a, b, c]
+  PointList,    ///< an array of [X, Y, Z]
+  OcclusionList ///< an array of [dot, from, frames] integers (Occlusion)
 };
 
-/// "object", "text", "number", "integer", "seed", "name", "vector3", "points".
+/// "object", "text", "number", "integer", "seed", "name", "vector3", "points", "occlusions".
 std::string toString(KeyType type);
 
 /**
@@ -78,7 +79,7 @@ struct ScenarioKey {
   std::string path;               ///< "robot.latency_frames"; an element of a list is not a key
   KeyType type = KeyType::Number; ///< what it holds
   std::string unit;               ///< "m", "px", "1/s", "deg", "s", "fraction"; empty if none
-  KeyRange range;                 ///< Number, Integer, Vector3, PointList (count: lo, hi)
+  KeyRange range;                 ///< Number, Integer, Vector3, PointList and OcclusionList (count: lo, hi)
   std::vector<std::string> names; ///< Name: the allowed values, in the order of the enum
   std::string what;               ///< Name: what a value is called in a refusal ("depth mode"); empty: none
   /// Name: how an unknown value is refused.
@@ -99,6 +100,7 @@ struct ScenarioKey {
   std::uint64_t &(*seed)(Scenario &) = nullptr;                        ///< Seed
   std::array<double, 3> &(*vector3)(Scenario &) = nullptr;             ///< Vector3
   std::vector<std::array<double, 3>> &(*points)(Scenario &) = nullptr; ///< PointList
+  std::vector<Occlusion> &(*occlusions)(Scenario &) = nullptr;         ///< OcclusionList
   int (*get_name)(const Scenario &) = nullptr;                         ///< Name: the index of the value
   void (*set_name)(Scenario &, int) = nullptr;                         ///< Name: sets the value of that index
   bool (*present)(const Scenario &) = nullptr; ///< checked and written only if true (none: always)
@@ -122,7 +124,7 @@ std::string parentPath(const std::string &path);
 std::string leafName(const std::string &path);
 
 /// What the key takes: "a finite number > 0", "an integer >= 1, at most 10000000 (the work of one run)", "true,
-/// desired or pose", "an array of 3 finite numbers".
+/// desired or pose", "an array of 3 finite numbers", "0 to 1000 arrays [dot, from, frames] of integers ...".
 std::string describeRange(const ScenarioKey &key);
 
 /// What a refusal of a value below the range, or of a text that is not a number, says the key takes: describeRange()

@@ -23,6 +23,15 @@
  * A part that cannot go on (a point out of the image, a lost dot, a failed fit, a non-finite depth or twist) ends
  * the run with its Stop.
  *
+ * Occlusions (scenario key occlusions, point targets): at the iterations an occlusion gives, the sensor does not
+ * measure the hidden dots (sensor.h: the point sensors report their last measured point, the image sensor paints a
+ * black disc over them and its tracker reports them hidden); Measurement::visible says which dots were measured, and
+ * the loop gives it to the pose filter ("pose" depths: the visible points correct, the motion predicts the rest) and
+ * to the controller (Controller::measureVisibility(): Reach and PBVS give it to ReachTask::computeControlLaw(points,
+ * visible)). Every other law needs every point in every frame: runServo() refuses the scenario for them
+ * (partialFramesRefusal()). The rows' e, e_px, L and Z read what the sensor reported for a hidden dot; the CSV gets
+ * the columns visible1..visibleN (1: measured).
+ *
  * The pose errors are those of cdMc = cdMo * cMo^-1; for a circle, whose image does not change when the camera
  * turns about the circle's axis, of the closest pose modulo that rotation (poseErrors()).
  *
@@ -58,10 +67,15 @@ namespace hvs {
  * @brief Runs `controller` on `scenario` (see the file comment): the loop of the parts sensor.h, depth_source.h,
  *        target.h, controller.h, robot.h and run_recorder.h.
  *
- * Precondition: scenario valid (validateScenario() is called and throws hvs::Exception otherwise).
+ * Precondition: scenario valid (validateScenario() is called and throws hvs::Exception otherwise); without occlusions,
+ * or a controller that takes partial frames (Controller::takesPartialFrames(); throws hvs::Exception otherwise).
  */
 RunSummary runServo(const Scenario &scenario, Controller &controller, const RunOptions &options = {},
                     const RowCallback &on_row = {});
+
+/// The refusal of a scenario with occlusions for a controller that needs every point (`law`, its name): "occlusions:
+/// law C needs every point in every frame; only Reach and PBVS take partial frames ..., got [[2, 60, 15]]".
+std::string partialFramesRefusal(const std::string &law, const Scenario &scenario);
 
 /// runServo() of the stateless `law` (LawController). Its gains are its own (build it with lawParams()).
 RunSummary runServo(const Scenario &scenario, const ControlLaw &law, const RunOptions &options = {},
@@ -113,7 +127,8 @@ vpImage<unsigned char> renderDots(const Scenario &scenario, const vpHomogeneousM
 /// Header of the per-iteration CSV: iter,vx..wz,e1..ek,rank,t_err_mm,r_err_deg,sv1..sv6,Z1..Zn,
 /// Zerr1..Zerrn (m),saturated,e_norm,e_px, for k = featureCount() and n = depthCount(); in image mode
 /// (measurement "image") then recoveries (IterationRow::recoveries); with `predictions` (a controller that
-/// predicts, Controller::predicts(): Reach, PBVS) last pred_t_mm,pred_r_deg (IterationRow::predicted).
+/// predicts, Controller::predicts(): Reach, PBVS) pred_t_mm,pred_r_deg (IterationRow::predicted); with occlusions
+/// (scenario key occlusions) last visible1..visibleN (IterationRow::visible).
 std::string csvHeader(const Scenario &scenario, bool predictions = false);
 /// The values of one row in the order of csvHeader(): what csvRow() formats and the Python module's run_servo()
 /// returns as columns (iter, rank, saturated and recoveries as whole numbers; recoveries and the predictions when

@@ -34,6 +34,10 @@ struct Measurement {
   /// Dots re-detected so far in the run by a sensor that tracks them (ImageDotSensor::recoveries()); absent for
   /// a sensor that tracks nothing.
   std::optional<unsigned int> recoveries;
+  /// With occlusions (scenario key occlusions): whether each point was measured in this frame; a hidden point's xy
+  /// is what a tracker reports for it (the image sensor's prediction, the point sensors' last measured point), never
+  /// a measurement. Empty without occlusions: every point measured.
+  std::vector<bool> visible;
 };
 
 /// s = (x1, y1, ..., xN, yN) of the image points xy (resized in place: no allocation at a constant N).

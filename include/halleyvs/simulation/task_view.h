@@ -34,9 +34,11 @@ public:
   explicit TaskView(const Scenario &scenario);
   /**
    * @brief The task's twist of this frame: task.computeControlLaw() of the points `xy` (normalized, the camera's
-   *        intrinsics, in target order) as the task reads them, with `fMc` when given (reach.odometry measured).
+   *        intrinsics, in target order) as the task reads them, with `fMc` when given (reach.odometry measured), and
+   *        with `visible` when given (a partial frame, scenario key occlusions: ReachTask's partial-frame overloads).
    */
-  vpColVector feed(ReachTask &task, const std::vector<std::array<double, 2>> &xy, const vpHomogeneousMatrix *fMc);
+  vpColVector feed(ReachTask &task, const std::vector<std::array<double, 2>> &xy, const vpHomogeneousMatrix *fMc,
+                   const std::vector<bool> *visible = nullptr);
   /// The points `xy` (normalized, the camera's intrinsics) as the task reads them (the file comment).
   std::vector<std::array<double, 2>> read(const std::vector<std::array<double, 2>> &xy) const;
   /// One point as the task reads it.

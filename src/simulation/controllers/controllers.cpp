@@ -51,8 +51,11 @@ std::unique_ptr<Controller> makeController(const std::string &name, const Scenar
     return std::make_unique<ReachController>(sc, p, name);
   }
   for (const std::string &n : lawNames())
-    if (n == name)
+    if (n == name) {
+      if (!sc.occlusions.empty()) // it needs every point in every frame
+        throw Exception(vpException::badValue, partialFramesRefusal(name, sc));
       return std::make_unique<OwnedLawController>(makeLaw(name, lawParams(sc)));
+    }
   std::string valid;
   for (const std::string &n : controllerNames())
     valid += (valid.empty() ? "" : ", ") + n;

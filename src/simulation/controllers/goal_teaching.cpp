@@ -53,6 +53,7 @@ GoalTeaching teachGoal(const Scenario &scenario, const ReachParams &params)
     throw Exception(vpException::badValue, "hvs::teachGoal: needs a point target and reach.goal image or taught");
   Scenario sc = scenario;
   sc.initial_pose = sc.desired_pose; // the camera is shown the goal
+  sc.occlusions.clear();             // before the run: the occlusions count the run's iterations
   const vpHomogeneousMatrix cdMo = sc.desired_pose.matrix();
   const std::unique_ptr<Target> target = makeTarget(sc);
   const std::unique_ptr<Sensor> sensor = makeSensor(sc, *target, kTeachingStream);

@@ -61,7 +61,7 @@ LawResult ReachController::step(const ServoState &state)
   for (std::size_t i = 0; i < points_.size(); ++i)
     xy_[i] = {state.s[static_cast<unsigned int>(2 * i)], state.s[static_cast<unsigned int>(2 * i + 1)]};
   LawResult res;
-  res.v = view_.feed(task_, xy_, measured_ ? &fMc_ : nullptr);
+  res.v = view_.feed(task_, xy_, measured_ ? &fMc_ : nullptr, visible_.empty() ? nullptr : &visible_);
   // The diagnostics of the loop's L at the current depths.
   res.control_matrix = state.L;
   vpMatrix U = state.L;

@@ -24,7 +24,7 @@ std::vector<std::array<double, 2>> TaskView::read(const std::vector<std::array<d
 }
 
 vpColVector TaskView::feed(ReachTask &task, const std::vector<std::array<double, 2>> &xy,
-                           const vpHomogeneousMatrix *fMc)
+                           const vpHomogeneousMatrix *fMc, const std::vector<bool> *visible)
 {
   points_.resize(xy.size());
   for (std::size_t i = 0; i < xy.size(); ++i) {
@@ -32,6 +32,8 @@ vpColVector TaskView::feed(ReachTask &task, const std::vector<std::array<double,
     points_[i].set_x(q[0]);
     points_[i].set_y(q[1]);
   }
+  if (visible != nullptr)
+    return fMc ? task.computeControlLaw(points_, *visible, *fMc) : task.computeControlLaw(points_, *visible);
   return fMc ? task.computeControlLaw(points_, *fMc) : task.computeControlLaw(points_);
 }
 

@@ -50,8 +50,10 @@ std::optional<Stop> PoseFilterDepth::estimate(unsigned int it, const Measurement
   else if (it == 0) {
     rest_.push_back(m.xy);
     filter_->initialize(rest_, cdMo_);
-  } else
+  } else if (m.visible.empty())
     filter_->update(v_sent, dt_, m.xy);
+  else // a partial frame (occlusions): the visible points correct, the motion predicts the rest
+    filter_->update(v_sent, dt_, m.xy, m.visible);
   d.Z = filter_->depths();
   d.cMo = filter_->cMo();
   d.at_desired = false;

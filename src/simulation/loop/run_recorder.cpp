@@ -70,6 +70,12 @@ bool RunRecorder::record(unsigned int it, const LawResult &res, const ServoState
   }
   row.saturated = saturated;
   row.cMo = cMo;
+  if (!row.visible.empty()) {
+    sum_.hidden_frames.resize(row.visible.size(), 0);
+    for (std::size_t i = 0; i < row.visible.size(); ++i)
+      sum_.hidden_frames[i] += row.visible[i] ? 0 : 1;
+    sum_.partial_frames += std::find(row.visible.begin(), row.visible.end(), false) != row.visible.end() ? 1 : 0;
+  }
 
   sum_.iterations = it + 1;
   sum_.t_err_mm = row.t_err_mm;
@@ -115,6 +121,11 @@ void RunRecorder::noteRecoveries(std::optional<unsigned int> recoveries)
 {
   row_.recoveries = recoveries;
   sum_.recoveries = recoveries;
+}
+
+void RunRecorder::noteVisibility(const std::vector<bool> &visible)
+{
+  row_.visible = visible;
 }
 
 RunSummary RunRecorder::summary() const

@@ -156,7 +156,7 @@ DotRenderer::DotRenderer(const Scenario &sc, std::uint64_t stream) : sc_(sc), st
 DotRenderer::~DotRenderer() = default;
 
 void DotRenderer::render(const vpHomogeneousMatrix &cMo, std::uint64_t frame, vpImage<unsigned char> &I,
-                         bool everywhere)
+                         bool everywhere, const std::vector<bool> *visible)
 {
   const unsigned int W = sc_.camera.width, H = sc_.camera.height;
   // Black again: the whole frame when it is not the one rendered last, else only what the last render wrote.
@@ -182,6 +182,7 @@ void DotRenderer::render(const vpHomogeneousMatrix &cMo, std::uint64_t frame, vp
       out.emplace_back(vpImagePoint(top, left), vpImagePoint(bottom, right));
   };
   windows_.clear();
+  occluders_.clear();
   bool whole_frame_dirty = everywhere;
   for (std::size_t d = 0; d < discs_.size(); ++d) {
     const auto &p = sc_.target_points[d];
@@ -213,8 +214,11 @@ void DotRenderer::render(const vpHomogeneousMatrix &cMo, std::uint64_t frame, vp
     // f R (1 + |x_c| + |y_c|) / (Z - R) of c; grown by the margin.
     double u = 0, v = 0;
     vpMeterPixelConversion::convertPoint(cam, P.get_x(), P.get_y(), u, v);
-    const double r = f * R * (1.0 + std::fabs(P.get_x()) + std::fabs(P.get_y())) / (P.get_Z() - R) + margin;
+    const double reach = f * R * (1.0 + std::fabs(P.get_x()) + std::fabs(P.get_y())) / (P.get_Z() - R);
+    const double r = reach + margin;
     clipped(u - r, v - r, u + r, v + r, windows_);
+    if (visible != nullptr && d < visible->size() && !(*visible)[d])
+      occluders_.push_back({u, v, reach + 2.0}); // inside the window: within what dirty_ clears
   }
   if (everywhere)
     windows_.assign(1, vpRect(vpImagePoint(0, 0), vpImagePoint(H - 1.0, W - 1.0)));
@@ -225,6 +229,18 @@ void DotRenderer::render(const vpHomogeneousMatrix &cMo, std::uint64_t frame, vp
 
   if (!card_hull_.empty())
     paintRoom(cMo, I);
+  // The occluders, in front of everything the camera sees.
+  for (const std::array<double, 3> &o : occluders_) {
+    const double u = o[0], v = o[1], r = o[2];
+    const int i0 = std::max(0, static_cast<int>(std::floor(v - r))),
+              i1 = std::min(static_cast<int>(H) - 1, static_cast<int>(std::ceil(v + r)));
+    const int j0 = std::max(0, static_cast<int>(std::floor(u - r))),
+              j1 = std::min(static_cast<int>(W) - 1, static_cast<int>(std::ceil(u + r)));
+    for (int i = i0; i <= i1; ++i)
+      for (int j = j0; j <= j1; ++j)
+        if (std::hypot(j - u, i - v) <= r)
+          I[static_cast<unsigned int>(i)][static_cast<unsigned int>(j)] = 0;
+  }
 
   // Blur, window by window (without a card the frame is black outside the windows, so this is the blur of the whole
   // frame; with one, each window is blurred from a crop grown by the kernel's half width, so that its pixels are).

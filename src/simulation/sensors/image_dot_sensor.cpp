@@ -18,14 +18,16 @@ constexpr std::uint64_t kTeachStream = 0x7465616368ull; // "teach": the desired 
 // between the black plane and the white discs; with a card, [(room_gray + 256) / 2, 255], between the room and the
 // discs) held, the centroid image.centroid's (its window's margin at least the blurred edge, 2 px + 3 blur sigmas);
 // its other defaults are this chain's (see the header).
-DotTrackerParams chainParams(const ImageSpec &image)
+DotTrackerParams chainParams(const ImageSpec &image, bool occlusions = false)
 {
   DotTrackerParams p;
   p.learn_gray_levels = false;
   p.gray_level_min = ((image.hasCard() ? image.room_gray : 0u) + 256u) / 2u; // 128 without a card
   p.gray_level_max = 255;
   p.gray_level_centroid = image.gray_level_centroid;
-  p.lost_frames = 0; // the paper's chain: a dot the tracker cannot measure ends the run (lost-tracking)
+  // The paper's chain: a dot the tracker cannot measure ends the run (lost-tracking). With occlusions, a lab's: a dot
+  // it cannot measure is hidden, and lost after DotTrackerParams' lost_frames frames in a row.
+  p.lost_frames = occlusions ? DotTrackerParams().lost_frames : 0;
   p.centroid_margin_px = std::max(p.centroid_margin_px, 2.0 + 3.0 * image.blur_sigma_px); // the blurred edge inside
   return p;
 }
@@ -34,7 +36,7 @@ DotTrackerParams chainParams(const ImageSpec &image)
 
 ImageDotSensor::ImageDotSensor(const Scenario &sc, const Target &target, std::uint64_t noise_stream)
     : sc_(sc), target_(target), cam_(sc.camera.px, sc.camera.py, sc.camera.u0, sc.camera.v0), stream_(noise_stream),
-      renderer_(sc, noise_stream), tracker_(chainParams(sc.image))
+      renderer_(sc, noise_stream), tracker_(chainParams(sc.image, !sc.occlusions.empty())), occlusions_(sc)
 {
 }
 
@@ -101,7 +103,9 @@ vpColVector ImageDotSensor::teach(const vpHomogeneousMatrix &cdMo)
 
 std::optional<Stop> ImageDotSensor::measure(const vpHomogeneousMatrix &cMo, Measurement &m)
 {
-  renderer_.render(cMo, frame_, I_);
+  if (occlusions_.any())
+    occlusions_.visibleAt(frame_, seen_);
+  renderer_.render(cMo, frame_, I_, false, occlusions_.any() ? &seen_ : nullptr);
   std::optional<Stop> stop;
   if (frame_ == 0)
     stop = start(I_, cMo, tracker_);
@@ -117,6 +121,8 @@ std::optional<Stop> ImageDotSensor::measure(const vpHomogeneousMatrix &cMo, Meas
   features(tracker_, m.xy);
   stackImagePoints(m.xy, m.s);
   m.recoveries = tracker_.getRecoveries();
+  if (occlusions_.any())
+    m.visible = tracker_.getVisible(); // what the tracker measured, not what the scenario hid
   return std::nullopt;
 }
 

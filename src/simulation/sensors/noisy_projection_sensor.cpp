@@ -43,7 +43,7 @@ struct NoisyProjectionSensor::Noise {
 
 NoisyProjectionSensor::NoisyProjectionSensor(const Scenario &sc, const Target &target, std::uint64_t noise_stream)
     : target_(target), camera_(sc.camera), sigma_px_(sc.noise.sigma_px),
-      noise_(std::make_unique<Noise>(Noise{detail::GaussianPairs(sc.noise.seed, noise_stream)}))
+      noise_(std::make_unique<Noise>(Noise{detail::GaussianPairs(sc.noise.seed, noise_stream)})), occlusions_(sc)
 {
 }
 
@@ -58,6 +58,16 @@ std::optional<Stop> NoisyProjectionSensor::measure(const vpHomogeneousMatrix &cM
 {
   if (auto stop = projectWithNoise(target_, camera_, sigma_px_, cMo, noise_->pairs, m.xy))
     return stop;
+  if (occlusions_.any()) { // a hidden point keeps its last measured xy
+    occlusions_.visibleAt(frame_, m.visible);
+    held_.resize(m.xy.size());
+    for (std::size_t i = 0; i < m.xy.size(); ++i)
+      if (m.visible[i])
+        held_[i] = m.xy[i];
+      else
+        m.xy[i] = held_[i];
+  }
+  ++frame_;
   return features(m);
 }
 

@@ -1,10 +1,30 @@
 #include <halleyvs/simulation/sensor.h>
 
+#include <limits>
+
 #include <halleyvs/simulation/contour_ellipse_sensor.h>
 #include <halleyvs/simulation/gaussian_point_sensor.h>
 #include <halleyvs/simulation/image_dot_sensor.h>
 
 namespace hvs {
+
+FrameOcclusions::FrameOcclusions(const Scenario &sc)
+    : occlusions_(sc.occlusions), points_(sc.target_points.size()), rest_frames_(sc.servo.rest_frames)
+{
+}
+
+void FrameOcclusions::visibleAt(std::uint64_t frame, std::vector<bool> &visible) const
+{
+  visible.assign(points_, true);
+  const std::uint64_t rest = rest_frames_ - 1; // frames at rest before iteration 0
+  if (frame <= rest || frame - rest > std::numeric_limits<unsigned int>::max())
+    return;
+  const auto it = static_cast<unsigned int>(frame - rest);
+  for (const Occlusion &o : occlusions_)
+    for (std::size_t i = 0; i < points_; ++i)
+      if (o.hides(i, it))
+        visible[i] = false;
+}
 
 std::unique_ptr<Sensor> makeSensor(const Scenario &sc, const Target &target, std::uint64_t noise_stream)
 {
