@@ -233,6 +233,11 @@ if(HALLEYVS_BUILD_APPS)
                   "--odometry-error,inf")
     hvs_bad_input(sweep.time_constant hvs-sweep "^hvs-sweep: --time-constant: must be a finite number in .0, 10. .s., got nan$"
                   "--time-constant,nan")
+    hvs_bad_input(sweep.hide_law hvs-sweep
+                  "^hvs-sweep: --laws: law 'C': occlusions: law C needs every point in every frame. only Reach and PBVS"
+                  "--laws,C,--hide,2:60:15")
+    hvs_bad_input(sweep.hide_form hvs-sweep "^hvs-sweep: --hide: expected DOT:FROM:FRAMES, .*, got .0:60:x.$"
+                  "--laws,Reach,--hide,0:60:x")
   endif()
   # A scenario file with an unknown key and one with a wrong type, through the app.
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/apps_bad_unknown_key.json "{\"servo\": {\"lamda\": 0.5}}")

@@ -16,6 +16,7 @@
 
 #include <halleyvs/control_law.h>
 #include <halleyvs/exception.h>
+#include <halleyvs/simulation/simulation.h>
 #include <halleyvs/simulation/sweep.h>
 
 #include "../common/scenario_options.h"
@@ -159,6 +160,10 @@ inline std::optional<int> parseSweepArgs(int argc, const char *const *argv, Swee
       throw hvs::Exception("--stop-early and --full-length exclude each other, got both");
     cfg.stop_early = stop_early;
     hvs::validateSweepConfig(cfg);
+    if (!run.sc.occlusions.empty()) // before any run: the laws that need every point refuse them
+      for (const std::string &law : cfg.laws)
+        if (!hvs::takesPartialFrames(law))
+          throw hvs::Exception("--laws: law '" + law + "': " + hvs::partialFramesRefusal(law, run.sc));
     if (run.output.empty() && !run.check_only)
       throw hvs::Exception("--output: required (the runs CSV)");
     if (!shard_text.empty())

@@ -18,6 +18,10 @@ namespace hvs {
 /// lawNames(), then "Reach", "PBVS".
 std::vector<std::string> controllerNames();
 
+/// Whether the controller called `name` takes partial frames (scenario key occlusions): Reach and PBVS; every law of
+/// lawNames() needs every point in every frame.
+bool takesPartialFrames(const std::string &name);
+
 /**
  * @brief A fresh controller called `name` (one of controllerNames()) for one run of `scenario`, with the gains of
  *        lawParams(scenario). Throws hvs::Exception listing the valid names otherwise, for a stateful controller

@@ -34,6 +34,11 @@ std::vector<std::string> controllerNames()
   return names;
 }
 
+bool takesPartialFrames(const std::string &name)
+{
+  return name == "Reach" || name == "PBVS";
+}
+
 std::unique_ptr<Controller> makeController(const std::string &name, const Scenario &sc)
 {
   if (name == "Reach" || name == "PBVS") {
@@ -52,7 +57,7 @@ std::unique_ptr<Controller> makeController(const std::string &name, const Scenar
   }
   for (const std::string &n : lawNames())
     if (n == name) {
-      if (!sc.occlusions.empty()) // it needs every point in every frame
+      if (!sc.occlusions.empty() && !takesPartialFrames(name)) // it needs every point in every frame
         throw Exception(vpException::badValue, partialFramesRefusal(name, sc));
       return std::make_unique<OwnedLawController>(makeLaw(name, lawParams(sc)));
     }
