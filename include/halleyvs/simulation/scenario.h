@@ -243,6 +243,7 @@ struct Occlusion {
   {
     return (dot == 0 || dot == i + 1) && it >= from && it - from < frames;
   }
+  /// The same dot, from the same iteration, for as many frames.
   bool operator==(const Occlusion &o) const { return dot == o.dot && from == o.from && frames == o.frames; }
 };
 
