@@ -27,8 +27,10 @@
 
 #include <halleyvs/simulation/depth_source.h>
 #include <halleyvs/exception.h>
+#include <halleyvs/excerpt.h>
 #include <halleyvs/simulation/robot.h>
 #include <halleyvs/simulation/run_recorder.h>
+#include <halleyvs/simulation/scenario_keys.h>
 #include <halleyvs/simulation/sensor.h>
 #include <halleyvs/simulation/target.h>
 
@@ -132,10 +134,20 @@ vpImage<unsigned char> renderDots(const Scenario &sc, const vpHomogeneousMatrix 
   return I;
 }
 
+std::string partialFramesRefusal(const std::string &law, const Scenario &sc)
+{
+  return "occlusions: law " + law +
+         " needs every point in every frame; only Reach and PBVS take partial frames (ReachTask::computeControlLaw("
+         "points, visible)): remove the occlusions or run Reach, got " +
+         excerpt(valueText(scenarioKey("occlusions"), sc));
+}
+
 // ---------------------------------------------------------------------------------------------------
 RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions &options, const RowCallback &on_row)
 {
   validateScenario(sc);
+  if (!sc.occlusions.empty() && !controller.takesPartialFrames())
+    throw Exception(vpException::badValue, partialFramesRefusal(controller.name(), sc));
   const vpHomogeneousMatrix cdMo = sc.desired_pose.matrix();
   const std::unique_ptr<Target> target = makeTarget(sc);
   const std::unique_ptr<Sensor> sensor = makeSensor(sc, *target, options.noise_stream);
@@ -153,6 +165,7 @@ RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions
   struct Arriving {
     ServoState state;
     DepthEstimate d;
+    std::vector<bool> visible; // the dots the sensor measured in it (occlusions; empty: every dot)
   };
   std::deque<Arriving> arriving;
   Arriving current;
@@ -170,6 +183,7 @@ RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions
     // 2.-4. Measure, depths, linearize.
     std::optional<Stop> stop = sensor->measure(cMo, m);
     recorder.noteRecoveries(m.recoveries);
+    recorder.noteVisibility(m.visible);
     if (!stop)
       stop = depth->estimate(it, m, cMo, v_sent, d);
     if (!stop) {
@@ -184,8 +198,9 @@ RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions
     // then the robot is sent nothing, and no row is recorded).
     const ServoState *given = &state;
     const DepthEstimate *given_d = &d;
+    const std::vector<bool> *given_visible = &m.visible;
     if (robot.frameLatency() > 0) {
-      arriving.push_back({state, d});
+      arriving.push_back({state, d, m.visible});
       if (arriving.size() <= robot.frameLatency()) {
         v_sent = vpColVector(6, 0.0);
         robot.apply(v_sent);
@@ -195,11 +210,14 @@ RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions
       arriving.pop_front();
       given = &current.state;
       given_d = &current.d;
+      given_visible = &current.visible;
     }
     // 5. Control (with the robot's encoders read at this frame's exposure, for a controller that takes them; read as
     // the frame reaches it when it comes late).
     if (controller.usesMeasuredPose())
       controller.measurePose(robot.frameLatency() > 0 ? robot.delayedReading() : robot.measuredPose());
+    if (!given_visible->empty())
+      controller.measureVisibility(*given_visible);
     const LawResult res = controller.step(*given);
     recorder.notePrediction(controller.predictedError());
     recorder.notePlannedExcursion(controller.plannedImageError());
@@ -249,6 +267,9 @@ std::string csvHeader(const Scenario &sc, bool predictions)
     h += ",recoveries";
   if (predictions)
     h += ",pred_t_mm,pred_r_deg";
+  if (!sc.occlusions.empty())
+    for (std::size_t k = 1; k <= n_points; ++k)
+      h += ",visible" + std::to_string(k);
   return h;
 }
 
@@ -272,6 +293,8 @@ std::vector<double> csvValues(const IterationRow &r)
     out.push_back(static_cast<double>(*r.recoveries));
   if (r.predicted)
     out.insert(out.end(), r.predicted->begin(), r.predicted->end());
+  for (bool seen : r.visible)
+    out.push_back(seen ? 1.0 : 0.0);
   return out;
 }
 

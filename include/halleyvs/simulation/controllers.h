@@ -18,10 +18,15 @@ namespace hvs {
 /// lawNames(), then "Reach", "PBVS".
 std::vector<std::string> controllerNames();
 
+/// Whether the controller called `name` takes partial frames (scenario key occlusions): Reach and PBVS; every law of
+/// lawNames() needs every point in every frame.
+bool takesPartialFrames(const std::string &name);
+
 /**
  * @brief A fresh controller called `name` (one of controllerNames()) for one run of `scenario`, with the gains of
- *        lawParams(scenario). Throws hvs::Exception listing the valid names otherwise, or for a stateful controller
- *        on a circle target.
+ *        lawParams(scenario). Throws hvs::Exception listing the valid names otherwise, for a stateful controller
+ *        on a circle target, or for a law that needs every point in every frame (all but Reach and PBVS) on a
+ *        scenario with occlusions (partialFramesRefusal()).
  */
 std::unique_ptr<Controller> makeController(const std::string &name, const Scenario &scenario);
 
