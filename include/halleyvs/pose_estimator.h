@@ -52,10 +52,11 @@
  *
  * With the encoders' time offset in the state (PoseEstimatorParams::time_offset_prior > 0): the pose the filter
  * carries is the camera's at the time the motion was measured, and each frame was exposed delta seconds before that.
- * The camera at the exposure is the filter's displaced back by delta along the step's twist v (constant over the
- * step): cexpMo = exp(delta v) cMo, so
+ * The camera at the exposure is the filter's displaced back by delta along the measured motion, each step's twist
+ * constant over it: within the last step cexpMo = exp(delta v_0) cMo, and further back through the steps before,
+ * T = exp(r v_k) exp(dt v_{k-1}) ... exp(dt v_0), the exposure inside step k (v_0 the last step's twist), so
  *
- *     z = c h(exp(delta v) cMo),   H = [c L Ad(exp(delta v))   0   h   -c L v]   (pose, scale errors, focal, offset)
+ *     z = c h(T cMo),   H = [c L Ad(T)   0   h   -c L v_k]   (pose, scale errors, focal, offset)
  *
  * L and h at the exposure's pose; delta constant, its prior N(0, time_offset_prior^2). The state is held as named
  * blocks (the pose's error twist, the odometry's scale errors, the focal scale, the time offset), each with its prior
@@ -81,6 +82,8 @@
 
 #include <array>
 #include <cstddef>
+#include <deque>
+#include <utility>
 #include <vector>
 
 #include <visp3/core/vpColVector.h>
@@ -266,6 +269,7 @@ private:
   double focal_ = 1.0;          // the focal scale's estimate (focal_prior > 0)
   double offset_ = 0.0;         // the time offset's estimate (time_offset_prior > 0)
   std::vector<double> P_;       // row-major covariance of the error state, its blocks in the order of the file comment
+  std::deque<std::pair<vpColVector, double>> history_; // the steps' twists and durations, newest first (time offset)
   bool initialized_ = false;
   PoseUpdateInfo last_update_;
   PoseInitInfo init_info_;

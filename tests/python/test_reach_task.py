@@ -165,6 +165,40 @@ def test_the_measured_pose_is_taken_positional_or_keyword():
         halleyvs.ReachTask(p)
 
 
+def test_the_calibration_is_reported_and_its_parameters_checked():
+    """ReachParams' calibration fields (C++ encoder_error, focal_sigma, time_offset_sigma, dynamics_error) with their
+    defaults; calibration, a dict: before the filter starts the priors, then with fMc the focal scale and the time
+    offset in the filter's state (a camera at rest learns nothing of them: each stays at its prior); without fMc the
+    stated focal sigma, not estimated. A bad value raises the C++ message naming it."""
+    p = halleyvs.ReachParams()
+    assert (p.encoder_error, p.focal_sigma, p.time_offset_sigma, p.dynamics_error) == (0.0005, 0.01, 0.04, 0.2)
+    sc = halleyvs.paper_scenario()
+    cMo = sc.desired_pose.matrix()
+    P = sc.target_points
+    Q = P @ cMo[:3, :3].T + cMo[:3, 3]
+    cogs = np.column_stack([320 + 800 * Q[:, 0] / Q[:, 2], 240 + 800 * Q[:, 1] / Q[:, 2]])
+    fMc = np.linalg.inv(cMo)
+    task = halleyvs.ReachTask(p)
+    task.set_target(P)
+    task.set_camera_parameters(800, 800, 320, 240)
+    task.set_desired_pose(cMo)
+    assert task.calibration == {"focal_estimated": False, "focal_scale": 1.0, "focal_scale_sigma": 0.01,
+                                "offset_estimated": False, "time_offset": 0.0, "time_offset_sigma": 0.0}
+    for _ in range(30):
+        task.compute_control_law(cogs, fMc)
+    c = task.calibration
+    assert c["focal_estimated"] and c["offset_estimated"]
+    assert abs(c["focal_scale"] - 1.0) < 1e-6 and abs(c["focal_scale_sigma"] - 0.01) < 1e-4
+    assert abs(c["time_offset"]) < 1e-9 and abs(c["time_offset_sigma"] - 0.04) < 1e-9
+    blind = configured(sc, 0.1)
+    for _ in range(30):
+        blind.compute_control_law(cogs)
+    assert not blind.calibration["focal_estimated"] and blind.calibration["focal_scale_sigma"] == 0.0
+    p.focal_sigma = 0.7
+    with pytest.raises(ValueError, match=r"focal_sigma must be in \[0, 0.5\] .*, got 0.7$"):
+        halleyvs.ReachTask(p)
+
+
 def test_set_target_takes_the_dots_radii_and_the_plan_is_the_tasks():
     """set_target(points, radii=...) gives the filter discs (C++ setTarget(points, radii)); the bad radii raise the C++
     messages; waypoint_plan is the waypoint the task goes to, every dot of the planned waypoint inside the image."""

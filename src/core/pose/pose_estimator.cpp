@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <optional>
 #include <random>
@@ -28,6 +29,7 @@ using Mat6 = Eigen::Matrix<double, 6, 6>;
 using VecX = Eigen::VectorXd;
 using MatX = Eigen::MatrixXd;
 using Points2 = std::vector<std::array<double, 2>>;
+using MotionHistory = std::deque<std::pair<vpColVector, double>>; // the steps' twists and durations, newest first
 
 template <typename T> std::string str(const T &value)
 {
@@ -469,14 +471,48 @@ Prediction predict(const Nominal &x, const MatX &P, const Blocks &b, const PoseE
   return out;
 }
 
+/// Where the frame was exposed (the file comment): the camera delta before the motion's last reading, back along the
+/// measured motion, the steps' twists newest first (history[0] the last step's). The exposure's pose is T cMo,
+///   T = exp(r v_k) exp(dt_{k-1} v_{k-1}) ... exp(dt_0 v_0),
+/// the exposure inside step k (r = delta - dt_0 - ... - dt_{k-1}; beyond the history, along its oldest twist); v its
+/// step's twist: d(T cMo) / d delta moves the exposure's camera by -v.
+struct Exposure {
+  vpHomogeneousMatrix T;
+  vpColVector v;
+};
+
+Exposure exposureOf(const MotionHistory &history, double delta)
+{
+  Exposure e{vpExponentialMap::direct(history.front().first, delta), history.front().first};
+  if (delta <= history.front().second || history.size() == 1)
+    return e; // within the last step (or ahead of it: delta < 0), as one twist
+  e.T = vpHomogeneousMatrix();
+  double left = delta;
+  for (std::size_t k = 0; k < history.size(); ++k) {
+    const vpColVector &v = history[k].first;
+    if (left <= history[k].second || k + 1 == history.size()) {
+      e.T = vpExponentialMap::direct(v, left) * e.T;
+      e.v = v;
+      return e;
+    }
+    e.T = vpExponentialMap::direct(v, history[k].second) * e.T;
+    left -= history[k].second;
+  }
+  return e;
+}
+
 /// The measurement of the visible points at the nominal state x (the file comment): h of the pose at the exposure,
-/// exp(delta v) cMo, times c; H its Jacobian in the error state (pose, scale, focal, offset blocks). Returns the
+/// T cMo (exposureOf()), times c; H its Jacobian in the error state (pose, scale, focal, offset blocks). Returns the
 /// smallest depth (<= 0: a point behind the camera).
-double measure(const Nominal &x, const Blocks &b, const vpColVector &v, const ObjectModel &oP, VecX &h, MatX &H)
+double measure(const Nominal &x, const Blocks &b, const MotionHistory &history, const ObjectModel &oP, VecX &h, MatX &H)
 {
   MatX L;
   const bool offset = b.offset >= 0 && x.offset != 0.0;
-  const vpHomogeneousMatrix T = offset ? vpExponentialMap::direct(v, x.offset) : vpHomogeneousMatrix();
+  Exposure ex{vpHomogeneousMatrix(), vpColVector(6, 0.0)};
+  if (b.offset >= 0) // the history holds the last step at least
+    ex = offset ? exposureOf(history, x.offset) : Exposure{vpHomogeneousMatrix(), history.front().first};
+  const vpHomogeneousMatrix &T = ex.T;
+  const vpColVector &v = ex.v;
   const double zmin = project(offset ? T * x.cMo : x.cMo, oP, h, L);
   H = MatX::Zero(h.size(), b.size);
   H.leftCols(6) = offset ? MatX(L * adjoint(T)) : L;
@@ -516,8 +552,8 @@ struct Correction {
   PoseUpdateInfo info; ///< nis (at the prediction) and iterations
 };
 
-Correction correct(const Prediction &pred, const Blocks &b, const ObjectModel &oP, const VecX &z, double r2,
-                   unsigned int iterations)
+Correction correct(const Prediction &pred, const MotionHistory &history, const Blocks &b, const ObjectModel &oP,
+                   const VecX &z, double r2, unsigned int iterations)
 {
   const auto m = static_cast<Eigen::Index>(z.size());
   const MatX &Pp = pred.P;
@@ -526,7 +562,7 @@ Correction correct(const Prediction &pred, const Blocks &b, const ObjectModel &o
   MatX K, H;
   VecX h;
   for (unsigned int it = 0; it < iterations; ++it) {
-    if (measure(applyStep(pred.x, c.d, b), b, pred.v, oP, h, H) <= 0.0)
+    if (measure(applyStep(pred.x, c.d, b), b, history, oP, h, H) <= 0.0)
       fail("update", "the estimate puts a target point behind the camera (the filter diverged; re-initialize)",
            vpException::fatalError);
     MatX S = H * Pp * H.transpose();
@@ -705,6 +741,7 @@ vpHomogeneousMatrix ThreePointPoseEstimator::initializeWithSigma(const Points2 &
   if (b.offset >= 0)
     Pa(b.offset, b.offset) = params_.time_offset_prior * params_.time_offset_prior;
   cMo_ = chosen.M;
+  history_.clear();
   eps_.fill(0.0);
   focal_ = 1.0;
   offset_ = 0.0;
@@ -748,6 +785,15 @@ vpHomogeneousMatrix ThreePointPoseEstimator::updateMasked(const vpColVector &v_a
   const Blocks b(params_);
   const Nominal x{cMo_, eps_, focal_, offset_};
   const Prediction pred = predict(x, loadP(P_, b.size), b, params_, v_applied, dt);
+  if (b.offset >= 0) { // the motion the exposures are interpolated along (exposureOf()), up to the prior's reach
+    history_.emplace_front(pred.v, dt);
+    double span = 0.0;
+    for (std::size_t k = 0; k < history_.size(); ++k)
+      if ((span += history_[k].second) > 1.0 + 5.0 * params_.time_offset_prior) {
+        history_.resize(k + 1);
+        break;
+      }
+  }
   const auto keep = [this](const Nominal &y, const MatX &P) {
     cMo_ = y.cMo;
     eps_ = y.eps;
@@ -765,12 +811,12 @@ vpHomogeneousMatrix ThreePointPoseEstimator::updateMasked(const vpColVector &v_a
     return cMo_;
   }
   const VecX z = stack(visible ? visiblePoints(xy, *visible) : xy);
-  const Correction c = correct(pred, b, oP, z, params_.sigma_image * params_.sigma_image, params_.iterations);
+  const Correction c = correct(pred, history_, b, oP, z, params_.sigma_image * params_.sigma_image, params_.iterations);
   keep(applyStep(pred.x, c.d, b), c.P);
   last_update_ = c.info;
   VecX h; // the residual at the corrected state, as the frame measures it
   MatX H;
-  measure({cMo_, eps_, focal_, offset_}, b, pred.v, oP, h, H);
+  measure({cMo_, eps_, focal_, offset_}, b, history_, oP, h, H);
   last_update_.residual_rms = std::sqrt((z - h).squaredNorm() / static_cast<double>(z.size()));
   last_update_.rows = static_cast<unsigned int>(z.size());
   return cMo_;
@@ -789,13 +835,17 @@ vpMatrix ThreePointPoseEstimator::covariance() const
 double ThreePointPoseEstimator::focalScaleSigma() const
 {
   const Blocks b(params_);
-  return b.focal < 0 || P_.empty() ? 0.0 : std::sqrt(P_[static_cast<std::size_t>((b.size + 1) * b.focal)]);
+  return b.focal < 0 || P_.empty()
+             ? 0.0
+             : std::sqrt(P_[(static_cast<std::size_t>(b.size) + 1) * static_cast<std::size_t>(b.focal)]);
 }
 
 double ThreePointPoseEstimator::timeOffsetSigma() const
 {
   const Blocks b(params_);
-  return b.offset < 0 || P_.empty() ? 0.0 : std::sqrt(P_[static_cast<std::size_t>((b.size + 1) * b.offset)]);
+  return b.offset < 0 || P_.empty()
+             ? 0.0
+             : std::sqrt(P_[(static_cast<std::size_t>(b.size) + 1) * static_cast<std::size_t>(b.offset)]);
 }
 
 void ThreePointPoseEstimator::addProcessNoise(const std::array<double, 6> &q)
