@@ -7,12 +7,34 @@
 #include <cmath>
 #include <deque>
 #include <random>
+#include <vector>
 
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpExponentialMap.h>
+#include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
+#include <visp3/core/vpImagePoint.h>
+#include <visp3/core/vpMeterPixelConversion.h>
+#include <visp3/core/vpPoint.h>
 
 namespace hvs_test {
+
+/// The target's centroids (px) as the camera `cam` sees it at cMo, each coordinate with the noise `noise` added (u
+/// then v, point by point, from `rng`).
+inline std::vector<vpImagePoint> noisyCentroids(const std::vector<vpPoint> &target, const vpHomogeneousMatrix &cMo,
+                                                const vpCameraParameters &cam, std::normal_distribution<double> &noise,
+                                                std::mt19937 &rng)
+{
+  std::vector<vpImagePoint> cogs;
+  for (vpPoint q : target) {
+    q.track(cMo);
+    vpImagePoint ip;
+    vpMeterPixelConversion::convertPoint(cam, q.get_x(), q.get_y(), ip);
+    ip.set_uv(ip.get_u() + noise(rng), ip.get_v() + noise(rng));
+    cogs.push_back(ip);
+  }
+  return cogs;
+}
 
 class LabArm
 {

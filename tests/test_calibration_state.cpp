@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include <visp3/core/vpExponentialMap.h>
@@ -133,6 +134,39 @@ TEST(CalibrationState, TheFirstFrameCorrelatesDepthWithTheFocalScale)
     filter.update(vpColVector(6, 0.0), 0.04, image());
   EXPECT_NEAR(filter.focalScaleSigma(), 0.01, 1e-4) << "at rest the scale is not observable";
   EXPECT_NEAR(std::sqrt(filter.covariance()[2][2]), 0.01 * Z, 0.05 * 0.01 * Z);
+}
+
+TEST(CalibrationState, TheExposuresJitterIsInTheInnovationsCovariance)
+{
+  // Each frame exposed a random j ~ N(0, 3 ms) before its motion's reading (a new j every frame): the filter told
+  // time_jitter 3 ms has a mean NIS of 2N per frame (chi-square, 8 degrees of freedom for 4 points; 600 frames: the
+  // mean within 8 +- 0.8, about 6.9 of its standard errors of 0.115); told none, it is far beyond that band (above
+  // 8 + 13 standard errors).
+  const double dt = 0.04, j = 0.003;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> jitter(0.0, j), pixel(0.0, 1e-4);
+  const auto meanNis = [&](double told) {
+    vpHomogeneousMatrix cMo(0.02, -0.03, 0.5, vpMath::rad(10), vpMath::rad(-15), vpMath::rad(5));
+    hvs::PoseEstimatorParams p = exactParams();
+    p.sigma_image = 1e-4;
+    p.time_jitter = told;
+    hvs::ThreePointPoseEstimator filter(kTarget, p);
+    filter.initialize(imageOf(cMo, 1.0), cMo);
+    double sum = 0.0;
+    for (int k = 0; k < 600; ++k) {
+      const vpColVector v = twistOf(k);
+      cMo = vpExponentialMap::direct(v, dt).inverse() * cMo;
+      Points2 xy = imageOf(vpExponentialMap::direct(v, jitter(rng)) * cMo, 1.0);
+      for (auto &q : xy)
+        for (double &c : q)
+          c += pixel(rng);
+      filter.update(v, dt, xy);
+      sum += filter.lastUpdate().nis;
+    }
+    return sum / 600;
+  };
+  EXPECT_NEAR(meanNis(j), 8.0, 0.8);
+  EXPECT_GT(meanNis(0.0), 9.5);
 }
 
 TEST(CalibrationState, BadPriorsAreRefusedByName)

@@ -58,15 +58,7 @@ End run(double focal_error, bool late, bool measured, unsigned int seed, const h
   std::deque<std::vector<vpImagePoint>> frames; // exposed, not yet given
   End end;
   for (unsigned int f = 0; f < 8000; ++f) {
-    std::vector<vpImagePoint> cogs;
-    for (vpPoint q : target()) {
-      q.track(arm.cMo());
-      vpImagePoint ip;
-      vpMeterPixelConversion::convertPoint(kCam, q.get_x(), q.get_y(), ip);
-      ip.set_uv(ip.get_u() + noise(rng), ip.get_v() + noise(rng));
-      cogs.push_back(ip);
-    }
-    frames.push_back(cogs);
+    frames.push_back(hvs_test::noisyCentroids(target(), arm.cMo(), kCam, noise, rng));
     if (late && frames.size() < 2) { // the first frame reaches the task at the next one
       arm.send(vpColVector(6, 0.0));
       continue;

@@ -307,14 +307,7 @@ RunEnd runOnArm(Odometry odometry, unsigned int latency, double tau, unsigned in
   task.setDesiredPose(goal());
   RunEnd end;
   for (unsigned int f = 0; f < frames; ++f) {
-    std::vector<vpImagePoint> cogs;
-    for (vpPoint q : target()) {
-      q.track(arm.cMo());
-      vpImagePoint ip;
-      vpMeterPixelConversion::convertPoint(kCam, q.get_x(), q.get_y(), ip);
-      ip.set_uv(ip.get_u() + noise(rng), ip.get_v() + noise(rng));
-      cogs.push_back(ip);
-    }
+    const std::vector<vpImagePoint> cogs = hvs_test::noisyCentroids(target(), arm.cMo(), kCam, noise, rng);
     const vpColVector v =
         odometry == Odometry::Measured ? task.computeControlLaw(cogs, arm.fMc()) : task.computeControlLaw(cogs);
     if (task.hasPoseEstimate() && f % 10 == 0) {

@@ -119,6 +119,10 @@ struct PoseEstimatorParams {
   /// The encoders' time offset in the state (s): > 0 adds delta (how long after a frame's exposure the motion given
   /// with it was measured) to the state, prior N(0, time_offset_prior^2), constant; 0: delta = 0, not estimated.
   double time_offset_prior = 0.0;
+  /// The jitter of each frame's exposure time against the motion's (s, >= 0): a random delay of this std, new every
+  /// frame, which moves the image by c L v per second: R = sigma_image^2 I + time_jitter^2 (c L v)(c L v)^T. It does
+  /// not accumulate as an execution error does. 0: none.
+  double time_jitter = 0.0;
   /// A target of dots: the radius of each point's disc (m, finite, >= 0; 0: a point), one per target point; empty
   /// (the default): points. The measurement of a dot is then the centroid of its disc's image, the centre of the
   /// image ellipse (circleImageCentre(), circle_image.h), not the projection of its centre.

@@ -72,7 +72,7 @@
  *     calibration and carries none of it;
  *   - the encoders' time offset (ReachParams::time_offset_sigma, default 0.04 s): with the measured pose the filter
  *     estimates how long after a frame's exposure its fMc was read, the frame's camera interpolated back along the
- *     measured motion;
+ *     measured motion; its per-frame jitter (time_jitter, 2 ms) weighs each frame by how fast the image moves;
  *   - the declared dynamics (ReachParams::dynamics_error, default 20 % of the time constant): their process noise
  *     covers a time constant that much off and a lag applied once per frame (declared_dynamics.h);
  *   - the measured motion itself (ReachParams::encoder_error, default 0.05 %): in place of odometry_error, and of the
@@ -190,6 +190,10 @@ struct ReachParams {
   /// (finite, in [0, 1]). With the measured pose the filter estimates it online (pose_estimator.h), this its prior;
   /// 0: the pose is stamped with the exposure exactly. Default 0.04 s (one frame at 25 Hz).
   double time_offset_sigma = 0.04;
+  /// The jitter of the measured pose's reading against the frame's exposure (s, finite, in [0, 1]): a random delay of
+  /// this std, new every frame, on top of the offset (a robot's thread that moves on between the two readings; a
+  /// clock's resolution). It weighs each frame's image by how fast it moves (pose_estimator.h). Default 0.002 s.
+  double time_jitter = 0.002;
   /// The robot's dynamics, declared (the file comment; velocity_loop.h): a command is executed latency_frames
   /// frames after it was computed, through a first-order lag of time_constant (s). Used when fMc is not given.
   unsigned int latency_frames = 0;

@@ -134,6 +134,9 @@ void bindReachTask(py::module_ &m)
       .def_readwrite("time_offset_sigma", &hvs::ReachParams::time_offset_sigma,
                      "1 sigma of the encoders' delay after a frame's exposure (s), in [0, 1] (default 0.04):\n"
                      "estimated online with fMc; 0: the pose is stamped with the exposure")
+      .def_readwrite("time_jitter", &hvs::ReachParams::time_jitter,
+                     "the std of the measured pose's reading time against the frame's exposure, new every frame (s),\n"
+                     "in [0, 1] (default 0.002): each frame's image weighed by how fast it moves")
       .def_readwrite("dynamics_error", &hvs::ReachParams::dynamics_error,
                      "the declared time constant's relative error, in [0, 1) (default 0.2): the filter's process\n"
                      "noise covers it and a lag applied once per frame")

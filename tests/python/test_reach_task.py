@@ -171,7 +171,8 @@ def test_the_calibration_is_reported_and_its_parameters_checked():
     offset in the filter's state (a camera at rest learns nothing of them: each stays at its prior); without fMc the
     stated focal sigma, not estimated. A bad value raises the C++ message naming it."""
     p = halleyvs.ReachParams()
-    assert (p.encoder_error, p.focal_sigma, p.time_offset_sigma, p.dynamics_error) == (0.0005, 0.01, 0.04, 0.2)
+    assert (p.encoder_error, p.focal_sigma, p.time_offset_sigma, p.time_jitter, p.dynamics_error) == (
+        0.0005, 0.01, 0.04, 0.002, 0.2)
     sc = halleyvs.paper_scenario()
     cMo = sc.desired_pose.matrix()
     P = sc.target_points

@@ -503,13 +503,15 @@ Exposure exposureOf(const MotionHistory &history, double delta)
 
 /// The measurement of the visible points at the nominal state x (the file comment): h of the pose at the exposure,
 /// T cMo (exposureOf()), times c; H its Jacobian in the error state (pose, scale, focal, offset blocks). Returns the
-/// smallest depth (<= 0: a point behind the camera).
-double measure(const Nominal &x, const Blocks &b, const MotionHistory &history, const ObjectModel &oP, VecX &h, MatX &H)
+/// smallest depth (<= 0: a point behind the camera). `flow` (may be null): c L v, how the image moves per second at
+/// the exposure, for the jitter of the exposure's time (time_jitter).
+double measure(const Nominal &x, const Blocks &b, const MotionHistory &history, const ObjectModel &oP, VecX &h, MatX &H,
+               VecX *flow = nullptr)
 {
   MatX L;
   const bool offset = b.offset >= 0 && x.offset != 0.0;
   Exposure ex{vpHomogeneousMatrix(), vpColVector(6, 0.0)};
-  if (b.offset >= 0) // the history holds the last step at least
+  if (!history.empty()) // the history holds the last step at least (time offset or jitter)
     ex = offset ? exposureOf(history, x.offset) : Exposure{vpHomogeneousMatrix(), history.front().first};
   const vpHomogeneousMatrix &T = ex.T;
   const vpColVector &v = ex.v;
@@ -525,6 +527,8 @@ double measure(const Nominal &x, const Blocks &b, const MotionHistory &history, 
       H.col(b.offset) *= x.focal;
     h *= x.focal;
   }
+  if (flow)
+    *flow = x.focal * (L * toVec6(v));
   return zmin;
 }
 
@@ -553,20 +557,26 @@ struct Correction {
 };
 
 Correction correct(const Prediction &pred, const MotionHistory &history, const Blocks &b, const ObjectModel &oP,
-                   const VecX &z, double r2, unsigned int iterations)
+                   const VecX &z, double r2, unsigned int iterations, double jitter)
 {
   const auto m = static_cast<Eigen::Index>(z.size());
   const MatX &Pp = pred.P;
   Correction c;
   c.d = VecX::Zero(b.size);
-  MatX K, H;
-  VecX h;
+  MatX K, H, R;
+  VecX h, flow;
   for (unsigned int it = 0; it < iterations; ++it) {
-    if (measure(applyStep(pred.x, c.d, b), b, history, oP, h, H) <= 0.0)
+    if (measure(applyStep(pred.x, c.d, b), b, history, oP, h, H, &flow) <= 0.0)
       fail("update", "the estimate puts a target point behind the camera (the filter diverged; re-initialize)",
            vpException::fatalError);
     MatX S = H * Pp * H.transpose();
-    S.diagonal().array() += r2;
+    if (jitter > 0.0) { // R = sigma^2 I + j^2 f f^T: the exposure's time off by a random j (the file comment)
+      R = (jitter * jitter) * (flow * flow.transpose());
+      R.diagonal().array() += r2;
+      S += R;
+    } else {
+      S.diagonal().array() += r2;
+    }
     const Eigen::LDLT<MatX> Sf(S);
     K = Pp * H.transpose() * Sf.solve(MatX::Identity(m, m));
     if (it == 0) {
@@ -581,7 +591,8 @@ Correction correct(const Prediction &pred, const MotionHistory &history, const B
       break;
   }
   const MatX IKH = MatX::Identity(b.size, b.size) - K * H;
-  c.P = IKH * Pp * IKH.transpose() + r2 * K * K.transpose();
+  c.P = jitter > 0.0 ? MatX(IKH * Pp * IKH.transpose() + K * R * K.transpose())
+                     : MatX(IKH * Pp * IKH.transpose() + r2 * K * K.transpose());
   return c;
 }
 
@@ -639,6 +650,7 @@ ThreePointPoseEstimator::ThreePointPoseEstimator(std::vector<vpPoint> target, co
   checkParam(p.scale_prior, "scale_prior", false);
   checkParam(p.focal_prior, "focal_prior", false);
   checkParam(p.time_offset_prior, "time_offset_prior", false);
+  checkParam(p.time_jitter, "time_jitter", false);
   if (p.iterations == 0)
     fail("ThreePointPoseEstimator", "iterations must be >= 1, got 0");
   if (p.init_iterations == 0)
@@ -785,7 +797,8 @@ vpHomogeneousMatrix ThreePointPoseEstimator::updateMasked(const vpColVector &v_a
   const Blocks b(params_);
   const Nominal x{cMo_, eps_, focal_, offset_};
   const Prediction pred = predict(x, loadP(P_, b.size), b, params_, v_applied, dt);
-  if (b.offset >= 0) { // the motion the exposures are interpolated along (exposureOf()), up to the prior's reach
+  if (b.offset >= 0 ||
+      params_.time_jitter > 0.0) { // the motion the exposures lie on (exposureOf()), to the prior's reach
     history_.emplace_front(pred.v, dt);
     double span = 0.0;
     for (std::size_t k = 0; k < history_.size(); ++k)
@@ -811,7 +824,8 @@ vpHomogeneousMatrix ThreePointPoseEstimator::updateMasked(const vpColVector &v_a
     return cMo_;
   }
   const VecX z = stack(visible ? visiblePoints(xy, *visible) : xy);
-  const Correction c = correct(pred, history_, b, oP, z, params_.sigma_image * params_.sigma_image, params_.iterations);
+  const Correction c = correct(pred, history_, b, oP, z, params_.sigma_image * params_.sigma_image, params_.iterations,
+                               params_.time_jitter);
   keep(applyStep(pred.x, c.d, b), c.P);
   last_update_ = c.info;
   VecX h; // the residual at the corrected state, as the frame measures it

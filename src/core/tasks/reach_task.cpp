@@ -195,6 +195,8 @@ void ReachTask::setParams(const ReachParams &p)
            std::string(name) + " must be in [0, 0.5] (a relative error of at most 50 %), got " + formatNumber(value));
   if (!std::isfinite(p.time_offset_sigma) || p.time_offset_sigma < 0.0 || p.time_offset_sigma > 1.0)
     fail("setParams", "time_offset_sigma must be in [0, 1] (s), got " + formatNumber(p.time_offset_sigma));
+  if (!std::isfinite(p.time_jitter) || p.time_jitter < 0.0 || p.time_jitter > 1.0)
+    fail("setParams", "time_jitter must be in [0, 1] (s), got " + formatNumber(p.time_jitter));
   if (p.latency_frames > 1000)
     fail("setParams", "latency_frames must be <= 1000, got " + std::to_string(p.latency_frames));
   p_ = p;
@@ -666,6 +668,7 @@ vpColVector ReachTask::run(const std::vector<vpFeaturePoint> &points, const std:
     // The calibration the metric motion reveals (pose_estimator.h): with the measured pose only.
     ep.focal_prior = fMc ? p_.focal_sigma : 0.0;
     ep.time_offset_prior = fMc ? p_.time_offset_sigma : 0.0;
+    ep.time_jitter = fMc ? p_.time_jitter : 0.0;
     ep.disc_radii = getTargetRadii();
     filter_ = std::make_unique<ThreePointPoseEstimator>(target_, ep);
     stage_after_rest_ = hasWaypoint() ? ReachStage::ToWaypoint : ReachStage::ToGoal;
