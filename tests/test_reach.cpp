@@ -161,6 +161,22 @@ TEST(Reach, TheDwellLimitEndsTheRunWithItsOwnStatus)
   EXPECT_NEAR(m.t_err_mm, waypoint_mm, 1.0);
 }
 
+// Told its focal length to 1 % (reach.focal_sigma) without the measured pose, the task cannot learn it, and 1 % of
+// 0.5 m alone is beyond the tolerance: the dwell stops after dwell_min frames, its status saying why (issue 36).
+TEST(Reach, AFocalLengthThatCannotBeLearntStopsTheDwellAtItsMinimum)
+{
+  hvs::Scenario sc = noiseFree();
+  sc.reach.focal_sigma = 0.01;
+  hvs::ReachController reach(sc);
+  const hvs::RunSummary m = hvs::runServo(sc, reach);
+  EXPECT_EQ(m.status, hvs::RunStatus::DwellLimit) << m.reason;
+  EXPECT_NE(m.reason.find("the focal length told to 1 % (reach.focal_sigma), which cannot be learnt without the "
+                          "measured pose, alone predicts the goal beyond the tolerance"),
+            std::string::npos)
+      << m.reason;
+  EXPECT_EQ(reach.task().getDwellFrames(), hvs::ReachParams{}.dwell_min);
+}
+
 // Reach starts at rest: for its first rest_frames iterations it commands exactly zero, so the camera does not move,
 // and its filter starts from the mean of those frames.
 TEST(Reach, RestsForItsFirstFrames)

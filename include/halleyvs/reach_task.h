@@ -232,8 +232,8 @@ enum class ReachStage {
   ToGoal = 3,     ///< on the way to the goal, and holding it until the rule of Reached holds
   Reached = 4,    ///< the goal reached by the task's rule (the file comment); it keeps holding it
   /// The dwell reached dwell_max before the prediction did, or cannot: what it cannot learn of the focal length (the
-  /// stated ReachParams::focal_sigma, without the measured pose) alone exceeds the tolerance. The camera is held at
-  /// the waypoint
+  /// stated ReachParams::focal_sigma without the measured pose, or what the measured motion left of it) alone
+  /// exceeds the tolerance, after dwell_min frames. The camera is held at the waypoint
   DwellLimit = 5,
   Taught = 6, ///< teaching: the goal learnt and the camera back at it (teachDesiredPose())
   /// The rule of Reached (or Taught) held, but the motion model was inconsistent with the image during the run

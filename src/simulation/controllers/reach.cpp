@@ -113,13 +113,18 @@ std::optional<Stop> ReachController::finished() const
   if (task_.getStage() == ReachStage::DwellLimit) {
     const std::string tolerance =
         " (tolerance " + formatNumber(p.tolerance_mm) + " mm, " + formatNumber(p.tolerance_deg) + " deg)";
-    if (task_.getDwellFrames() < p.dwell_max) // reach_task.h: the focal length's stated uncertainty alone exceeds it
-      return Stop{RunStatus::DwellLimit,
-                  "the dwell stopped after " + std::to_string(task_.getDwellFrames()) +
-                      " frames: the focal length told to " + formatNumber(100.0 * p.focal_sigma) +
-                      " % (reach.focal_sigma) cannot be learnt without the measured pose, and alone predicts the "
-                      "goal to " +
-                      formatNumber(p.sigmas) + " sigma " + sigmas(task_.getPredictedError()) + tolerance};
+    if (task_.getDwellFrames() < p.dwell_max) { // reach_task.h: the focal length's uncertainty alone exceeds it
+      const ReachCalibration c = task_.getCalibration();
+      const std::string focal = c.focal_estimated
+                                    ? "the focal scale learnt from the measured motion to " +
+                                          formatNumber(100.0 * c.focal_scale_sigma) + " % (a dwell cannot learn more)"
+                                    : "the focal length told to " + formatNumber(100.0 * p.focal_sigma) +
+                                          " % (reach.focal_sigma), which cannot be learnt without the measured pose,";
+      return Stop{RunStatus::DwellLimit, "the dwell stopped after " + std::to_string(task_.getDwellFrames()) +
+                                             " frames: " + focal + " alone predicts the goal beyond the tolerance; " +
+                                             "the goal predicted to " + formatNumber(p.sigmas) + " sigma " +
+                                             sigmas(task_.getPredictedError()) + tolerance};
+    }
     return Stop{RunStatus::DwellLimit, "the dwell reached its limit of " + std::to_string(p.dwell_max) +
                                            " frames with the goal predicted to " + formatNumber(p.sigmas) + " sigma " +
                                            sigmas(task_.getPredictedError()) + tolerance};
