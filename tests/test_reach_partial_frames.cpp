@@ -37,15 +37,11 @@
 #include "exception_message.h"
 #include "lab_arm.h"
 
+#include "known_camera.h"
+
 namespace {
 
-// The tests' cameras are known exactly: the task is told so (ReachParams::focal_sigma 0; test_reach_calibration.cpp
-// tells it a little wrong).
-hvs::ReachParams knownCamera(hvs::ReachParams p = {})
-{
-  p.focal_sigma = 0.0;
-  return p;
-}
+using hvs_test::knownCamera;
 
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 using Vec6 = Eigen::Matrix<double, 6, 1>;

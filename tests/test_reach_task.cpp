@@ -24,15 +24,11 @@
 #include <halleyvs/reach_task.h>
 #include "exception_message.h"
 
+#include "known_camera.h"
+
 namespace {
 
-// The tests' cameras are known exactly: the task is told so (ReachParams::focal_sigma 0; test_reach_calibration.cpp
-// tells it a little wrong).
-hvs::ReachParams knownCamera(hvs::ReachParams p = {})
-{
-  p.focal_sigma = 0.0;
-  return p;
-}
+using hvs_test::knownCamera;
 
 const vpCameraParameters kCam(800, 800, 320, 240);
 

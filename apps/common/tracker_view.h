@@ -40,25 +40,10 @@ namespace hvs_apps {
 /// What the tracker did with one dot in the last frame, as drawn.
 enum class DotState { Tracked, Redetected, FellBack, Hidden };
 
-namespace detail {
-// Whether hvs::DotStatus has a `visible` field (the occlusion-aware tracker's).
-template <typename S, typename = void> struct HasVisible : std::false_type {
-};
-template <typename S> struct HasVisible<S, std::void_t<decltype(std::declval<S>().visible)>> : std::true_type {
-};
-template <typename S> bool visible(const S &s)
-{
-  if constexpr (HasVisible<S>::value)
-    return static_cast<bool>(s.visible);
-  else
-    return true;
-}
-} // namespace detail
-
 /// The state drawn for a dot's status: hidden (not seen) before re-detected before fell back before tracked.
 inline DotState dotState(const hvs::DotStatus &s)
 {
-  if (!detail::visible(s))
+  if (!s.visible)
     return DotState::Hidden;
   if (s.redetected)
     return DotState::Redetected;
@@ -222,8 +207,6 @@ inline void drawTrackerView(const vpImage<unsigned char> &I, const hvs::DotTrack
   const DotState states[] = {DotState::Tracked, DotState::Redetected, DotState::FellBack, DotState::Hidden};
   double top = 4 + line;
   for (DotState s : states) {
-    if (s == DotState::Hidden && !detail::HasVisible<hvs::DotStatus>::value)
-      continue;
     vpImageDraw::drawRectangle(out, vpRect(4, top + 2, 9, 9), stateColor(s), true);
     font.drawText(out, toString(s), vpImagePoint(top, 18), stateColor(s), vpColor::black);
     top += line;

@@ -61,7 +61,6 @@
 #include <iostream>
 #include <memory>
 #include <optional>
-#include <cstdio>
 #include <random>
 #include <sstream>
 #include <stdexcept>

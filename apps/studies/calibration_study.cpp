@@ -156,10 +156,11 @@ Run runOne(const hvs::Scenario &base, const Condition &c, unsigned int seed)
   return r;
 }
 
-std::string number(double x)
+// x with `digits` decimals.
+std::string number(double x, int digits = 3)
 {
   char b[32];
-  std::snprintf(b, sizeof b, "%.3f", x);
+  std::snprintf(b, sizeof b, "%.*f", digits, x);
   return b;
 }
 
@@ -302,14 +303,9 @@ int main(int argc, char **argv)
       const unsigned int other = seeds - reached - unconfirmed;
       const std::string mt = number(hvs::percentile(t, 0.5)), mr = number(hvs::percentile(r, 0.5));
       const Condition &cond = *chosen[c];
-      const auto digits = [](double x, int n) {
-        char b[32];
-        std::snprintf(b, sizeof b, "%.*f", n, x);
-        return std::string(b);
-      };
-      const std::string f_truth = digits(cond.focal_truth, 5), f_med = digits(hvs::percentile(fc, 0.5), 5),
-                        f_sig = digits(hvs::percentile(fs, 0.5), 5), o_truth = digits(1e3 * cond.offset_truth, 1),
-                        o_med = digits(hvs::percentile(od, 0.5), 1), o_sig = digits(hvs::percentile(os, 0.5), 1);
+      const std::string f_truth = number(cond.focal_truth, 5), f_med = number(hvs::percentile(fc, 0.5), 5),
+                        f_sig = number(hvs::percentile(fs, 0.5), 5), o_truth = number(1e3 * cond.offset_truth, 1),
+                        o_med = number(hvs::percentile(od, 0.5), 1), o_sig = number(hvs::percentile(os, 0.5), 1);
       csv += cond.name + ",\"" + cond.told + "\",\"" + cond.truth + "\"," + std::to_string(seeds) + ',' +
              std::to_string(converged) + ',' + std::to_string(reached) + ',' + std::to_string(false_reached) + ',' +
              std::to_string(unconfirmed) + ',' + std::to_string(other) + ',' + mt + ',' + mr + ',' + f_truth + ',' +

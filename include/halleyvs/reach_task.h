@@ -441,8 +441,8 @@ private:
   vpColVector motion(const vpHomogeneousMatrix *fMc); // the twist of the motion since the last frame (over dt)
   void monitor(double nis, unsigned int rows);        // the innovation monitor (the file comment)
   vpColVector step(const vpHomogeneousMatrix *fMc);
-  PoseSigma predictAtGoal() const; // goal_prediction.h from the filter's estimate and covariance
-  vpMatrix focalCovariance(const vpHomogeneousMatrix &cgMo) const; // the focal scale's part of the error at cgMo
+  PoseSigma predictAtGoal() const;            // goal_prediction.h from the filter's estimate and covariance
+  vpMatrix focalCovariance() const;           // the focal scale's part of the error at the (metric) goal
   TaughtGoal carriedGoal() const;             // teaching: the estimate carried back to the start, corrected by s*
   vpHomogeneousMatrix waypointOfGoal() const; // the waypoint of cdMo_ (cdMo_ itself without one)
   bool hasWaypoint() const;                   // planned, or the user's fraction and depth not both 0
@@ -468,6 +468,7 @@ private:
   vpHomogeneousMatrix cdMo_;
   vpMatrix goal_cov_{6, 6, 0.0}; // the goal's covariance (zero: given exactly)
   vpMatrix L_goal_;              // the interaction matrix at the goal (the run's first frame; not while teaching)
+  vpColVector J_focal_;          // the pose's change at the goal per unit of focal scale, L_goal_^+ h (with L_goal_)
   vpColVector v_max_;            // empty: no limits
   bool has_target_ = false, has_camera_ = false, has_goal_ = false;
   bool metric_goal_ = false; // the goal a pose given in metres (setDesiredPose(cdMo)), not learnt in the calibration

@@ -483,10 +483,11 @@ struct Exposure {
 
 Exposure exposureOf(const MotionHistory &history, double delta)
 {
-  Exposure e{vpExponentialMap::direct(history.front().first, delta), history.front().first};
-  if (delta <= history.front().second || history.size() == 1)
-    return e; // within the last step (or ahead of it: delta < 0), as one twist
-  e.T = vpHomogeneousMatrix();
+  Exposure e{vpHomogeneousMatrix(), history.front().first};
+  if (delta <= history.front().second || history.size() == 1) { // within the last step (or ahead: delta < 0)
+    e.T = vpExponentialMap::direct(history.front().first, delta);
+    return e;
+  }
   double left = delta;
   for (std::size_t k = 0; k < history.size(); ++k) {
     const vpColVector &v = history[k].first;

@@ -656,6 +656,17 @@ vpColVector ReachTask::run(const std::vector<vpFeaturePoint> &points, const std:
                       " is behind the camera at the desired pose (Z = " + formatNumber(Z) + " m)");
       setWaypoint(who);
       L_goal_ = goalInteractionMatrix(target_, cdMo_); // the goal's image, for every prediction of the run
+      // The image at the goal scaled by 1 + dc is fitted by the pose moved by J dc, J = L^+ h (h the points'
+      // projections there; at a singular goal the pseudo-inverse leaves the null twist out, which the scale does not
+      // move at first order): focalCovariance().
+      vpColVector h(2 * static_cast<unsigned int>(target_.size()));
+      for (std::size_t i = 0; i < target_.size(); ++i) {
+        vpPoint q = target_[i];
+        q.track(cdMo_);
+        h[static_cast<unsigned int>(2 * i)] = q.get_x();
+        h[static_cast<unsigned int>(2 * i + 1)] = q.get_y();
+      }
+      J_focal_ = L_goal_.pseudoInverse(1e-4) * h;
     }
     PoseEstimatorParams ep;
     ep.process_noise_t = p_.process_noise_t;
@@ -765,32 +776,21 @@ PoseSigma ReachTask::predictAtGoal() const
   if (teaching_) { // the goal the teaching would learn now, carried back and corrected by s*
     const vpHomogeneousMatrix cdMo_A = c0Mc_ * filter_->cMo();
     return poseSigma(fuseGoalImage(carryToGoal(filter_->covariance(), filter_->cMo(), cdMo_A, motion_error_), target_,
-                                   cdMo_A, normalizedSigma(), p_.teach_frames) +
-                     focalCovariance(cdMo_A));
+                                   cdMo_A, normalizedSigma(), p_.teach_frames));
   }
   return poseSigma(fuseGoalImage(carryToGoal(filter_->covariance(), filter_->cMo(), cdMo_, motion_error_), L_goal_,
                                  normalizedSigma(), p_.goal_frames) +
-                   goal_cov_ + focalCovariance(cdMo_));
+                   goal_cov_ + focalCovariance());
 }
 
-vpMatrix ReachTask::focalCovariance(const vpHomogeneousMatrix &cgMo) const
+vpMatrix ReachTask::focalCovariance() const
 {
-  // The image at cgMo scaled by 1 + dc is fitted by the pose moved by J dc, J = L^+ h (h the points' projections, L
-  // their interaction matrix there; at a singular goal the pseudo-inverse leaves the null twist out, which the scale
-  // does not move at first order): the scale's sigma s adds s^2 J J^T to the error there.
-  // A goal taught by showing is learnt in the task's own calibration: the same error moves the goal and the estimate.
+  // The scale's sigma s adds s^2 J J^T to the error at the goal (J_focal_, the run's first frame). A goal taught by
+  // showing is learnt in the task's own calibration: the same error moves the goal and the estimate.
   const double s = filter_ && filter_->params().focal_prior > 0.0 ? filter_->focalScaleSigma() : p_.focal_sigma;
   if (s == 0.0 || !metric_goal_)
     return vpMatrix(6, 6, 0.0);
-  vpColVector h(2 * static_cast<unsigned int>(target_.size()));
-  for (std::size_t i = 0; i < target_.size(); ++i) {
-    vpPoint q = target_[i];
-    q.track(cgMo);
-    h[static_cast<unsigned int>(2 * i)] = q.get_x();
-    h[static_cast<unsigned int>(2 * i + 1)] = q.get_y();
-  }
-  const vpColVector J = goalInteractionMatrix(target_, cgMo).pseudoInverse(1e-4) * h;
-  return (s * s) * (J * J.t());
+  return (s * s) * (J_focal_ * J_focal_.t());
 }
 
 ReachCalibration ReachTask::getCalibration() const
@@ -898,7 +898,7 @@ vpColVector ReachTask::step(const vpHomogeneousMatrix *fMc)
   if (at_goal) { // the filter's own covariance, here (and the goal's)
     // Without the focal scale in the state, its stated uncertainty (ReachParams::focal_sigma) comes on top.
     predicted_ = poseSigma(filter_->covariance() + goal_cov_ +
-                           (filter_->params().focal_prior > 0.0 ? vpMatrix(6, 6, 0.0) : focalCovariance(cdMo_)));
+                           (filter_->params().focal_prior > 0.0 ? vpMatrix(6, 6, 0.0) : focalCovariance()));
     if (stage_ == ReachStage::ToGoal) {
       // Teaching: back at the learnt goal. Else: there, and known to be there.
       const bool there = withinOf(cMo, cdMo_, p_.tolerance_mm / 10.0, p_.tolerance_deg / 10.0) &&
@@ -923,7 +923,7 @@ vpColVector ReachTask::step(const vpHomogeneousMatrix *fMc)
           has_goal_ = true;
         }
       } else if (dwelt_dots_ >= n * p_.dwell_max ||
-                 (dwelt_dots_ >= n * p_.dwell_min && !within(poseSigma(focalCovariance(cdMo_)), 1.0))) {
+                 (dwelt_dots_ >= n * p_.dwell_min && !within(poseSigma(focalCovariance()), 1.0))) {
         // The dwell's limit, or no dwell can reach the tolerance: what it cannot learn of the focal length (the
         // stated focal_sigma without the measured pose) alone exceeds it.
         stage_ = ReachStage::DwellLimit;

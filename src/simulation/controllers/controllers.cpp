@@ -57,7 +57,7 @@ std::unique_ptr<Controller> makeController(const std::string &name, const Scenar
   }
   for (const std::string &n : lawNames())
     if (n == name) {
-      if (!sc.occlusions.empty() && !takesPartialFrames(name)) // it needs every point in every frame
+      if (!sc.occlusions.empty()) // a law needs every point in every frame (Reach and PBVS returned above)
         throw Exception(vpException::badValue, partialFramesRefusal(name, sc));
       return std::make_unique<OwnedLawController>(makeLaw(name, lawParams(sc)));
     }

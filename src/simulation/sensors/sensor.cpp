@@ -20,10 +20,14 @@ void FrameOcclusions::visibleAt(std::uint64_t frame, std::vector<bool> &visible)
   if (frame <= rest || frame - rest > std::numeric_limits<unsigned int>::max())
     return;
   const auto it = static_cast<unsigned int>(frame - rest);
-  for (const Occlusion &o : occlusions_)
-    for (std::size_t i = 0; i < points_; ++i)
-      if (o.hides(i, it))
-        visible[i] = false;
+  for (const Occlusion &o : occlusions_) {
+    if (o.dot == 0 ? !o.hides(0, it) : (o.dot > points_ || !o.hides(o.dot - 1, it)))
+      continue; // not now, or not one of these points
+    if (o.dot == 0)
+      visible.assign(points_, false);
+    else
+      visible[o.dot - 1] = false;
+  }
 }
 
 std::unique_ptr<Sensor> makeSensor(const Scenario &sc, const Target &target, std::uint64_t noise_stream)
