@@ -183,7 +183,8 @@ RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions
     // 2.-4. Measure, depths, linearize.
     std::optional<Stop> stop = sensor->measure(cMo, m);
     recorder.noteRecoveries(m.recoveries);
-    recorder.noteVisibility(m.visible);
+    if (robot.frameLatency() == 0) // a late frame's visibility is noted when it reaches the controller (5.)
+      recorder.noteVisibility(m.visible);
     if (!stop)
       stop = depth->estimate(it, m, cMo, v_sent, d);
     if (!stop) {
@@ -211,6 +212,7 @@ RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions
       given = &current.state;
       given_d = &current.d;
       given_visible = &current.visible;
+      recorder.noteVisibility(*given_visible); // the row's frame's, not this exposure's
     }
     // 5. Control (with the robot's encoders read at this frame's exposure, for a controller that takes them; read as
     // the frame reaches it when it comes late).
