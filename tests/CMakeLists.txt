@@ -1,6 +1,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# A TIMEOUT here is a guard against a hang, never a timing: each is at least 15 times the test's time on a loaded
+# 2-core machine (docs/verification.md, "Tests that wait"); tests without one get tests/run.sh's --timeout.
 # One gtest executable per topic; every TEST is its own ctest entry.
 function(halleyvs_add_test name)
   add_executable(${name} ${ARGN})
@@ -90,13 +92,13 @@ if(TARGET hvs-reach-robot-example)
             "-DARGS=--card-margin,1.5,--noise,3" -DITERATIONS=60 -DEVERY=25 -DMIN_FALLBACKS=1
             -DWORK=${CMAKE_CURRENT_BINARY_DIR}/saved_frames_card -P ${CMAKE_CURRENT_SOURCE_DIR}/test_saved_frames.cmake)
   set_tests_properties(app.reach-robot-example.save-frames app.reach-robot-example.save-frames-card PROPERTIES
-                       LABELS app TIMEOUT 120)
+                       LABELS app TIMEOUT 600)
   # The calibration errors (issue 36): bad values refused naming them, and a short run of each option whose log says it
   # took effect (tests/test_example_calibration.cmake).
   add_test(NAME app.reach-robot-example.calibration-errors
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hvs-reach-robot-example>
             -DWORK=${CMAKE_CURRENT_BINARY_DIR}/example_calibration -P ${CMAKE_CURRENT_SOURCE_DIR}/test_example_calibration.cmake)
-  set_tests_properties(app.reach-robot-example.calibration-errors PROPERTIES LABELS app TIMEOUT 300)
+  set_tests_properties(app.reach-robot-example.calibration-errors PROPERTIES LABELS app TIMEOUT 600)
   # --display without an X display: one line naming it (exit 1), never a crash.
   add_test(NAME app.reach-robot-example.display-without-x
     COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY $<TARGET_FILE:hvs-reach-robot-example> --display --iterations 2)
@@ -109,7 +111,7 @@ if(HALLEYVS_BUILD_APPS)
   add_test(NAME apps.smoke
     COMMAND ${CMAKE_COMMAND} -DSERVO=$<TARGET_FILE:hvs-servo> -DFIG2=$<TARGET_FILE:hvs-fig2> -DPLOT=ON
             -DDATA=${PROJECT_SOURCE_DIR}/data -DWORK=${CMAKE_CURRENT_BINARY_DIR}/apps_smoke -P ${CMAKE_CURRENT_SOURCE_DIR}/test_apps_smoke.cmake)
-  set_tests_properties(apps.smoke PROPERTIES LABELS apps TIMEOUT 300)
+  set_tests_properties(apps.smoke PROPERTIES LABELS apps TIMEOUT 900)
   # The calibration errors in hvs-servo (issue 36): the run's log says its conditions (their effect on the loop:
   # test_pipeline's Pipeline.TheLoopGivesEachFrameLateWithThePoseReadThen and RobotEncodersReadLate...).
   add_test(NAME apps.servo-calibration-errors
@@ -493,7 +495,7 @@ if(TARGET hvs-sweep)
   add_test(NAME apps.sweep
     COMMAND ${CMAKE_COMMAND} -DSWEEP=$<TARGET_FILE:hvs-sweep> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/apps_sweep -DPLOT=ON
             -DDATA=${PROJECT_SOURCE_DIR}/data -P ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_app.cmake)
-  set_tests_properties(apps.sweep PROPERTIES LABELS apps TIMEOUT 300)
+  set_tests_properties(apps.sweep PROPERTIES LABELS apps TIMEOUT 600)
   # A part killed by SIGTERM / SIGINT writes nothing and leaves no temporary file; running it again completes the merge.
   add_test(NAME apps.sweep_signal COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_signal.sh
                                           $<TARGET_FILE:hvs-sweep> ${CMAKE_CURRENT_BINARY_DIR}/apps_sweep_signal)
@@ -505,12 +507,12 @@ if(TARGET hvs-sweep)
   # A one-node Slurm cluster (munged, slurmctld, slurmd of its own) runs apps/hvs-sweep/slurm/ on a 4-task sweep.
   add_test(NAME cluster.slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_slurm_cluster.sh $<TARGET_FILE:hvs-sweep>
                                       ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cluster_slurm)
-  set_tests_properties(cluster.slurm PROPERTIES LABELS cluster TIMEOUT 900 SKIP_RETURN_CODE 77)
+  set_tests_properties(cluster.slurm PROPERTIES LABELS cluster TIMEOUT 1200 SKIP_RETURN_CODE 77)
   # Progress of hvs-sweep and hvs-fig2 on a terminal (script(1)), redirected and --quiet; the same files.
   if(TARGET hvs-fig2)
     add_test(NAME apps.progress COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_progress.sh $<TARGET_FILE:hvs-sweep>
                                         $<TARGET_FILE:hvs-fig2> ${CMAKE_CURRENT_BINARY_DIR}/apps_progress)
-    set_tests_properties(apps.progress PROPERTIES LABELS apps TIMEOUT 300)
+    set_tests_properties(apps.progress PROPERTIES LABELS apps TIMEOUT 600)
   endif()
   set(hvs_bad_sweep
     "radii|--radii-mm,1,--radii-mm,-1|^hvs-sweep: --radii-mm: each radius must be a finite number >= 0, got -1$"

@@ -53,4 +53,6 @@ fi
 exclude=(-LE robot)
 [[ $sanitize == 1 ]] && exclude+=(-E '^(install\.consumer|install\.consumer_core|cluster\.slurm)$')
 cd "$build"
-ctest --output-on-failure -j "$jobs" "${exclude[@]}"
+# --timeout: a guard against a hang for the tests that set no TIMEOUT of their own (the slowest takes about a minute
+# on a loaded machine), not a timing.
+ctest --output-on-failure -j "$jobs" --timeout 1800 "${exclude[@]}"

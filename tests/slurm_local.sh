@@ -94,7 +94,14 @@ cleanup() {
   for p in "${!name[@]}"; do
     [[ $(comm_of "$p") == "${name[$p]}" ]] && kill -KILL "$p" 2>/dev/null
   done
-  sleep 0.2
+  for _ in $(seq 100); do # at most 10 s for the killed ones to be gone (a guard, not a timing)
+    left=""
+    for p in "${!name[@]}"; do
+      [[ $(comm_of "$p") == "${name[$p]}" ]] && left+=" $p"
+    done
+    [[ -z $left ]] && break
+    sleep 0.1
+  done
   left=""
   for p in "${!name[@]}"; do
     [[ $(comm_of "$p") == "${name[$p]}" ]] && left+=" $p (${name[$p]})"

@@ -62,11 +62,34 @@ log "ok: sweep-array.sbatch refused array task 5 of 4 parts: $(cat "$work/bad-5.
 # 2. A task cancelled while it runs, then rerun alone.
 run2=$work/run2
 send "$work/submit2.out" --shards 4 --dir "$run2" --no-plot -- "${small[@]}"
-end=$((SECONDS + 120)) # task 2 running: its temporary file is there (polled fast: the task lasts a second or two)
-until compgen -G "$run2/parts/.part-2.csv.tmp-*" >/dev/null; do
-  ((SECONDS < end)) || fail "task 2 of array job $array_id: no temporary file after 120 s"
+# Task 2 is held still, so that it cannot end before scancel on any machine: its hvs-sweep is stopped (SIGSTOP) as
+# soon as it exists, then let run in steps of 10 ms (SIGCONT ... SIGSTOP) until its temporary part exists (its
+# handler is installed and its runs begun: 24 runs of 1500 iterations, about 150 steps' work here), and left stopped
+# there. scancel sends SIGCONT, then SIGTERM (slurmd continues stopped tasks before it signals them).
+task2_pid() { # the hvs-sweep of part 2 of run2, from /proc with builtins only (procps may be missing)
+  local f p line args
+  for f in /proc/[0-9]*/stat; do
+    { read -r line <"$f"; } 2>/dev/null || continue
+    [[ $line == *"(hvs-sweep)"* ]] || continue
+    p=${f#/proc/} p=${p%/stat}
+    { mapfile -d '' args <"/proc/$p/cmdline"; } 2>/dev/null || continue
+    [[ " ${args[*]} " == *" --shard 2/4 "* && " ${args[*]} " == *" $run2/parts/part-2.csv "* ]] && echo "$p" && return 0
+  done
+  return 1
+}
+end=$((SECONDS + 120))
+until pid2=$(task2_pid); do
+  ((SECONDS < end)) || fail "task 2 of array job $array_id: no hvs-sweep process after 120 s"
   sleep 0.01
 done
+kill -STOP "$pid2" || fail "task 2 (pid $pid2) ended before it could be stopped"
+until compgen -G "$run2/parts/.part-2.csv.tmp-*" >/dev/null; do
+  ((SECONDS < end)) || fail "task 2 of array job $array_id: no temporary file after 120 s"
+  kill -CONT "$pid2" 2>/dev/null || fail "task 2 (pid $pid2) ended before its temporary file appeared"
+  sleep 0.01
+  kill -STOP "$pid2" 2>/dev/null
+done
+log "task 2 (pid $pid2) held stopped with its temporary part open"
 scancel "${array_id}_2"
 task2_ended() { ended "${array_id}_2"; }
 wait_for 60 "task 2 ended after scancel" task2_ended

@@ -174,21 +174,51 @@ def test_scenario_and_runs_raise_the_cpp_message(tmp_path):
         halleyvs.run_sweep(sc, laws=["C"], shard="3/2", iterations=3)
 
 
+CTRL_C_CHILD = """
+import sys, threading, time, halleyvs
+sc = halleyvs.paper_scenario()
+t0 = time.perf_counter()
+halleyvs.run_servo(sc, 'D', iterations=2000)
+per_iteration = (time.perf_counter() - t0) / 2000
+# The main thread keeps the GIL until run_servo releases it for the run: the announcing thread can only print then.
+sys.setswitchinterval(1000.0)
+phase = 'before'
+def announce():
+    while phase != 'running':
+        time.sleep(0.001)
+    print('running', per_iteration, flush=True)
+threading.Thread(target=announce, daemon=True).start()
+phase = 'running'
+t1 = time.perf_counter()
+try:
+    halleyvs.run_servo(sc, 'D', iterations=10**6)
+    print('completed', flush=True)
+except KeyboardInterrupt:
+    print('interrupted', time.perf_counter() - t1, flush=True)
+    raise
+"""
+
+
 def test_ctrl_c_interrupts_a_run():
-    """SIGINT during run_servo raises KeyboardInterrupt at the next check (every 100 rows), not after the run."""
+    """SIGINT during run_servo raises KeyboardInterrupt at the next check (every 100 rows), not after the run.
+
+    Waits on the child's state, not on time: the child announces itself from a second thread that can only run once
+    run_servo has released the GIL for the run, so the signal comes inside the run on any machine. That the run was
+    cut short is a ratio measured in the child: the interrupted call took less than half of what 10^6 iterations
+    take at the speed of its own 2000-iteration run a moment before (the whole run is 500 times that).
+    """
     import signal
     import subprocess
     import sys
-    import time
 
-    child = subprocess.Popen([sys.executable, "-c", "import sys, halleyvs\nprint('start', flush=True)\n"
-                              "halleyvs.run_servo(halleyvs.paper_scenario(), 'D', iterations=10**6)"],
-                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    assert child.stdout.readline() == "start\n"
-    time.sleep(2.0)  # past the allocation of the rows' buffer (1e6 rows x 35 columns)
-    t0 = time.monotonic()
+    child = subprocess.Popen([sys.executable, "-c", CTRL_C_CHILD], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                             text=True)
+    line = child.stdout.readline().split()
+    assert line and line[0] == "running", line
+    per_iteration = float(line[1])
     child.send_signal(signal.SIGINT)
-    _, err = child.communicate(timeout=60)
+    out, err = child.communicate(timeout=600)  # a guard against a hang, not a timing: the run alone takes 20-30 s
     assert child.returncode != 0 and "KeyboardInterrupt" in err, err
-    # A million iterations take 20 s or more (20 to 30 us each, docs/performance.md): the run was interrupted.
-    assert time.monotonic() - t0 < 10
+    words = out.split()
+    assert words and words[0] == "interrupted", out
+    assert float(words[1]) < 0.5 * 10**6 * per_iteration, (out, per_iteration)
