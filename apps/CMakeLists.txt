@@ -2,6 +2,7 @@
 add_subdirectory(hvs-servo)
 add_subdirectory(servo-loop-example)
 add_subdirectory(reach-robot-example)
+add_subdirectory(tutorials)
 add_subdirectory(hvs-fig2)
 add_subdirectory(hvs-sweep)
 add_subdirectory(hvs-scenario-reference)

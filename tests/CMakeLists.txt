@@ -68,6 +68,18 @@ if(TARGET hvs-servo-loop-example)
                        PASS_REGULAR_EXPRESSION "^law Ki after 100 iterations: last [|]e[|] = ")
 endif()
 
+# The tutorial's loop (apps/tutorials/reach-loop, docs/tutorial-reach-loop.md): it exits 0 only when the task reports
+# the paper's goal reached and the true camera is within 1 mm and 0.1 deg of it; the Viper850 arm in real time too
+# (label robot, as robot.reach-viper850).
+if(TARGET hvs-tutorial-reach-loop)
+  add_test(NAME tutorial.reach-loop COMMAND hvs-tutorial-reach-loop)
+  set_tests_properties(tutorial.reach-loop PROPERTIES LABELS app TIMEOUT 300)
+  add_test(NAME robot.tutorial-reach-loop-viper850 COMMAND hvs-tutorial-reach-loop --robot viper850)
+  set_tests_properties(robot.tutorial-reach-loop-viper850 PROPERTIES LABELS robot TIMEOUT 600)
+  add_test(NAME tutorial.reach-loop.usage COMMAND hvs-tutorial-reach-loop --robot puma)
+  set_tests_properties(tutorial.reach-loop.usage PROPERTIES LABELS app PASS_REGULAR_EXPRESSION "^usage: .* \\[--robot viper850\\]")
+endif()
+
 # ReachTask on rendered frames tracked by vpDot2, to the paper's singular goal: vpSimulatorCamera, and the Viper850 arm
 # (real-time thread: about a minute; label robot).
 if(TARGET hvs-reach-robot-example)
