@@ -61,6 +61,13 @@ add_test(NAME layout.core_headers
   COMMAND ${CMAKE_COMMAND} -DINCLUDE_DIR=${PROJECT_SOURCE_DIR}/include/halleyvs -P ${CMAKE_CURRENT_SOURCE_DIR}/core_headers.cmake)
 set_tests_properties(layout.core_headers PROPERTIES LABELS unit)
 
+# The manual (tests/docs_check.py): every page of docs/ reachable from docs/README.md, no broken relative link or
+# anchor in README.md and docs/, no issue number nor "the bar"; and the check fails on copies broken each way.
+add_test(NAME docs.check COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs_check.py ${PROJECT_SOURCE_DIR})
+add_test(NAME docs.check_can_fail
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs_check.py --self-test ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs.check docs.check_can_fail PROPERTIES LABELS docs TIMEOUT 120)
+
 # ViSP's tutorial-ibvs-4pts loop with hvs::Servo and setLaw("Ki"): a short smoke run.
 if(TARGET hvs-servo-loop-example)
   add_test(NAME app.servo-loop-example COMMAND hvs-servo-loop-example --iterations 100)
