@@ -1,8 +1,7 @@
-// Tutorial (docs/tutorial-reach-loop.md): reach the paper's singular goal in your own ViSP loop. A robot, a source of
-// frames, hvs::DotTracker, and hvs::ReachTask given the robot's measured pose fMc; the task's stage handled in one
-// switch. On your lab, replace FrameSource by your grabber and Robot by your arm: the loop stays. Exits 0 when the task
-// reports the goal reached and the true camera is within 1 mm and 0.1 deg of it.
-//   hvs-tutorial-reach-loop [--robot viper850]   vpSimulatorCamera (a free camera), or ViSP's Viper850 arm (real time)
+// Tutorial (docs/tutorial-reach-loop.md): reach the paper's singular goal in your own ViSP loop: a robot (by default
+// vpSimulatorCamera; --robot viper850: ViSP's Viper850 arm, in real time), frames, hvs::DotTracker, and hvs::ReachTask
+// given the robot's measured pose fMc, the task's stage handled in one switch. On your lab, replace FrameSource by your
+// grabber and Robot by your arm: the loop stays. Exits 0 when reached with the true camera within 1 mm and 0.1 deg.
 #include <cmath>
 #include <iostream>
 #include <memory>
