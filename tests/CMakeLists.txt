@@ -83,6 +83,11 @@ if(TARGET hvs-tutorial-reach-loop)
   set_tests_properties(tutorial.reach-loop PROPERTIES LABELS app TIMEOUT 300)
   add_test(NAME robot.tutorial-reach-loop-viper850 COMMAND hvs-tutorial-reach-loop --robot viper850)
   set_tests_properties(robot.tutorial-reach-loop-viper850 PROPERTIES LABELS robot TIMEOUT 600)
+  # A loop short enough to copy: at most 150 lines, its comments included.
+  add_test(NAME tutorial.reach-loop.length
+    COMMAND /usr/bin/python3 -c "import sys; n = len(open(sys.argv[1]).read().splitlines()); print(sys.argv[1], n, 'lines (at most 150)'); sys.exit(n > 150)"
+            ${PROJECT_SOURCE_DIR}/apps/tutorials/reach-loop/main.cpp)
+  set_tests_properties(tutorial.reach-loop.length PROPERTIES LABELS app)
   add_test(NAME tutorial.reach-loop.usage COMMAND hvs-tutorial-reach-loop --robot puma)
   set_tests_properties(tutorial.reach-loop.usage PROPERTIES LABELS app PASS_REGULAR_EXPRESSION "^usage: .* \\[--robot viper850\\]")
 endif()
