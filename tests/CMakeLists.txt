@@ -29,6 +29,7 @@ target_compile_definitions(test_simulation PRIVATE HVS_DATA_DIR="${PROJECT_SOURC
 halleyvs_add_test(test_circle test_circle.cpp)
 target_compile_definitions(test_circle PRIVATE HVS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 halleyvs_add_test(test_sweep test_sweep.cpp)
+halleyvs_add_test(test_campaign test_campaign.cpp)
 halleyvs_add_test(test_adversarial test_adversarial.cpp)
 halleyvs_add_test(test_pipeline test_pipeline.cpp)
 halleyvs_add_test(test_information_bound test_information_bound.cpp)
@@ -488,6 +489,20 @@ if(TARGET hvs-bench)
             -DPYTHON=/usr/bin/python3 -DRATIOS=${PROJECT_SOURCE_DIR}/apps/hvs-bench/ratios.py
             -P ${PROJECT_SOURCE_DIR}/apps/hvs-bench/smoke.cmake)
   set_tests_properties(app.hvs-bench PROPERTIES LABELS app TIMEOUT 120)
+endif()
+
+# hvs-campaign: a small campaign's summary against its runs.csv, threads and shards byte for byte, a failure replayed
+# by hvs-servo byte for byte, the envelope's refusals; the envelope's schema is the table's.
+if(TARGET hvs-campaign)
+  add_test(NAME apps.campaign COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_campaign_app.sh
+                                      $<TARGET_FILE:hvs-campaign> $<TARGET_FILE:hvs-servo>
+                                      ${CMAKE_CURRENT_BINARY_DIR}/apps_campaign)
+  set_tests_properties(apps.campaign PROPERTIES LABELS apps TIMEOUT 1200)
+  add_test(NAME campaign.schema
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hvs-campaign> -DKIND=schema
+            -DFILE=${PROJECT_SOURCE_DIR}/data/lab-envelope.schema.json -DWORK=${CMAKE_CURRENT_BINARY_DIR}/campaign_schema
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_generated.cmake)
+  set_tests_properties(campaign.schema PROPERTIES LABELS apps)
 endif()
 
 # hvs-sweep: threads, shards and merge give the same CSV byte for byte; bad options and merge inputs exit 2.

@@ -24,6 +24,7 @@ add_library(halleyvs_simulation
   loop/trajectory_metrics.cpp
   simulation.cpp
   sweep.cpp
+  campaign.cpp
 )
 add_library(halleyvs::simulation ALIAS halleyvs_simulation)
 

@@ -28,29 +28,10 @@
 namespace hvs {
 namespace {
 
+using detail::fnv1a;
+using detail::hex64;
+using detail::SplitMix;
 using detail::splitmix64;
-
-// The splitmix64 sequence: state += golden ratio, output mix of the state.
-class SplitMix
-{
-public:
-  explicit SplitMix(std::uint64_t state) : state_(state) {}
-  double uniform() // [0, 1), 53 bits
-  {
-    const std::uint64_t x = splitmix64(state_);
-    state_ += 0x9E3779B97F4A7C15ull;
-    return static_cast<double>(x >> 11) * (1.0 / 9007199254740992.0);
-  }
-  std::array<double, 3> direction()
-  {
-    const double z = 2.0 * uniform() - 1.0, phi = 2.0 * M_PI * uniform();
-    const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
-    return {r * std::cos(phi), r * std::sin(phi), z};
-  }
-
-private:
-  std::uint64_t state_;
-};
 
 std::string joinNumbers(const std::vector<double> &v)
 {
@@ -58,23 +39,6 @@ std::string joinNumbers(const std::vector<double> &v)
   for (double x : v)
     s += (s.empty() ? "" : ",") + formatNumber(x);
   return s;
-}
-
-std::uint64_t fnv1a(const std::string &text)
-{
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 0x100000001b3ull;
-  }
-  return h;
-}
-
-std::string hex64(std::uint64_t h)
-{
-  char buf[17];
-  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
-  return buf;
 }
 
 // The trailer of a part file: "# end of shard i/n: R rows, fnv1a64 <hash of every byte above this line>".
