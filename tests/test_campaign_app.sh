@@ -69,6 +69,28 @@ if command -v parallel >/dev/null; then
   cmp a/runs.csv p/runs.csv || fail "GNU parallel's 4 shards merged differ from the unsharded campaign"
 fi
 
+# The Slurm scripts, each array task run here as Slurm runs it (SLURM_ARRAY_TASK_ID), then the merge job's script.
+slurm=$(dirname "$0")/../apps/hvs-campaign/slurm
+for k in 1 2; do
+  SLURM_ARRAY_TASK_ID=$k HVS_CAMPAIGN=$campaign bash "$slurm/campaign-array.sbatch" s 2 --envelope small.json --runs 4 \
+    --seed 11 >s$k.log 2>&1 || fail "campaign-array.sbatch task $k: $(cat s$k.log)"
+done
+HVS_CAMPAIGN=$campaign bash "$slurm/campaign-merge.sbatch" s 2 --no-plot >sm.log 2>&1 || fail "merge job: $(cat sm.log)"
+cmp a/runs.csv s/runs.csv || fail "the Slurm scripts' shards merged differ from the unsharded campaign"
+SLURM_ARRAY_TASK_ID=3 bash "$slurm/campaign-array.sbatch" s 2 >s3.log 2>&1
+[ $? -eq 2 ] && grep -q "array task 3 is not a shard of 2" s3.log || fail "task 3 of 2: $(cat s3.log)"
+
+# SIGINT once the work has begun (its folder made): exit 130, runs.csv not written, no temporary file left.
+"$campaign" --envelope small.json --runs 200 --seed 11 --output-dir i --threads 2 --quiet --no-plot >i.log 2>&1 &
+pid=$!
+while [ ! -d i/failures ] && kill -0 $pid 2>/dev/null; do sleep 0.05; done
+kill -INT $pid
+wait $pid
+rc=$?
+[ $rc -eq 130 ] || fail "SIGINT: exit $rc ($(cat i.log))"
+grep -q "^hvs-campaign: interrupted by SIGINT; unfinished output files were discarded$" i.log || fail "$(cat i.log)"
+[ -z "$(find i -type f)" ] || fail "SIGINT left files: $(find i -type f)"
+
 # A failure: a dot hidden longer than the tracker waits for it (25 frames) is lost; its file replays byte for byte.
 cat >lost.json <<'JSON'
 {"scene.size_m": [0.06, 0.08], "scene.distance_m": [0.45, 0.5], "start.translation_mm": [5, 6],

@@ -11,3 +11,5 @@ install(FILES plot_campaign.py DESTINATION ${CMAKE_INSTALL_DATADIR}/halleyvs)
 add_custom_target(envelope-schema
   COMMAND hvs-campaign schema ${PROJECT_SOURCE_DIR}/data/lab-envelope.schema.json
   COMMENT "Writing data/lab-envelope.schema.json from the table of scenario keys")
+# The Slurm job array and its merge job, installed as they are.
+install(PROGRAMS slurm/campaign-array.sbatch slurm/campaign-merge.sbatch DESTINATION ${CMAKE_INSTALL_DATADIR}/halleyvs/slurm)
