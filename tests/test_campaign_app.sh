@@ -104,6 +104,8 @@ import csv, sys; h = open('f/runs.csv').read().splitlines()[1].split(','); print
   fail "hvs-servo on the failure file: $(cat replay.log)"
 cmp replay.csv f/failures/run-0.csv || fail "the replay differs from the campaign's run"
 grep -q "^status $outcome " replay.log || fail "hvs-servo's status is not the campaign's $outcome: $(grep ^status replay.log)"
+"$campaign" --envelope lost.json --seed 3 --print-run 0 >print.json || fail "--print-run 0"
+cmp print.json <(sed 2d f/failures/run-0.json) || fail "--print-run 0 is not the failure file's scenario"
 
 # Refusals: exit 2, the message, nothing written.
 refuse() { # expected message, envelope text

@@ -2,6 +2,7 @@
 //   hvs-campaign --envelope data/lab-envelope.json --runs 1000 --seed 1 --output-dir DIR [--threads T] [--quiet]
 //   hvs-campaign ... --shard K/M   (writes DIR/runs-K-of-M.csv; then hvs-campaign merge --output-dir DIR PART...)
 //   hvs-campaign schema [FILE]     (the envelope's JSON Schema, data/lab-envelope.schema.json)
+//   hvs-campaign --envelope E --seed S --print-run I   (run I's drawn scenario on stdout, for hvs-servo --scenario)
 // Writes, under DIR only: runs.csv, summary.json, outcomes.png, and failures/run-I.json (a scenario file
 // that `hvs-servo --scenario failures/run-I.json --law Reach --output X.csv` replays) with failures/run-I.csv (what
 // that X.csv holds, byte for byte) for every run falsely reached, lost, diverged or in error.
@@ -14,6 +15,7 @@
 #include <ctime>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -38,6 +40,8 @@ struct Options {
   std::string envelope, dir, runs_text = "100", seed_text = "1", threads_text = "1", shard_text = "1/1";
   std::string python = "/usr/bin/python3", script;
   bool quiet = false, no_plot = false;
+  std::string print_text; // --print-run I
+  std::optional<std::size_t> print_run;
   hvs::Envelope env;
   std::size_t runs = 0;
   std::uint64_t seed = 1;
@@ -100,6 +104,8 @@ std::optional<int> parse(int argc, char **argv, Options &o)
   app.add_option("--threads", o.threads_text, "Worker threads (the rows do not depend on them)")->capture_default_str();
   app.add_option("--shard", o.shard_text, "Run part K of M (writes DIR/runs-K-of-M.csv)")->capture_default_str();
   app.add_flag("--quiet", o.quiet, "No progress on stderr");
+  app.add_option("--print-run", o.print_text,
+                 "Print run I's drawn scenario (what hvs-servo --scenario runs) on stdout, run nothing");
   app.add_option("--python", o.python, "Interpreter with matplotlib")->capture_default_str();
   app.add_option("--plot-script", o.script, "plot_campaign.py (default: installed share/halleyvs, else the source)");
   app.add_flag("--no-plot", o.no_plot, "No figure");
@@ -124,13 +130,17 @@ std::optional<int> parse(int argc, char **argv, Options &o)
       return std::nullopt;
     if (o.envelope.empty())
       throw hvs::Exception("--envelope: required (data/lab-envelope.json is a lab's default)");
-    if (o.dir.empty())
-      throw hvs::Exception("--output-dir: required");
     o.runs = static_cast<std::size_t>(hvs_apps::parseDecimalIn(o.runs_text, "--runs", 1, 10000000));
+    if (!o.print_text.empty())
+      o.print_run = static_cast<std::size_t>(hvs_apps::parseDecimalIn(o.print_text, "--print-run", 0, 9999999));
+    if (o.dir.empty() && !o.print_run)
+      throw hvs::Exception("--output-dir: required");
     o.seed = hvs_apps::parseDecimal<std::uint64_t>(o.seed_text, "--seed", "an integer in [0, 2^64)");
     o.threads = static_cast<unsigned int>(hvs_apps::parseDecimalIn(o.threads_text, "--threads", 1, 256));
     o.shard = hvs::parseShard(o.shard_text);
     o.env = hvs::loadEnvelope(o.envelope);
+    if (o.print_run)
+      return std::nullopt;
     for (std::size_t i = 0; i < o.runs; ++i) // every run can be drawn: an envelope that cannot is refused now
       if (hvs::inShard(i, o.shard))
         hvs::drawCampaignRun(o.env, o.seed, i);
@@ -157,6 +167,15 @@ int main(int argc, char **argv)
   Options o;
   if (const auto status = parse(argc, argv, o))
     return *status;
+  if (o.print_run) {
+    try {
+      std::cout << hvs::scenarioToJson(hvs::drawCampaignRun(o.env, o.seed, *o.print_run).scenario);
+    } catch (const vpException &e) {
+      std::cerr << "hvs-campaign: " << e.getStringMessage() << std::endl;
+      return 2;
+    }
+    return 0;
+  }
   hvs_apps::installInterruptHandler("hvs-campaign");
   try {
     if (o.merge) {
