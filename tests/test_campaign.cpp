@@ -202,6 +202,11 @@ TEST(Campaign, ARunsDrawDependsOnItsSeedAndIndexAloneAndEachMemberOnItsOwnStream
     EXPECT_EQ(da.scenario.noise.seed, db.scenario.noise.seed);
   }
   EXPECT_NE(hvs::scenarioToJson(hvs::drawCampaignRun(a, 6, 17).scenario), later);
+  // the envelope's hash (runs.csv's line 1): what is drawn, not its description nor its layout
+  const hvs::Envelope c = hvs::parseEnvelope(
+      "{\"description\": \"x\",\n \"image.intensity_sigma\": [0, 6], \"robot.latency_frames\": [0,4]}", "c");
+  EXPECT_EQ(c.hash, a.hash);
+  EXPECT_NE(b.hash, a.hash);
 }
 
 TEST(Campaign, TheBoundsAreTheirClosedForms)

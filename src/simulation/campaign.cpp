@@ -306,7 +306,9 @@ Envelope parseEnvelope(const std::string &text, const std::string &source)
   if (!doc.is_object())
     throw Exception(source + ": expected a JSON object of scenario key paths and campaign members, got " + shown(doc));
   Envelope env;
-  env.hash = fnv1a(doc.dump());
+  json hashed = doc; // what is drawn: the description's text is not part of it
+  hashed.erase("description");
+  env.hash = fnv1a(hashed.dump());
   std::vector<EnvelopeEntry> members, keys;
   std::map<std::size_t, EnvelopeEntry> by_row;
   const auto &table = scenarioKeys();

@@ -87,7 +87,7 @@ struct EnvelopeEntry {
 /// An envelope read from its file.
 struct Envelope {
   std::vector<EnvelopeEntry> entries; ///< members of envelopeMembers() in their order, then keys in the table's
-  std::uint64_t hash = 0;             ///< fnv1a64 of its JSON text as nlohmann-json dumps it (whitespace-free)
+  std::uint64_t hash = 0; ///< fnv1a64 of its JSON as nlohmann-json dumps it (whitespace-free), without "description"
 };
 
 /// Reads an envelope (`source` prefixes every message: "envelope data/x.json: robot.latency_frames: ..."). Throws
