@@ -499,7 +499,7 @@ if(TARGET hvs-campaign)
                                       ${CMAKE_CURRENT_BINARY_DIR}/apps_campaign)
   set_tests_properties(apps.campaign PROPERTIES LABELS apps TIMEOUT 1200)
   add_test(NAME campaign.schema
-    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hvs-campaign> -DKIND=schema
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hvs-campaign> -DKIND=schema -DREGEN_TARGET=envelope-schema
             -DFILE=${PROJECT_SOURCE_DIR}/data/lab-envelope.schema.json -DWORK=${CMAKE_CURRENT_BINARY_DIR}/campaign_schema
             -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_generated.cmake)
   set_tests_properties(campaign.schema PROPERTIES LABELS apps)
