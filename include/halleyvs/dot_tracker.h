@@ -37,7 +37,14 @@
  *      where the motion carries it, and the motion refitted on those places them again. A dot whose blob changed
  *      counts one recovery. Without params.rigid a refused dot takes the candidate of its window nearest its
  *      prediction among those nearer it than any other dot's prediction.
- *   5. the centroid (params.gray_level_centroid): vpDot2's centroid is the mean of the pixels within its gray levels, a
+ *   5. the centroid (params.gray_level_centroid): since issue 44 first (params.centroid_edge_fit) the centre of the
+ *      ellipse fitted to the dot's edge, each edge point where a row or a column of the frame, normalised between the
+ *      dot's own gray level (a plane over its inner pixels) and its dark surround, integrates to the dot's part
+ *      (src/core/tracking/edge_centroid.h): a light that scales the frame (a gain across the image, vignetting,
+ *      flicker) and a bright room beyond the surround do not move it (0.011 px against the first moment's 0.14 px
+ *      under a gain of 0.6 to 1.4 across the image, tests/test_gray_level_centroid.cpp); getStatus()'s edge_fitted.
+ *      Where the fit is refused (no dark surround, too few edge points, an edge that is not one ellipse), as before:
+ *      vpDot2's centroid is the mean of the pixels within its gray levels, a
  *      binarised disc whose edge pixels count 0 or 1 whatever part of them the dot covers (0.03 to 0.18 px off on
  *      ViSP's rendered discs, docs/image-measurement.md). It is replaced by the first moment of the gray levels above
  *      the local background (cv::moments) over the dot's own window: its binarised blob grown by centroid_margin_px
@@ -114,6 +121,11 @@ struct DotTrackerParams {
   unsigned int lost_frames = 25;
   /// step 5's guard: farthest the gray-level centroid may be from vpDot2's before vpDot2's is kept (px), > 0
   double centroid_max_shift_px = 1.0;
+  /// with gray_level_centroid, step 5 first fits the dot's edge: each centroid the centre of the ellipse through
+  /// the points where the frame crosses the half level between the dot's own gray level and its dark surround
+  /// (src/core/tracking/edge_centroid.h), which a light that scales the frame or a bright room beyond the surround
+  /// does not move; where that fit is refused, the first moment; false: the first moment alone
+  bool centroid_edge_fit = true;
 };
 
 /// What DotTracker did with one dot in the last frame (getStatus()).
@@ -122,6 +134,7 @@ struct DotStatus {
   unsigned int hidden_frames = 0; ///< frames in a row it has been hidden (0 when visible)
   bool redetected = false;        ///< placed by the re-detection (step 4) in this frame: its blob was refused or lost
   bool centroid_fallback = false; ///< step 5's guard kept vpDot2's centroid in this frame (gray_level_centroid only)
+  bool edge_fitted = false;       ///< step 5's centroid is the fitted edge's centre (centroid_edge_fit only)
   std::string fallback_reason;    ///< why (empty unless centroid_fallback)
 };
 

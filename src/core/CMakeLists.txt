@@ -36,6 +36,7 @@ add_library(halleyvs_core
   tasks/servo.cpp
   tasks/waypoint_plan.cpp
   tracking/dot_tracker.cpp
+  tracking/edge_centroid.cpp
   tracking/gray_level_centroid.cpp
 )
 add_library(halleyvs::core ALIAS halleyvs_core)

@@ -70,11 +70,15 @@ void bindDotTracker(py::module_ &m)
       .def_readwrite("rigidity_motion_fraction", &P::rigidity_motion_fraction,
                      "...+ this fraction of the dots' mean displacement since the last frame")
       .def_readwrite("gray_level_centroid", &P::gray_level_centroid,
-                     "True: each centroid the first moment of the gray levels above the background; False: vpDot2's")
+                     "True: each centroid the fitted edge's centre, else the first moment of the gray levels above the "
+                     "background (centroid_edge_fit); False: vpDot2's")
       .def_readwrite("centroid_margin_px", &P::centroid_margin_px,
                      "the gray-level centroid's window: the dot's binarised blob grown by this (px), >= 2")
       .def_readwrite("centroid_max_shift_px", &P::centroid_max_shift_px,
                      "the guard: farthest the gray-level centroid may be from vpDot2's (px), > 0")
+      .def_readwrite("centroid_edge_fit", &P::centroid_edge_fit,
+                     "with gray_level_centroid: first the centre of the ellipse fitted to the dot's edge (one the "
+                     "light and a room beyond its surround cannot move); False: the first moment alone")
       .def_readwrite("lost_frames", &P::lost_frames,
                      "a dot hidden for more than this many frames in a row is lost (track raises); 0: at once");
 
@@ -125,12 +129,13 @@ void bindDotTracker(py::module_ &m)
               d["redetected"] = s.redetected;
               d["centroid_fallback"] = s.centroid_fallback;
               d["fallback_reason"] = s.fallback_reason;
+              d["edge_fitted"] = s.edge_fitted;
               out.append(d);
             }
             return out;
           },
           "what the tracker did with each dot in the last frame: a list of dicts (visible, hidden_frames, redetected, "
-          "centroid_fallback, fallback_reason)")
+          "centroid_fallback, fallback_reason, edge_fitted)")
       .def_property_readonly("fallbacks", &hvs::DotTracker::getFallbacks,
                              "centroids for which the guard kept vpDot2's, since init_tracking");
 }

@@ -15,6 +15,7 @@
 #include <halleyvs/exception.h>
 #include <halleyvs/format_number.h>
 
+#include "edge_centroid.h"
 #include "gray_level_centroid.h"
 
 namespace hvs {
@@ -421,11 +422,23 @@ std::vector<vpImagePoint> DotTracker::centroids(const vpImage<unsigned char> &I,
     }
   for (std::size_t k = 0; k < seen.size(); ++k) {
     const std::size_t i = index[k];
+    std::string edge_reason;
+    if (params_.centroid_edge_fit) {
+      const detail::EdgeCentroid e =
+          detail::edgeCentroid(I, seen, k, params_.centroid_margin_px, params_.centroid_max_shift_px);
+      if (e.ok) {
+        c[i] = e.cog;
+        status[i].edge_fitted = true;
+        continue;
+      }
+      edge_reason = "the edge fit refused (" + e.reason + "), then ";
+    }
     const detail::GrayLevelCentroid g =
         detail::grayLevelCentroid(I, seen, k, params_.centroid_margin_px, params_.centroid_max_shift_px);
     c[i] = g.cog;
     status[i].centroid_fallback = g.fell_back;
-    status[i].fallback_reason = g.reason;
+    if (g.fell_back)
+      status[i].fallback_reason = edge_reason + g.reason;
   }
   for (std::size_t i = 0; i < dots.size(); ++i)
     dots[i].setCog(c[i]);

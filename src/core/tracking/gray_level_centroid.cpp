@@ -10,9 +10,7 @@
 
 namespace hvs {
 namespace detail {
-namespace {
 
-// The pixels within vpDot2's border of d, set to value in mask (whose pixel (0, 0) is image pixel (left, top)).
 void fillBlob(const vpDot2 &d, int left, int top, cv::Mat &mask, unsigned char value)
 {
   std::vector<cv::Point> contour;
@@ -31,7 +29,6 @@ void fillBlob(const vpDot2 &d, int left, int top, cv::Mat &mask, unsigned char v
   cv::polylines(mask, polys, true, cv::Scalar(value)); // the border pixels themselves
 }
 
-// The q-quantile of values (0 <= q <= 1), by nth_element on a copy.
 double quantile(std::vector<double> values, double q)
 {
   const std::size_t k = static_cast<std::size_t>(std::lround(q * static_cast<double>(values.size() - 1)));
@@ -39,11 +36,12 @@ double quantile(std::vector<double> values, double q)
   return values[k];
 }
 
-// sigma = IQR / 1.349 of values, at least 1 gray level.
 double robustSigma(const std::vector<double> &values)
 {
   return std::max(1.0, (quantile(values, 0.75) - quantile(values, 0.25)) / 1.349);
 }
+
+namespace {
 
 GrayLevelCentroid fallBack(const vpDot2 &d, std::string reason)
 {

@@ -32,6 +32,8 @@
 #include <visp3/core/vpImage.h>
 #include <visp3/core/vpImagePoint.h>
 
+#include <opencv2/core.hpp>
+
 namespace hvs {
 namespace detail {
 
@@ -41,6 +43,14 @@ struct GrayLevelCentroid {
   bool fell_back = false; ///< the guard returned vpDot2's centroid
   std::string reason;     ///< why it fell back (empty otherwise)
 };
+
+/// The pixels within vpDot2's border of d, set to value in mask (whose pixel (0, 0) is image pixel (left, top)); the
+/// bounding box when d has no border.
+void fillBlob(const vpDot2 &d, int left, int top, cv::Mat &mask, unsigned char value);
+/// The q-quantile of values (0 <= q <= 1, values not empty), by nth_element on a copy.
+double quantile(std::vector<double> values, double q);
+/// sigma = IQR / 1.349 of values, at least 1 gray level.
+double robustSigma(const std::vector<double> &values);
 
 /// Step 5 on dot i of dots in I (see the file comment); margin_px >= 2, max_shift_px > 0.
 GrayLevelCentroid grayLevelCentroid(const vpImage<unsigned char> &I, const std::vector<vpDot2> &dots, std::size_t i,
