@@ -540,6 +540,10 @@ if(NOT EXISTS ${HALLEYVS_VISP_IMAGES_DIR}/cube/image.0000.pgm)
   message(STATUS "halleyvs: no ${HALLEYVS_VISP_IMAGES_DIR}/cube: test_dot_tracker's real-frame tests will be skipped "
                  "(cmake/install-deps.sh installs visp-images-data)")
 endif()
+# ViSP's Klimt.pgm there: the picture beyond the card of issue 44's tests (skipped, saying so, without it).
+foreach(t test_gray_level_centroid test_image_sensor test_scenario_keys)
+  target_compile_definitions(${t} PRIVATE HVS_VISP_IMAGES_DIR="${HALLEYVS_VISP_IMAGES_DIR}")
+endforeach()
 
 # The Python package (pytest, label python), when the module is built.
 if(HALLEYVS_BUILD_PYTHON)

@@ -9,12 +9,14 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <random>
 #include <vector>
 
 #include <visp3/core/vpMeterPixelConversion.h>
 #include <visp3/core/vpPoint.h>
+#include <visp3/io/vpImageIo.h>
 #include <visp3/robot/vpImageSimulator.h>
 
 #include <halleyvs/circle_image.h>
@@ -51,7 +53,9 @@ class Scene
 public:
   // card_margin > 0: the discs on a black card, the triangle of the points grown by kRadius + card_margin (m), in a
   // room of gray `room` (beyond the card, and beyond the texture's square).
-  explicit Scene(double card_margin = 0.0, unsigned char room = 200) : room_(card_margin > 0.0 ? room : 0)
+  // With a picture, the room is the picture (nearest texel), stretched over the texture's square.
+  explicit Scene(double card_margin = 0.0, unsigned char room = 200, const vpImage<unsigned char> *picture = nullptr)
+      : room_(card_margin > 0.0 ? room : 0)
   {
     const unsigned int n = 2001;
     const double side = 0.1, origin = -0.02;
@@ -63,7 +67,7 @@ public:
           if (std::hypot(X - p[0], Y - p[1]) <= kRadius)
             T[r][c] = 255;
         if (card_margin > 0.0 && triangleDistance(X, Y) > kRadius + card_margin)
-          T[r][c] = room;
+          T[r][c] = picture == nullptr ? room : (*picture)[r * picture->getHeight() / n][c * picture->getWidth() / n];
       }
     std::vector<vpPoint> corners = {vpPoint(origin, origin, 0), vpPoint(origin + side, origin, 0),
                                     vpPoint(origin + side, origin + side, 0), vpPoint(origin, origin + side, 0)};
@@ -349,6 +353,18 @@ double gradient(double u, double /*v*/)
   return 0.6 + 0.8 * u / 639.0;
 }
 
+// Lens vignetting: 30 % of the light lost at the frame's corners, as the squared distance from the principal point.
+double vignetting(double u, double v)
+{
+  return 1.0 - 0.3 * ((u - 320.0) * (u - 320.0) + (v - 240.0) * (v - 240.0)) / (320.0 * 320.0 + 240.0 * 240.0);
+}
+
+// Both.
+double gradientAndVignetting(double u, double v)
+{
+  return gradient(u, v) * vignetting(u, v);
+}
+
 // The worst distance (px) over poses() between each dot's centroid and the closed-form centre of its disc's image,
 // for a tracker with params p, on the frames of scene under gain.
 double worstOverPoses(Scene &scene, double (*gain)(double, double), const hvs::DotTrackerParams &p,
@@ -382,12 +398,18 @@ hvs::DotTrackerParams momentOnly()
 } // namespace
 
 // Issue 44: a light falling off across the image (each pixel x0.6 at the left to x1.4 at the right, saturating at
-// 255) and a bright room (gray 200) 1 mm beyond the dots' edges, on noise-free frames at every pose of poses():
-// the default centroid (the fitted edge's centre) is the disc's image centre within 0.05 px under each and under
-// both, where the first moment and vpDot2's binarised centroid are pulled (each printed).
+// 255), 30 % vignetting, a bright room (gray 200) or a painting (ViSP's Klimt.pgm) 1 mm beyond the dots' edges, on
+// noise-free frames at every pose of poses(): the default centroid (the fitted edge's centre) is the disc's image
+// centre within 0.05 px under each and together, where the first moment and vpDot2's binarised centroid are pulled
+// (each printed).
 TEST(EdgeCentroid, TheLightAndARoomNearTheDotDoNotMoveTheCentroid)
 {
-  Scene plane, card(0.001);
+  const std::string file = HVS_VISP_IMAGES_DIR "/Klimt/Klimt.pgm";
+  if (!std::ifstream(file).good())
+    GTEST_SKIP() << "no " << file << " (visp-images-data)";
+  vpImage<unsigned char> klimt;
+  vpImageIo::read(klimt, file);
+  Scene plane, card(0.001), painted(0.001, 200, &klimt);
   struct Case {
     const char *what;
     Scene *scene;
@@ -396,7 +418,10 @@ TEST(EdgeCentroid, TheLightAndARoomNearTheDotDoNotMoveTheCentroid)
   for (const Case &c :
        {Case{"uniform light, black plane", &plane, nullptr}, Case{"gain 0.6 to 1.4, black plane", &plane, gradient},
         Case{"uniform light, room 1 mm beyond", &card, nullptr},
-        Case{"gain 0.6 to 1.4, room 1 mm beyond", &card, gradient}}) {
+        Case{"gain 0.6 to 1.4, room 1 mm beyond", &card, gradient},
+        Case{"30 % vignetting, room 1 mm beyond", &card, vignetting},
+        Case{"uniform light, Klimt.pgm 1 mm beyond", &painted, nullptr},
+        Case{"gain, vignetting and Klimt.pgm 1 mm beyond", &painted, gradientAndVignetting}}) {
     unsigned int fits = 0;
     const double edge = worstOverPoses(*c.scene, c.gain, hvs::DotTrackerParams(), &fits);
     const double moment = worstOverPoses(*c.scene, c.gain, momentOnly());

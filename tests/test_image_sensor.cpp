@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <random>
 
 #include <visp3/core/vpImageFilter.h>
 #include <visp3/core/vpMeterPixelConversion.h>
 #include <visp3/core/vpPixelMeterConversion.h>
 #include <visp3/core/vpPoint.h>
+#include <visp3/io/vpImageIo.h>
 
 #include <halleyvs/simulation/circle_target.h>
 #include <halleyvs/simulation/dot_renderer.h>
@@ -18,6 +20,7 @@
 #include <halleyvs/simulation/simulation.h>
 
 #include "../src/simulation/ziggurat.h" // the renderer's per-pixel normal, tested against the normal CDF
+#include "exception_message.h"
 #include "property_count.h"
 
 namespace {
@@ -636,4 +639,122 @@ TEST(ImageSensor, TheCardSceneBlurredIsTheWholeFramesBlurInTheWindows)
       }
   }
   EXPECT_GT(compared, 10L * 3 * 20 * 20);
+}
+
+// The light (image.light, issue 44) on the card scene, noise-free: every pixel of 5 frames (3 poses) is the frame
+// rendered without it times g = G V F, rounded and clamped at 255, with G, V and F written again here from their
+// closed forms (dot_renderer.h): the gain 0.6 to 1.4 along 30 deg, 30 % vignetting about the principal point, a
+// flicker of 15 % at 10 Hz. The checks of G at the frame's corners: G is gain_min and gain_max at the two ends.
+TEST(ImageSensor, TheLightIsTheClosedFormGainOnEveryPixel)
+{
+  hvs::Scenario plain = cardScenario(0.001, 0.0, false), lit = plain;
+  lit.image.light.gain_min = 0.6;
+  lit.image.light.gain_max = 1.4;
+  lit.image.light.direction_deg = 30.0;
+  lit.image.light.vignetting = 0.3;
+  lit.image.light.flicker = 0.15;
+  lit.image.light.flicker_hz = 10.0;
+  ASSERT_TRUE(lit.image.hasLight());
+  ASSERT_FALSE(plain.image.hasLight());
+  hvs::DotRenderer a(plain, 0), b(lit, 0);
+  const double W = 640, H = 480, t = vpMath::rad(30.0);
+  const double extent = (W - 1) * std::cos(t) + (H - 1) * std::sin(t);
+  const auto G = [&](double u, double v) {
+    return 0.6 + 0.8 * (((u - (W - 1) / 2) * std::cos(t) + (v - (H - 1) / 2) * std::sin(t)) / extent + 0.5);
+  };
+  EXPECT_NEAR(G(0, 0), 0.6, 1e-12);
+  EXPECT_NEAR(G(W - 1, H - 1), 1.4, 1e-12);
+  // The farthest corner from the principal point (320, 240) is (0, 0) (or any: it is central): r_c^2 = 320^2 + 240^2.
+  const auto V = [&](double u, double v) {
+    return 1.0 - 0.3 * ((u - 320) * (u - 320) + (v - 240) * (v - 240)) / (320.0 * 320.0 + 240.0 * 240.0);
+  };
+  unsigned long saturated = 0, checked = 0;
+  for (unsigned int k = 0; k < 5; ++k) {
+    const vpHomogeneousMatrix cMo = approach(20 * (k % 3), 60);
+    vpImage<unsigned char> I, J;
+    a.render(cMo, k, I);
+    b.render(cMo, k, J);
+    const double F = 1.0 + 0.15 * std::sin(2.0 * M_PI * 10.0 * k * plain.servo.sampling_time);
+    for (unsigned int i = 0; i < I.getHeight(); ++i)
+      for (unsigned int j = 0; j < I.getWidth(); ++j) {
+        const double g = I[i][j] * G(j, i) * V(j, i) * F;
+        const long want = std::min(255L, std::lround(g));
+        // The renderer's map is single precision: a product within 1e-4 of a half level may round either way.
+        const bool tie = std::fabs(g - std::floor(g) - 0.5) < 1e-4;
+        ASSERT_NEAR(J[i][j], want, tie ? 1 : 0) << "frame " << k << " pixel " << i << ", " << j;
+        saturated += want == 255 && g > 255.0 ? 1 : 0;
+        ++checked;
+      }
+  }
+  std::cout << checked << " pixels checked, " << saturated << " saturated\n";
+  EXPECT_GT(saturated, 0u); // the gain saturates somewhere: the clamp was tested
+}
+
+// A picture beyond the card (image.room_image: ViSP's Klimt.pgm, 0.5 m wide on the plane), noise-free, at 3 poses
+// (frontal and tilted by up to 12 deg): every pixel whose ray meets the plane more than 1.5 px beyond the card's edge
+// (as TheCardSceneIsTheRoomBeyondTheCardsEdgeAndBlackOnIt finds it) is the picture's bilinear sample at that plane
+// point, written again here (the target's points span the plane's x and y axes, so its axes are the object frame's),
+// and the card's pixels are as without the picture. A file that cannot be read is refused naming the key and file.
+TEST(ImageSensor, ThePictureBeyondTheCardIsSampledWhereEachPixelSeesThePlane)
+{
+  const std::string file = HVS_VISP_IMAGES_DIR "/Klimt/Klimt.pgm";
+  if (!std::ifstream(file).good())
+    GTEST_SKIP() << "no " << file << " (visp-images-data)";
+  vpImage<unsigned char> K;
+  vpImageIo::read(K, file);
+  hvs::Scenario plain = cardScenario(0.001, 0.0, false), painted = plain;
+  painted.image.room_image = file;
+  painted.image.room_image_width = 0.5;
+  ASSERT_NO_THROW(hvs::validateScenario(painted));
+  hvs::DotRenderer a(plain, 0), b(painted, 0);
+  const vpCameraParameters cam(800, 800, 320, 240);
+  const double texel = 0.5 / K.getWidth(), cx = 0.02, cy = 0.02; // the points' centroid: (0.06 / 3, 0.06 / 3)
+  const double reach = plain.image.dot_radius + 0.001;
+  unsigned long picture = 0, same = 0;
+  for (unsigned int k = 0; k < 3; ++k) {
+    const vpHomogeneousMatrix cMo =
+        vpHomogeneousMatrix(0.01 * k, -0.005 * k, 0.5, vpMath::rad(6.0 * k), vpMath::rad(-4.0 * k), 0.1 * k);
+    vpImage<unsigned char> I, J;
+    a.render(cMo, k, I);
+    b.render(cMo, k, J);
+    const vpHomogeneousMatrix oMc = cMo.inverse();
+    const double cosine = std::fabs(cMo[2][2]);
+    for (unsigned int i = 0; i < J.getHeight(); ++i)
+      for (unsigned int j = 0; j < J.getWidth(); ++j) {
+        double x = 0, y = 0;
+        vpPixelMeterConversion::convertPoint(cam, j, i, x, y);
+        const double d[3] = {oMc[0][0] * x + oMc[0][1] * y + oMc[0][2], oMc[1][0] * x + oMc[1][1] * y + oMc[1][2],
+                             oMc[2][0] * x + oMc[2][1] * y + oMc[2][2]};
+        const double l = -oMc[2][3] / d[2];
+        const double X = oMc[0][3] + l * d[0], Y = oMc[1][3] + l * d[1];
+        const double Z = cMo[2][0] * X + cMo[2][1] * Y + cMo[2][3];
+        const double beyond = (triangleDistance(plain, X, Y) - reach) * 800.0 / Z * cosine;
+        if (beyond > 1.5) {
+          const double tx = (X - cx) / texel + 0.5 * (K.getWidth() - 1.0),
+                       ty = (Y - cy) / texel + 0.5 * (K.getHeight() - 1.0);
+          if (!(tx >= 0 && ty >= 0 && tx < K.getWidth() - 1.0 && ty < K.getHeight() - 1.0))
+            continue;
+          const unsigned int x0 = static_cast<unsigned int>(tx), y0 = static_cast<unsigned int>(ty);
+          const double fx = tx - x0, fy = ty - y0;
+          const double want = (1 - fy) * ((1 - fx) * K[y0][x0] + fx * K[y0][x0 + 1]) +
+                              fy * ((1 - fx) * K[y0 + 1][x0] + fx * K[y0 + 1][x0 + 1]);
+          // The two computations of the plane point differ by rounding: a sample within 1e-6 of a half level may round
+          // either way.
+          ASSERT_NEAR(J[i][j], std::lround(want), std::fabs(want - std::floor(want) - 0.5) < 1e-6 ? 1 : 0)
+              << "pose " << k << " pixel " << i << ", " << j;
+          ++picture;
+        } else if (beyond < -1.5) {
+          ASSERT_EQ(J[i][j], I[i][j]) << "pose " << k << " pixel " << i << ", " << j;
+          ++same;
+        }
+      }
+  }
+  std::cout << picture << " pixels of the picture checked, " << same << " card pixels as without it\n";
+  EXPECT_GT(picture, 3u * 200000u);
+  hvs::Scenario missing = painted;
+  missing.image.room_image = "/no/such/picture.pgm";
+  EXPECT_MESSAGE(hvs::validateScenario(missing), "image.room_image: cannot read '/no/such/picture.pgm'");
+  hvs::Scenario no_card = painted;
+  no_card.image.card_margin = 0.0;
+  EXPECT_MESSAGE(hvs::validateScenario(no_card), "image.room_image: needs image.card_margin");
 }

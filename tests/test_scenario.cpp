@@ -502,9 +502,15 @@ TEST(Scenario, ImageCentroidKey)
   const hvs::Scenario s = hvs::parseScenario(image + R"("gray-level"}})");
   EXPECT_TRUE(s.image.gray_level_centroid);
   EXPECT_TRUE(hvs::parseScenario(hvs::scenarioToJson(s)).image.gray_level_centroid);
+  EXPECT_TRUE(s.image.edge_fit);                                       // issue 44: the fitted edge first
+  const hvs::Scenario m = hvs::parseScenario(image + R"("moment"}})"); // the first moment alone, as before
+  EXPECT_TRUE(m.image.gray_level_centroid);
+  EXPECT_FALSE(m.image.edge_fit);
+  EXPECT_FALSE(hvs::parseScenario(hvs::scenarioToJson(m)).image.edge_fit);
   EXPECT_EQ(parseError(image + R"("grey"}})"),
-            R"(s.json: image.centroid: expected "binarised" or "gray-level", got "grey")");
-  EXPECT_EQ(parseError(image + R"(1}})"), R"(s.json: image.centroid: expected "binarised" or "gray-level", got 1)");
+            R"(s.json: image.centroid: expected "binarised", "gray-level" or "moment", got "grey")");
+  EXPECT_EQ(parseError(image + R"(1}})"),
+            R"(s.json: image.centroid: expected "binarised", "gray-level" or "moment", got 1)");
 }
 
 // image.card_margin and image.room_gray (issue 35), two rows of the table: no card by default, and then neither key

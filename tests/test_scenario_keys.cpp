@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <iostream>
 #include <set>
 #include <sstream>
 #include <string>
@@ -38,6 +39,9 @@ void setPath(json &doc, const std::string &path, const json &value)
   }
   (*node)[path.substr(from)] = value;
 }
+
+// A picture of Debian's visp-images-data (ViSP's Klimt.pgm), for the Path keys.
+const char *const kPicture = HVS_VISP_IMAGES_DIR "/Klimt/Klimt.pgm";
 
 // A value of the key other than its default and inside its range (the midpoint of a bounded range, 1.5 times a
 // positive default, one more for an integer, the next name, a vector moved by a millimetre).
@@ -77,6 +81,8 @@ json otherValue(const hvs::ScenarioKey &k)
   }
   case hvs::KeyType::OcclusionList: // dot 2 for 15 frames from iteration 60, every dot for 8 from 150
     return json::array({json::array({2, 60, 15}), json::array({0, 150, 8})});
+  case hvs::KeyType::Path:
+    return kPicture;
   case hvs::KeyType::Object:
   case hvs::KeyType::Text:
     break;
@@ -95,8 +101,10 @@ json contextOf(const hvs::ScenarioKey &k)
   }
   if (k.path.rfind("image.", 0) == 0)
     doc["measurement"] = "image";
-  if (k.path == "image.room_gray") // the room is what lies beyond a card
+  if (k.path == "image.room_gray" || k.path.rfind("image.room_image", 0) == 0) // the room lies beyond a card
     doc["image"]["card_margin"] = 0.0015;
+  if (k.path == "image.room_image_width") // written back with its picture
+    doc["image"]["room_image"] = kPicture;
   return doc;
 }
 
@@ -143,6 +151,10 @@ TEST(ScenarioKeys, EveryKeyIsKnownEverywhere)
     EXPECT_NE(page.find("`" + k.path + "`"), std::string::npos) << "not on the page";
     if (k.type == hvs::KeyType::Object || k.type == hvs::KeyType::Text)
       continue;
+    if (k.path.rfind("image.room_image", 0) == 0 && !std::ifstream(kPicture).good()) {
+      std::cout << k.path << ": not read back, no " << kPicture << " (visp-images-data)\n";
+      continue;
+    }
     ++keys;
     // The parser reads it, the writer writes it back.
     const json other = otherValue(k);
@@ -180,6 +192,9 @@ TEST(ScenarioKeys, EveryKeyIsKnownEverywhere)
         break;
       case hvs::KeyType::OcclusionList:
         ov.occlusions(k.option, other.get<std::vector<std::array<long long, 3>>>());
+        break;
+      case hvs::KeyType::Path:
+        ov.path(k.option, other.get<std::string>());
         break;
       default:
         ov.name(k.option, other.get<std::string>());
@@ -246,7 +261,7 @@ TEST(ScenarioKeys, RangesReadAsTheirRefusals)
   for (hvs::LagModel m : {hvs::LagModel::Continuous, hvs::LagModel::PerFrame})
     EXPECT_EQ(hvs::lagModelFromString(hvs::toString(m), "k"), m);
   EXPECT_EQ(msg(R"({"image": {"centroid": "mean"}})"),
-            "scenario: image.centroid: expected \"binarised\" or \"gray-level\", got \"mean\"");
+            "scenario: image.centroid: expected \"binarised\", \"gray-level\" or \"moment\", got \"mean\"");
 }
 
 } // namespace

@@ -121,6 +121,8 @@ struct ScenarioOptions {
         g.option->type_name("INT");
       else if (k.type == hvs::KeyType::Seed)
         g.option->type_name("UINT");
+      else if (k.type == hvs::KeyType::Path)
+        g.option->type_name("FILE");
     }
   }
 
@@ -151,6 +153,9 @@ struct ScenarioOptions {
         o.occlusions(name, list, g.texts);
         break;
       }
+      case hvs::KeyType::Path:
+        o.path(name, g.text);
+        break;
       default:
         o.name(name, g.text);
       }

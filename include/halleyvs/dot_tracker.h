@@ -94,7 +94,10 @@ namespace hvs {
 /// The options of DotTracker; the defaults are those of the simulation's image chain (docs/image-measurement.md).
 struct DotTrackerParams {
   /// true: each dot's gray levels learnt at initTracking() as vpDot2::initTracking(I, ip) learns them (from the seed
-  /// pixel, then from the dot's mean gray level: white on black or black on white), then held; false: the two below
+  /// pixel, then from the dot's mean gray level: white on black or black on white), then held, and learnt again
+  /// after each frame where the edge fit measured the dot's own level (DotStatus::level: the median of its inner
+  /// pixels, which noise does not drift as vpDot2's mean does), so that they follow a light that changes (flicker,
+  /// an auto-exposure, the vignetting the dot moves through); false: the two below
   bool learn_gray_levels = true;
   unsigned int gray_level_min = 128;      ///< with learn_gray_levels false: least gray level of a dot pixel (0..255)
   unsigned int gray_level_max = 255;      ///< with learn_gray_levels false: largest one (gray_level_min..255)
@@ -135,7 +138,9 @@ struct DotStatus {
   bool redetected = false;        ///< placed by the re-detection (step 4) in this frame: its blob was refused or lost
   bool centroid_fallback = false; ///< step 5's guard kept vpDot2's centroid in this frame (gray_level_centroid only)
   bool edge_fitted = false;       ///< step 5's centroid is the fitted edge's centre (centroid_edge_fit only)
-  std::string fallback_reason;    ///< why (empty unless centroid_fallback)
+  /// the dot's own gray level the edge fit measured (the median of its inner pixels, 0..255); -1 without a fit
+  double level = -1.0;
+  std::string fallback_reason; ///< why (empty unless centroid_fallback)
 };
 
 /// See the file comment.

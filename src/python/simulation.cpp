@@ -72,9 +72,9 @@ bool centroidFromString(const std::string &text)
 {
   if (text == "binarised")
     return false;
-  if (text == "gray-level")
+  if (text == "gray-level" || text == "moment")
     return true;
-  throw hvs::Exception("image.centroid: unknown centroid '" + text + "' (expected binarised or gray-level)");
+  throw hvs::Exception("image.centroid: unknown centroid '" + text + "' (expected binarised, gray-level or moment)");
 }
 
 // The docstring of a field, from its row of the table of keys (scenario_keys.h): its line of help, its unit and what
@@ -370,6 +370,14 @@ void bindSimulation(py::module_ &m)
       .def_readwrite("sigma_px", &hvs::NoiseSpec::sigma_px, keyDoc("noise.sigma_px").c_str())
       .def_property("seed", fieldGetter(&hvs::NoiseSpec::seed), unsignedSetter(&hvs::NoiseSpec::seed, "NoiseSpec.seed"),
                     keyDoc("noise.seed").c_str());
+  py::class_<hvs::LightSpec>(m, "LightSpec", sectionDoc("image.light").c_str())
+      .def(py::init<>())
+      .def_readwrite("gain_min", &hvs::LightSpec::gain_min, keyDoc("image.light.gain_min").c_str())
+      .def_readwrite("gain_max", &hvs::LightSpec::gain_max, keyDoc("image.light.gain_max").c_str())
+      .def_readwrite("direction_deg", &hvs::LightSpec::direction_deg, keyDoc("image.light.direction_deg").c_str())
+      .def_readwrite("vignetting", &hvs::LightSpec::vignetting, keyDoc("image.light.vignetting").c_str())
+      .def_readwrite("flicker", &hvs::LightSpec::flicker, keyDoc("image.light.flicker").c_str())
+      .def_readwrite("flicker_hz", &hvs::LightSpec::flicker_hz, keyDoc("image.light.flicker_hz").c_str());
   py::class_<hvs::ImageSpec>(m, "ImageSpec", sectionDoc("image").c_str())
       .def(py::init<>())
       .def_readwrite("dot_radius", &hvs::ImageSpec::dot_radius, keyDoc("image.dot_radius").c_str())
@@ -383,10 +391,19 @@ void bindSimulation(py::module_ &m)
           [](hvs::ImageSpec &s, const std::string &t) { s.desired = desiredSourceFromString(t); },
           keyDoc("image.desired").c_str())
       .def_property(
-          "centroid", [](const hvs::ImageSpec &s) { return s.gray_level_centroid ? "gray-level" : "binarised"; },
-          [](hvs::ImageSpec &s, const std::string &t) { s.gray_level_centroid = centroidFromString(t); },
+          "centroid",
+          [](const hvs::ImageSpec &s) {
+            return !s.gray_level_centroid ? "binarised" : s.edge_fit ? "gray-level" : "moment";
+          },
+          [](hvs::ImageSpec &s, const std::string &t) {
+            s.gray_level_centroid = centroidFromString(t);
+            s.edge_fit = t != "moment";
+          },
           keyDoc("image.centroid").c_str())
       .def_readwrite("card_margin", &hvs::ImageSpec::card_margin, keyDoc("image.card_margin").c_str())
+      .def_readwrite("room_image", &hvs::ImageSpec::room_image, keyDoc("image.room_image").c_str())
+      .def_readwrite("room_image_width", &hvs::ImageSpec::room_image_width, keyDoc("image.room_image_width").c_str())
+      .def_readwrite("light", &hvs::ImageSpec::light, sectionDoc("image.light").c_str())
       .def_property("room_gray", fieldGetter(&hvs::ImageSpec::room_gray),
                     unsignedSetter(&hvs::ImageSpec::room_gray, "ImageSpec.room_gray"),
                     keyDoc("image.room_gray").c_str());

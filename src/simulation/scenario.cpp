@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <visp3/core/vpMath.h>
+#include <visp3/io/vpImageIo.h>
 #include <visp3/core/vpPoint.h>
 #include <visp3/core/vpThetaUVector.h>
 #include <visp3/core/vpTranslationVector.h>
@@ -21,6 +22,21 @@
 #include "scenario_format.h"
 
 namespace hvs {
+
+vpImage<unsigned char> readRoomImage(const std::string &file)
+{
+  vpImage<unsigned char> I;
+  try {
+    vpImageIo::read(I, file);
+  } catch (const vpException &e) {
+    format::fail("image.room_image",
+                 "cannot read '" + excerpt(file) + "' as a PGM or PNG picture (" + e.getStringMessage() + ")");
+  }
+  if (I.getSize() == 0)
+    format::fail("image.room_image", "the picture '" + excerpt(file) + "' is empty");
+  return I;
+}
+
 namespace {
 
 using format::fail;
@@ -118,6 +134,12 @@ void checkImageDots(const Scenario &sc)
   if (!im.hasCard() && im.room_gray != ImageSpec().room_gray)
     fail("image.room_gray",
          "needs image.card_margin (the room is what lies beyond the card), got " + std::to_string(im.room_gray));
+  if (!im.room_image.empty()) {
+    if (!im.hasCard())
+      fail("image.room_image",
+           "needs image.card_margin (the picture is what lies beyond the card), got '" + excerpt(im.room_image) + "'");
+    readRoomImage(im.room_image); // throws naming the file
+  }
   if (sc.measurement != MeasurementMode::Image)
     return;
   if (sc.target != TargetKind::Points)
@@ -230,6 +252,12 @@ void ScenarioOverrides::seed(const std::string &option, std::uint64_t value)
   values_[option].seed = value;
 }
 
+void ScenarioOverrides::path(const std::string &option, const std::string &value)
+{
+  optionKey(option, KeyType::Path);
+  values_[option].path = value;
+}
+
 void ScenarioOverrides::name(const std::string &option, const std::string &value)
 {
   optionKey(option, KeyType::Name);
@@ -273,6 +301,9 @@ void applyOverrides(Scenario &sc, const ScenarioOverrides &o)
       break;
     case KeyType::Name:
       k.set_name(sc, format::parseName(k, v->name, k.option));
+      break;
+    case KeyType::Path:
+      k.path_value(sc) = v->path;
       break;
     case KeyType::OcclusionList: {
       if (!v->occlusions.empty() && sc.target != TargetKind::Points)

@@ -251,6 +251,11 @@ private:
       if (!v.is_string())
         error(key, "expected a string, got " + shown(v));
       return;
+    case KeyType::Path:
+      if (!v.is_string())
+        error(key, "expected a string (a file's path), got " + shown(v));
+      k.path_value(sc) = v.get<std::string>();
+      return;
     case KeyType::Number:
       k.number(sc) = number(v, key);
       return;

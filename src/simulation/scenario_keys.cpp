@@ -46,6 +46,13 @@ KeyRange closed(double lo, double hi, std::string why = "")
   return r;
 }
 
+KeyRange openClosed(double lo, double hi)
+{
+  KeyRange r = above(lo);
+  r.hi = hi;
+  return r;
+}
+
 KeyRange open(double lo, double hi)
 {
   KeyRange r = above(lo);
@@ -158,6 +165,13 @@ Row number(std::string path, double &(*field)(Scenario &), std::string unit, Key
   return r;
 }
 
+Row pathKey(std::string path, std::string &(*field)(Scenario &), std::string help)
+{
+  Row r = base(std::move(path), KeyType::Path, "", std::move(help));
+  r.k.path_value = field;
+  return r;
+}
+
 Row integer(std::string path, unsigned int &(*field)(Scenario &), std::string unit, KeyRange range, std::string help)
 {
   Row r = base(std::move(path), KeyType::Integer, std::move(unit), std::move(help));
@@ -214,6 +228,17 @@ bool circleTarget(const Scenario &s)
 bool imageCard(const Scenario &s)
 {
   return s.image.hasCard();
+}
+
+bool roomImage(const Scenario &s)
+{
+  return !s.image.room_image.empty();
+}
+
+bool imageLight(const Scenario &s)
+{
+  return s.image.hasLight() || s.image.light.flicker_hz != LightSpec().flicker_hz ||
+         s.image.light.direction_deg != LightSpec().direction_deg;
 }
 
 bool imageMeasurement(const Scenario &s)
@@ -347,9 +372,18 @@ std::vector<ScenarioKey> makeTable()
       name("image.desired", HVS_ENUM(DesiredSource, image.desired), {"image", "exact"}, "", Style::Quoted,
            "where s* comes from: tracked frames at the desired pose, or the exact projection"),
       name(
-          "image.centroid", [](const Scenario &s) { return s.image.gray_level_centroid ? 1 : 0; },
-          [](Scenario &s, int i) { s.image.gray_level_centroid = i == 1; }, {"binarised", "gray-level"}, "",
-          Style::Quoted, "vpDot2's centroid of the dot's pixels, or hvs::DotTracker's first moment of the gray levels")
+          "image.centroid",
+          [](const Scenario &s) { return !s.image.gray_level_centroid ? 0
+                                         : s.image.edge_fit           ? 1
+                                                                      : 2; },
+          [](Scenario &s, int i) {
+            s.image.gray_level_centroid = i != 0;
+            s.image.edge_fit = i != 2;
+          },
+          {"binarised", "gray-level", "moment"}, "", Style::Quoted,
+          "vpDot2's centroid of the dot's pixels; hvs::DotTracker's default (the fitted edge's centre, else the first "
+          "moment of the gray levels); or that first moment alone (before issue 44)")
+          .option("--centroid")
           .onlyWhenSet(),
       number(
           "image.card_margin", HVS_FIELD(image.card_margin), "m", closed(0, 0.1, "m"),
@@ -359,6 +393,35 @@ std::vector<ScenarioKey> makeTable()
       integer("image.room_gray", HVS_FIELD(image.room_gray), "gray level", closed(0, 255),
               "the room's gray level beyond the card (with image.card_margin only; written back with it)")
           .written(imageCard),
+      pathKey("image.room_image", HVS_FIELD(image.room_image),
+              "a picture (PGM or PNG) on the plane beyond the card instead of the uniform room (with image.card_margin "
+              "only; empty: none)")
+          .onlyWhenSet()
+          .option("--room-image"),
+      number("image.room_image_width", HVS_FIELD(image.room_image_width), "m", above(0),
+             "the picture's width on the plane, centred on the points' centroid (written back with room_image)")
+          .written(roomImage),
+      section("image.light", "the light the camera records: each pixel times a gain across the image, a vignette and "
+                             "a flicker (before the blur and the noise); written back only when set")
+          .written(imageLight),
+      number("image.light.gain_min", HVS_FIELD(image.light.gain_min), "", openClosed(0, 4),
+             "the gain at the frame's end where the light is weakest, along direction_deg (1: none)")
+          .option("--light-gain-min"),
+      number("image.light.gain_max", HVS_FIELD(image.light.gain_max), "", openClosed(0, 4),
+             "the gain at the other end, linear between (1: none)")
+          .option("--light-gain-max"),
+      number("image.light.direction_deg", HVS_FIELD(image.light.direction_deg), "deg", closed(-360, 360, "deg"),
+             "the direction the gain rises in, from +u towards +v (0: left to right)")
+          .option("--light-direction"),
+      number("image.light.vignetting", HVS_FIELD(image.light.vignetting), "fraction", closed(0, 0.9),
+             "the light lost at the farthest corner, as the squared distance from the principal point (0: none)")
+          .option("--vignetting"),
+      number("image.light.flicker", HVS_FIELD(image.light.flicker), "fraction", closed(0, 0.9),
+             "the amplitude a of the global gain 1 + a sin(2 pi f t), t the frame's time (0: none)")
+          .option("--flicker"),
+      number("image.light.flicker_hz", HVS_FIELD(image.light.flicker_hz), "Hz", above(0),
+             "the flicker's frequency f as the frames sample it (a multiple of the frame rate shows none)")
+          .option("--flicker-hz"),
       occlusions,
       section("robot", "the robot (vpSimulatorCamera) beyond its saturation: its dynamics and its odometry"),
       section("reach", "how Reach (and PBVS) learn their goal, and what they are told of the robot and the camera"),
@@ -636,6 +699,8 @@ nlohmann::ordered_json valueJson(const ScenarioKey &key, const Scenario &sc)
       list.push_back(ojson::array({o.dot, o.from, o.frames}));
     return list;
   }
+  case KeyType::Path:
+    return key.path_value(s);
   case KeyType::Object:
   case KeyType::Text:
     break;
@@ -691,6 +756,8 @@ std::string toString(KeyType type)
     return "points";
   case KeyType::OcclusionList:
     return "occlusions";
+  case KeyType::Path:
+    return "path";
   }
   return "?";
 }
@@ -755,6 +822,8 @@ std::string firstRefusal(const ScenarioKey &key)
            integerText(kMaxIterations) + "]";
   case KeyType::Text:
     return "a string";
+  case KeyType::Path:
+    return "a file's path (a string; empty: none)";
   case KeyType::Object:
     return "an object";
   }
@@ -819,6 +888,7 @@ void checkKey(const ScenarioKey &key, const Scenario &sc, const std::string &nam
   }
   case KeyType::Seed:
   case KeyType::Text:
+  case KeyType::Path:
   case KeyType::Object:
     return;
   }

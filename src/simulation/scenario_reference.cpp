@@ -47,6 +47,7 @@ ojson leafSchema(const ScenarioKey &k)
   s["description"] = k.help + unitAndRange(k);
   switch (k.type) {
   case KeyType::Text:
+  case KeyType::Path:
     s["type"] = "string";
     break;
   case KeyType::Number:

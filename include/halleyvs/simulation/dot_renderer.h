@@ -36,11 +36,29 @@
  * target: a black disc (0) about the projection of the dot's centre, of radius f R (1 + |x| + |y|) / (Z - R) + 2 px
  * (every point of the disc images within f R (1 + |x| + |y|) / (Z - R) of it, and 2 px cover the anti-aliased edge),
  * inside the dot's noise window. Without `visible` nothing is drawn over the dots.
+ *
+ * The light (image.light, issue 44): after the occluders and before the blur and the noise, every pixel of the frame
+ * is multiplied by g(u, v, k) = G(u, v) V(u, v) F(k), rounded and clamped to 0..255 (a gain that saturates), where
+ *   - G(u, v) = gain_min + (gain_max - gain_min) s, s = ((u - uc) cos t + (v - vc) sin t) / E + 1/2, t =
+ *     direction_deg, (uc, vc) = ((W - 1) / 2, (H - 1) / 2) the frame's centre and E = (W - 1) |cos t| + (H - 1) |sin t|
+ *     its extent along t: gain_min and gain_max at the two ends of the frame along t (at the corners when t is
+ *     diagonal);
+ *   - V(u, v) = 1 - vignetting r^2 / r_c^2, r the distance of (u, v) from the principal point (u0, v0) and r_c that of
+ *     the farthest of the frame's corner pixels;
+ *   - F(k) = 1 + flicker sin(2 pi flicker_hz k T), frame k exposed at k T (T = servo.sampling_time).
+ * Without image.light every frame is what it was before the keys existed, byte for byte.
+ *
+ * A picture beyond the card (image.room_image, with a card): the room's gray level at a pixel is the picture's,
+ * interpolated bilinearly at the point of the target's plane its centre sees (the picture on the plane, texel
+ * (x, y) at (a, b) = centre + texel ((x - (w - 1) / 2), (y - (h - 1) / 2)) in the plane's axes, texel =
+ * room_image_width / w, centre the points' centroid); where the pixel does not see the picture (beyond it, or the
+ * plane behind the camera), image.room_gray. The card's edge pixels mix it as they mix the uniform room.
  */
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <vector>
 #include <vector>
 
 #include <visp3/core/vpHomogeneousMatrix.h>
@@ -78,6 +96,8 @@ public:
   const std::vector<vpRect> &windows() const { return windows_; }
 
 private:
+  // With image.light: every pixel of I times G V F(frame) (see the file comment), rounded and clamped.
+  void applyLight(std::uint64_t frame, vpImage<unsigned char> &I) const;
   // With a card: every pixel of I beyond the card's edge at cMo covered by the room (see the file comment).
   void paintRoom(const vpHomogeneousMatrix &cMo, vpImage<unsigned char> &I) const;
 
@@ -92,6 +112,10 @@ private:
   std::vector<std::array<double, 2>> card_hull_; // the card's hull in the plane's axes (m), empty without a card
   double card_reach_ = 0.0;                      // dot_radius + card_margin (m)
   std::array<std::array<double, 4>, 3> plane_{}; // row k: coordinate k of the plane's origin, axes e1, e2, normal
+  std::vector<float> light_;                     // G V at each pixel (row-major), empty without image.light
+  vpImage<unsigned char> picture_;               // image.room_image's picture, empty without it
+  double picture_texel_ = 0.0;                   // its texel's side on the plane (m)
+  std::array<double, 2> picture_centre_{};       // its centre in the plane's axes (m): the points' centroid
 };
 
 } // namespace hvs

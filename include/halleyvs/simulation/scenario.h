@@ -23,6 +23,7 @@
 
 #include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
+#include <visp3/core/vpImage.h>
 #include <visp3/core/vpPoint.h>
 
 #include <halleyvs/velocity_loop.h>
@@ -161,6 +162,34 @@ struct NoiseSpec {
   std::uint64_t seed = 1; ///< seed of the noise generator (see simulation.h for the stream scheme)
 };
 
+/**
+ * @brief image.light (issue 44): the light a lab's camera records, each pixel's gray level (the card, the room and
+ *        the dots alike, before the blur and the noise) times the gain g(u, v, frame) = gradient(u, v) vignette(u, v)
+ *        flicker(frame) (dot_renderer.h gives each factor's closed form). All at their defaults: no factor, every
+ *        frame what it was before the keys existed, byte for byte.
+ */
+struct LightSpec {
+  /// image.light.gain_min, gain_max: the gain at the frame's two ends along the direction (> 0, finite, at most 4),
+  /// linear between; 1 and 1: none
+  double gain_min = 1.0;
+  double gain_max = 1.0; ///< see gain_min
+  /// image.light.direction_deg: the direction in which the gain rises from gain_min to gain_max, in the image (deg,
+  /// from +u towards +v): 0 left to right, 90 top to bottom
+  double direction_deg = 0.0;
+  /// image.light.vignetting: the fraction of the light lost at the frame's farthest corner from the principal
+  /// point, falling as the square of the distance from it, in [0, 0.9]; 0: none
+  double vignetting = 0.0;
+  /// image.light.flicker: the amplitude of a flicker of the global gain, 1 + a sin(2 pi f t), t the frame's
+  /// exposure time (frame k: k servo.sampling_time), in [0, 0.9]; 0: none
+  double flicker = 0.0;
+  /// image.light.flicker_hz: its frequency f (Hz), > 0, as the frames see it: a frame is an instant, so a light at a
+  /// multiple of the frame rate (100 Hz mains at 25 Hz) shows none; 10 Hz is the beat a 30 Hz camera sees under 50 Hz
+  /// mains
+  double flicker_hz = 10.0;
+  /// Whether any factor is set.
+  bool any() const { return gain_min != 1.0 || gain_max != 1.0 || vignetting != 0.0 || flicker != 0.0; }
+};
+
 /// The image sensor (measurement "image"): the frames of white disks on a black plane and how they are tracked.
 struct ImageSpec {
   /// Radius of each white disk on the target (m), > 0. 3.75 mm is a dot 12 px across at the paper's desired pose
@@ -177,6 +206,9 @@ struct ImageSpec {
   /// chain; true ("gray-level"), hvs::DotTracker's first moment of the gray levels above the background
   /// (dot_tracker.h, step 5: without the binarisation's bias, docs/image-measurement.md)
   bool gray_level_centroid = false;
+  /// with gray_level_centroid: DotTrackerParams::centroid_edge_fit (image.centroid "gray-level": the fitted edge's
+  /// centre first, issue 44); false ("moment"): the first moment alone, as before issue 44
+  bool edge_fit = true;
   /// image.card_margin: the dots on a black card that ends this far beyond their edges (m), in (0, 0.1], in front of
   /// a bright room (room_gray): the card is the points' convex hull grown by dot_radius + card_margin
   /// (dot_renderer.h). 0 (the default): no card, the plane black everywhere; written back only when set.
@@ -186,6 +218,15 @@ struct ImageSpec {
   /// image.room_gray: the room's gray level beyond the card (0..255), with card_margin only. The chain's tracker
   /// then holds the gray levels [(room_gray + 256) / 2, 255] (image_dot_sensor.h) instead of [128, 255].
   unsigned int room_gray = 200;
+  /// image.room_image: with a card, a picture (a PGM or PNG file, read as 8-bit gray by vpImageIo) on the target's
+  /// plane beyond the card instead of the uniform room: a painting on the wall the card hangs on, room_image_width
+  /// wide, centred on the points' centroid, its rows along the plane's second axis (dot_renderer.h); beyond it the
+  /// uniform room. Empty (the default): none
+  std::string room_image;
+  double room_image_width = 0.5; ///< image.room_image_width: the picture's width on the plane (m), > 0
+  LightSpec light;               ///< image.light: the light the camera records (issue 44)
+  /// Whether any factor of the light is set.
+  bool hasLight() const { return light.any(); }
 };
 
 /**
@@ -345,6 +386,7 @@ public:
     /// occlusions()'s: [dot, from, frames] each, in the order given, and the text each was read from (for messages)
     std::vector<std::array<long long, 3>> occlusions;
     std::vector<std::string> occlusion_texts; ///< occlusions()'s texts ("2:60:15"), one per entry
+    std::string path;                         ///< path()'s
   };
   void number(const std::string &option, double value);           ///< a Number key's option ("--lambda")
   void integer(const std::string &option, long long value);       ///< an Integer key's option ("--iterations")
@@ -354,6 +396,7 @@ public:
   /// given as (`texts`, one per entry, or empty), which a refusal quotes.
   void occlusions(const std::string &option, const std::vector<std::array<long long, 3>> &value,
                   const std::vector<std::string> &texts = {});
+  void path(const std::string &option, const std::string &value); ///< a Path key's option ("--room-image")
   /// The value given to `option`, or nullptr.
   const Value *find(const std::string &option) const;
 
@@ -365,6 +408,10 @@ private:
  * @brief Applies the overrides in the order of the table of keys, then validates the result. A bad override throws
  *        hvs::Exception naming the option, e.g. `--lambda: must be a finite number > 0, got nan`.
  */
+/// The picture of image.room_image as 8-bit gray (vpImageIo::read: PGM, PNG); throws hvs::Exception naming the key
+/// and the file when it cannot be read or is empty.
+vpImage<unsigned char> readRoomImage(const std::string &file);
+
 void applyOverrides(Scenario &scenario, const ScenarioOverrides &overrides);
 
 } // namespace hvs

@@ -28,18 +28,19 @@ namespace hvs {
 
 /// What a key holds.
 enum class KeyType {
-  Object,       ///< an object of keys (a section: "servo"; its rows follow under its path)
-  Text,         ///< free text (a JSON string), ignored
-  Number,       ///< a double; a JSON number
-  Integer,      ///< an unsigned int; a JSON integer (an integral float such as 640.0 is accepted)
-  Seed,         ///< an unsigned 64-bit integer
-  Name,         ///< one of ScenarioKey::names (a JSON string)
-  Vector3,      ///< three numbers [a, b, c]
-  PointList,    ///< an array of [X, Y, Z]
-  OcclusionList ///< an array of [dot, from, frames] integers (Occlusion)
+  Object,        ///< an object of keys (a section: "servo"; its rows follow under its path)
+  Text,          ///< free text (a JSON string), ignored
+  Number,        ///< a double; a JSON number
+  Integer,       ///< an unsigned int; a JSON integer (an integral float such as 640.0 is accepted)
+  Seed,          ///< an unsigned 64-bit integer
+  Name,          ///< one of ScenarioKey::names (a JSON string)
+  Vector3,       ///< three numbers [a, b, c]
+  PointList,     ///< an array of [X, Y, Z]
+  OcclusionList, ///< an array of [dot, from, frames] integers (Occlusion)
+  Path           ///< a file's path (a JSON string); empty: none
 };
 
-/// "object", "text", "number", "integer", "seed", "name", "vector3", "points", "occlusions".
+/// "object", "text", "number", "integer", "seed", "name", "vector3", "points", "occlusions", "path".
 std::string toString(KeyType type);
 
 /**
@@ -101,6 +102,7 @@ struct ScenarioKey {
   std::array<double, 3> &(*vector3)(Scenario &) = nullptr;             ///< Vector3
   std::vector<std::array<double, 3>> &(*points)(Scenario &) = nullptr; ///< PointList
   std::vector<Occlusion> &(*occlusions)(Scenario &) = nullptr;         ///< OcclusionList
+  std::string &(*path_value)(Scenario &) = nullptr;                    ///< Path
   int (*get_name)(const Scenario &) = nullptr;                         ///< Name: the index of the value
   void (*set_name)(Scenario &, int) = nullptr;                         ///< Name: sets the value of that index
   bool (*present)(const Scenario &) = nullptr; ///< checked and written only if true (none: always)

@@ -277,6 +277,7 @@ EdgeCentroid edgeCentroid(const vpImage<unsigned char> &I, const std::vector<vpD
   if (!(radius >= 0.5 * blob_radius && radius <= 2.0 * blob_radius))
     return refuse(d, "an edge of radius " + formatNumber(radius) + " px about a blob of " + formatNumber(blob_radius));
   EdgeCentroid out;
+  out.level = bright ? level_median : 255.0 - level_median;
   out.cog = vpImagePoint(f[1], f[0]);
   out.points = edge.size();
   const double shift = vpImagePoint::distance(out.cog, d.getCog());

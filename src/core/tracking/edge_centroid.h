@@ -54,6 +54,7 @@ struct EdgeCentroid {
   bool ok = false;        ///< the fit passed every test
   std::string reason;     ///< why it was refused (empty when ok)
   std::size_t points = 0; ///< edge points the last fit kept
+  double level = -1.0;    ///< the median gray level of the dot's inner pixels (0..255; -1 when refused early)
 };
 
 /// The edge fit of dot i of dots in I (see the file comment); margin_px >= 2, max_shift_px > 0.

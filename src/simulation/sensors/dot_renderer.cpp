@@ -87,6 +87,30 @@ double hullDistance(const std::vector<std::array<double, 2>> &h, double a, doubl
   return inside ? 0.0 : std::sqrt(d2);
 }
 
+// G(u, v) V(u, v) of the file comment at each pixel of a W x H frame.
+std::vector<float> lightMap(const Scenario &sc)
+{
+  const ImageSpec &im = sc.image;
+  const unsigned int W = sc.camera.width, H = sc.camera.height;
+  const double t = im.light.direction_deg * M_PI / 180.0, ct = std::cos(t), st = std::sin(t);
+  const double uc = 0.5 * (W - 1.0), vc = 0.5 * (H - 1.0),
+               extent = (W - 1.0) * std::fabs(ct) + (H - 1.0) * std::fabs(st);
+  double rc2 = 0.0;
+  for (const double u : {0.0, W - 1.0})
+    for (const double v : {0.0, H - 1.0})
+      rc2 = std::max(rc2, (u - sc.camera.u0) * (u - sc.camera.u0) + (v - sc.camera.v0) * (v - sc.camera.v0));
+  std::vector<float> g(static_cast<std::size_t>(W) * H);
+  for (unsigned int i = 0; i < H; ++i)
+    for (unsigned int j = 0; j < W; ++j) {
+      const double s = extent > 0.0 ? ((j - uc) * ct + (i - vc) * st) / extent + 0.5 : 0.5;
+      const double r2 = (j - sc.camera.u0) * (j - sc.camera.u0) + (i - sc.camera.v0) * (i - sc.camera.v0);
+      const double G = im.light.gain_min + (im.light.gain_max - im.light.gain_min) * s;
+      const double V = 1.0 - im.light.vignetting * (rc2 > 0.0 ? r2 / rc2 : 0.0);
+      g[static_cast<std::size_t>(i) * W + j] = static_cast<float>(G * V);
+    }
+  return g;
+}
+
 } // namespace
 
 DotRenderer::DotRenderer(const Scenario &sc, std::uint64_t stream) : sc_(sc), stream_(stream)
@@ -125,6 +149,14 @@ DotRenderer::DotRenderer(const Scenario &sc, std::uint64_t stream) : sc_(sc), st
     card_hull_ = convexHull(q);
     for (int k = 0; k < 3; ++k)
       plane_[k] = {P[0][k], e1[k], e2[k], n[k]};
+    if (!sc.image.room_image.empty()) {
+      picture_ = readRoomImage(sc.image.room_image);
+      picture_texel_ = sc.image.room_image_width / picture_.getWidth();
+      for (const auto &c : q) {
+        picture_centre_[0] += c[0] / static_cast<double>(q.size());
+        picture_centre_[1] += c[1] / static_cast<double>(q.size());
+      }
+    }
   }
 
   // A texel per pixel of the desired frame, at the nearest dot.
@@ -151,9 +183,23 @@ DotRenderer::DotRenderer(const Scenario &sc, std::uint64_t stream) : sc_(sc), st
     sim.init(texture_, X);
     discs_.push_back(sim);
   }
+  if (sc.image.hasLight())
+    light_ = lightMap(sc);
 }
 
 DotRenderer::~DotRenderer() = default;
+
+void DotRenderer::applyLight(std::uint64_t frame, vpImage<unsigned char> &I) const
+{
+  const ImageSpec &im = sc_.image;
+  const double F = 1.0 + im.light.flicker * std::sin(2.0 * M_PI * im.light.flicker_hz * static_cast<double>(frame) *
+                                                     sc_.servo.sampling_time);
+  const unsigned int n = I.getSize();
+  for (unsigned int k = 0; k < n; ++k) {
+    const double v = I.bitmap[k] * static_cast<double>(light_[k]) * F;
+    I.bitmap[k] = v >= 255.0 ? 255 : static_cast<unsigned char>(std::lround(std::max(0.0, v)));
+  }
+}
 
 void DotRenderer::render(const vpHomogeneousMatrix &cMo, std::uint64_t frame, vpImage<unsigned char> &I,
                          bool everywhere, const std::vector<bool> *visible)
@@ -242,6 +288,9 @@ void DotRenderer::render(const vpHomogeneousMatrix &cMo, std::uint64_t frame, vp
           I[static_cast<unsigned int>(i)][static_cast<unsigned int>(j)] = 0;
   }
 
+  if (!light_.empty())
+    applyLight(frame, I);
+
   // Blur, window by window (without a card the frame is black outside the windows, so this is the blur of the whole
   // frame; with one, each window is blurred from a crop grown by the kernel's half width, so that its pixels are).
   if (sc_.image.blur_sigma_px > 0.0) {
@@ -310,14 +359,40 @@ void DotRenderer::paintRoom(const vpHomogeneousMatrix &cMo, vpImage<unsigned cha
   }
   const double no = nc[0] * o[0] + nc[1] * o[1] + nc[2] * o[2];
   // The outer coverage of the room at the image point (x, y) (normalized), and the depth of the plane there.
-  const auto outside = [&](double x, double y, double &depth) {
+  // The plane's point seen at (x, y), in its axes (a, b) about p0, and its depth (<= 0: the plane is not seen there).
+  const auto onPlane = [&](double x, double y, double &depth, double &a, double &b) {
     const double nd = nc[0] * x + nc[1] * y + nc[2];
     depth = nd != 0.0 ? no / nd : -1.0; // the ray (x, y, 1) meets the plane at depth no / (n . d)
     if (!(depth > 0.0))
-      return std::numeric_limits<double>::infinity(); // the plane is not seen there: the room
+      return;
     const double X[3] = {depth * x - o[0], depth * y - o[1], depth - o[2]};
-    const double a = X[0] * e1[0] + X[1] * e1[1] + X[2] * e1[2], b = X[0] * e2[0] + X[1] * e2[1] + X[2] * e2[2];
-    return hullDistance(card_hull_, a, b) - reach; // > 0: beyond the card's edge (m)
+    a = X[0] * e1[0] + X[1] * e1[1] + X[2] * e1[2];
+    b = X[0] * e2[0] + X[1] * e2[1] + X[2] * e2[2];
+  };
+  const auto outside = [&](double x, double y, double &depth) {
+    double a = 0.0, b = 0.0;
+    onPlane(x, y, depth, a, b);
+    if (!(depth > 0.0))
+      return std::numeric_limits<double>::infinity(); // the plane is not seen there: the room
+    return hullDistance(card_hull_, a, b) - reach;    // > 0: beyond the card's edge (m)
+  };
+  // The room's gray level at pixel (j, i): uniform, or the picture's (bilinear) where the pixel's centre sees it.
+  const auto roomAt = [&](unsigned int j, unsigned int i) {
+    if (picture_.getSize() == 0)
+      return room;
+    double depth = 0.0, a = 0.0, b = 0.0;
+    onPlane((j - u0) / px, (i - v0) / py, depth, a, b);
+    if (!(depth > 0.0))
+      return room;
+    const double x = (a - picture_centre_[0]) / picture_texel_ + 0.5 * (picture_.getWidth() - 1.0),
+                 y = (b - picture_centre_[1]) / picture_texel_ + 0.5 * (picture_.getHeight() - 1.0);
+    if (!(x >= 0.0 && y >= 0.0 && x <= picture_.getWidth() - 1.0 && y <= picture_.getHeight() - 1.0))
+      return room;
+    const unsigned int x0 = std::min(static_cast<unsigned int>(x), picture_.getWidth() - 2),
+                       y0 = std::min(static_cast<unsigned int>(y), picture_.getHeight() - 2);
+    const double fx = x - x0, fy = y - y0;
+    return (1 - fy) * ((1 - fx) * picture_[y0][x0] + fx * picture_[y0][x0 + 1]) +
+           fy * ((1 - fx) * picture_[y0 + 1][x0] + fx * picture_[y0 + 1][x0 + 1]);
   };
   // The card's image lies within the bounding box of its outline's samples (32 per hull point on the circle of radius
   // `reach`: their chords fall short of the arcs by 0.5 % of reach), grown by 2 px; beyond it every pixel is the room.
@@ -344,7 +419,7 @@ void DotRenderer::paintRoom(const vpHomogeneousMatrix &cMo, vpImage<unsigned cha
     const bool row_in = whole || (i + 2.0 >= bv0 && i - 2.0 <= bv1);
     for (unsigned int j = 0; j < W; ++j) {
       if (!row_in || !(whole || (j + 2.0 >= bu0 && j - 2.0 <= bu1))) {
-        row[j] = full;
+        row[j] = picture_.getSize() == 0 ? full : static_cast<unsigned char>(std::lround(roomAt(j, i)));
         continue;
       }
       double depth = 0.0;
@@ -365,7 +440,7 @@ void DotRenderer::paintRoom(const vpHomogeneousMatrix &cMo, vpImage<unsigned cha
         cover = n / 16.0;
       }
       if (cover > 0.0)
-        row[j] = static_cast<unsigned char>(std::lround(cover * room + (1.0 - cover) * row[j]));
+        row[j] = static_cast<unsigned char>(std::lround(cover * roomAt(j, i) + (1.0 - cover) * row[j]));
     }
   }
 }

@@ -16,15 +16,19 @@ constexpr std::uint64_t kTeachStream = 0x7465616368ull; // "teach": the desired 
 
 // The tracker of the chain (dot_tracker.h): white dots on black, the gray levels [128, 255] (the mid-gray threshold
 // between the black plane and the white discs; with a card, [(room_gray + 256) / 2, 255], between the room and the
-// discs) held, the centroid image.centroid's (its window's margin at least the blurred edge, 2 px + 3 blur sigmas);
-// its other defaults are this chain's (see the header).
+// discs; under image.light each dot's own, learnt) held, the centroid image.centroid's (its window's margin at least
+// the blurred edge, 2 px + 3 blur sigmas); its other defaults are this chain's (see the header).
 DotTrackerParams chainParams(const ImageSpec &image, bool occlusions = false)
 {
   DotTrackerParams p;
   p.learn_gray_levels = false;
   p.gray_level_min = ((image.hasCard() ? image.room_gray : 0u) + 256u) / 2u; // 128 without a card
   p.gray_level_max = 255;
+  // Under image.light no level separates the dots from the room everywhere (a dot at gain 0.6 is 153, the room 200 at
+  // gain 1.4 saturates): each dot's levels learnt from its own gray level, as vpDot2 learns them, then held.
+  p.learn_gray_levels = image.hasLight();
   p.gray_level_centroid = image.gray_level_centroid;
+  p.centroid_edge_fit = image.edge_fit;
   // The paper's chain: a dot the tracker cannot measure ends the run (lost-tracking). With occlusions, a lab's: a dot
   // it cannot measure is hidden, and lost after DotTrackerParams' lost_frames frames in a row.
   p.lost_frames = occlusions ? DotTrackerParams().lost_frames : 0;
