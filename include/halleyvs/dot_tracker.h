@@ -94,10 +94,9 @@ namespace hvs {
 /// The options of DotTracker; the defaults are those of the simulation's image chain (docs/image-measurement.md).
 struct DotTrackerParams {
   /// true: each dot's gray levels learnt at initTracking() as vpDot2::initTracking(I, ip) learns them (from the seed
-  /// pixel, then from the dot's mean gray level: white on black or black on white), then held, and learnt again
-  /// after each frame where the edge fit measured the dot's own level (DotStatus::level: the median of its inner
-  /// pixels, which noise does not drift as vpDot2's mean does), so that they follow a light that changes (flicker,
-  /// an auto-exposure, the vignetting the dot moves through); false: the two below
+  /// pixel, then from the dot's mean gray level: white on black or black on white), then held (learnt again each
+  /// frame from DotStatus::level, they lost 18 of 20 runs under a flicker of 15 %, docs/image-measurement.md); false:
+  /// the two below
   bool learn_gray_levels = true;
   unsigned int gray_level_min = 128;      ///< with learn_gray_levels false: least gray level of a dot pixel (0..255)
   unsigned int gray_level_max = 255;      ///< with learn_gray_levels false: largest one (gray_level_min..255)

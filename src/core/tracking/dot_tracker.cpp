@@ -976,11 +976,6 @@ std::vector<vpImagePoint> DotTracker::track(const vpImage<unsigned char> &I)
     status[i].hidden_frames = hidden_frames[i];
     fallbacks_ += status[i].centroid_fallback ? 1 : 0;
   }
-  // The learnt gray levels follow the light: learnt again from each dot's own level where the edge fit measured it.
-  if (params_.learn_gray_levels)
-    for (std::size_t i = 0; i < n; ++i)
-      if (status[i].level >= 0.0)
-        learnLevels(status[i].level, params_.gray_level_precision, level_min_[i], level_max_[i]);
   status_ = status;
   dots_ = dots;
   recoveries_ += recovered;
