@@ -85,9 +85,11 @@ if(TARGET hvs-reach-robot-example)
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hvs-reach-robot-example> -DCHECK=$<TARGET_FILE:check_saved_frames>
             -DARGS= -DITERATIONS=60 -DEVERY=25 -DEXPECT_SAVED=4 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/saved_frames_plane
             -P ${CMAKE_CURRENT_SOURCE_DIR}/test_saved_frames.cmake)
+  # The first moment (--moment-centroid): the default fitted edge no longer falls back on this card (issue 44), the
+  # first moment's guard does, which exercises the saving of the frames with a fallback.
   add_test(NAME app.reach-robot-example.save-frames-card
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hvs-reach-robot-example> -DCHECK=$<TARGET_FILE:check_saved_frames>
-            "-DARGS=--card-margin,1.5,--noise,3" -DITERATIONS=60 -DEVERY=25 -DMIN_FALLBACKS=1
+            "-DARGS=--card-margin,1.5,--noise,3,--moment-centroid" -DITERATIONS=60 -DEVERY=25 -DMIN_FALLBACKS=1
             -DWORK=${CMAKE_CURRENT_BINARY_DIR}/saved_frames_card -P ${CMAKE_CURRENT_SOURCE_DIR}/test_saved_frames.cmake)
   set_tests_properties(app.reach-robot-example.save-frames app.reach-robot-example.save-frames-card PROPERTIES
                        LABELS app TIMEOUT 120)

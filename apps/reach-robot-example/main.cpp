@@ -286,6 +286,10 @@ int main(int argc, char **argv)
       "DOT:FROM:FRAMES, repeatable: something passes in front of dot DOT (1..3; 0: every dot) from iteration "
       "FROM for FRAMES frames (a black disc over it)");
   app.add_flag("--display", display, "show what the tracker sees live in a vpDisplayX window (needs an X display)");
+  bool moment_centroid = false;
+  app.add_flag("--moment-centroid", moment_centroid,
+               "the tracker's first moment of the gray levels instead of the fitted edge's centre "
+               "(DotTrackerParams::centroid_edge_fit false: the default before issue 44)");
   CLI11_PARSE(app, argc, argv);
   if (odometry.empty())
     odometry = "measured";
@@ -386,7 +390,9 @@ int main(int argc, char **argv)
       p.track(robot->cMo());
       vpMeterPixelConversion::convertPoint(cam, p.get_x(), p.get_y(), seeds[i]);
     }
-    hvs::DotTracker tracker; // gray levels learnt from the seeds; a lost dot throws hvs::Exception naming it
+    hvs::DotTrackerParams tracker_params;
+    tracker_params.centroid_edge_fit = !moment_centroid;
+    hvs::DotTracker tracker(tracker_params); // gray levels learnt from the seeds; a lost dot throws naming it
     tracker.initTracking(I, seeds);
 
     // What the tracker sees, saved (--save-frames) and shown (--display): apps/common/tracker_view.h.

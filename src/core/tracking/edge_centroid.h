@@ -27,9 +27,9 @@
  *     centroid. The image of a disc is an ellipse whose centre is the image centroid (circle_image.h), the truth
  *     of the tests.
  * A gain that scales the dot and its surround together leaves w as it is (to first order across a pixel), and the
- * dark surround is what the sums stop on, so neither moves the centroid; a dot whose inner pixels saturate reads a
- * w above its part on the brighter side of its edge, by a fraction of the gain's change across the dot (0.011 px
- * under a gain of 0.6 to 1.4 across a 640 px frame, tests/test_gray_level_centroid.cpp).
+ * dark surround is what the sums stop on, so neither moves the centroid; a dot whose inner pixels saturate should read
+ * a w above its part on the brighter side of its edge (not isolated: 0.011 px is left under a gain of 0.6 to 1.4
+ * across a 640 px frame, tests/test_gray_level_centroid.cpp).
  * The centroid is refused (ok false, the reason given) when the ring has fewer than 8 pixels or the dark surround
  * fewer than 8, the contrast is below 8 sigma of the background, fewer than 12 edge points are left, fewer than
  * 60 % of them are kept, they miss one of the 8 octants about the centre, the ellipse's mean radius is not within
