@@ -38,7 +38,7 @@ halleyvs_add_test(test_servo test_servo.cpp)
 halleyvs_add_test(test_teach_by_showing test_teach_by_showing.cpp)
 # hvs::ReachTask in a user's loop: linked with halleyvs::core alone, as a robot program is.
 foreach(core_test test_reach_task test_goal_prediction test_robot_dynamics test_disc_centroid test_output_file
-        test_gray_level_centroid test_reach_partial_frames)
+        test_gray_level_centroid test_reach_partial_frames test_reach_arrived)
   add_executable(${core_test} ${core_test}.cpp)
   target_link_libraries(${core_test} PRIVATE halleyvs::core GTest::gtest GTest::gtest_main halleyvs_warnings)
   gtest_discover_tests(${core_test} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
@@ -245,7 +245,7 @@ if(HALLEYVS_BUILD_APPS)
                 "--kinematic-error,1")
   # The calibration errors (issue 36): the encoders' delay, the lag model and the focal error the task is told.
   hvs_bad_input(servo.encoder_delay hvs-servo
-                "^hvs-servo: --encoder-delay: must be a finite number in .0, 25. .frames., got -0.5$" "--encoder-delay,-0.5")
+                "^hvs-servo: --encoder-delay: must be a finite number in .-25, 25. .frames., got -25.5$" "--encoder-delay,-25.5")
   hvs_bad_input(servo.encoder_delay_taught hvs-servo
                 "^hvs-servo: robot.odometry.delay_frames: a goal taught .reach.goal taught. reads the encoders at each exposure; late encoders need reach.goal model or image, got 1$"
                 "--encoder-delay,1,--goal,taught")
@@ -256,7 +256,7 @@ if(HALLEYVS_BUILD_APPS)
   hvs_bad_input(fig2.focal_error hvs-fig2
                 "^hvs-fig2: --focal-error: must be a finite number in .-50, 50. .%., got nan$" "--focal-error,nan")
   hvs_bad_input(fig2.encoder_delay hvs-fig2
-                "^hvs-fig2: --encoder-delay: must be a finite number in .0, 25. .frames., got 26$" "--encoder-delay,26")
+                "^hvs-fig2: --encoder-delay: must be a finite number in .-25, 25. .frames., got 26$" "--encoder-delay,26")
   if(TARGET hvs-sweep)
     hvs_bad_input(sweep.odometry hvs-sweep "^hvs-sweep: --odometry-error: must be a finite number >= 0, got inf$"
                   "--odometry-error,inf")

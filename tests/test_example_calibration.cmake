@@ -3,7 +3,8 @@
 #   - each bad value exits non-zero with one line naming the value (or the missing condition), and writes nothing;
 #   - one short run per option, whose log says the option took effect: the camera the task was told (px, u0, v0 from
 #     the option), the measured pose's delay and the frames that reached the task (30 exposed, ceil(D) of them still
-#     on their way), the dynamics told and the lag applied once per frame.
+#     on their way; a negative D, the pose older than its frame: all of them), the dynamics told and the lag applied
+#     once per frame.
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 
@@ -27,7 +28,7 @@ expect_refused("--focal-error: Value 60 not in range" --focal-error 60)
 expect_refused("--focal-error: Value abc" --focal-error abc)
 expect_refused("--u0-error: Value 150 not in range" --u0-error 150)
 expect_refused("--v0-error: Value -101 not in range" --v0-error -101)
-expect_refused("--encoder-delay: Value -0.5 not in range" --encoder-delay -0.5 --odometry measured)
+expect_refused("--encoder-delay: Value -25.5 not in range" --encoder-delay -25.5 --odometry measured)
 expect_refused("--encoder-delay 1: it delays the measured pose .*--odometry is commanded" --encoder-delay 1 --odometry commanded)
 expect_refused("--encoder-delay 0.5: not implemented for --robot viper850" --encoder-delay 0.5 --robot viper850)
 expect_refused("--lag-per-frame: the robot has no lag" --lag-per-frame)
@@ -60,6 +61,8 @@ expect_run(ARGS --odometry measured --encoder-delay 0.5
 expect_run(ARGS --odometry measured --encoder-delay 2
            MATCH "read 2 frames \\(80 ms\\) after .*\\(28 of 30 frames given\\)")
 expect_run(ARGS --odometry measured MATCH "read 0 frames \\(0 ms\\) after .* 0 frames after their exposure \\(30 of 30")
+expect_run(ARGS --odometry measured --encoder-delay -1.5
+           MATCH "measured pose: read 1.5 frames \\(60 ms\\) before each frame's exposure, told 0; the frames reach the task 0 frames after their exposure \\(30 of 30 frames given\\)")
 expect_run(ARGS --odometry declared --latency 3 --lag 0.1 --lag-per-frame
            MATCH "measured pose: not given" "dynamics told: latency 3 frames, lag 0.1 s; true: latency 3 frames, lag 0.1 s applied once per frame")
 expect_run(ARGS --latency 3 --lag 0.1 MATCH "dynamics told: none \\(measured\\); true: latency 3 frames, lag 0.1 s applied continuously")

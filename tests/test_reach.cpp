@@ -137,10 +137,11 @@ TEST(Reach, AGoalReportedReachedIsJudgedByTheTruth)
 }
 
 // A dwell that cannot end on the covariance (noise-free frames, which the task takes for 0.01 px, and a filter that
-// forgets as fast as it learns, a random walk of 1 mm and 1 mrad per frame; test_reach_task) ends the run at dwell_max
-// frames with its own status, `dwell-limit`, naming the limit and the prediction; the camera is at the waypoint, not at
-// the goal.
-TEST(Reach, TheDwellLimitEndsTheRunWithItsOwnStatus)
+// forgets as fast as it learns, a random walk of 1 mm and 1 mrad per frame; test_reach_task) dwells dwell_max frames,
+// then, unable to confirm the tolerance, goes to its best estimate of the goal and ends there, arrived: the run's
+// reason names the limit and the bound it promises, and the truth classifies it (issue 43: before, the run ended
+// `dwell-limit` at the waypoint, some centimetres away).
+TEST(Reach, TheDwellLimitSendsTheCameraToItsEstimateOfTheGoalUnconfirmed)
 {
   const hvs::Scenario sc = noiseFree();
   hvs::ReachParams p;
@@ -149,32 +150,44 @@ TEST(Reach, TheDwellLimitEndsTheRunWithItsOwnStatus)
   p.dwell_max = 300;
   hvs::ReachController reach(sc, p);
   const hvs::RunSummary m = hvs::runServo(sc, reach);
-  EXPECT_EQ(m.status, hvs::RunStatus::DwellLimit) << m.reason;
-  EXPECT_EQ(hvs::toString(m.status), "dwell-limit");
-  EXPECT_EQ(m.reason.rfind("the dwell reached its limit of 300 frames with the goal predicted to 3 sigma ", 0), 0U)
+  EXPECT_EQ(reach.task().getStage(), hvs::ReachStage::Arrived) << m.reason;
+  EXPECT_FALSE(reach.task().canConfirm());
+  EXPECT_EQ(m.reason.rfind("the task arrived at its best estimate of the goal without confirming it (the dwell "
+                           "reached dwell_max (300 frames) with the goal predicted to ",
+                           0),
+            0U)
       << m.reason;
+  EXPECT_NE(m.reason.find("); it promises "), std::string::npos) << m.reason;
   EXPECT_EQ(reach.task().getDwellFrames(), 300U);
-  // At the waypoint (the one planned for the floor noise, 0.01 px, some centimetres from the goal), not at the goal.
+  EXPECT_TRUE(m.status == hvs::RunStatus::Converged || m.status == hvs::RunStatus::WrongPose) << m.reason;
+  // At the goal as estimated (noise-free frames: the estimate is the image's), not at the waypoint.
   const double waypoint_mm =
       1e3 * (reach.waypoint() * sc.desired_pose.matrix().inverse()).getTranslationVector().frobeniusNorm();
   EXPECT_GT(waypoint_mm, 10.0);
-  EXPECT_NEAR(m.t_err_mm, waypoint_mm, 1.0);
+  EXPECT_LT(m.t_err_mm, 1.0) << m.reason;
 }
 
 // Told its focal length to 1 % (reach.focal_sigma) without the measured pose, the task cannot learn it, and 1 % of
-// 0.5 m alone is beyond the tolerance: the dwell stops after dwell_min frames, its status saying why (issue 36).
-TEST(Reach, AFocalLengthThatCannotBeLearntStopsTheDwellAtItsMinimum)
+// 0.5 m alone is beyond the tolerance: it says so at the first frame, dwells what it can learn and goes on to its
+// estimate of the goal, where the run ends, the status the truth's (here within the tolerance: the camera is exact),
+// the reason naming the focal length (issue 43; issue 36 stopped it at the waypoint).
+TEST(Reach, AFocalLengthThatCannotBeLearntIsSaidAtOnceAndTheGoalApproached)
 {
   hvs::Scenario sc = noiseFree();
   sc.reach.focal_sigma = 0.01;
   hvs::ReachController reach(sc);
   const hvs::RunSummary m = hvs::runServo(sc, reach);
-  EXPECT_EQ(m.status, hvs::RunStatus::DwellLimit) << m.reason;
-  EXPECT_NE(m.reason.find("the focal length told to 1 % (reach.focal_sigma), which cannot be learnt without the "
-                          "measured pose, alone predicts the goal beyond the tolerance"),
-            std::string::npos)
+  EXPECT_EQ(m.status, hvs::RunStatus::Converged) << m.reason;
+  EXPECT_EQ(reach.task().getStage(), hvs::ReachStage::Arrived);
+  EXPECT_EQ(m.reason.rfind("the task arrived at its best estimate of the goal without confirming it (the focal length "
+                           "told to 1 % (focal_sigma), which cannot be learnt without the measured pose, alone "
+                           "predicts the goal to ",
+                           0),
+            0U)
       << m.reason;
-  EXPECT_EQ(reach.task().getDwellFrames(), hvs::ReachParams{}.dwell_min);
+  EXPECT_GE(reach.task().getDwellFrames(), hvs::ReachParams{}.dwell_min);
+  EXPECT_LE(m.t_err_mm, 1.0);
+  EXPECT_LE(m.r_err_deg, 0.1);
 }
 
 // Reach starts at rest: for its first rest_frames iterations it commands exactly zero, so the camera does not move,

@@ -67,7 +67,8 @@ End run(double focal_error, bool late, bool measured, unsigned int seed, const h
     frames.pop_front();
     const vpColVector v = measured ? task.computeControlLaw(given, arm.fMc()) : task.computeControlLaw(given);
     const hvs::ReachStage s = task.getStage();
-    if (s == hvs::ReachStage::Reached || s == hvs::ReachStage::Unconfirmed || s == hvs::ReachStage::DwellLimit)
+    if (s == hvs::ReachStage::Reached || s == hvs::ReachStage::Unconfirmed || s == hvs::ReachStage::DwellLimit ||
+        s == hvs::ReachStage::Arrived)
       break;
     arm.send(v);
   }
@@ -118,14 +119,19 @@ TEST(ReachCalibration, EncodersOneFrameLateAreLearnt)
   }
 }
 
-// Without the measured pose the focal scale cannot be learnt: told it to 1 % (the default), the task stops at its
-// dwell once dwell_min frames are dwelt, since 1 % of 0.48 m alone is beyond 1 mm; it never reports the goal. Told it
-// exactly (focal_sigma 0), the same camera reaches its goal.
+// Without the measured pose the focal scale cannot be learnt: told it to 1 % (the default), the task says at the
+// first frame that it cannot confirm the tolerance (1 % of 0.48 m alone is beyond 1 mm), goes to its estimate of the
+// goal and ends Arrived there, never Reached (issue 43; issue 36 stopped it at its dwell). The arm's dynamics are
+// declared (undeclared, its latency makes the innovation monitor refuse the run on the way: Unconfirmed). Told the
+// focal length exactly (focal_sigma 0), the same camera reaches its goal.
 TEST(ReachCalibration, WithoutTheMeasuredPoseAFocalToldToOnePercentNeverClaimsTheGoal)
 {
-  const End told = run(0.0, false, false, 21);
-  EXPECT_EQ(told.stage, hvs::ReachStage::DwellLimit);
-  EXPECT_EQ(told.dwelt, hvs::ReachParams{}.dwell_min);
+  hvs::ReachParams declared;
+  declared.latency_frames = 3; // the arm's dynamics
+  declared.time_constant = 0.1;
+  const End told = run(0.0, false, false, 21, declared);
+  EXPECT_EQ(told.stage, hvs::ReachStage::Arrived);
+  EXPECT_GE(told.dwelt, hvs::ReachParams{}.dwell_min);
   EXPECT_FALSE(told.calibration.focal_estimated);
   EXPECT_EQ(told.calibration.focal_scale_sigma, 0.01);
   hvs::ReachParams exact;

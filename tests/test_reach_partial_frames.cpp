@@ -392,7 +392,7 @@ struct OccludedRun {
 };
 
 // The user's loop: noisy projections (sigma_px) of the target at the true pose; visible flags from the occlusions;
-// the task's twist to the camera; until reached (or unconfirmed, dwell-limit) or max_frames.
+// the task's twist to the camera; until reached (or unconfirmed, arrived, dwell-limit) or max_frames.
 // dry: the occlusions start and end as they would, but hide nothing (the reference of the NEES at their ends).
 OccludedRun runOccluded(const std::vector<Occlusion> &occlusions, Robot robot, unsigned int seed,
                         Hidden hidden = Hidden::NaN, bool dry = false, double sigma_px = 0.1,
@@ -495,7 +495,7 @@ OccludedRun runOccluded(const std::vector<Occlusion> &occlusions, Robot robot, u
     in_stage = stage == last ? in_stage + 1 : 1;
     last = stage;
     if (stage == hvs::ReachStage::Reached || stage == hvs::ReachStage::Unconfirmed ||
-        stage == hvs::ReachStage::DwellLimit)
+        stage == hvs::ReachStage::DwellLimit || stage == hvs::ReachStage::Arrived)
       break;
     if (robot == Robot::Arm)
       arm.send(v);

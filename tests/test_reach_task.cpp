@@ -221,6 +221,9 @@ TEST(ReachTask, RestsThenGoesThroughItsStagesInOrder)
   EXPECT_EQ(hvs::toString(hvs::ReachStage::Dwell), "dwell");
   EXPECT_EQ(hvs::toString(hvs::ReachStage::Reached), "reached");
   EXPECT_EQ(hvs::toString(hvs::ReachStage::DwellLimit), "dwell-limit");
+  EXPECT_EQ(hvs::toString(hvs::ReachStage::Arrived), "arrived");
+  EXPECT_TRUE(task.canConfirm()); // told its camera exactly (knownCamera())
+  EXPECT_EQ(task.getStageText(), "reached");
 }
 
 namespace {
@@ -231,6 +234,8 @@ struct Dwell {
   hvs::ReachStage stage = hvs::ReachStage::Rest;
   hvs::PoseSigma predicted;
   double waypoint_mm = 0.0; // distance of the true camera to the waypoint at the end
+  bool confirmable = true;  // canConfirm() at the end
+  std::string note;         // getConfirmNote()
 };
 
 Dwell dwellOf(const hvs::ReachParams &p, double sigma_px, unsigned int limit)
@@ -256,6 +261,8 @@ Dwell dwellOf(const hvs::ReachParams &p, double sigma_px, unsigned int limit)
   d.stage = task.getStage();
   d.predicted = task.getPredictedError();
   d.waypoint_mm = 1e3 * (task.getWaypoint() * cMo.inverse()).getTranslationVector().frobeniusNorm();
+  d.confirmable = task.canConfirm();
+  d.note = task.getConfirmNote();
   return d;
 }
 
@@ -290,20 +297,24 @@ TEST(ReachTask, TheDwellEndsOnTheCovarianceFourTimesSoonerWithHalfTheNoise)
 }
 
 // A covariance that never shrinks to the tolerance (noise-free frames, but a filter that forgets as fast as it
-// learns: a random walk of 0.1 mm and 0.1 mrad per frame) ends the dwell at dwell_max, in a stage of its own, the
-// camera held at the waypoint. (An odometry error cannot do it on the paper's trip back, which has no rotation: its
-// scale errors move the camera by pure translations, which the goal's image sees entirely; test_goal_prediction.)
-TEST(ReachTask, ACovarianceThatNeverShrinksEndsAtTheDwellLimit)
+// learns: a random walk of 0.1 mm and 0.1 mrad per frame) dwells until dwell_max: the dwell then shows that the
+// tolerance cannot be confirmed, the task says so (canConfirm(), the reason naming the limit and the prediction) and
+// leaves the waypoint for its best estimate of the goal (issue 43; before, it stayed at the waypoint, DwellLimit).
+// (An odometry error cannot do it on the paper's trip back, which has no rotation: its scale errors move the camera
+// by pure translations, which the goal's image sees entirely; test_goal_prediction.)
+TEST(ReachTask, ACovarianceThatNeverShrinksLeavesAtTheDwellLimitWithoutConfirmingIt)
 {
   hvs::ReachParams p = knownCamera();
   p.process_noise_t = 1e-4;
   p.process_noise_r = 1e-4;
   p.dwell_max = 3000;
   const Dwell d = dwellOf(p, 0.1, 5000);
-  EXPECT_EQ(d.stage, hvs::ReachStage::DwellLimit);
+  EXPECT_EQ(d.stage, hvs::ReachStage::ToGoal);
   EXPECT_EQ(d.frames, 3000U);
   EXPECT_GT(3.0 * std::max(d.predicted.t_mm / 1.0, d.predicted.r_deg / 0.1), 1.0);
-  EXPECT_LT(d.waypoint_mm, 0.5);
+  EXPECT_LT(d.waypoint_mm, 0.5); // it leaves on this frame
+  EXPECT_FALSE(d.confirmable);
+  EXPECT_EQ(d.note.rfind("the dwell reached dwell_max (3000 frames) with the goal predicted to ", 0), 0U) << d.note;
 }
 
 // The centroids in pixels and the same points in normalized coordinates give the same twists (to the rounding of

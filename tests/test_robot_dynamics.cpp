@@ -317,7 +317,8 @@ RunEnd runOnArm(Odometry odometry, unsigned int latency, double tau, unsigned in
     }
     end.frames = f + 1;
     const hvs::ReachStage s = task.getStage();
-    if (s == hvs::ReachStage::Reached || s == hvs::ReachStage::Unconfirmed || s == hvs::ReachStage::DwellLimit)
+    if (s == hvs::ReachStage::Reached || s == hvs::ReachStage::Unconfirmed || s == hvs::ReachStage::DwellLimit ||
+        s == hvs::ReachStage::Arrived)
       break;
     arm.send(v);
   }

@@ -236,7 +236,7 @@ TEST(ScenarioKeys, RangesReadAsTheirRefusals)
   EXPECT_EQ(msg(R"({"image": {"blur_sigma_px": 21}})"),
             "scenario: image.blur_sigma_px: must be a finite number in [0, 20] (px; the work of one frame), got 21");
   EXPECT_EQ(msg(R"({"robot": {"odometry": {"delay_frames": 26}}})"),
-            "scenario: robot.odometry.delay_frames: must be a finite number in [0, 25] (frames), got 26");
+            "scenario: robot.odometry.delay_frames: must be a finite number in [-25, 25] (frames), got 26");
   EXPECT_EQ(msg(R"({"robot": {"lag_model": "smooth"}})"),
             "scenario: robot.lag_model: expected continuous or per_frame, got 'smooth'");
   EXPECT_EQ(msg(R"({"robot": {"odometry": {"delay_frames": 1}}, "reach": {"goal": "taught"}})"),

@@ -21,8 +21,9 @@ using hvs::percentile; // R's type 7, in the library (halleyvs/sweep.h) with the
 
 // One row per group: median, 10th and 90th percentiles of the final errors and of the peaks, the fraction
 // of iterations at rank 6, and the count of each status; with lost_tracking (image measurement), a column counts
-// the runs that lost a dot, and with dwell_limit (Reach among the laws) a last one those that dwelt their longest
-// (kept out of the other tables, which stay as they were).
+// the runs that lost a dot, and with dwell_limit (Reach among the laws) two last ones: those that dwelt their longest,
+// and those whose task arrived at its estimate of the goal without confirming the tolerance (RunSummary::stage
+// "arrived"; counted in their status too) (kept out of the other tables, which stay as they were).
 inline std::string seedSummaryCsv(const std::vector<SeedGroup> &groups, double sigma_px, bool lost_tracking = false,
                                   bool dwell_limit = false)
 {
@@ -31,7 +32,7 @@ inline std::string seedSummaryCsv(const std::vector<SeedGroup> &groups, double s
   for (const char *m : {"t_err_mm", "r_err_deg", "e_px", "rank6_fraction", "peak_v_mps", "peak_w_dps"})
     os << ',' << m << "_median," << m << "_p10," << m << "_p90";
   os << ",converged,local-minimum,wrong-pose,diverged,max-iterations" << (lost_tracking ? ",lost-tracking" : "")
-     << (dwell_limit ? ",dwell-limit" : "") << '\n';
+     << (dwell_limit ? ",dwell-limit,arrived" : "") << '\n';
   for (const auto &g : groups) {
     os << g.law << ',' << g.depth << ',' << hvs::formatNumber(sigma_px) << ',' << g.runs.size();
     auto stat = [&](auto get) {
@@ -53,6 +54,9 @@ inline std::string seedSummaryCsv(const std::vector<SeedGroup> &groups, double s
       if ((s != hvs::RunStatus::LostTracking || lost_tracking) && (s != hvs::RunStatus::DwellLimit || dwell_limit))
         os << ','
            << std::count_if(g.runs.begin(), g.runs.end(), [&](const hvs::RunSummary &r) { return r.status == s; });
+    if (dwell_limit)
+      os << ','
+         << std::count_if(g.runs.begin(), g.runs.end(), [](const hvs::RunSummary &r) { return r.stage == "arrived"; });
     os << '\n';
   }
   return os.str();

@@ -117,7 +117,7 @@ int main(int argc, char **argv)
     if (const auto *reach = dynamic_cast<const hvs::ReachController *>(law)) {
       if (m.iterations > 0) {
         const hvs::ReachTask &task = reach->task();
-        std::cout << "reach: stage " << hvs::toString(task.getStage()) << ", dwelt " << task.getDwellFrames()
+        std::cout << "reach: stage " << task.getStageText() << ", dwelt " << task.getDwellFrames()
                   << " frames; time to goal ";
         if (m.time_to_goal_s < 0.0)
           std::cout << "- (not within the tolerances at the end)";

@@ -6,7 +6,9 @@ exponential map, numpy), projects the three points and adds its own Gaussian noi
     PYTHONPATH=build/python /usr/bin/python3 apps/python/reach_loop.py [--seed S] [--noise-px 0.1] [--iterations N]
 
 prints the frame at which each stage starts and the final pose error. The loop ends when the task reports the goal
-reached (its covariance within the tolerance), or stops at its dwell limit, or after N frames (default 40000).
+reached (its covariance within the tolerance), or arrived (at its estimate of the goal, when what it is told cannot
+confirm the tolerance: its stage text says why and what it promises), or unconfirmed, or after N frames (default
+40000).
 """
 import argparse
 
@@ -52,8 +54,8 @@ for k in range(args.iterations):
     frames = k + 1
     if task.stage != stage:
         stage = task.stage
-        print(f"frame {k}: {stage}")
-    if stage in ("reached", "dwell-limit", "unconfirmed"):
+        print(f"frame {k}: {task.stage_text}")
+    if stage in ("reached", "arrived", "dwell-limit", "unconfirmed"):
         break
     cMo = np.linalg.inv(exp_se3(v, dt)) @ cMo  # the robot moves the camera by exp(v dt)
 cdMc = sc.desired_pose.matrix() @ np.linalg.inv(cMo)

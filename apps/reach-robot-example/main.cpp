@@ -16,18 +16,19 @@
 // dynamics as the task is told them (ReachParams::latency_frames = --latency, time_constant = --lag). Default:
 // measured, on both robots: from the measured motion the task learns the camera's focal scale and the encoders' time
 // offset (ReachParams::focal_sigma, time_offset_sigma, at their defaults); commanded or declared it cannot, is told the
-// focal length within focal_sigma's 1 %, and so stops at its dwell (dwell-limit) rather than claim the goal. The robot
+// focal length within focal_sigma's 1 %, says at once that it cannot confirm the tolerance, goes to its estimate of
+// the goal and ends there `arrived` with the bound it promises, rather than claim it reached. The robot
 // executes each twist --latency L frames late through a first-order lag of --lag T s (hvs::VelocityLoop; default 0 and
 // 0: as sent), applied continuously, or with
 // --lag-per-frame once per frame (v_n = v_{n-1} + (1 - exp(-dt / T)) (u_n - v_{n-1}), held over the period:
 // velocity_loop.h's LagModel::PerFrame), a robot whose controller smooths its command at the frame rate; the task is
 // told the same latency and lag either way. Options: --iterations N (at most, default 5000, 0.04 s each),
 // --robot camera|viper850, --odometry measured|commanded|declared, --card-margin MM, --noise STD, --seed N,
-// --latency L, --lag S, --lag-per-frame. The loop ends when the task reports the goal reached (or stops at its dwell
-// limit), and the robot stops. Prints the stage changes, the final pose error against the project's tolerance (1 mm,
-// 0.1 deg), what the task was told against the truth and, for the arm, each joint's excursion against its limits.
-// Exits 1 if a dot is lost or the arm cannot reach the initial pose.
-// A lab's calibration errors (issue 36), what the task is told a little wrong:
+// --latency L, --lag S, --lag-per-frame. The loop ends when the task reports the goal reached (or arrived at it
+// unconfirmed, or unconfirmed), and the robot stops. Prints the stage changes, the final pose error against the
+// project's tolerance (1 mm, 0.1 deg), what the task was told against the truth and, for the arm, each joint's
+// excursion against its limits. Exits 1 if a dot is lost or the arm cannot reach the initial pose. A lab's calibration
+// errors (issue 36), what the task is told a little wrong:
 //   --focal-error PCT  the task is told px and py (1 + PCT / 100) times the camera's (ReachTask::setCameraParameters;
 //                      the frames are rendered with the true camera, the tracker works in pixels); -50 <= PCT <= 50;
 //   --u0-error PX, --v0-error PX  the principal point it is told, PX pixels off the camera's (|PX| <= 100);
@@ -273,8 +274,8 @@ int main(int argc, char **argv)
       ->check(CLI::Range(-100.0, 100.0));
   app.add_option("--encoder-delay", encoder_delay,
                  "the pose given with a frame is the robot's this many periods after its exposure (frames, real, "
-                 "0..25; --robot camera and --odometry measured)")
-      ->check(CLI::Range(0.0, 25.0));
+                 "-25..25, negative: before it, a pose older than the frame; --robot camera and --odometry measured)")
+      ->check(CLI::Range(-25.0, 25.0));
   app.add_option("--save-frames", save_dir,
                  "write what the tracker sees (PNG frames with each dot's centroid, window and state, frames.csv) "
                  "into this folder, created if missing");
@@ -295,11 +296,11 @@ int main(int argc, char **argv)
   };
   if (lag_per_frame && lag == 0.0)
     return refuse("--lag-per-frame: the robot has no lag to apply per frame (--lag 0); give --lag T > 0");
-  if (encoder_delay > 0.0 && odometry != "measured")
+  if (encoder_delay != 0.0 && odometry != "measured")
     return refuse("--encoder-delay " + text(encoder_delay) +
                   ": it delays the measured pose given with each frame, but --odometry is " + odometry +
                   " (give --odometry measured)");
-  if (encoder_delay > 0.0 && robot_name == "viper850")
+  if (encoder_delay != 0.0 && robot_name == "viper850")
     return refuse("--encoder-delay " + text(encoder_delay) +
                   ": not implemented for --robot viper850 (its real-time thread keeps no record of the poses between "
                   "two readings); use --robot camera");
@@ -331,16 +332,18 @@ int main(int argc, char **argv)
     const vpCameraParameters told(focal_scale * cam.get_px(), focal_scale * cam.get_py(), cam.get_u0() + u0_error,
                                   cam.get_v0() + v0_error);
 
-    hvs::ReachTask task;
+    // What the task is told of the robots: both are ViSP's simulated ones, whose getPosition() is the model's own pose
+    // (reach_task.h's table: encoder_error 0.0005; the default 0.005 is an arm whose kinematics nobody calibrated).
+    hvs::ReachParams params;
+    params.encoder_error = 0.0005;
+    if (odometry == "declared") { // the robot's dynamics as the task is told them
+      params.latency_frames = latency;
+      params.time_constant = lag;
+    }
+    hvs::ReachTask task(params);
     // The dots as discs: the filter measures the centroid of each disc's image, as vpDot2 does (reach_task.h).
     task.setTarget(points, std::vector<double>(points.size(), kDotRadius));
     task.setCameraParameters(told);
-    if (odometry == "declared") { // the robot's dynamics as the task is told them
-      hvs::ReachParams params = task.getParams();
-      params.latency_frames = latency;
-      params.time_constant = lag;
-      task.setParams(params);
-    }
     task.setImageSize(640, 480);
     task.setImageNoise(0.1); // the std the filter assumes for a tracked centroid (px)
     task.setSamplingTime(dt);
@@ -486,6 +489,7 @@ int main(int argc, char **argv)
           }
     };
     hvs::ReachStage stage = task.getStage();
+    bool confirmable = task.canConfirm();
     unsigned int done = 0, exposed = 0, given = 0; // iterations run; frames exposed, and given to the task
     // --encoder-delay D: the frames tracked, waiting to reach the task ceil(D) periods after their exposure, and the
     // robot's last two poses on the period grid (the pose D periods after an exposure lies between them).
@@ -494,8 +498,10 @@ int main(int argc, char **argv)
       std::vector<bool> visible;
       vpHomogeneousMatrix fMc; // the pose read at the exposure (used without a delay)
     };
-    const unsigned int delay_frames = static_cast<unsigned int>(std::ceil(encoder_delay));
+    const unsigned int delay_frames = static_cast<unsigned int>(std::ceil(std::max(0.0, encoder_delay)));
     const double delay_whole = std::floor(encoder_delay), delay_fraction = encoder_delay - delay_whole;
+    // D < 0 (a pose older than its frame): the pose at t_it + D dt, m = floor(-D) whole periods and a fraction back.
+    const unsigned int older_whole = encoder_delay < 0.0 ? static_cast<unsigned int>(std::floor(-encoder_delay)) : 0;
     std::deque<Tracked> arriving;
     std::deque<vpHomogeneousMatrix> grid; // fMc at t_{it-1} and t_it
     const auto send = [&](const vpColVector &v) {
@@ -508,9 +514,9 @@ int main(int argc, char **argv)
       // tracked: a pose read after that, 0.03 m/s times some milliseconds later, is not the frame's).
       const vpHomogeneousMatrix fMc_exposure = robot->fMc();
       const vpHomogeneousMatrix cMo = robot->cMo();
-      if (encoder_delay > 0.0) {
+      if (encoder_delay != 0.0) {
         grid.push_back(fMc_exposure);
-        if (grid.size() > 2)
+        if (grid.size() > older_whole + 2)
           grid.pop_front();
       }
       render(cMo);
@@ -537,7 +543,14 @@ int main(int argc, char **argv)
       // t_n + D dt, n = it - ceil(D): t_it itself for a whole D, else between t_{it-1} and t_it along period it-1's
       // constant twist.
       vpHomogeneousMatrix fMc = frame.fMc;
-      if (encoder_delay > 0.0) {
+      if (encoder_delay < 0.0) { // between t_{it-m-1} and t_{it-m} (before the run: at rest where it started)
+        const std::size_t hi = grid.size() > older_whole ? grid.size() - 1 - older_whole : 0;
+        fMc = grid[hi];
+        if (delay_fraction > 0.0 && hi > 0) {
+          const vpColVector v_period = vpExponentialMap::inverse(grid[hi - 1].inverse() * grid[hi], dt);
+          fMc = grid[hi - 1] * vpExponentialMap::direct(v_period, delay_fraction * dt);
+        }
+      } else if (encoder_delay > 0.0) {
         fMc = grid.back();
         if (delay_fraction > 0.0) {
           const vpColVector v_period = vpExponentialMap::inverse(grid.front().inverse() * grid.back(), dt);
@@ -551,12 +564,13 @@ int main(int argc, char **argv)
       const vpColVector v = odometry == "measured" ? task.computeControlLaw(frame.cogs, visible, fMc)
                                                    : task.computeControlLaw(frame.cogs, visible);
       done = it + 1;
-      if (task.getStage() != stage) {
+      if (task.getStage() != stage || task.canConfirm() != confirmable) {
         stage = task.getStage();
-        std::cout << "iteration " << it << ": " << hvs::toString(stage) << std::endl;
+        confirmable = task.canConfirm();
+        std::cout << "iteration " << it << ": " << task.getStageText() << std::endl;
       }
       if (stage == hvs::ReachStage::Reached || stage == hvs::ReachStage::DwellLimit ||
-          stage == hvs::ReachStage::Unconfirmed) {
+          stage == hvs::ReachStage::Unconfirmed || stage == hvs::ReachStage::Arrived) {
         robot->setVelocity(vpColVector(6, 0.0)); // the task is done: the robot stops
         break;
       }
@@ -579,6 +593,11 @@ int main(int argc, char **argv)
               << hvs::toString(stage) << "): translation error = " << t_mm << " mm, rotation error = " << r_deg
               << " deg: " << (t_mm <= 1.0 && r_deg <= 0.1 ? "converged" : "not converged")
               << " (tolerance 1 mm and 0.1 deg)" << std::endl;
+    if (stage == hvs::ReachStage::Arrived) { // what it promises, not confirmed (reach_task.h)
+      const hvs::PoseSigma b = task.getAchievedBound();
+      std::cout << "arrived at the goal as estimated, not confirmed: it promises " << b.t_mm << " mm, " << b.r_deg
+                << " deg at " << task.getParams().sigmas << " sigma (" << task.getConfirmNote() << ")" << std::endl;
+    }
     if (task.hasPoseEstimate()) { // what the filter learnt of its calibration (reach_task.h)
       const hvs::ReachCalibration c = task.getCalibration();
       std::cout << "calibration learnt: focal scale " << c.focal_scale << " +- " << c.focal_scale_sigma
@@ -598,8 +617,10 @@ int main(int argc, char **argv)
     std::cout << "measured pose: "
               << (odometry != "measured"
                       ? std::string("not given")
-                      : "read " + text(encoder_delay) + " frames (" + text(1e3 * encoder_delay * dt) +
-                            " ms) after each frame's exposure, told 0; the frames reach the task " +
+                      : "read " + text(std::fabs(encoder_delay)) + " frames (" +
+                            text(1e3 * std::fabs(encoder_delay) * dt) + " ms) " +
+                            (encoder_delay < 0.0 ? "before" : "after") +
+                            " each frame's exposure, told 0; the frames reach the task " +
                             std::to_string(delay_frames) + " frames after their exposure (" + std::to_string(given) +
                             " of " + std::to_string(exposed) + " frames given)")
               << std::endl;

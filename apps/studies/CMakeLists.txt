@@ -18,6 +18,10 @@ halleyvs_add_study(reach_dynamics_study) # Reach on a robot's latency, lag, odom
 # Reach told a focal length, a principal point, the encoders' timing or the dynamics a little wrong (issue 36).
 halleyvs_add_study(calibration_study)
 target_link_libraries(calibration_study PRIVATE CLI11::CLI11)
+# A user's ReachTask loop as written outside the project, on scenes the tests do not use (docs/reach.md, issue 43);
+# halleyvs::core alone. (apps/studies/user_loop.py is its Python twin.)
+add_executable(user_loop_study user_loop_study.cpp)
+target_link_libraries(user_loop_study PRIVATE halleyvs::core halleyvs_warnings)
 # hvs::DotTracker on ViSP's cube sequence, drawn (docs/image-measurement.md); halleyvs::core alone.
 add_executable(cube_tracking cube_tracking.cpp)
 target_link_libraries(cube_tracking PRIVATE halleyvs::core halleyvs_warnings)

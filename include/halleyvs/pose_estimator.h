@@ -58,9 +58,15 @@
  *
  *     z = c h(T cMo),   H = [c L Ad(T)   0   h   -c L v_k]   (pose, scale errors, focal, offset)
  *
- * L and h at the exposure's pose; delta constant, its prior N(0, time_offset_prior^2). The state is held as named
- * blocks (the pose's error twist, the odometry's scale errors, the focal scale, the time offset), each with its prior
- * and its Jacobians; the correction below is written once for any of them.
+ * L and h at the exposure's pose; delta constant, its prior N(0, time_offset_prior^2), either way. A delta < 0 (the
+ * motion read before the exposure: a robot state published at a lower rate, or buffered) puts the exposure ahead of
+ * the last reading, where no step has been measured yet: the motion is extrapolated, its twist changing from step to
+ * step as it did over the last one, v_{+1} = v_0 + (v_0 - v_1) over the next dt_0 and v_{+2} = v_0 + 2 (v_0 - v_1)
+ * beyond, T = exp(-(a - dt_0) v_{+2}) exp(-dt_0 v_{+1}) for a = -delta > dt_0, exp(-a v_{+1}) within it, and v_k
+ * above the extrapolated twist at the exposure. (With the last step's twist held instead, a robot accelerating through
+ * its lag made the innovations biased: a pose one frame older than its frame was refused, issue 43.) The state is held
+ * as named blocks (the pose's error twist, the odometry's scale errors, the focal scale, the time offset), each with
+ * its prior and its Jacobians; the correction below is written once for any of them.
  *
  * A partial frame (update(v, dt, xy, visible)): a point not seen drops its two rows from z, h, L and R, and the
  * correction runs on the rest (the NIS then has 2 x visible degrees of freedom); a frame without any point is the

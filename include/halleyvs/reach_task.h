@@ -21,12 +21,24 @@
  *      the goal well enough: `sigmas` times the predicted sigma at the goal within `tolerance_mm` and `tolerance_deg`
  *      (goal_prediction.h: the covariance carried to the goal, the trip's odometry error `odometry_error`, and the
  *      image of `goal_frames` frames at the goal), after at least `dwell_min` frames. Every direction is observable at
- * first order there, so the predicted variance shrinks as 1 / frames. After `dwell_max` frames without it the task
- * stops there: stage DwellLimit, the camera held at the waypoint, since going on would not reach the tolerance;
+ *      first order there, so the predicted variance shrinks as 1 / frames. When the tolerance cannot be confirmed
+ *      (below, "A goal that cannot be confirmed"), until what the dwell can learn is;
  *   3. ToGoal: to cdMo, where the filter keeps along the null twist what it learnt at the waypoint, carried by the
  *      commanded twists, and the image corrects the other five;
  *   4. Reached: once, for `hold` frames in a row, the estimate is within a tenth of the tolerance of cdMo and
- *      `sigmas` times the filter's own sigma within the tolerance. The task keeps holding the goal.
+ *      `sigmas` times the filter's own sigma within the tolerance. The task keeps holding the goal. Arrived instead
+ *      when the tolerance cannot be confirmed: the estimate within a tenth of the tolerance for `hold` frames.
+ *
+ * A goal that cannot be confirmed. `Reached` means within the tolerance at `sigmas` sigma, confirmed by the filter.
+ * When what the task is told makes that impossible, it says so as soon as it knows (canConfirm() false,
+ * getConfirmNote() why, getStageText()), still goes to its best estimate of the goal, and ends Arrived with the bound
+ * it can promise there (getAchievedBound(), mm and deg at `sigmas` sigma). It knows at the first frame when what no
+ * dwell can learn, the goal's own covariance and the focal length's stated uncertainty without the measured pose
+ * (focal_sigma), alone predicts the goal beyond the tolerance; in the dwell after `dwell_min` frames when the same
+ * holds of what the measured motion left of the focal scale, or when `dwell_max` frames have not predicted the goal
+ * within it. The dwell then goes on until what it can learn (the filter's covariance carried to the goal) is predicted
+ * within the tolerance, or until it no longer improves the whole prediction by 1 % in `dwell_min` frames, or
+ * `dwell_max`. A teaching that reaches `dwell_max` ends DwellLimit at the waypoint: it has no goal to go to.
  *
  * Teaching the goal by showing (teachDesiredPose(rough), instead of setDesiredPose()): the camera stands at the goal.
  * Rest there for `teach_frames` frames (the filter starts from the first `rest_frames`, with a rough guess of the
@@ -68,16 +80,36 @@
  *     measured pose the filter estimates the focal scale online (pose_estimator.h), from the metric motion against
  *     the image's (a trip of 0.34 m measured to encoder_error); without it the scale cannot be told from the depth,
  *     so the stated uncertainty goes into every prediction at the goal and into the final rule, and where it alone
- *     exceeds the tolerance the dwell ends DwellLimit. A goal taught by showing is learnt in the task's own
+ *     exceeds the tolerance the run ends Arrived, never Reached. A goal taught by showing is learnt in the task's own
  *     calibration and carries none of it;
  *   - the encoders' time offset (ReachParams::time_offset_sigma, default 0.04 s): with the measured pose the filter
  *     estimates how long after a frame's exposure its fMc was read, the frame's camera interpolated back along the
  *     measured motion; its per-frame jitter (time_jitter, 2 ms) weighs each frame by how fast the image moves;
  *   - the declared dynamics (ReachParams::dynamics_error, default 20 % of the time constant): their process noise
  *     covers a time constant that much off and a lag applied once per frame (declared_dynamics.h);
- *   - the measured motion itself (ReachParams::encoder_error, default 0.05 %): in place of odometry_error, and of the
+ *   - the measured motion itself (ReachParams::encoder_error, default 0.5 %): in place of odometry_error, and of the
  *     filter's per-step execution error, once the first frame gives fMc.
  * getCalibration() reports the focal scale and the time offset as estimated.
+ *
+ * What to state for which robot and camera. The defaults describe a lab's robot and camera that nobody has measured
+ * (a user who sets nothing never gets a false Reached; where the data cannot confirm the tolerance, the run ends
+ * Arrived); state better where you know better (docs/reach.md, "What to state"):
+ *
+ *   | your robot, camera or goal                                        | state                                    |
+ *   |-------------------------------------------------------------------|------------------------------------------|
+ *   | an arm with its maker's kinematics, not calibrated (default)      | encoder_error 0.005                      |
+ *   | a calibrated industrial arm (links to 0.1 mm, joints to 0.01 deg) | encoder_error 0.0005                     |
+ *   | ViSP's simulated arms (vpSimulatorCamera, vpSimulatorViper850:    | encoder_error 0.0005 or less (the pose   |
+ *   |   getPosition() is the model's own pose)                          |   read is the model's)                   |
+ *   | a robot driven by velocity, no pose read (default)                | odometry_error 0.005: 0.5 % execution    |
+ *   | a camera calibrated by hand, a few checkerboard views (default)   | focal_sigma 0.01; give fMc to learn it   |
+ *   | a camera calibrated carefully (many views, sub-pixel corners)     | focal_sigma 0.002                        |
+ *   | a simulated camera, the images projected with the told intrinsics | focal_sigma 0                            |
+ *   | the pose read when the image arrives, or published at a lower     | time_offset_sigma 0.04 (default: +-2     |
+ *   |   rate (either way, up to 2 frames)                               |   frames at 2 sigma)                     |
+ *   | the pose stamped with the exposure (a hardware trigger)           | time_offset_sigma 0                      |
+ *   | a goal taught by showing (teachDesiredPose(), a TaughtGoal)       | nothing: it is learnt in the task's own  |
+ *   |                                                                   |   calibration; focal_sigma does not count|
  *
  * The innovation monitor. When the robot does not move as the filter predicts, the image says so: the innovations
  * come out biased. Under a consistent model the normalized innovation squared (NIS, pose_estimator.h) of a frame is
@@ -174,12 +206,13 @@ struct ReachParams {
   /// error), finite, in [0, 0.5].
   double odometry_error = 0.005;
   /// The error of the robot's measured motion (computeControlLaw(..., fMc)): 1 sigma of a constant relative error of
-  /// each component of the measured increments, finite, in [0, 0.5]. Default 0.0005 (0.05 %): a calibrated arm's
-  /// kinematic model, whose link lengths are known to a tenth of a millimetre and its joints' offsets to a few
-  /// hundredths of a degree (0.3 m of motion is then measured to about 0.15 mm); the velocity a robot executes of a
-  /// command (odometry_error) is known ten times less well. The prediction, the filter and the planner use it in place
-  /// of odometry_error once the first frame gives fMc.
-  double encoder_error = 0.0005;
+  /// each component of the measured increments, finite, in [0, 0.5]. Default 0.005 (0.5 %): an arm with its nominal
+  /// kinematics, not calibrated (its link lengths and joint offsets as the maker gives them: 0.5-1 %). A calibrated
+  /// arm's kinematic model (link lengths to a tenth of a millimetre, joint offsets to a few hundredths of a degree) is
+  /// 0.0005, and ViSP's simulated arms read the model itself (the file comment's table). The prediction, the filter
+  /// and the planner use it in place of odometry_error once the first frame gives fMc. Told 0.05 % on an arm of 0.5 %,
+  /// the filter would learn a focal scale from the encoders' depth scale and report Reached 3 mm away (issue 43).
+  double encoder_error = 0.005;
   /// What the user knows of the camera's focal length: 1 sigma of its relative error (0.01: 1 %, a lab's usual
   /// calibration), finite, in [0, 0.5]. With the measured pose the filter estimates the focal scale online from the
   /// metric motion (pose_estimator.h; getCalibration()), this its prior; without it the scale cannot be told from the
@@ -187,8 +220,10 @@ struct ReachParams {
   /// cannot claim 1 mm at 0.5 m, and never reports Reached (set 0 for a camera known exactly). 0: known exactly.
   double focal_sigma = 0.01;
   /// The encoders' time offset (s): 1 sigma of the delay between a frame's exposure and the measured pose given with it
-  /// (finite, in [0, 1]). With the measured pose the filter estimates it online (pose_estimator.h), this its prior;
-  /// 0: the pose is stamped with the exposure exactly. Default 0.04 s (one frame at 25 Hz).
+  /// (finite, in [0, 1]), either way: positive when the pose was read after the exposure, negative when before (a
+  /// robot state published at a lower rate, or buffered). With the measured pose the filter estimates it online
+  /// (pose_estimator.h), this its prior, centred on 0; 0: the pose is stamped with the exposure exactly. Default
+  /// 0.04 s (one frame at 25 Hz: +-2 frames at 2 sigma).
   double time_offset_sigma = 0.04;
   /// The jitter of the measured pose's reading against the frame's exposure (s, finite, in [0, 1]): a random delay of
   /// this std, new every frame, on top of the offset (a robot's thread that moves on between the two readings; a
@@ -231,14 +266,19 @@ enum class ReachStage {
   Dwell = 2,      ///< at the waypoint
   ToGoal = 3,     ///< on the way to the goal, and holding it until the rule of Reached holds
   Reached = 4,    ///< the goal reached by the task's rule (the file comment); it keeps holding it
-  /// The dwell reached dwell_max before the prediction did, or cannot: what it cannot learn of the focal length (the
-  /// stated ReachParams::focal_sigma without the measured pose, or what the measured motion left of it) alone
-  /// exceeds the tolerance, after dwell_min frames. The camera is held at the waypoint
+  /// Teaching only (teachDesiredPose()): the dwell reached dwell_max before it predicted the goal to teach_margin of
+  /// the tolerance; the camera is held at the waypoint, no goal learnt. (A run to a given goal that cannot confirm
+  /// the tolerance goes on to the goal and ends Arrived.)
   DwellLimit = 5,
   Taught = 6, ///< teaching: the goal learnt and the camera back at it (teachDesiredPose())
-  /// The rule of Reached (or Taught) held, but the motion model was inconsistent with the image during the run
-  /// (getConsistency()): not reported; the task keeps holding the goal as estimated
-  Unconfirmed = 7
+  /// The rule of Reached, Arrived (or Taught) held, but the motion model was inconsistent with the image during the
+  /// run (getConsistency()): not reported; the task keeps holding the goal as estimated
+  Unconfirmed = 7,
+  /// The tolerance could not be confirmed at `sigmas` sigma with what the task was told (canConfirm() false, its
+  /// reason getConfirmNote()), so the task went to its best estimate of the goal and holds it there; it promises
+  /// getAchievedBound(), never Reached. The rule: the estimate within a tenth of the tolerance of cdMo for `hold`
+  /// full frames in a row
+  Arrived = 8
 };
 
 /// What the innovation monitor saw (the file comment).
@@ -278,7 +318,7 @@ struct ReachCalibration {
   double time_offset_sigma = 0.0; ///< its 1 sigma (s): the estimate's, or 0 when not estimated
 };
 
-/// "rest", "to-waypoint", "dwell", "to-goal", "reached", "dwell-limit", "taught" or "unconfirmed".
+/// "rest", "to-waypoint", "dwell", "to-goal", "reached", "dwell-limit", "taught", "unconfirmed" or "arrived".
 std::string toString(ReachStage stage);
 
 /**
@@ -394,6 +434,21 @@ public:
   ReachCalibration getCalibration() const;
   /// The innovation monitor after the last frame (the file comment).
   const MotionConsistency &getConsistency() const { return consistency_; }
+  /// Whether the task can still confirm the tolerance at `sigmas` sigma with what it is told (the file comment, "A
+  /// goal that cannot be confirmed"): true until the first frame (what no dwell can learn alone exceeds the tolerance)
+  /// or the dwell (the same after dwell_min frames, or dwell_max reached) shows it cannot. From then on the run ends
+  /// Arrived (or Unconfirmed), never Reached.
+  bool canConfirm() const { return confirm_note_.empty(); }
+  /// Why the tolerance cannot be confirmed, one line naming what was told and what it alone leaves at the goal (empty
+  /// while canConfirm()).
+  const std::string &getConfirmNote() const { return confirm_note_; }
+  /// What the task can promise of its error at the goal: `sigmas` times the one sigma of getPredictedError() (mm and
+  /// deg; at the default 3 sigma): predicted at the goal until the camera leaves for it, the filter's own from ToGoal
+  /// on. In stage Arrived, the bound it reached; in Reached, within the tolerance. Throws as getPoseEstimate().
+  PoseSigma getAchievedBound() const;
+  /// The stage and what it means: toString(getStage()), followed, once the tolerance cannot be confirmed, by why and
+  /// by getAchievedBound(), e.g. "to-goal (cannot confirm 1 mm, 0.1 deg at 3 sigma: ...; promises 4.9 mm, 0.03 deg)".
+  std::string getStageText() const;
 
   ReachStage getStage() const { return stage_; }     ///< the stage after the last frame
   unsigned int getFrames() const { return frames_; } ///< frames processed since the start (or reset())
@@ -441,7 +496,12 @@ private:
   vpColVector motion(const vpHomogeneousMatrix *fMc); // the twist of the motion since the last frame (over dt)
   void monitor(double nis, unsigned int rows);        // the innovation monitor (the file comment)
   vpColVector step(const vpHomogeneousMatrix *fMc);
-  PoseSigma predictAtGoal() const;            // goal_prediction.h from the filter's estimate and covariance
+  PoseSigma predictAtGoal() const;    // goal_prediction.h from the filter's estimate and covariance
+  vpMatrix learnableAtGoal() const;   // its part a dwell shrinks: the filter's covariance carried there
+  vpMatrix unlearnableAtGoal() const; // its part no dwell shrinks: the goal's own, the focal scale's
+  bool withinTolerance(const PoseSigma &s, double margin) const; // sigmas s within margin times the tolerance
+  std::string unlearnableNote() const;        // canConfirm()'s reason when unlearnableAtGoal() exceeds the tolerance
+  void dwellStep();                           // the dwell's rule, once a frame that saw a dot (the file comment)
   vpMatrix focalCovariance() const;           // the focal scale's part of the error at the (metric) goal
   TaughtGoal carriedGoal() const;             // teaching: the estimate carried back to the start, corrected by s*
   vpHomogeneousMatrix waypointOfGoal() const; // the waypoint of cdMo_ (cdMo_ itself without one)
@@ -492,6 +552,9 @@ private:
   unsigned int measured_from_ = 0;     // the frame (from 0) that first gave it
   vpHomogeneousMatrix fMc_prev_;       // the last fMc given
   MotionConsistency consistency_;
+  std::string confirm_note_;           // why the tolerance cannot be confirmed; empty: it can (canConfirm())
+  PoseSigma dwell_ref_;                // the prediction at the last check of the dwell's progress
+  unsigned long dwell_check_ = 0;      // the dots dwelt at which the next check falls
   std::vector<double> nis_;            // the monitor's window (a ring of consistency_window NIS)
   std::vector<unsigned int> nis_rows_; // the rows (degrees of freedom) of each NIS of the ring
   unsigned long monitored_ = 0;        // frames monitored in the run

@@ -176,8 +176,10 @@ once (set_target, set_camera_parameters, set_image_noise, set_sampling_time, set
 call compute_control_law(cogs) once per frame and send the twist to the robot.
 
 Stages: rest (frames at rest, the filter starts from their mean), to-waypoint (a pose where the
-image sees every direction), dwell (until the covariance predicts the goal within the tolerance, or
-dwell-limit after dwell_max frames), to-goal, reached (held within the tolerance). Each stage is pose-based, v = lambda log(cMo_est cgMo^-1),
+image sees every direction), dwell (until the covariance predicts the goal within the tolerance),
+to-goal, reached (held within the tolerance, confirmed at 3 sigma). When what the task is told cannot
+confirm the tolerance (can_confirm False, confirm_note why) it still goes to its best estimate of the
+goal and ends 'arrived', promising achieved_bound, never 'reached'. Each stage is pose-based, v = lambda log(cMo_est cgMo^-1),
 scaled within the task's speed caps. It reads the target model, the camera, the image noise, the
 sampling time, the goal, the measured points and its own commanded twists; never the true pose.
 The setters raise once the run is under way, until reset(). Bad input raises ValueError naming it.)doc")
@@ -377,8 +379,23 @@ The setters raise once the run is under way, until reset(). Bad input raises Val
           "it is False the task does not report 'reached': 'unconfirmed'.")
       .def_property_readonly(
           "stage", [](const hvs::ReachTask &self) { return hvs::toString(self.getStage()); },
-          "The stage after the last frame: 'rest', 'to-waypoint', 'dwell', 'to-goal', 'reached', 'dwell-limit',\n"
-          "'taught' or 'unconfirmed'.")
+          "The stage after the last frame: 'rest', 'to-waypoint', 'dwell', 'to-goal', 'reached', 'dwell-limit'\n"
+          "(a teaching's), 'taught', 'unconfirmed' or 'arrived' (the goal as estimated, not confirmed).")
+      .def_property_readonly("stage_text", &hvs::ReachTask::getStageText,
+                             "The stage and, once the tolerance cannot be confirmed, why and the bound it promises.")
+      .def_property_readonly("can_confirm", &hvs::ReachTask::canConfirm,
+                             "Whether the task can still confirm the tolerance at `sigmas` sigma with what it is\n"
+                             "told; False from the frame that showed it cannot (the run then ends 'arrived').")
+      .def_property_readonly("confirm_note", &hvs::ReachTask::getConfirmNote,
+                             "Why the tolerance cannot be confirmed (empty while can_confirm).")
+      .def_property_readonly(
+          "achieved_bound",
+          [](const hvs::ReachTask &self) {
+            const hvs::PoseSigma s = self.getAchievedBound();
+            return py::make_tuple(s.t_mm, s.r_deg);
+          },
+          "What the task can promise of its error at the goal, (t_mm, r_deg) at `sigmas` sigma: sigmas times\n"
+          "predicted_error. Raises as pose_estimate.")
       .def(
           "teach_desired_pose",
           [](hvs::ReachTask &self, const Array &rough) { self.teachDesiredPose(toPose(rough, "rough")); },

@@ -520,8 +520,13 @@ and by every run (ValueError naming the key and the value).)doc")
   py::class_<hvs::RunSummary>(m, "RunSummary", "How a run went (hvs::RunSummary).")
       .def_property_readonly(
           "status", [](const hvs::RunSummary &s) { return hvs::toString(s.status); },
-          "converged, local-minimum, wrong-pose, diverged, max-iterations, lost-tracking or dwell-limit")
+          "converged, local-minimum, wrong-pose, diverged, max-iterations, lost-tracking or dwell-limit (a Reach\n"
+          "whose task arrived at its goal without confirming it has the truth's status and stage 'arrived')")
       .def_readonly("reason", &hvs::RunSummary::reason, "one line: why diverged / stopped (empty if max-iterations)")
+      .def_readonly(
+          "stage", &hvs::RunSummary::stage,
+          "Reach's stage at the end ('reached', 'arrived': at its estimate of the goal, not confirmed, ...);\n"
+          "empty for a law")
       .def_readonly("iterations", &hvs::RunSummary::iterations, "rows delivered")
       .def_readonly("time_to_goal_s", &hvs::RunSummary::time_to_goal_s,
                     "time of the first row from which the pose tolerances held to the end (s); < 0 if not within")

@@ -192,7 +192,7 @@ void validateScenario(const Scenario &sc)
   checkInFront(sc, sc.desired_pose, "desired_pose");
   checkImageDots(sc);
   format::goalNeedsPoints(sc, "reach.goal");
-  if (sc.robot.odometry.delay_frames > 0.0 && sc.reach.goal == GoalSource::Taught)
+  if (sc.robot.odometry.delay_frames != 0.0 && sc.reach.goal == GoalSource::Taught)
     fail("robot.odometry.delay_frames", "a goal taught (reach.goal taught) reads the encoders at each exposure; "
                                         "late encoders need reach.goal model or image, got " +
                                             format::num(sc.robot.odometry.delay_frames));

@@ -426,9 +426,10 @@ std::vector<ScenarioKey> makeTable()
              "first-order lag of the executed twist (0: none)")
           .onlyWhenSet()
           .option("--time-constant"),
-      number("robot.odometry.delay_frames", HVS_FIELD(robot.odometry.delay_frames), "frames", closed(0, 25, "frames"),
+      number("robot.odometry.delay_frames", HVS_FIELD(robot.odometry.delay_frames), "frames", closed(-25, 25, "frames"),
              "the encoders read this many periods after each frame's exposure (fractional: between two periods, "
-             "along the true motion), as the frame reaches the controller, ceil(delay_frames) periods late")
+             "along the true motion), as the frame reaches the controller, ceil(delay_frames) periods late; "
+             "negative: the pose given is that many periods older than the frame, which reaches it at once")
           .onlyWhenSet()
           .option("--encoder-delay"),
       name("robot.lag_model", HVS_ENUM(LagModel, robot.lag_model), {"continuous", "per_frame"}, "lag model",

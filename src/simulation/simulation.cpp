@@ -143,6 +143,18 @@ std::string partialFramesRefusal(const std::string &law, const Scenario &sc)
 }
 
 // ---------------------------------------------------------------------------------------------------
+namespace {
+
+// The recorder's summary, with the controller's own stage at the end (Controller::endStage()).
+RunSummary summaryOf(const RunRecorder &recorder, const Controller &controller)
+{
+  RunSummary m = recorder.summary();
+  m.stage = controller.endStage();
+  return m;
+}
+
+} // namespace
+
 RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions &options, const RowCallback &on_row)
 {
   validateScenario(sc);
@@ -173,7 +185,7 @@ RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions
   for (unsigned int k = 1; k < sc.servo.rest_frames; ++k) {
     if (const std::optional<Stop> stop = sensor->measure(robot.cMo(), m)) {
       recorder.stop(*stop, 0, robot.cMo());
-      return recorder.summary();
+      return summaryOf(recorder, controller);
     }
     depth->atRest(m);
   }
@@ -217,7 +229,7 @@ RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions
     // 5. Control (with the robot's encoders read at this frame's exposure, for a controller that takes them; read as
     // the frame reaches it when it comes late).
     if (controller.usesMeasuredPose())
-      controller.measurePose(robot.frameLatency() > 0 ? robot.delayedReading() : robot.measuredPose());
+      controller.measurePose(robot.delayedReading()); // the reading at the exposure + D periods (robot.h)
     if (!given_visible->empty())
       controller.measureVisibility(*given_visible);
     const LawResult res = controller.step(*given);
@@ -241,7 +253,7 @@ RunSummary runServo(const Scenario &sc, Controller &controller, const RunOptions
     robot.apply(sent.v);
     v_sent = sent.v;
   }
-  return recorder.summary();
+  return summaryOf(recorder, controller);
 }
 
 RunSummary runServo(const Scenario &sc, const ControlLaw &law, const RunOptions &options, const RowCallback &on_row)

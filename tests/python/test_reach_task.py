@@ -167,12 +167,12 @@ def test_the_measured_pose_is_taken_positional_or_keyword():
 
 def test_the_calibration_is_reported_and_its_parameters_checked():
     """ReachParams' calibration fields (C++ encoder_error, focal_sigma, time_offset_sigma, dynamics_error) with their
-    defaults; calibration, a dict: before the filter starts the priors, then with fMc the focal scale and the time
+    defaults (issue 43: encoders of 0.5 %, an arm not calibrated); calibration, a dict: before the filter starts the priors, then with fMc the focal scale and the time
     offset in the filter's state (a camera at rest learns nothing of them: each stays at its prior); without fMc the
     stated focal sigma, not estimated. A bad value raises the C++ message naming it."""
     p = halleyvs.ReachParams()
     assert (p.encoder_error, p.focal_sigma, p.time_offset_sigma, p.time_jitter, p.dynamics_error) == (
-        0.0005, 0.01, 0.04, 0.002, 0.2)
+        0.005, 0.01, 0.04, 0.002, 0.2)
     sc = halleyvs.paper_scenario()
     cMo = sc.desired_pose.matrix()
     P = sc.target_points
@@ -288,3 +288,45 @@ def test_partial_frames_take_an_n_bool_array_as_in_cpp():
     task.compute_control_law_normalized(np.array([[0.0, 0.0], [math.nan, 0.0], [0.0, 0.1]]), [True, False, True])
     assert task.frames == 1 and task.visibility["visible"] == 2 and task.consistency["dof"] == 0  # at rest: none yet
     assert halleyvs.ReachTask().dwell_frames == 0  # no target yet (the dwell counts dots per target point)
+
+
+def test_a_python_loop_at_the_defaults_arrives_at_the_goal_without_claiming_it():
+    """The user's loop with ReachParams at its defaults, an exact camera and no measured pose, each twist executed 0.5 %
+    off per component, at 0.1 px (issue 43): told the focal length to 1 %, which no dwell can learn, the task says at
+    the first frame that it cannot confirm the tolerance (can_confirm False, confirm_note naming focal_sigma), still
+    goes to its estimate of the goal, within 1 mm and 0.1 deg of the truth, and ends 'arrived', never 'reached', its
+    achieved_bound some 3 x 1 % of the 0.5 m depth. On a target and goal of this test: an isoceles triangle, 0.46 m."""
+    P = np.array([[0.0, 0.0, 0.0], [0.07, 0.0, 0.0], [0.035, 0.08, 0.0]])
+    cdMo = pose([0.0, 0.0, 0.46], camera_motion([0, 0, 0, 0.1, -0.08, 0.3], 1.0)[0])
+    rng = np.random.default_rng(7)
+    eps = 1 + 0.005 * rng.normal(0, 1, 6)
+    task = halleyvs.ReachTask()
+    task.set_target(P)
+    task.set_camera_parameters(800, 800, 320, 240)
+    task.set_image_noise(0.1)
+    task.set_desired_pose(cdMo)
+    R0, p0 = camera_motion([0.006, -0.005, 0.008, 0.012, -0.01, 0.009], 1.0)
+    cMo = np.linalg.inv(pose(p0, R0)) @ cdMo
+    stages, first = [], None
+    for k in range(8000):
+        Q = P @ cMo[:3, :3].T + cMo[:3, 3]
+        cogs = np.column_stack([320 + 800 * Q[:, 0] / Q[:, 2], 240 + 800 * Q[:, 1] / Q[:, 2]])
+        v = task.compute_control_law(cogs + rng.normal(0, 0.1, cogs.shape))
+        if first is None:
+            first = (task.can_confirm, task.confirm_note)
+        if not stages or stages[-1] != task.stage:
+            stages.append(task.stage)
+        if task.stage in ("reached", "arrived", "unconfirmed"):
+            break
+        R, p = camera_motion(eps * v, 0.04)
+        cMo = np.linalg.inv(pose(p, R)) @ cMo
+    assert stages == ["rest", "to-waypoint", "dwell", "to-goal", "arrived"], stages
+    assert first[0] is False and first[1].startswith("the focal length told to 1 % (focal_sigma), which cannot be "
+                                                     "learnt without the measured pose, alone predicts the goal to ")
+    assert not task.can_confirm
+    assert task.stage_text.startswith("arrived (cannot confirm 1 mm, 0.1 deg at 3 sigma: the focal length told")
+    cdMc = cdMo @ np.linalg.inv(cMo)
+    angle = np.degrees(np.arccos(np.clip((np.trace(cdMc[:3, :3]) - 1) / 2, -1, 1)))
+    assert 1000 * np.linalg.norm(cdMc[:3, 3]) <= 1.0 and angle <= 0.1
+    t_mm, r_deg = task.achieved_bound
+    assert 1.0 < t_mm < 3 * 0.01 * 460 + 1.5 and abs(t_mm - 3 * task.predicted_error[0]) < 1e-9

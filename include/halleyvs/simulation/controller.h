@@ -58,6 +58,9 @@ public:
    *        loop's blow-up rule then allows twice that (run_status.h). None (the default): the rule as for any law.
    */
   virtual std::optional<double> plannedImageError() const { return std::nullopt; }
+  /// The controller's own stage, for the run's summary (RunSummary::stage): Reach's task's ("reached", "arrived",
+  /// ...). Empty (the default): a law has none.
+  virtual std::string endStage() const { return {}; }
 };
 
 /// A stateless law as a controller: step(state) = law.compute(state).

@@ -26,8 +26,10 @@
  * before the run and sees every dot.
  *
  * The run ends when the task does: stage Reached ends it (the truth then says converged or wrong-pose), stage
- * DwellLimit ends it `dwell-limit`, stage Unconfirmed (the goal held but the motion model inconsistent) ends it with
- * the truth's status and a reason that says the task did not report it. The waypoint must be servoable: every target
+ * Arrived (the tolerance could not be confirmed: the goal as estimated, ReachTask::canConfirm()) and stage Unconfirmed
+ * (the goal held but the motion model inconsistent) end it with the truth's status and a reason that says the task did
+ * not report it reached ("the task arrived at its best estimate of the goal without confirming it (why); it promises
+ * X mm, Y deg at 3 sigma"); a teaching's DwellLimit ends it `dwell-limit`. The waypoint must be servoable: every target
  * point in front of the camera and inside the scenario's image there (the core task checks the first only; it does not
  * know the image size).
  */
@@ -57,7 +59,8 @@ public:
   bool predicts() const override { return true; }
   /// The task's getPredictedError() (NaN during the rest frames).
   std::optional<std::array<double, 2>> predictedError() const override;
-  /// Reached: a Stop of status Converged; DwellLimit: `dwell-limit`; none otherwise.
+  /// Reached, Arrived, Unconfirmed: a Stop of status Converged (the recorder then asks the truth), its reason naming
+  /// the stage; DwellLimit: `dwell-limit`; none otherwise.
   std::optional<Stop> finished() const override;
   /// It takes partial frames (scenario key occlusions): measureVisibility() before step() gives the task the dots
   /// measured (ReachTask::computeControlLaw(points, visible[, fMc])).
@@ -68,9 +71,11 @@ public:
   /// With a planned waypoint (ReachParams::plan_waypoint), from the trip to the waypoint on: the plan's largest RMS
   /// image error (WaypointPlan::peak_image_error_px). None at rest, and without a planned waypoint.
   std::optional<double> plannedImageError() const override;
+  /// The task's stage (toString(ReachStage)): "arrived" when it went to its estimate of the goal unconfirmed.
+  std::string endStage() const override { return toString(task_.getStage()); }
   /// The waypoint pose cMo (the desired pose when waypoint_fraction and waypoint_depth are 0: no waypoint).
   const vpHomogeneousMatrix &waypoint() const { return cwMo_; }
-  /// The stage: 0 at rest, 1 to the waypoint, 2 dwelling, 3 to the goal, 4 reached, 5 dwell limit (ReachStage).
+  /// The stage: 0 at rest, 1 to the waypoint, 2 dwelling, 3 to the goal, 4 reached, ..., 8 arrived (ReachStage).
   int stage() const { return static_cast<int>(task_.getStage()); }
   /// The filter's estimate of cMo after the last step.
   vpHomogeneousMatrix estimate() const { return task_.getPoseEstimate(); }

@@ -28,18 +28,24 @@
  *
  * Its lag applied once per frame (robot.lag_model per_frame): VelocityLoop's LagModel::PerFrame, equation (4).
  *
- * Encoders read late (robot.odometry.delay_frames D >= 0): a lab whose encoders are read when the frame reaches the
+ * Encoders read late (robot.odometry.delay_frames D > 0): a lab whose encoders are read when the frame reaches the
  * controller, not stamped with its exposure. The frame exposed at t_n reaches it ceil(D) periods later (the loop,
  * simulation.h), and the pose given with it is the reading at t_n + D dt (delayedReading()): for a whole D the
  * reading of that period's start; otherwise the reading fraction f = D - floor(D) into the last period, the true
  * pose there wMc(t_k) M(f dt), M the period's motion stopped at f dt (the ideal robot: exp(f dt v_applied), the
  * constant twist vpSimulatorCamera executed; with a latency or a lag: VelocityLoop::lastStepUntil()), read with the
  * same kinematic error as the increment from the period's start: fMc(t_k) exp(diag(1 + kappa) log M).
+ *
+ * A pose older than its frame (D < 0: a robot state published at a lower rate, or buffered): the frame reaches the
+ * controller at once, with the reading at t_n + D dt = t_n - (m + g) dt, m = floor(-D): the reading at t_{n-m} for a
+ * whole D, otherwise (1 - g) dt into the period that ends there, the same interpolation; before the run's start, the
+ * start's (the robot at rest).
  */
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <deque>
 
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
@@ -89,12 +95,14 @@ public:
   unsigned int frameLatency() const { return frame_latency_; }
   /**
    * @brief What its encoders report when the frame exposed frameLatency() periods ago reaches the controller: the
-   *        reading at that exposure + D periods (the file comment). measuredPose() when D is whole.
+   *        reading at that exposure + D periods (the file comment; D < 0: before it). measuredPose() when D is whole
+   *        and >= 0.
    */
   vpHomogeneousMatrix delayedReading() const;
 
 private:
-  void readEncoders(); // fMc_ after a motion
+  void readEncoders();                             // fMc_ after a motion
+  vpHomogeneousMatrix readingInto(double s) const; // the reading s into the period just executed
   vpSimulatorCamera robot_;
   vpColVector v_max_;
   bool perfect_ = true;
@@ -106,6 +114,9 @@ private:
   vpHomogeneousMatrix wMc_read_, fMc_;        // the pose at the last reading, and what the encoders reported
   unsigned int frame_latency_ = 0;            // ceil(D)
   double delay_fraction_ = 0.0;               // D - floor(D)
+  bool older_ = false;                        // D < 0: the pose given is older than the frame
+  unsigned int older_whole_ = 0;              // floor(-D), for D < 0
+  std::deque<vpHomogeneousMatrix> past_;      // D < 0: the readings delayedReading() gives, newest last
   double dt_ = 0.04;                          // the period (s)
   vpHomogeneousMatrix wMc_start_, fMc_start_; // the pose and the reading at the last period's start
   vpColVector applied_;                       // the twist applied over the last period (the ideal robot's)

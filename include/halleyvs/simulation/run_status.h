@@ -147,6 +147,9 @@ struct RunSummary {
   /// With occlusions: the rows in which the sensor did not measure each point (IterationRow::visible); empty otherwise
   std::vector<unsigned int> hidden_frames;
   unsigned int partial_frames = 0; ///< with occlusions: the rows in which some point was not measured
+  /// The controller's own stage at the end (Controller::endStage(): Reach's task's, "arrived" when it went to its
+  /// estimate of the goal without confirming the tolerance); empty for a law
+  std::string stage;
 };
 
 /// Options of one run that are not part of the scenario.

@@ -200,8 +200,9 @@ struct OdometrySpec {
   /// std of the encoders' kinematic error (fraction, finite, in [0, 0.5]): the measured pose's increments carry a
   /// constant relative error kappa_j ~ N(0, kinematic_error) on each component (robot.h)
   double kinematic_error = 0.0;
-  /// The encoders' delay (frames, finite, in [0, 25]): the pose given with a frame is the one read D periods after
-  /// its exposure, when the frame reaches the controller ceil(D) periods after it (simulation.h's loop; robot.h)
+  /// The encoders' delay (frames, finite, in [-25, 25]): the pose given with a frame is the one read D periods after
+  /// its exposure, when the frame reaches the controller ceil(D) periods after it (simulation.h's loop; robot.h); D <
+  /// 0: the pose read -D periods before the exposure (older than the frame), the frame given at once
   double delay_frames = 0.0;
 };
 

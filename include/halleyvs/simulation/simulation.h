@@ -20,7 +20,8 @@
  *      exposure: the state of steps 2-4 is queued, the controller steps on the one exposed ceil(D) iterations ago
  *      with the encoders' reading at that exposure + D periods (SimulatedRobot::delayedReading()), and until the
  *      first frame arrives the robot is sent nothing and no row is recorded (the rows' pose errors are the pose's
- *      now, their features the frame's);
+ *      now, their features the frame's). With D < 0 (a pose older than its frame) the frame reaches it at once,
+ *      with the reading D periods before its exposure;
  *   6. record and move: the row of iteration n is delivered and classified (RunRecorder, run_recorder.h); v is
  *      saturated exactly as vpSimulatorCamera does (vpRobot::saturateVelocities, one scale for the whole twist)
  *      and applied, with the robot's odometry error (robot.odometry, robot.h); the depth source gets the

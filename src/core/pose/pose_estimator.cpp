@@ -484,7 +484,22 @@ struct Exposure {
 Exposure exposureOf(const MotionHistory &history, double delta)
 {
   Exposure e{vpHomogeneousMatrix(), history.front().first};
-  if (delta <= history.front().second || history.size() == 1) { // within the last step (or ahead: delta < 0)
+  if (delta < 0.0) { // ahead of the last reading (the pose older than the frame): extrapolated
+    // The step after the last one, dt_0 long, and what follows it, with the twist changing from step to step as it
+    // did over the last one: v_{+1} = v_0 + (v_0 - v_1), then v_{+2} = v_0 + 2 (v_0 - v_1) held (the prior's +-2
+    // frames): T = exp(-(a - dt_0) v_{+2}) exp(-dt_0 v_{+1}) for a = -delta beyond dt_0, exp(-a v_{+1}) within it.
+    const vpColVector &v0 = history.front().first;
+    const vpColVector dv = history.size() > 1 ? vpColVector(v0 - history[1].first) : vpColVector(6, 0.0);
+    const double step = history.front().second, ahead = -delta;
+    e.v = v0 + dv;
+    e.T = vpExponentialMap::direct(e.v, -std::min(ahead, step));
+    if (ahead > step) {
+      e.v = v0 + 2.0 * dv;
+      e.T = vpExponentialMap::direct(e.v, step - ahead) * e.T;
+    }
+    return e;
+  }
+  if (delta <= history.front().second || history.size() == 1) { // within the last step
     e.T = vpExponentialMap::direct(history.front().first, delta);
     return e;
   }
@@ -505,9 +520,11 @@ Exposure exposureOf(const MotionHistory &history, double delta)
 /// The measurement of the visible points at the nominal state x (the file comment): h of the pose at the exposure,
 /// T cMo (exposureOf()), times c; H its Jacobian in the error state (pose, scale, focal, offset blocks). Returns the
 /// smallest depth (<= 0: a point behind the camera). `flow` (may be null): c L v, how the image moves per second at
-/// the exposure, for the jitter of the exposure's time (time_jitter).
+/// the exposure, for the jitter of the exposure's time (time_jitter). `ahead` (may be null): for an exposure ahead of
+/// the last reading (delta < 0), c L a (v_0 - 2 v_1 + v_2), a = -delta, the image's error of the extrapolated motion
+/// taken at the size of the twist's last second difference (zero otherwise, or with fewer than three steps).
 double measure(const Nominal &x, const Blocks &b, const MotionHistory &history, const ObjectModel &oP, VecX &h, MatX &H,
-               VecX *flow = nullptr)
+               VecX *flow = nullptr, VecX *ahead = nullptr)
 {
   MatX L;
   const bool offset = b.offset >= 0 && x.offset != 0.0;
@@ -530,6 +547,13 @@ double measure(const Nominal &x, const Blocks &b, const MotionHistory &history, 
   }
   if (flow)
     *flow = x.focal * (L * toVec6(v));
+  if (ahead) {
+    *ahead = VecX::Zero(h.size());
+    if (offset && x.offset < 0.0 && history.size() >= 3) {
+      const vpColVector dd = history[0].first - 2.0 * history[1].first + history[2].first;
+      *ahead = (x.focal * -x.offset) * (L * toVec6(dd));
+    }
+  }
   return zmin;
 }
 
@@ -565,14 +589,19 @@ Correction correct(const Prediction &pred, const MotionHistory &history, const B
   Correction c;
   c.d = VecX::Zero(b.size);
   MatX K, H, R;
-  VecX h, flow;
+  VecX h, flow, ahead;
+  bool full_r = false; // R is not sigma^2 I
   for (unsigned int it = 0; it < iterations; ++it) {
-    if (measure(applyStep(pred.x, c.d, b), b, history, oP, h, H, &flow) <= 0.0)
+    if (measure(applyStep(pred.x, c.d, b), b, history, oP, h, H, &flow, &ahead) <= 0.0)
       fail("update", "the estimate puts a target point behind the camera (the filter diverged; re-initialize)",
            vpException::fatalError);
     MatX S = H * Pp * H.transpose();
-    if (jitter > 0.0) { // R = sigma^2 I + j^2 f f^T: the exposure's time off by a random j (the file comment)
+    const bool extrapolated = !ahead.isZero(0.0);
+    full_r = jitter > 0.0 || extrapolated;
+    if (full_r) { // R = sigma^2 I + j^2 f f^T (+ e e^T ahead of the last reading): the file comment
       R = (jitter * jitter) * (flow * flow.transpose());
+      if (extrapolated)
+        R += ahead * ahead.transpose();
       R.diagonal().array() += r2;
       S += R;
     } else {
@@ -592,8 +621,8 @@ Correction correct(const Prediction &pred, const MotionHistory &history, const B
       break;
   }
   const MatX IKH = MatX::Identity(b.size, b.size) - K * H;
-  c.P = jitter > 0.0 ? MatX(IKH * Pp * IKH.transpose() + K * R * K.transpose())
-                     : MatX(IKH * Pp * IKH.transpose() + r2 * K * K.transpose());
+  c.P = full_r ? MatX(IKH * Pp * IKH.transpose() + K * R * K.transpose())
+               : MatX(IKH * Pp * IKH.transpose() + r2 * K * K.transpose());
   return c;
 }
 

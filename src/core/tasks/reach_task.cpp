@@ -117,6 +117,8 @@ std::string toString(ReachStage stage)
     return "taught";
   case ReachStage::Unconfirmed:
     return "unconfirmed";
+  case ReachStage::Arrived:
+    return "arrived";
   }
   return "unknown";
 }
@@ -383,6 +385,9 @@ void ReachTask::reset()
   measured_ = false;
   motion_error_ = -1.0;
   consistency_ = {};
+  confirm_note_.clear();
+  dwell_ref_ = {};
+  dwell_check_ = 0;
   nis_.clear();
   monitored_ = 0;
   stage_ = ReachStage::Rest;
@@ -683,6 +688,10 @@ vpColVector ReachTask::run(const std::vector<vpFeaturePoint> &points, const std:
     ep.disc_radii = getTargetRadii();
     filter_ = std::make_unique<ThreePointPoseEstimator>(target_, ep);
     stage_after_rest_ = hasWaypoint() ? ReachStage::ToWaypoint : ReachStage::ToGoal;
+    // The plan shows it: what no dwell can learn alone exceeds the tolerance (the file comment). (Before the rest
+    // frames the filter's focal scale, when it is in the state, has no covariance yet: it is learnt.)
+    if (!teaching_ && !withinTolerance(poseSigma(unlearnableAtGoal()), 1.0))
+      confirm_note_ = unlearnableNote();
     xy_.resize(target_.size());
     sstar_.assign(target_.size(), {0.0, 0.0});
     dynamics_ = DeclaredDynamics(p_.latency_frames, p_.time_constant, dt_, p_.dynamics_error);
@@ -778,9 +787,68 @@ PoseSigma ReachTask::predictAtGoal() const
     return poseSigma(fuseGoalImage(carryToGoal(filter_->covariance(), filter_->cMo(), cdMo_A, motion_error_), target_,
                                    cdMo_A, normalizedSigma(), p_.teach_frames));
   }
-  return poseSigma(fuseGoalImage(carryToGoal(filter_->covariance(), filter_->cMo(), cdMo_, motion_error_), L_goal_,
-                                 normalizedSigma(), p_.goal_frames) +
-                   goal_cov_ + focalCovariance());
+  return poseSigma(learnableAtGoal() + goal_cov_ + focalCovariance());
+}
+
+vpMatrix ReachTask::learnableAtGoal() const
+{
+  return fuseGoalImage(carryToGoal(filter_->covariance(), filter_->cMo(), cdMo_, motion_error_), L_goal_,
+                       normalizedSigma(), p_.goal_frames);
+}
+
+vpMatrix ReachTask::unlearnableAtGoal() const
+{
+  return goal_cov_ + focalCovariance();
+}
+
+bool ReachTask::withinTolerance(const PoseSigma &s, double margin) const
+{
+  return p_.sigmas * s.t_mm <= margin * p_.tolerance_mm && p_.sigmas * s.r_deg <= margin * p_.tolerance_deg;
+}
+
+namespace {
+
+std::string sigmasText(double sigmas, const PoseSigma &s)
+{
+  return formatNumber(sigmas * s.t_mm) + " mm, " + formatNumber(sigmas * s.r_deg) + " deg";
+}
+
+} // namespace
+
+std::string ReachTask::unlearnableNote() const
+{
+  const bool focal_estimated = filter_ && filter_->params().focal_prior > 0.0;
+  const PoseSigma f = poseSigma(focalCovariance());
+  std::string what;
+  if (f.t_mm > 0.0 || f.r_deg > 0.0)
+    what = focal_estimated ? "the focal scale learnt from the measured motion to " +
+                                 formatNumber(100.0 * filter_->focalScaleSigma()) + " % (a dwell cannot learn more),"
+                           : "the focal length told to " + formatNumber(100.0 * p_.focal_sigma) +
+                                 " % (focal_sigma), which cannot be learnt without the measured pose,";
+  if (std::any_of(goal_cov_.data, goal_cov_.data + goal_cov_.size(), [](double x) { return x != 0.0; }))
+    what += std::string(what.empty() ? "" : " and ") + "the goal's own covariance,";
+  return what + " alone predicts the goal to " + sigmasText(p_.sigmas, poseSigma(unlearnableAtGoal())) + " at " +
+         formatNumber(p_.sigmas) + " sigma (tolerance " + formatNumber(p_.tolerance_mm) + " mm, " +
+         formatNumber(p_.tolerance_deg) + " deg)";
+}
+
+PoseSigma ReachTask::getAchievedBound() const
+{
+  requireEstimate("getAchievedBound");
+  return PoseSigma{p_.sigmas * predicted_.t_mm, p_.sigmas * predicted_.r_deg};
+}
+
+std::string ReachTask::getStageText() const
+{
+  std::string text = toString(stage_);
+  if (canConfirm())
+    return text;
+  text += " (cannot confirm " + formatNumber(p_.tolerance_mm) + " mm, " + formatNumber(p_.tolerance_deg) + " deg at " +
+          formatNumber(p_.sigmas) + " sigma: " + confirm_note_;
+  if (hasPoseEstimate())
+    text += "; " + std::string(stage_ == ReachStage::Arrived ? "promises " : "predicts ") +
+            sigmasText(p_.sigmas, predicted_);
+  return text + ")";
 }
 
 vpMatrix ReachTask::focalCovariance() const
@@ -888,47 +956,30 @@ vpColVector ReachTask::step(const vpHomogeneousMatrix *fMc)
   const vpHomogeneousMatrix &cMo = filter_->cMo();
 
   // The stage's goal, and the switch from one stage to the next.
-  const auto within = [this](const PoseSigma &s, double margin) {
-    return p_.sigmas * s.t_mm <= margin * p_.tolerance_mm && p_.sigmas * s.r_deg <= margin * p_.tolerance_deg;
-  };
   if (stage_ == ReachStage::ToWaypoint && withinOf(cMo, cwMo_, p_.arrive_mm, p_.arrive_mm / 10.0))
     stage_ = ReachStage::Dwell;
   const bool at_goal = stage_ == ReachStage::ToGoal || stage_ == ReachStage::Reached || stage_ == ReachStage::Taught ||
-                       stage_ == ReachStage::Unconfirmed;
+                       stage_ == ReachStage::Unconfirmed || stage_ == ReachStage::Arrived;
   if (at_goal) { // the filter's own covariance, here (and the goal's)
     // Without the focal scale in the state, its stated uncertainty (ReachParams::focal_sigma) comes on top.
     predicted_ = poseSigma(filter_->covariance() + goal_cov_ +
                            (filter_->params().focal_prior > 0.0 ? vpMatrix(6, 6, 0.0) : focalCovariance()));
     if (stage_ == ReachStage::ToGoal) {
-      // Teaching: back at the learnt goal. Else: there, and known to be there.
+      // Teaching: back at the learnt goal. Else: there, and known to be there (or, when that cannot be confirmed,
+      // at the best estimate of it).
       const bool there = withinOf(cMo, cdMo_, p_.tolerance_mm / 10.0, p_.tolerance_deg / 10.0) &&
-                         (teaching_ || within(predicted_, 1.0));
+                         (teaching_ || !canConfirm() || withinTolerance(predicted_, 1.0));
       held_ = there && full ? held_ + 1 : 0; // the rule holds only on a frame where every dot is seen
       if (held_ >= p_.hold)                  // not reported where the motion model was inconsistent (the file comment)
-        stage_ =
-            !consistency_.consistent ? ReachStage::Unconfirmed : (teaching_ ? ReachStage::Taught : ReachStage::Reached);
+        stage_ = !consistency_.consistent ? ReachStage::Unconfirmed
+                 : teaching_              ? ReachStage::Taught
+                 : canConfirm()           ? ReachStage::Reached
+                                          : ReachStage::Arrived;
     }
   } else { // what the covariance predicts at the goal, from here (goal_prediction.h)
     predicted_ = predictAtGoal();
-    if (stage_ == ReachStage::Dwell && seen_count_ > 0) { // a frame without any dot informs nothing
-      // Each frame counts by the dots it saw: the dwell's bounds in full frames, N dots each.
-      const unsigned long n = target_.size();
-      dwelt_dots_ += seen_count_;
-      if (dwelt_dots_ >= n * p_.dwell_min && within(predicted_, teaching_ ? p_.teach_margin : 1.0)) {
-        stage_ = ReachStage::ToGoal;
-        if (teaching_) { // the goal learnt: the estimate carried back to the start, corrected by s*
-          const TaughtGoal g = carriedGoal();
-          cdMo_ = g.cdMo;
-          goal_cov_ = g.covariance;
-          has_goal_ = true;
-        }
-      } else if (dwelt_dots_ >= n * p_.dwell_max ||
-                 (dwelt_dots_ >= n * p_.dwell_min && !within(poseSigma(focalCovariance()), 1.0))) {
-        // The dwell's limit, or no dwell can reach the tolerance: what it cannot learn of the focal length (the
-        // stated focal_sigma without the measured pose) alone exceeds it.
-        stage_ = ReachStage::DwellLimit;
-      }
-    }
+    if (stage_ == ReachStage::Dwell && seen_count_ > 0) // a frame without any dot informs nothing
+      dwellStep();
   }
   if (stage_ != stage_before)
     trip_.fill(0.0); // a new trip
@@ -948,6 +999,63 @@ vpColVector ReachTask::step(const vpHomogeneousMatrix *fMc)
   // The twist the robot will execute: saturated as vpRobot does when its limits are known.
   v_prev_ = v_max_.size() == 6 ? vpRobot::saturateVelocities(v, v_max_, false) : v;
   return v;
+}
+
+} // namespace hvs
+
+namespace hvs {
+
+void ReachTask::dwellStep()
+{
+  // Each frame counts by the dots it saw: the dwell's bounds in full frames, N dots each.
+  const unsigned long n = target_.size();
+  dwelt_dots_ += seen_count_;
+  const bool min_done = dwelt_dots_ >= n * p_.dwell_min, max_done = dwelt_dots_ >= n * p_.dwell_max;
+  // The dwell's progress, once the tolerance cannot be confirmed: whether what it learns (the filter's covariance
+  // carried to the goal) improved by less than 1 % (in both) over the last dwell_min frames.
+  bool stalled = false;
+  PoseSigma learnable;
+  if (!canConfirm() || (min_done && !teaching_)) {
+    learnable = poseSigma(learnableAtGoal());
+    if (dwelt_dots_ >= dwell_check_) {
+      stalled =
+          dwell_ref_.t_mm > 0.0 && learnable.t_mm > 0.99 * dwell_ref_.t_mm && learnable.r_deg > 0.99 * dwell_ref_.r_deg;
+      dwell_ref_ = learnable;
+      dwell_check_ = dwelt_dots_ + n * p_.dwell_min;
+    }
+  }
+  if (teaching_) {
+    if (min_done && withinTolerance(predicted_, p_.teach_margin)) { // the goal learnt: carried back, corrected by s*
+      stage_ = ReachStage::ToGoal;
+      const TaughtGoal g = carriedGoal();
+      cdMo_ = g.cdMo;
+      goal_cov_ = g.covariance;
+      has_goal_ = true;
+    } else if (max_done) {
+      stage_ = ReachStage::DwellLimit; // no goal learnt: nowhere to go
+    }
+    return;
+  }
+  if (canConfirm()) {
+    if (min_done && withinTolerance(predicted_, 1.0)) {
+      stage_ = ReachStage::ToGoal;
+      return;
+    }
+    // The dwell shows it: what it cannot learn alone exceeds the tolerance (the focal scale the measured motion left),
+    // or its limit came first.
+    if (min_done && !withinTolerance(poseSigma(unlearnableAtGoal()), 1.0))
+      confirm_note_ = unlearnableNote();
+    else if (max_done)
+      confirm_note_ = "the dwell reached dwell_max (" + std::to_string(p_.dwell_max) +
+                      " frames) with the goal predicted to " + sigmasText(p_.sigmas, predicted_) + " at " +
+                      formatNumber(p_.sigmas) + " sigma (tolerance " + formatNumber(p_.tolerance_mm) + " mm, " +
+                      formatNumber(p_.tolerance_deg) + " deg)";
+    if (canConfirm())
+      return;
+  }
+  // Cannot confirm: dwell while it still learns, then to the best estimate of the goal (the file comment).
+  if (min_done && (max_done || stalled || withinTolerance(learnable, 1.0)))
+    stage_ = ReachStage::ToGoal;
 }
 
 } // namespace hvs

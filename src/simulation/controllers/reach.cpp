@@ -110,25 +110,14 @@ std::optional<Stop> ReachController::finished() const
                     std::to_string(c.flagged_at) + " above its bound; worst window " + formatNumber(c.worst_ratio) +
                     " times the bound)"};
   }
-  if (task_.getStage() == ReachStage::DwellLimit) {
-    const std::string tolerance =
-        " (tolerance " + formatNumber(p.tolerance_mm) + " mm, " + formatNumber(p.tolerance_deg) + " deg)";
-    if (task_.getDwellFrames() < p.dwell_max) { // reach_task.h: the focal length's uncertainty alone exceeds it
-      const ReachCalibration c = task_.getCalibration();
-      const std::string focal = c.focal_estimated
-                                    ? "the focal scale learnt from the measured motion to " +
-                                          formatNumber(100.0 * c.focal_scale_sigma) + " % (a dwell cannot learn more)"
-                                    : "the focal length told to " + formatNumber(100.0 * p.focal_sigma) +
-                                          " % (reach.focal_sigma), which cannot be learnt without the measured pose,";
-      return Stop{RunStatus::DwellLimit, "the dwell stopped after " + std::to_string(task_.getDwellFrames()) +
-                                             " frames: " + focal + " alone predicts the goal beyond the tolerance; " +
-                                             "the goal predicted to " + formatNumber(p.sigmas) + " sigma " +
-                                             sigmas(task_.getPredictedError()) + tolerance};
-    }
+  if (task_.getStage() == ReachStage::Arrived) // judged by the truth, as Reached (run_recorder.h)
+    return Stop{RunStatus::Converged,
+                "the task arrived at its best estimate of the goal without confirming it (" + task_.getConfirmNote() +
+                    "); it promises " + sigmas(task_.getPredictedError()) + " at " + formatNumber(p.sigmas) + " sigma"};
+  if (task_.getStage() == ReachStage::DwellLimit) // a teaching's (not this task's: the goal is given)
     return Stop{RunStatus::DwellLimit, "the dwell reached its limit of " + std::to_string(p.dwell_max) +
                                            " frames with the goal predicted to " + formatNumber(p.sigmas) + " sigma " +
-                                           sigmas(task_.getPredictedError()) + tolerance};
-  }
+                                           sigmas(task_.getPredictedError())};
   return std::nullopt;
 }
 

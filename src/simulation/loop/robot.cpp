@@ -19,8 +19,10 @@ vpHomogeneousMatrix baseFrame()
 SimulatedRobot::SimulatedRobot(const Scenario &sc, std::uint64_t noise_stream)
     : v_max_(6),
       loop_(sc.robot.latency_frames, sc.robot.time_constant_s, sc.servo.sampling_time, 20, sc.robot.lag_model),
-      frame_latency_(static_cast<unsigned int>(std::ceil(sc.robot.odometry.delay_frames))),
+      frame_latency_(static_cast<unsigned int>(std::ceil(std::max(0.0, sc.robot.odometry.delay_frames)))),
       delay_fraction_(sc.robot.odometry.delay_frames - std::floor(sc.robot.odometry.delay_frames)),
+      older_(sc.robot.odometry.delay_frames < 0.0),
+      older_whole_(older_ ? static_cast<unsigned int>(std::floor(-sc.robot.odometry.delay_frames)) : 0U),
       dt_(sc.servo.sampling_time), applied_(6, 0.0)
 {
   const OdometrySpec &od = sc.robot.odometry;
@@ -58,6 +60,20 @@ SimulatedRobot::SimulatedRobot(const Scenario &sc, std::uint64_t noise_stream)
   fMc_ = baseFrame() * wMc_read_;
   wMc_start_ = wMc_read_;
   fMc_start_ = fMc_;
+  if (older_)
+    past_.push_back(fMc_); // the reading before the run: the robot at rest where it starts
+}
+
+// The encoders' reading at t + s within the period just executed from (wMc_start_, fMc_start_), its motion M(s).
+vpHomogeneousMatrix SimulatedRobot::readingInto(double s) const
+{
+  const vpHomogeneousMatrix M = loop_.ideal() ? vpExponentialMap::direct(applied_, s) : loop_.lastStepUntil(s);
+  if (exact_encoders_)
+    return baseFrame() * (wMc_start_ * M);
+  vpColVector xi = vpExponentialMap::inverse(M, 1.0);
+  for (unsigned int j = 0; j < 6; ++j)
+    xi[j] *= kappa_[j];
+  return fMc_start_ * vpExponentialMap::direct(xi, 1.0);
 }
 
 void SimulatedRobot::readEncoders()
@@ -112,7 +128,7 @@ vpColVector SimulatedRobot::distort(const vpColVector &v) const
 void SimulatedRobot::apply(const vpColVector &v)
 {
   const vpColVector applied = perfect_ ? v : saturate(distort(v)).v;
-  if (frame_latency_ > 0) { // what delayedReading() interpolates from
+  if (frame_latency_ > 0 || older_) { // what delayedReading() interpolates from
     wMc_start_ = wMc_read_;
     fMc_start_ = fMc_;
     applied_ = applied;
@@ -122,20 +138,20 @@ void SimulatedRobot::apply(const vpColVector &v)
   else // the velocity loop's motion over the period (velocity_loop.h)
     robot_.setPosition(robot_.getPosition() * loop_.step(applied));
   readEncoders();
+  if (older_) { // D = -(m + g) < 0: the reading at this period's end (g = 0), else (1 - g) dt into it; m + 1 kept
+    past_.push_back(delay_fraction_ == 0.0 ? fMc_ : readingInto(delay_fraction_ * dt_));
+    while (past_.size() > older_whole_ + 1)
+      past_.pop_front();
+  }
 }
 
 vpHomogeneousMatrix SimulatedRobot::delayedReading() const
 {
+  if (older_) // the reading at t_n - (m + g) dt: kept by the (n - m)-th period, or the start's before it
+    return past_.size() > older_whole_ ? past_[past_.size() - 1 - older_whole_] : past_.front();
   if (delay_fraction_ == 0.0)
     return fMc_;
-  const double s = delay_fraction_ * dt_;
-  const vpHomogeneousMatrix M = loop_.ideal() ? vpExponentialMap::direct(applied_, s) : loop_.lastStepUntil(s);
-  if (exact_encoders_)
-    return baseFrame() * (wMc_start_ * M);
-  vpColVector xi = vpExponentialMap::inverse(M, 1.0);
-  for (unsigned int j = 0; j < 6; ++j)
-    xi[j] *= kappa_[j];
-  return fMc_start_ * vpExponentialMap::direct(xi, 1.0);
+  return readingInto(delay_fraction_ * dt_);
 }
 
 } // namespace hvs
