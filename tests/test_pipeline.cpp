@@ -415,6 +415,45 @@ TEST(Pipeline, RobotEncodersReadLateGiveThePoseAtThatTime)
   }
 }
 
+// A pose older than its frame (robot.odometry.delay_frames D < 0, issue 43): the frame reaches the controller at once
+// (frameLatency() 0) with the reading at t_n + D dt, the ideal robot under a constant twist v having been at rest
+// before t_0: fMw wMc0 exp(max(0, n + D) dt v), to 1e-15, for D = -1, -1.5 and -2.25 (the fractional ones
+// interpolated inside the period). With a kinematic error the reading of a whole D is the measured pose D periods
+// before, exactly.
+TEST(Pipeline, APoseOlderThanItsFrameIsTheReadingBeforeTheExposure)
+{
+  const vpColVector v({0.01, -0.02, 0.005, 0.03, -0.01, 0.02});
+  for (double D : {-1.0, -1.5, -2.25}) {
+    SCOPED_TRACE(D);
+    hvs::Scenario sc;
+    sc.robot.odometry.delay_frames = D;
+    hvs::SimulatedRobot robot(sc);
+    EXPECT_EQ(robot.frameLatency(), 0U);
+    const double dt = sc.servo.sampling_time;
+    const vpHomogeneousMatrix wMc0 = sc.initial_pose.matrix().inverse();
+    for (int n = 0; n <= 6; ++n) {
+      if (n > 0)
+        robot.apply(v);
+      const vpHomogeneousMatrix got = robot.delayedReading();
+      const vpHomogeneousMatrix want =
+          hvs::baseFrame() * wMc0 * vpExponentialMap::direct(v, std::max(0.0, (n + D) * dt));
+      for (unsigned int i = 0; i < 4; ++i)
+        for (unsigned int j = 0; j < 4; ++j)
+          EXPECT_NEAR(got[i][j], want[i][j], 1e-15) << "period " << n;
+    }
+  }
+  hvs::Scenario sc;
+  sc.robot.odometry.delay_frames = -2.0;
+  sc.robot.odometry.kinematic_error = 0.01;
+  hvs::SimulatedRobot robot(sc, 0);
+  std::vector<vpHomogeneousMatrix> readings = {robot.measuredPose()};
+  for (int n = 1; n <= 5; ++n) {
+    robot.apply(v);
+    readings.push_back(robot.measuredPose());
+    EXPECT_EQ(robot.delayedReading(), readings[static_cast<std::size_t>(std::max(0, n - 2))]) << "period " << n;
+  }
+}
+
 // The loop with encoders read late (simulation.h): a controller that sends a constant twist v and records what it is
 // given. Its k-th step gets the features of the exposure at t_k (ViSP's projection of the true pose then, no noise)
 // and the encoders' pose at t_k + D dt, the robot having been sent nothing for the first ceil(D) periods:

@@ -169,3 +169,23 @@ TEST(ReachArrived, AtItsDefaultsAnArmWithHalfPercentEncodersIsNeverReportedReach
     EXPECT_EQ(e.note.rfind("the focal scale learnt from the measured motion to ", 0), 0U) << e.note;
   }
 }
+// The measured pose one frame older than its frame (a robot state that arrives late, issue 43), on the lab arm with
+// a calibrated arm's encoders (0.05 %, told as they are: at the default 0.5 % the focal scale could not be confirmed)
+// and the camera told to 1 % (the default): each exposure is a frame ahead of the reading given with it, where the
+// filter extrapolates the measured motion (pose_estimator.h). The offset is learnt, -40 ms within 3 sigma, and the
+// goal reached within the tolerance. (With the last step's twist held, the innovations were biased while the arm
+// accelerated through its lag, and every such run was refused: unconfirmed.)
+TEST(ReachArrived, APoseOneFrameOlderThanItsFrameIsReached)
+{
+  hvs::ReachParams p;
+  p.encoder_error = 0.0005; // the arm's kinematic error (kappa below), told as it is
+  for (unsigned int seed = 11; seed <= 13; ++seed) {
+    const End e = run(p, true, 3, 0.1, 0.005, 0.0005, seed, 1);
+    EXPECT_EQ(e.stage, hvs::ReachStage::Reached) << "seed " << seed << ": " << e.text;
+    EXPECT_TRUE(e.consistent) << "seed " << seed;
+    EXPECT_LE(e.t_mm, 1.0) << "seed " << seed;
+    EXPECT_LE(e.r_deg, 0.1) << "seed " << seed;
+    EXPECT_TRUE(e.calibration.offset_estimated);
+    EXPECT_NEAR(e.calibration.time_offset, -0.04, 3.0 * e.calibration.time_offset_sigma + 1e-4) << "seed " << seed;
+  }
+}

@@ -63,8 +63,13 @@
  * the last reading, where no step has been measured yet: the motion is extrapolated, its twist changing from step to
  * step as it did over the last one, v_{+1} = v_0 + (v_0 - v_1) over the next dt_0 and v_{+2} = v_0 + 2 (v_0 - v_1)
  * beyond, T = exp(-(a - dt_0) v_{+2}) exp(-dt_0 v_{+1}) for a = -delta > dt_0, exp(-a v_{+1}) within it, and v_k
- * above the extrapolated twist at the exposure. (With the last step's twist held instead, a robot accelerating through
- * its lag made the innovations biased: a pose one frame older than its frame was refused, issue 43.) The state is held
+ * above the extrapolated twist at the exposure, its error taken into R at the size of the twist's last second
+ * difference, R += (c L a dd)(c L a dd)^T, dd = v_0 - 2 v_1 + v_2. No extrapolation foresees a motion's start, though:
+ * so once the estimate puts the exposure ahead by more than 3 sigma (delta < -3 sigma_delta), a frame waits for the
+ * next update and is corrected after its prediction, its exposure delta + dt before the new reading, inside the step
+ * just measured (interpolated); that update's NIS and rows are then the waiting frame's (with its own frame's, if that
+ * one is not ahead). (With the last step's twist held and no waiting, a robot starting a trip through its lag made the
+ * innovations biased: a pose one frame older than its frame was refused, issue 43.) The state is held
  * as named blocks (the pose's error twist, the odometry's scale errors, the focal scale, the time offset), each with
  * its prior and its Jacobians; the correction below is written once for any of them.
  *
@@ -89,6 +94,7 @@
 #include <array>
 #include <cstddef>
 #include <deque>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -280,6 +286,11 @@ private:
   double offset_ = 0.0;         // the time offset's estimate (time_offset_prior > 0)
   std::vector<double> P_;       // row-major covariance of the error state, its blocks in the order of the file comment
   std::deque<std::pair<vpColVector, double>> history_; // the steps' twists and durations, newest first (time offset)
+  struct Deferred { // a frame exposed ahead of the last reading, corrected at the next update
+    std::vector<std::array<double, 2>> xy;
+    std::vector<bool> visible; // empty: every point
+  };
+  std::optional<Deferred> deferred_;
   bool initialized_ = false;
   PoseUpdateInfo last_update_;
   PoseInitInfo init_info_;

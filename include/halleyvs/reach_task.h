@@ -83,8 +83,10 @@
  *     exceeds the tolerance the run ends Arrived, never Reached. A goal taught by showing is learnt in the task's own
  *     calibration and carries none of it;
  *   - the encoders' time offset (ReachParams::time_offset_sigma, default 0.04 s): with the measured pose the filter
- *     estimates how long after a frame's exposure its fMc was read, the frame's camera interpolated back along the
- *     measured motion; its per-frame jitter (time_jitter, 2 ms) weighs each frame by how fast the image moves;
+ *     estimates how long after a frame's exposure its fMc was read, either way (a pose older than its frame: read
+ *     before the exposure), the frame's camera interpolated back along the measured motion, or for an older pose
+ *     extrapolated ahead and, once the offset is known, corrected a frame later inside the step then measured
+ *     (pose_estimator.h); its per-frame jitter (time_jitter, 2 ms) weighs each frame by how fast the image moves;
  *   - the declared dynamics (ReachParams::dynamics_error, default 20 % of the time constant): their process noise
  *     covers a time constant that much off and a lag applied once per frame (declared_dynamics.h);
  *   - the measured motion itself (ReachParams::encoder_error, default 0.5 %): in place of odometry_error, and of the

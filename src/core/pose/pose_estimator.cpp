@@ -787,6 +787,7 @@ vpHomogeneousMatrix ThreePointPoseEstimator::initializeWithSigma(const Points2 &
   eps_.fill(0.0);
   focal_ = 1.0;
   offset_ = 0.0;
+  deferred_.reset();
   storeP(Pa, P_);
   init_info_ = chosen.info;
   last_update_ = PoseUpdateInfo{};
@@ -845,24 +846,58 @@ vpHomogeneousMatrix ThreePointPoseEstimator::updateMasked(const vpColVector &v_a
     storeP(P, P_);
   };
 
-  // Iterated correction: Gauss-Newton on the MAP cost, linearised at each iterate, on the visible points' rows.
+  // Iterated correction: Gauss-Newton on the MAP cost, linearised at each iterate, on the visible points' rows. A frame
+  // whose exposure is known to be ahead of the last reading (the file comment) waits for the next step's reading, and
+  // is corrected then, its exposure delta + dt before the new one: inside the measured step.
   const ObjectModel all = objectModel(target_, params_);
-  const ObjectModel oP = visible ? visibleModel(all, *visible) : all;
-  if (oP.size() == 0) { // nothing seen: the prediction alone
-    keep(pred.x, pred.P);
-    last_update_ = PoseUpdateInfo{};
-    return cMo_;
+  const double r2 = params_.sigma_image * params_.sigma_image;
+  Prediction now = pred;
+  PoseUpdateInfo info;
+  VecX z_last, h_last; // the last frame corrected, and its model at the corrected state
+  const ObjectModel *oP_last = nullptr;
+  ObjectModel oP_deferred(std::vector<Eigen::Vector3d>{});
+  if (deferred_) { // the frame of the last update, its exposure now delta + dt before this reading
+    const Deferred d = std::move(*deferred_);
+    deferred_.reset();
+    oP_deferred = d.visible.empty() ? all : visibleModel(all, d.visible);
+    const VecX z = stack(d.visible.empty() ? d.xy : visiblePoints(d.xy, d.visible));
+    now.x.offset += dt;
+    const Correction c = correct(now, history_, b, oP_deferred, z, r2, params_.iterations, params_.time_jitter);
+    now.x = applyStep(now.x, c.d, b);
+    now.P = c.P;
+    now.x.offset -= dt;
+    info = c.info;
+    info.rows = static_cast<unsigned int>(z.size());
+    z_last = z;
+    oP_last = &oP_deferred;
+    h_last.resize(0);
+    Nominal at = now.x;
+    at.offset += dt;
+    MatX H;
+    measure(at, b, history_, oP_deferred, h_last, H);
   }
-  const VecX z = stack(visible ? visiblePoints(xy, *visible) : xy);
-  const Correction c = correct(pred, history_, b, oP, z, params_.sigma_image * params_.sigma_image, params_.iterations,
-                               params_.time_jitter);
-  keep(applyStep(pred.x, c.d, b), c.P);
-  last_update_ = c.info;
-  VecX h; // the residual at the corrected state, as the frame measures it
-  MatX H;
-  measure({cMo_, eps_, focal_, offset_}, b, history_, oP, h, H);
-  last_update_.residual_rms = std::sqrt((z - h).squaredNorm() / static_cast<double>(z.size()));
-  last_update_.rows = static_cast<unsigned int>(z.size());
+  const ObjectModel oP = visible ? visibleModel(all, *visible) : all;
+  const double offset_sigma = b.offset >= 0 ? std::sqrt(now.P(b.offset, b.offset)) : 0.0;
+  if (oP.size() > 0 && b.offset >= 0 && now.x.offset < -3.0 * offset_sigma) {
+    deferred_ = Deferred{xy, visible ? *visible : std::vector<bool>()}; // corrected at the next update
+  } else if (oP.size() > 0) {
+    const VecX z = stack(visible ? visiblePoints(xy, *visible) : xy);
+    const Correction c = correct(now, history_, b, oP, z, r2, params_.iterations, params_.time_jitter);
+    now.x = applyStep(now.x, c.d, b);
+    now.P = c.P;
+    const unsigned int rows = info.rows + static_cast<unsigned int>(z.size());
+    info.nis += c.info.nis; // the two corrections' innovations are independent: their NIS add, as their rows
+    info.iterations = std::max(info.iterations, c.info.iterations);
+    info.rows = rows;
+    z_last = z;
+    oP_last = &oP;
+    MatX H;
+    measure(now.x, b, history_, oP, h_last, H);
+  }
+  keep(now.x, now.P);
+  last_update_ = info;
+  if (oP_last) // the residual at the corrected state, as the last frame corrected measures it
+    last_update_.residual_rms = std::sqrt((z_last - h_last).squaredNorm() / static_cast<double>(z_last.size()));
   return cMo_;
 }
 
