@@ -518,12 +518,16 @@ private:
   ReachParams p_;
   std::vector<vpPoint> target_;
   std::vector<double> radii_; // the discs' radii (setTarget(points, radii)); empty: points
+  // The plan is a function of planInput() and cdMo_: cached with the revision of the settings it was planned from
+  // (every change of what planInput() reads, a setter, the run's first frame, reset(), a goal learnt, bumps it; a new
+  // field of WaypointPlanInput needs no change here).
   struct PlanCache {
-    WaypointPlanInput input;
+    unsigned long revision = 0;
     vpHomogeneousMatrix cdMo;
     WaypointPlan plan;
   };
   mutable std::optional<PlanCache> plan_cache_; // the last plan, with what it was planned from
+  unsigned long revision_ = 0;                  // the settings' revision (PlanCache)
   unsigned int width_ = 0, height_ = 0;         // 0: 2 u0 x 2 v0
   vpCameraParameters cam_;
   double sigma_px_ = 0.1, dt_ = 0.04;

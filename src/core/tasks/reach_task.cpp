@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iterator>
 
 #include <visp3/core/vpExponentialMap.h>
 #include <visp3/core/vpMath.h>
@@ -70,30 +69,6 @@ bool withinOf(const vpHomogeneousMatrix &cMo, const vpHomogeneousMatrix &cgMo, d
 bool sameEntries(const vpArray2D<double> &a, const vpArray2D<double> &b)
 {
   return a.getRows() == b.getRows() && a.getCols() == b.getCols() && std::equal(a.data, a.data + a.size(), b.data);
-}
-
-// Whether two planner inputs are the same (the plan is a function of them and of the goal).
-bool samePlanInput(const WaypointPlanInput &a, const WaypointPlanInput &b)
-{
-  if (a.target.size() != b.target.size() || a.radii != b.radii)
-    return false;
-  for (std::size_t i = 0; i < a.target.size(); ++i)
-    if (a.target[i].get_oX() != b.target[i].get_oX() || a.target[i].get_oY() != b.target[i].get_oY() ||
-        a.target[i].get_oZ() != b.target[i].get_oZ())
-      return false;
-  const double sa[] = {a.cam.get_px(), a.cam.get_py(),  a.cam.get_u0(), a.cam.get_v0(),   a.sigma_px,
-                       a.dt,           a.lambda,        a.max_speed,    a.max_rot_deg,    a.arrive_mm,
-                       a.tolerance_mm, a.tolerance_deg, a.sigmas,       a.odometry_error, a.margin_px,
-                       a.max_dot_px,   a.depth_step};
-  const double sb[] = {b.cam.get_px(), b.cam.get_py(),  b.cam.get_u0(), b.cam.get_v0(),   b.sigma_px,
-                       b.dt,           b.lambda,        b.max_speed,    b.max_rot_deg,    b.arrive_mm,
-                       b.tolerance_mm, b.tolerance_deg, b.sigmas,       b.odometry_error, b.margin_px,
-                       b.max_dot_px,   b.depth_step};
-  const unsigned int ua[] = {a.width, a.height, a.goal_frames, a.dwell_min, a.dwell_max, a.hold, a.path_samples};
-  const unsigned int ub[] = {b.width, b.height, b.goal_frames, b.dwell_min, b.dwell_max, b.hold, b.path_samples};
-  return std::equal(std::begin(sa), std::end(sa), std::begin(sb)) &&
-         std::equal(std::begin(ua), std::end(ua), std::begin(ub)) && a.workspace_min == b.workspace_min &&
-         a.workspace_max == b.workspace_max && sameEntries(a.goal_covariance, b.goal_covariance);
 }
 
 } // namespace
@@ -202,6 +177,7 @@ void ReachTask::setParams(const ReachParams &p)
   if (p.latency_frames > 1000)
     fail("setParams", "latency_frames must be <= 1000, got " + std::to_string(p.latency_frames));
   p_ = p;
+  ++revision_; // what the planner reads changed (plan())
 }
 
 void ReachTask::setTarget(const std::vector<vpPoint> &points)
@@ -242,6 +218,7 @@ void ReachTask::setTarget(const std::vector<vpPoint> &points)
                           " m^2, extent " + formatNumber(extent) + " m): their danger cylinder is undefined");
   target_ = points;
   has_target_ = true;
+  ++revision_; // what the planner reads changed (plan())
 }
 
 void ReachTask::setTarget(const std::vector<vpPoint> &points, const std::vector<double> &radii)
@@ -257,6 +234,7 @@ void ReachTask::setTarget(const std::vector<vpPoint> &points, const std::vector<
            "radius " + std::to_string(i + 1) + " must be a finite number >= 0 (m), got " + formatNumber(radii[i]));
   setTarget(points);
   radii_ = radii;
+  ++revision_; // what the planner reads changed (plan())
 }
 
 std::vector<double> ReachTask::getTargetRadii() const
@@ -272,6 +250,7 @@ void ReachTask::setImageSize(unsigned int width, unsigned int height)
          "the image size must be at least 1 x 1 px, got " + std::to_string(width) + " x " + std::to_string(height));
   width_ = width;
   height_ = height;
+  ++revision_; // what the planner reads changed (plan())
 }
 
 void ReachTask::setCameraParameters(const vpCameraParameters &cam)
@@ -284,6 +263,7 @@ void ReachTask::setCameraParameters(const vpCameraParameters &cam)
                                     formatNumber(cam.get_u0()) + ", v0 " + formatNumber(cam.get_v0()));
   cam_ = cam;
   has_camera_ = true;
+  ++revision_; // what the planner reads changed (plan())
 }
 
 void ReachTask::setImageNoise(double sigma_px)
@@ -292,6 +272,7 @@ void ReachTask::setImageNoise(double sigma_px)
   if (!positive(sigma_px))
     fail("setImageNoise", "the noise must be a finite number > 0 (px), got " + formatNumber(sigma_px));
   sigma_px_ = sigma_px;
+  ++revision_; // what the planner reads changed (plan())
 }
 
 void ReachTask::setSamplingTime(double dt)
@@ -300,6 +281,7 @@ void ReachTask::setSamplingTime(double dt)
   if (!positive(dt))
     fail("setSamplingTime", "the sampling time must be a finite number > 0 (s), got " + formatNumber(dt));
   dt_ = dt;
+  ++revision_; // what the planner reads changed (plan())
 }
 
 void ReachTask::setDesiredPose(const vpHomogeneousMatrix &cdMo)
@@ -312,6 +294,7 @@ void ReachTask::setDesiredPose(const vpHomogeneousMatrix &cdMo)
   has_goal_ = true;
   metric_goal_ = true;
   teaching_ = false;
+  ++revision_; // what the planner reads changed (plan())
 }
 
 void ReachTask::setDesiredPose(const TaughtGoal &goal)
@@ -330,6 +313,7 @@ void ReachTask::setDesiredPose(const TaughtGoal &goal)
                                    std::to_string(i) + ", " + std::to_string(j) + ") is " + formatNumber(C[i][j]));
   setDesiredPose(goal.cdMo);
   goal_cov_ = C;
+  ++revision_;          // what the planner reads changed (plan())
   metric_goal_ = false; // learnt in the task's own calibration: a focal error moves it with the estimate
 }
 
@@ -351,6 +335,7 @@ void ReachTask::teachDesiredPose(const vpHomogeneousMatrix &rough)
   metric_goal_ = false;
   has_goal_ = false;
   goal_cov_ = vpMatrix(6, 6, 0.0);
+  ++revision_; // what the planner reads changed (plan())
 }
 
 void ReachTask::setVelocityLimits(const vpColVector &v_max)
@@ -363,6 +348,7 @@ void ReachTask::setVelocityLimits(const vpColVector &v_max)
       fail("setVelocityLimits",
            "limit " + std::to_string(k + 1) + " must be a finite number > 0, got " + formatNumber(v_max[k]));
   v_max_ = v_max;
+  ++revision_; // what the planner reads changed (plan())
 }
 
 void ReachTask::reset()
@@ -383,6 +369,8 @@ void ReachTask::reset()
   predicted_ = {};
   trip_.fill(0.0);
   measured_ = false;
+  if (motion_error_ >= 0.0 && motion_error_ != p_.odometry_error)
+    ++revision_; // the planner's odometry error changes back (planInput())
   motion_error_ = -1.0;
   consistency_ = {};
   confirm_note_.clear();
@@ -494,9 +482,8 @@ WaypointPlan ReachTask::getWaypointPlan() const
 
 WaypointPlan ReachTask::plan() const
 {
-  WaypointPlanInput in = planInput();
-  if (!plan_cache_ || !sameEntries(plan_cache_->cdMo, cdMo_) || !samePlanInput(plan_cache_->input, in))
-    plan_cache_ = PlanCache{in, cdMo_, planWaypoint(in, cdMo_)};
+  if (!plan_cache_ || plan_cache_->revision != revision_ || !sameEntries(plan_cache_->cdMo, cdMo_))
+    plan_cache_ = PlanCache{revision_, cdMo_, planWaypoint(planInput(), cdMo_)};
   return plan_cache_->plan;
 }
 
@@ -654,6 +641,8 @@ vpColVector ReachTask::run(const std::vector<vpFeaturePoint> &points, const std:
          vpException::notInitialized);
   if (frames_ == 0) { // the first frame: the run's filter and waypoint from the settings
     motion_error_ = fMc ? p_.encoder_error : p_.odometry_error;
+    if (motion_error_ != p_.odometry_error)
+      ++revision_; // the planner's odometry error is now the run's (planInput())
     double Z = 0.0;
     if (!teaching_) { // teaching: the waypoint once the goal is first estimated (step())
       if (const std::size_t i = firstBehind(target_, cdMo_, Z))
@@ -1030,6 +1019,7 @@ void ReachTask::dwellStep()
       const TaughtGoal g = carriedGoal();
       cdMo_ = g.cdMo;
       goal_cov_ = g.covariance;
+      ++revision_; // what the planner reads changed (plan())
       has_goal_ = true;
     } else if (max_done) {
       stage_ = ReachStage::DwellLimit; // no goal learnt: nowhere to go
