@@ -3,7 +3,7 @@
 // kinematic error): the focal length told 1 % too long, the measured pose read one frame after each exposure. The
 // truths are the test's (the camera's true focal length, the encoders' true delay); the task never sees them. On a
 // target and goal the project's scenarios never use. And without the measured pose: the task told its focal length
-// to 1 % stops at its dwell, never reporting a goal it cannot know to 1 mm; a goal taught by showing is reached.
+// to 1 % goes to its estimate of the goal and ends Arrived (issue 43), never reporting a goal it cannot know to 1 mm.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -84,7 +84,9 @@ End run(double focal_error, bool late, bool measured, unsigned int seed, const h
 hvs::ReachParams encoders()
 {
   hvs::ReachParams p;
-  p.encoder_error = 0.0005; // the arm's kinematic error, told as it is (the default)
+  // The arm's kinematic error (LabArm's kappa 0.0005), told as it is: a calibrated arm. (The default since issue 43,
+  // 0.005, is an arm not calibrated, with which the focal scale is learnt too little to confirm 1 mm.)
+  p.encoder_error = 0.0005;
   return p;
 }
 
