@@ -196,3 +196,21 @@ def test_late_encoders_and_the_lag_per_frame(tmp_path):
     for name in ("iter", "vx", "t_err_mm"):
         j = header.index(name)
         assert [csv_text(x) for x in r.rows[name]] == [row[j] for row in lines], name
+
+
+def test_a_reach_that_cannot_confirm_its_goal_arrives_at_it():
+    """The simulation's Reach told its focal length to 1 % (reach.focal_sigma) without the measured pose (issue 43):
+    the task cannot confirm 1 mm at 0.5 m, goes to its estimate of the goal and ends there; the run's status is the
+    truth's (noise-free frames, an exact camera: converged), its reason says the task did not confirm it, and the
+    summary's stage is 'arrived'. Told the camera exactly (the scenario's default), the same run's stage is 'reached'."""
+    sc = halleyvs.paper_scenario()
+    exact = halleyvs.run_servo(sc, "Reach", noise_px=0.0, iterations=3000)
+    assert exact.summary.stage == "reached" and exact.summary.status == "converged"
+    sc.reach.focal_sigma = 0.01
+    run = halleyvs.run_servo(sc, "Reach", noise_px=0.0, iterations=3000)
+    assert run.summary.stage == "arrived", run.summary.reason
+    assert run.summary.status == "converged"
+    assert run.summary.reason.startswith("the task arrived at its best estimate of the goal without confirming it (the "
+                                         "focal length told to 1 % (focal_sigma), which cannot be learnt without the "
+                                         "measured pose, alone predicts the goal to "), run.summary.reason
+    assert halleyvs.run_servo(sc, "Ki", noise_px=0.0, iterations=50).summary.stage == ""
