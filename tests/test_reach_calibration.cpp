@@ -3,7 +3,7 @@
 // kinematic error): the focal length told 1 % too long, the measured pose read one frame after each exposure. The
 // truths are the test's (the camera's true focal length, the encoders' true delay); the task never sees them. On a
 // target and goal the project's scenarios never use. And without the measured pose: the task told its focal length
-// to 1 % stops at its dwell, never reporting a goal it cannot know to 1 mm; a goal taught by showing is reached.
+// to 1 % goes to its estimate of the goal and ends Arrived (issue 43), never reporting a goal it cannot know to 1 mm.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -67,7 +67,8 @@ End run(double focal_error, bool late, bool measured, unsigned int seed, const h
     frames.pop_front();
     const vpColVector v = measured ? task.computeControlLaw(given, arm.fMc()) : task.computeControlLaw(given);
     const hvs::ReachStage s = task.getStage();
-    if (s == hvs::ReachStage::Reached || s == hvs::ReachStage::Unconfirmed || s == hvs::ReachStage::DwellLimit)
+    if (s == hvs::ReachStage::Reached || s == hvs::ReachStage::Unconfirmed || s == hvs::ReachStage::DwellLimit ||
+        s == hvs::ReachStage::Arrived)
       break;
     arm.send(v);
   }
@@ -83,7 +84,9 @@ End run(double focal_error, bool late, bool measured, unsigned int seed, const h
 hvs::ReachParams encoders()
 {
   hvs::ReachParams p;
-  p.encoder_error = 0.0005; // the arm's kinematic error, told as it is (the default)
+  // The arm's kinematic error (LabArm's kappa 0.0005), told as it is: a calibrated arm. (The default since issue 43,
+  // 0.005, is an arm not calibrated, with which the focal scale is learnt too little to confirm 1 mm.)
+  p.encoder_error = 0.0005;
   return p;
 }
 
@@ -118,14 +121,19 @@ TEST(ReachCalibration, EncodersOneFrameLateAreLearnt)
   }
 }
 
-// Without the measured pose the focal scale cannot be learnt: told it to 1 % (the default), the task stops at its
-// dwell once dwell_min frames are dwelt, since 1 % of 0.48 m alone is beyond 1 mm; it never reports the goal. Told it
-// exactly (focal_sigma 0), the same camera reaches its goal.
+// Without the measured pose the focal scale cannot be learnt: told it to 1 % (the default), the task says at the
+// first frame that it cannot confirm the tolerance (1 % of 0.48 m alone is beyond 1 mm), goes to its estimate of the
+// goal and ends Arrived there, never Reached (issue 43; issue 36 stopped it at its dwell). The arm's dynamics are
+// declared (undeclared, its latency makes the innovation monitor refuse the run on the way: Unconfirmed). Told the
+// focal length exactly (focal_sigma 0), the same camera reaches its goal.
 TEST(ReachCalibration, WithoutTheMeasuredPoseAFocalToldToOnePercentNeverClaimsTheGoal)
 {
-  const End told = run(0.0, false, false, 21);
-  EXPECT_EQ(told.stage, hvs::ReachStage::DwellLimit);
-  EXPECT_EQ(told.dwelt, hvs::ReachParams{}.dwell_min);
+  hvs::ReachParams declared;
+  declared.latency_frames = 3; // the arm's dynamics
+  declared.time_constant = 0.1;
+  const End told = run(0.0, false, false, 21, declared);
+  EXPECT_EQ(told.stage, hvs::ReachStage::Arrived);
+  EXPECT_GE(told.dwelt, hvs::ReachParams{}.dwell_min);
   EXPECT_FALSE(told.calibration.focal_estimated);
   EXPECT_EQ(told.calibration.focal_scale_sigma, 0.01);
   hvs::ReachParams exact;

@@ -1,7 +1,6 @@
-// Tutorial (docs/tutorial-reach-loop.md): reach the paper's singular goal in your own ViSP loop: a robot (by default
-// vpSimulatorCamera; --robot viper850: ViSP's Viper850 arm, in real time), frames, hvs::DotTracker, and hvs::ReachTask
-// given the robot's measured pose fMc, the task's stage handled in one switch. On your lab, replace FrameSource by your
-// grabber and Robot by your arm: the loop stays. Exits 0 when reached with the true camera within 1 mm and 0.1 deg.
+// Tutorial (docs/tutorial-reach-loop.md): the paper's singular goal in your ViSP loop: a robot (vpSimulatorCamera, or
+// with --robot viper850 ViSP's Viper850 in real time), frames, hvs::DotTracker, hvs::ReachTask given the measured pose
+// fMc, its stage in one switch. On your lab replace FrameSource and Robot: the loop stays. Exit 0 if reached.
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -14,11 +13,10 @@
 #include <halleyvs/reach_task.h>
 
 namespace {
-// The paper's target: three dots of radius 4 mm, a right isosceles triangle of 6 cm sides; the camera.
-const std::vector<vpPoint> kPoints = {vpPoint(0, 0, 0), vpPoint(0.06, 0, 0), vpPoint(0, 0.06, 0)};
+const std::vector<vpPoint> kPoints = // the paper's target: a right isosceles triangle of 6 cm sides, dots of 4 mm
+    {vpPoint(0, 0, 0), vpPoint(0.06, 0, 0), vpPoint(0, 0.06, 0)};
 const double kDotRadius = 0.004, kDt = 0.04;       // m; s (25 Hz)
 const vpCameraParameters kCam(800, 800, 320, 240); // px, py, u0, v0 of a 640 x 480 image
-
 // The source of frames. Here vpImageSimulator renders the target (white dots on black, 10 cm square, 500 texels a side,
 // texel c at c / 499 of the side as ViSP maps it) from the simulated camera's true pose; a grabber ignores that pose.
 struct FrameSource {
@@ -45,8 +43,8 @@ struct FrameSource {
   vpImageSimulator sim_;
 };
 
-// The robot: it takes a camera twist and reports the camera's pose fMc in its base frame. cMo() is the simulation's
-// truth, for the renderer and the final check only: a real arm has none.
+// The robot: a camera twist in, the camera's pose fMc in its base frame out. cMo(): the simulation's truth, not an
+// arm's.
 struct Robot {
   Robot(const vpHomogeneousMatrix &cMo0, bool viper850)
   {
@@ -100,7 +98,9 @@ int main(int argc, char **argv)
     const vpHomogeneousMatrix cMo0(0.0022, 0.001, 0.501, vpMath::rad(0.8), vpMath::rad(0.4), vpMath::rad(0.6));
     Robot robot(cMo0, arm);
     FrameSource camera;
-    hvs::ReachTask task; // configured once, then one computeControlLaw() per frame
+    hvs::ReachParams told; // what you know of your arm (reach_task.h's table): ViSP's simulated robots read their pose
+    told.encoder_error = 0.0005; // from their own model; an arm nobody calibrated keeps the default, 0.005
+    hvs::ReachTask task(told);   // configured once, then one computeControlLaw() per frame
     task.setTarget(kPoints, std::vector<double>(kPoints.size(), kDotRadius)); // the dots as discs
     task.setCameraParameters(kCam);
     task.setImageSize(640, 480);
@@ -130,7 +130,8 @@ int main(int argc, char **argv)
         break;
       case hvs::ReachStage::Reached:     // the goal reached, by the task's own estimate and covariance
       case hvs::ReachStage::Taught:      // (teachDesiredPose() only) the goal learnt, the camera back at it
-      case hvs::ReachStage::DwellLimit:  // the waypoint cannot teach enough: held there, the goal not claimed
+      case hvs::ReachStage::Arrived:     // at its best estimate, not confirmable: getAchievedBound() is its promise
+      case hvs::ReachStage::DwellLimit:  // (teachDesiredPose() only) the waypoint could not teach enough
       case hvs::ReachStage::Unconfirmed: // at the goal as estimated, but the motion model disagreed with the image
         robot.setVelocity(vpColVector(6, 0.0));
         done = true;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iterator>
 
 #include <visp3/core/vpExponentialMap.h>
 #include <visp3/core/vpMath.h>
@@ -72,30 +71,6 @@ bool sameEntries(const vpArray2D<double> &a, const vpArray2D<double> &b)
   return a.getRows() == b.getRows() && a.getCols() == b.getCols() && std::equal(a.data, a.data + a.size(), b.data);
 }
 
-// Whether two planner inputs are the same (the plan is a function of them and of the goal).
-bool samePlanInput(const WaypointPlanInput &a, const WaypointPlanInput &b)
-{
-  if (a.target.size() != b.target.size() || a.radii != b.radii)
-    return false;
-  for (std::size_t i = 0; i < a.target.size(); ++i)
-    if (a.target[i].get_oX() != b.target[i].get_oX() || a.target[i].get_oY() != b.target[i].get_oY() ||
-        a.target[i].get_oZ() != b.target[i].get_oZ())
-      return false;
-  const double sa[] = {a.cam.get_px(), a.cam.get_py(),  a.cam.get_u0(), a.cam.get_v0(),   a.sigma_px,
-                       a.dt,           a.lambda,        a.max_speed,    a.max_rot_deg,    a.arrive_mm,
-                       a.tolerance_mm, a.tolerance_deg, a.sigmas,       a.odometry_error, a.margin_px,
-                       a.max_dot_px,   a.depth_step};
-  const double sb[] = {b.cam.get_px(), b.cam.get_py(),  b.cam.get_u0(), b.cam.get_v0(),   b.sigma_px,
-                       b.dt,           b.lambda,        b.max_speed,    b.max_rot_deg,    b.arrive_mm,
-                       b.tolerance_mm, b.tolerance_deg, b.sigmas,       b.odometry_error, b.margin_px,
-                       b.max_dot_px,   b.depth_step};
-  const unsigned int ua[] = {a.width, a.height, a.goal_frames, a.dwell_min, a.dwell_max, a.hold, a.path_samples};
-  const unsigned int ub[] = {b.width, b.height, b.goal_frames, b.dwell_min, b.dwell_max, b.hold, b.path_samples};
-  return std::equal(std::begin(sa), std::end(sa), std::begin(sb)) &&
-         std::equal(std::begin(ua), std::end(ua), std::begin(ub)) && a.workspace_min == b.workspace_min &&
-         a.workspace_max == b.workspace_max && sameEntries(a.goal_covariance, b.goal_covariance);
-}
-
 } // namespace
 
 std::string toString(ReachStage stage)
@@ -117,6 +92,8 @@ std::string toString(ReachStage stage)
     return "taught";
   case ReachStage::Unconfirmed:
     return "unconfirmed";
+  case ReachStage::Arrived:
+    return "arrived";
   }
   return "unknown";
 }
@@ -200,6 +177,7 @@ void ReachTask::setParams(const ReachParams &p)
   if (p.latency_frames > 1000)
     fail("setParams", "latency_frames must be <= 1000, got " + std::to_string(p.latency_frames));
   p_ = p;
+  ++revision_; // what the planner reads changed (plan())
 }
 
 void ReachTask::setTarget(const std::vector<vpPoint> &points)
@@ -240,6 +218,7 @@ void ReachTask::setTarget(const std::vector<vpPoint> &points)
                           " m^2, extent " + formatNumber(extent) + " m): their danger cylinder is undefined");
   target_ = points;
   has_target_ = true;
+  ++revision_; // what the planner reads changed (plan())
 }
 
 void ReachTask::setTarget(const std::vector<vpPoint> &points, const std::vector<double> &radii)
@@ -255,6 +234,7 @@ void ReachTask::setTarget(const std::vector<vpPoint> &points, const std::vector<
            "radius " + std::to_string(i + 1) + " must be a finite number >= 0 (m), got " + formatNumber(radii[i]));
   setTarget(points);
   radii_ = radii;
+  ++revision_; // what the planner reads changed (plan())
 }
 
 std::vector<double> ReachTask::getTargetRadii() const
@@ -270,6 +250,7 @@ void ReachTask::setImageSize(unsigned int width, unsigned int height)
          "the image size must be at least 1 x 1 px, got " + std::to_string(width) + " x " + std::to_string(height));
   width_ = width;
   height_ = height;
+  ++revision_; // what the planner reads changed (plan())
 }
 
 void ReachTask::setCameraParameters(const vpCameraParameters &cam)
@@ -282,6 +263,7 @@ void ReachTask::setCameraParameters(const vpCameraParameters &cam)
                                     formatNumber(cam.get_u0()) + ", v0 " + formatNumber(cam.get_v0()));
   cam_ = cam;
   has_camera_ = true;
+  ++revision_; // what the planner reads changed (plan())
 }
 
 void ReachTask::setImageNoise(double sigma_px)
@@ -290,6 +272,7 @@ void ReachTask::setImageNoise(double sigma_px)
   if (!positive(sigma_px))
     fail("setImageNoise", "the noise must be a finite number > 0 (px), got " + formatNumber(sigma_px));
   sigma_px_ = sigma_px;
+  ++revision_; // what the planner reads changed (plan())
 }
 
 void ReachTask::setSamplingTime(double dt)
@@ -298,6 +281,7 @@ void ReachTask::setSamplingTime(double dt)
   if (!positive(dt))
     fail("setSamplingTime", "the sampling time must be a finite number > 0 (s), got " + formatNumber(dt));
   dt_ = dt;
+  ++revision_; // what the planner reads changed (plan())
 }
 
 void ReachTask::setDesiredPose(const vpHomogeneousMatrix &cdMo)
@@ -310,6 +294,7 @@ void ReachTask::setDesiredPose(const vpHomogeneousMatrix &cdMo)
   has_goal_ = true;
   metric_goal_ = true;
   teaching_ = false;
+  ++revision_; // what the planner reads changed (plan())
 }
 
 void ReachTask::setDesiredPose(const TaughtGoal &goal)
@@ -328,6 +313,7 @@ void ReachTask::setDesiredPose(const TaughtGoal &goal)
                                    std::to_string(i) + ", " + std::to_string(j) + ") is " + formatNumber(C[i][j]));
   setDesiredPose(goal.cdMo);
   goal_cov_ = C;
+  ++revision_;          // what the planner reads changed (plan())
   metric_goal_ = false; // learnt in the task's own calibration: a focal error moves it with the estimate
 }
 
@@ -349,6 +335,7 @@ void ReachTask::teachDesiredPose(const vpHomogeneousMatrix &rough)
   metric_goal_ = false;
   has_goal_ = false;
   goal_cov_ = vpMatrix(6, 6, 0.0);
+  ++revision_; // what the planner reads changed (plan())
 }
 
 void ReachTask::setVelocityLimits(const vpColVector &v_max)
@@ -361,6 +348,7 @@ void ReachTask::setVelocityLimits(const vpColVector &v_max)
       fail("setVelocityLimits",
            "limit " + std::to_string(k + 1) + " must be a finite number > 0, got " + formatNumber(v_max[k]));
   v_max_ = v_max;
+  ++revision_; // what the planner reads changed (plan())
 }
 
 void ReachTask::reset()
@@ -381,8 +369,13 @@ void ReachTask::reset()
   predicted_ = {};
   trip_.fill(0.0);
   measured_ = false;
+  if (motion_error_ >= 0.0 && motion_error_ != p_.odometry_error)
+    ++revision_; // the planner's odometry error changes back (planInput())
   motion_error_ = -1.0;
   consistency_ = {};
+  confirm_note_.clear();
+  dwell_ref_ = {};
+  dwell_check_ = 0;
   nis_.clear();
   monitored_ = 0;
   stage_ = ReachStage::Rest;
@@ -489,9 +482,8 @@ WaypointPlan ReachTask::getWaypointPlan() const
 
 WaypointPlan ReachTask::plan() const
 {
-  WaypointPlanInput in = planInput();
-  if (!plan_cache_ || !sameEntries(plan_cache_->cdMo, cdMo_) || !samePlanInput(plan_cache_->input, in))
-    plan_cache_ = PlanCache{in, cdMo_, planWaypoint(in, cdMo_)};
+  if (!plan_cache_ || plan_cache_->revision != revision_ || !sameEntries(plan_cache_->cdMo, cdMo_))
+    plan_cache_ = PlanCache{revision_, cdMo_, planWaypoint(planInput(), cdMo_)};
   return plan_cache_->plan;
 }
 
@@ -649,6 +641,8 @@ vpColVector ReachTask::run(const std::vector<vpFeaturePoint> &points, const std:
          vpException::notInitialized);
   if (frames_ == 0) { // the first frame: the run's filter and waypoint from the settings
     motion_error_ = fMc ? p_.encoder_error : p_.odometry_error;
+    if (motion_error_ != p_.odometry_error)
+      ++revision_; // the planner's odometry error is now the run's (planInput())
     double Z = 0.0;
     if (!teaching_) { // teaching: the waypoint once the goal is first estimated (step())
       if (const std::size_t i = firstBehind(target_, cdMo_, Z))
@@ -683,6 +677,10 @@ vpColVector ReachTask::run(const std::vector<vpFeaturePoint> &points, const std:
     ep.disc_radii = getTargetRadii();
     filter_ = std::make_unique<ThreePointPoseEstimator>(target_, ep);
     stage_after_rest_ = hasWaypoint() ? ReachStage::ToWaypoint : ReachStage::ToGoal;
+    // The plan shows it: what no dwell can learn alone exceeds the tolerance (the file comment). (Before the rest
+    // frames the filter's focal scale, when it is in the state, has no covariance yet: it is learnt.)
+    if (!teaching_ && !withinTolerance(poseSigma(unlearnableAtGoal()), 1.0))
+      confirm_note_ = unlearnableNote();
     xy_.resize(target_.size());
     sstar_.assign(target_.size(), {0.0, 0.0});
     dynamics_ = DeclaredDynamics(p_.latency_frames, p_.time_constant, dt_, p_.dynamics_error);
@@ -778,9 +776,68 @@ PoseSigma ReachTask::predictAtGoal() const
     return poseSigma(fuseGoalImage(carryToGoal(filter_->covariance(), filter_->cMo(), cdMo_A, motion_error_), target_,
                                    cdMo_A, normalizedSigma(), p_.teach_frames));
   }
-  return poseSigma(fuseGoalImage(carryToGoal(filter_->covariance(), filter_->cMo(), cdMo_, motion_error_), L_goal_,
-                                 normalizedSigma(), p_.goal_frames) +
-                   goal_cov_ + focalCovariance());
+  return poseSigma(learnableAtGoal() + goal_cov_ + focalCovariance());
+}
+
+vpMatrix ReachTask::learnableAtGoal() const
+{
+  return fuseGoalImage(carryToGoal(filter_->covariance(), filter_->cMo(), cdMo_, motion_error_), L_goal_,
+                       normalizedSigma(), p_.goal_frames);
+}
+
+vpMatrix ReachTask::unlearnableAtGoal() const
+{
+  return goal_cov_ + focalCovariance();
+}
+
+bool ReachTask::withinTolerance(const PoseSigma &s, double margin) const
+{
+  return p_.sigmas * s.t_mm <= margin * p_.tolerance_mm && p_.sigmas * s.r_deg <= margin * p_.tolerance_deg;
+}
+
+namespace {
+
+std::string sigmasText(double sigmas, const PoseSigma &s)
+{
+  return formatNumber(sigmas * s.t_mm) + " mm, " + formatNumber(sigmas * s.r_deg) + " deg";
+}
+
+} // namespace
+
+std::string ReachTask::unlearnableNote() const
+{
+  const bool focal_estimated = filter_ && filter_->params().focal_prior > 0.0;
+  const PoseSigma f = poseSigma(focalCovariance());
+  std::string what;
+  if (f.t_mm > 0.0 || f.r_deg > 0.0)
+    what = focal_estimated ? "the focal scale learnt from the measured motion to " +
+                                 formatNumber(100.0 * filter_->focalScaleSigma()) + " % (a dwell cannot learn more),"
+                           : "the focal length told to " + formatNumber(100.0 * p_.focal_sigma) +
+                                 " % (focal_sigma), which cannot be learnt without the measured pose,";
+  if (std::any_of(goal_cov_.data, goal_cov_.data + goal_cov_.size(), [](double x) { return x != 0.0; }))
+    what += std::string(what.empty() ? "" : " and ") + "the goal's own covariance,";
+  return what + " alone predicts the goal to " + sigmasText(p_.sigmas, poseSigma(unlearnableAtGoal())) + " at " +
+         formatNumber(p_.sigmas) + " sigma (tolerance " + formatNumber(p_.tolerance_mm) + " mm, " +
+         formatNumber(p_.tolerance_deg) + " deg)";
+}
+
+PoseSigma ReachTask::getAchievedBound() const
+{
+  requireEstimate("getAchievedBound");
+  return PoseSigma{p_.sigmas * predicted_.t_mm, p_.sigmas * predicted_.r_deg};
+}
+
+std::string ReachTask::getStageText() const
+{
+  std::string text = toString(stage_);
+  if (canConfirm())
+    return text;
+  text += " (cannot confirm " + formatNumber(p_.tolerance_mm) + " mm, " + formatNumber(p_.tolerance_deg) + " deg at " +
+          formatNumber(p_.sigmas) + " sigma: " + confirm_note_;
+  if (hasPoseEstimate())
+    text += "; " + std::string(stage_ == ReachStage::Arrived ? "promises " : "predicts ") +
+            sigmasText(p_.sigmas, predicted_);
+  return text + ")";
 }
 
 vpMatrix ReachTask::focalCovariance() const
@@ -888,47 +945,30 @@ vpColVector ReachTask::step(const vpHomogeneousMatrix *fMc)
   const vpHomogeneousMatrix &cMo = filter_->cMo();
 
   // The stage's goal, and the switch from one stage to the next.
-  const auto within = [this](const PoseSigma &s, double margin) {
-    return p_.sigmas * s.t_mm <= margin * p_.tolerance_mm && p_.sigmas * s.r_deg <= margin * p_.tolerance_deg;
-  };
   if (stage_ == ReachStage::ToWaypoint && withinOf(cMo, cwMo_, p_.arrive_mm, p_.arrive_mm / 10.0))
     stage_ = ReachStage::Dwell;
   const bool at_goal = stage_ == ReachStage::ToGoal || stage_ == ReachStage::Reached || stage_ == ReachStage::Taught ||
-                       stage_ == ReachStage::Unconfirmed;
+                       stage_ == ReachStage::Unconfirmed || stage_ == ReachStage::Arrived;
   if (at_goal) { // the filter's own covariance, here (and the goal's)
     // Without the focal scale in the state, its stated uncertainty (ReachParams::focal_sigma) comes on top.
     predicted_ = poseSigma(filter_->covariance() + goal_cov_ +
                            (filter_->params().focal_prior > 0.0 ? vpMatrix(6, 6, 0.0) : focalCovariance()));
     if (stage_ == ReachStage::ToGoal) {
-      // Teaching: back at the learnt goal. Else: there, and known to be there.
+      // Teaching: back at the learnt goal. Else: there, and known to be there (or, when that cannot be confirmed,
+      // at the best estimate of it).
       const bool there = withinOf(cMo, cdMo_, p_.tolerance_mm / 10.0, p_.tolerance_deg / 10.0) &&
-                         (teaching_ || within(predicted_, 1.0));
+                         (teaching_ || !canConfirm() || withinTolerance(predicted_, 1.0));
       held_ = there && full ? held_ + 1 : 0; // the rule holds only on a frame where every dot is seen
       if (held_ >= p_.hold)                  // not reported where the motion model was inconsistent (the file comment)
-        stage_ =
-            !consistency_.consistent ? ReachStage::Unconfirmed : (teaching_ ? ReachStage::Taught : ReachStage::Reached);
+        stage_ = !consistency_.consistent ? ReachStage::Unconfirmed
+                 : teaching_              ? ReachStage::Taught
+                 : canConfirm()           ? ReachStage::Reached
+                                          : ReachStage::Arrived;
     }
   } else { // what the covariance predicts at the goal, from here (goal_prediction.h)
     predicted_ = predictAtGoal();
-    if (stage_ == ReachStage::Dwell && seen_count_ > 0) { // a frame without any dot informs nothing
-      // Each frame counts by the dots it saw: the dwell's bounds in full frames, N dots each.
-      const unsigned long n = target_.size();
-      dwelt_dots_ += seen_count_;
-      if (dwelt_dots_ >= n * p_.dwell_min && within(predicted_, teaching_ ? p_.teach_margin : 1.0)) {
-        stage_ = ReachStage::ToGoal;
-        if (teaching_) { // the goal learnt: the estimate carried back to the start, corrected by s*
-          const TaughtGoal g = carriedGoal();
-          cdMo_ = g.cdMo;
-          goal_cov_ = g.covariance;
-          has_goal_ = true;
-        }
-      } else if (dwelt_dots_ >= n * p_.dwell_max ||
-                 (dwelt_dots_ >= n * p_.dwell_min && !within(poseSigma(focalCovariance()), 1.0))) {
-        // The dwell's limit, or no dwell can reach the tolerance: what it cannot learn of the focal length (the
-        // stated focal_sigma without the measured pose) alone exceeds it.
-        stage_ = ReachStage::DwellLimit;
-      }
-    }
+    if (stage_ == ReachStage::Dwell && seen_count_ > 0) // a frame without any dot informs nothing
+      dwellStep();
   }
   if (stage_ != stage_before)
     trip_.fill(0.0); // a new trip
@@ -948,6 +988,64 @@ vpColVector ReachTask::step(const vpHomogeneousMatrix *fMc)
   // The twist the robot will execute: saturated as vpRobot does when its limits are known.
   v_prev_ = v_max_.size() == 6 ? vpRobot::saturateVelocities(v, v_max_, false) : v;
   return v;
+}
+
+} // namespace hvs
+
+namespace hvs {
+
+void ReachTask::dwellStep()
+{
+  // Each frame counts by the dots it saw: the dwell's bounds in full frames, N dots each.
+  const unsigned long n = target_.size();
+  dwelt_dots_ += seen_count_;
+  const bool min_done = dwelt_dots_ >= n * p_.dwell_min, max_done = dwelt_dots_ >= n * p_.dwell_max;
+  // The dwell's progress, once the tolerance cannot be confirmed: whether what it learns (the filter's covariance
+  // carried to the goal) improved by less than 1 % (in both) over the last dwell_min frames.
+  bool stalled = false;
+  PoseSigma learnable;
+  if (!canConfirm() || (min_done && !teaching_)) {
+    learnable = poseSigma(learnableAtGoal());
+    if (dwelt_dots_ >= dwell_check_) {
+      stalled =
+          dwell_ref_.t_mm > 0.0 && learnable.t_mm > 0.99 * dwell_ref_.t_mm && learnable.r_deg > 0.99 * dwell_ref_.r_deg;
+      dwell_ref_ = learnable;
+      dwell_check_ = dwelt_dots_ + n * p_.dwell_min;
+    }
+  }
+  if (teaching_) {
+    if (min_done && withinTolerance(predicted_, p_.teach_margin)) { // the goal learnt: carried back, corrected by s*
+      stage_ = ReachStage::ToGoal;
+      const TaughtGoal g = carriedGoal();
+      cdMo_ = g.cdMo;
+      goal_cov_ = g.covariance;
+      ++revision_; // what the planner reads changed (plan())
+      has_goal_ = true;
+    } else if (max_done) {
+      stage_ = ReachStage::DwellLimit; // no goal learnt: nowhere to go
+    }
+    return;
+  }
+  if (canConfirm()) {
+    if (min_done && withinTolerance(predicted_, 1.0)) {
+      stage_ = ReachStage::ToGoal;
+      return;
+    }
+    // The dwell shows it: what it cannot learn alone exceeds the tolerance (the focal scale the measured motion left),
+    // or its limit came first.
+    if (min_done && !withinTolerance(poseSigma(unlearnableAtGoal()), 1.0))
+      confirm_note_ = unlearnableNote();
+    else if (max_done)
+      confirm_note_ = "the dwell reached dwell_max (" + std::to_string(p_.dwell_max) +
+                      " frames) with the goal predicted to " + sigmasText(p_.sigmas, predicted_) + " at " +
+                      formatNumber(p_.sigmas) + " sigma (tolerance " + formatNumber(p_.tolerance_mm) + " mm, " +
+                      formatNumber(p_.tolerance_deg) + " deg)";
+    if (canConfirm())
+      return;
+  }
+  // Cannot confirm: dwell while it still learns, then to the best estimate of the goal (the file comment).
+  if (min_done && (max_done || stalled || withinTolerance(learnable, 1.0)))
+    stage_ = ReachStage::ToGoal;
 }
 
 } // namespace hvs
