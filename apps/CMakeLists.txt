@@ -1,7 +1,7 @@
 # One folder per app; each app has a ctest smoke run (tests/CMakeLists.txt).
 add_subdirectory(hvs-servo)
 add_subdirectory(servo-loop-example)
-add_subdirectory(reach-robot-example)
+add_subdirectory(lab-simulator)
 add_subdirectory(tutorials)
 add_subdirectory(hvs-fig2)
 add_subdirectory(hvs-sweep)

@@ -78,7 +78,7 @@ endif()
 
 # The tutorial's loop (apps/tutorials/reach-loop, docs/tutorial-reach-loop.md): it exits 0 only when the task reports
 # the paper's goal reached and the true camera is within 1 mm and 0.1 deg of it; the Viper850 arm in real time too
-# (label robot, as robot.reach-viper850).
+# (label robot, as robot.lab-simulator-viper850).
 if(TARGET hvs-tutorial-reach-loop)
   add_test(NAME tutorial.reach-loop COMMAND hvs-tutorial-reach-loop)
   set_tests_properties(tutorial.reach-loop PROPERTIES LABELS app TIMEOUT 300)
@@ -95,12 +95,12 @@ endif()
 
 # ReachTask on rendered frames tracked by vpDot2, to the paper's singular goal: vpSimulatorCamera, and the Viper850 arm
 # (real-time thread: about a minute; label robot).
-if(TARGET hvs-reach-robot-example)
-  add_test(NAME app.reach-robot-example COMMAND hvs-reach-robot-example)
-  set_tests_properties(app.reach-robot-example PROPERTIES LABELS app TIMEOUT 300
+if(TARGET hvs-lab-simulator)
+  add_test(NAME app.lab-simulator COMMAND hvs-lab-simulator)
+  set_tests_properties(app.lab-simulator PROPERTIES LABELS app TIMEOUT 300
                        PASS_REGULAR_EXPRESSION "robot camera \\(odometry measured\\) after [0-9]+ iterations \\(reached\\): .*: converged")
-  add_test(NAME robot.reach-viper850 COMMAND hvs-reach-robot-example --robot viper850)
-  set_tests_properties(robot.reach-viper850 PROPERTIES LABELS robot TIMEOUT 600
+  add_test(NAME robot.lab-simulator-viper850 COMMAND hvs-lab-simulator --robot viper850)
+  set_tests_properties(robot.lab-simulator-viper850 PROPERTIES LABELS robot TIMEOUT 600
                        PASS_REGULAR_EXPRESSION "robot viper850 \\(odometry measured\\) after [0-9]+ iterations \\(reached\\): .*: converged")
   # What the tracker sees, saved headless (--save-frames): the frames read back by libpng, their count, and each dot's
   # mark at its centroid in its state's colour; on the uniform plane (the first and every 25th frame: 4 of 61) and on
@@ -108,29 +108,29 @@ if(TARGET hvs-reach-robot-example)
   add_executable(check_saved_frames check_saved_frames.cpp)
   target_link_libraries(check_saved_frames PRIVATE ${VISP_LIBRARIES} halleyvs_warnings)
   target_include_directories(check_saved_frames SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
-  add_test(NAME app.reach-robot-example.save-frames
-    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hvs-reach-robot-example> -DCHECK=$<TARGET_FILE:check_saved_frames>
+  add_test(NAME app.lab-simulator.save-frames
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hvs-lab-simulator> -DCHECK=$<TARGET_FILE:check_saved_frames>
             -DARGS= -DITERATIONS=60 -DEVERY=25 -DEXPECT_SAVED=4 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/saved_frames_plane
             -P ${CMAKE_CURRENT_SOURCE_DIR}/test_saved_frames.cmake)
   # The first moment (--moment-centroid): the default fitted edge no longer falls back on this card (issue 44), the
   # first moment's guard does, which exercises the saving of the frames with a fallback.
-  add_test(NAME app.reach-robot-example.save-frames-card
-    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hvs-reach-robot-example> -DCHECK=$<TARGET_FILE:check_saved_frames>
+  add_test(NAME app.lab-simulator.save-frames-card
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hvs-lab-simulator> -DCHECK=$<TARGET_FILE:check_saved_frames>
             "-DARGS=--card-margin,1.5,--noise,3,--moment-centroid" -DITERATIONS=60 -DEVERY=25 -DMIN_FALLBACKS=1
             -DWORK=${CMAKE_CURRENT_BINARY_DIR}/saved_frames_card -P ${CMAKE_CURRENT_SOURCE_DIR}/test_saved_frames.cmake)
-  set_tests_properties(app.reach-robot-example.save-frames app.reach-robot-example.save-frames-card PROPERTIES
+  set_tests_properties(app.lab-simulator.save-frames app.lab-simulator.save-frames-card PROPERTIES
                        LABELS app TIMEOUT 600)
   # The calibration errors (issue 36): bad values refused naming them, and a short run of each option whose log says it
   # took effect (tests/test_example_calibration.cmake).
-  add_test(NAME app.reach-robot-example.calibration-errors
-    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hvs-reach-robot-example>
+  add_test(NAME app.lab-simulator.calibration-errors
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hvs-lab-simulator>
             -DWORK=${CMAKE_CURRENT_BINARY_DIR}/example_calibration -P ${CMAKE_CURRENT_SOURCE_DIR}/test_example_calibration.cmake)
-  set_tests_properties(app.reach-robot-example.calibration-errors PROPERTIES LABELS app TIMEOUT 600)
+  set_tests_properties(app.lab-simulator.calibration-errors PROPERTIES LABELS app TIMEOUT 600)
   # --display without an X display: one line naming it (exit 1), never a crash.
-  add_test(NAME app.reach-robot-example.display-without-x
-    COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY $<TARGET_FILE:hvs-reach-robot-example> --display --iterations 2)
-  set_tests_properties(app.reach-robot-example.display-without-x PROPERTIES LABELS app
-                       PASS_REGULAR_EXPRESSION "^hvs-reach-robot-example: --display: no X display \\(DISPLAY is not set\\)")
+  add_test(NAME app.lab-simulator.display-without-x
+    COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY $<TARGET_FILE:hvs-lab-simulator> --display --iterations 2)
+  set_tests_properties(app.lab-simulator.display-without-x PROPERTIES LABELS app
+                       PASS_REGULAR_EXPRESSION "^hvs-lab-simulator: --display: no X display \\(DISPLAY is not set\\)")
 endif()
 
 # The apps: smoke runs (help, short runs, same seed same CSV) and bad input (exit 2, one line, nothing lost).

@@ -1,4 +1,4 @@
-// Checks the frames that hvs-reach-robot-example --save-frames DIR --save-every N wrote (apps/common/tracker_view.h),
+// Checks the frames that hvs-lab-simulator --save-frames DIR --save-every N wrote (apps/common/tracker_view.h),
 // read back by libpng (vpImageIo's system backend; they were encoded by OpenCV's):
 //   usage: check_saved_frames DIR N ITERATIONS SAVED FALLBACKS
 // ITERATIONS the iterations the run printed, SAVED the frames it said it saved, FALLBACKS its tracker's fallbacks.

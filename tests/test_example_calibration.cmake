@@ -1,4 +1,4 @@
-# hvs-reach-robot-example's calibration errors (issue 36): --focal-error, --u0-error, --v0-error, --encoder-delay,
+# hvs-lab-simulator's calibration errors (issue 36): --focal-error, --u0-error, --v0-error, --encoder-delay,
 # --lag-per-frame and --odometry declared. Runs EXE in an empty WORK folder:
 #   - each bad value exits non-zero with one line naming the value (or the missing condition), and writes nothing;
 #   - one short run per option, whose log says the option took effect: the camera the task was told (px, u0, v0 from

@@ -197,7 +197,7 @@ vpImage<unsigned char> discs(const std::vector<std::array<double, 3>> &d)
 // Noise-free frames whose pixels integrate the light: the default centroid (since issue 44 the fitted edge's centre;
 // before, the first moment: 0.0034 px) is the disc's image centroid to 0.01 px at every pose (0.0028 px measured,
 // printed: the residual of the 8 x 8 integration and of the texture's 50 um texels), where vpDot2's binarised
-// centroid is off by more than ten times that (0.149 px measured): the bias that kept hvs-reach-robot-example 0.64 mm
+// centroid is off by more than ten times that (0.149 px measured): the bias that kept hvs-lab-simulator 0.64 mm
 // from the goal. (With the window's radius half the box's larger side instead
 // of the border's farthest pixel, the pose tilted about the diagonal gave 0.021 px: a check of this test.)
 TEST(GrayLevelCentroid, IsTheDiscImageCentroidOnRenderedFrames)

@@ -1,4 +1,4 @@
-# hvs-reach-robot-example --save-frames, headless: runs EXE with ARGS (a comma-separated list), --iterations ITERATIONS
+# hvs-lab-simulator --save-frames, headless: runs EXE with ARGS (a comma-separated list), --iterations ITERATIONS
 # and --save-frames
 # WORK/frames --save-every EVERY, then CHECK (check_saved_frames) on what it wrote, with the iterations, saved frames
 # and fallbacks it printed. Also: nothing but WORK/frames is written, and a symbolic link in the folder named as a

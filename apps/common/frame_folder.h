@@ -1,4 +1,4 @@
-// The folder an app saves its frames into (hvs-reach-robot-example --save-frames DIR). Header-only.
+// The folder an app saves its frames into (hvs-lab-simulator --save-frames DIR). Header-only.
 //
 // The folder is created if it is missing (one level: its parent must exist); a path that is not a folder is refused.
 // Each file goes to DIR/name through hvs::writeFileAtomically() (whole or not at all, output_file.h), and only to a

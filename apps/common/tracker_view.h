@@ -1,4 +1,4 @@
-// What hvs::DotTracker saw in one frame, drawn on that frame for the user to look at (hvs-reach-robot-example
+// What hvs::DotTracker saw in one frame, drawn on that frame for the user to look at (hvs-lab-simulator
 // --save-frames and --display). Header-only; it draws with ViSP's core (vpImageDraw, vpFont) into a vpImage<vpRGBa>,
 // so it needs no display and works headless; a vpDisplay shows the result (vpDisplay::display(vpImage<vpRGBa>)).
 //

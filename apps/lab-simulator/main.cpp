@@ -1,4 +1,5 @@
-// Reaching the paper's singular goal in a ViSP loop, the way ViSP's tutorial-ibvs-4pts-image-tracking is written: the
+// The lab simulator (docs/lab-simulator.md): the paper's singular goal reached in a ViSP loop with a lab's
+// imperfections as options; the loop to copy is apps/tutorials/reach-loop. As ViSP's tutorials are written: the
 // camera's frames rendered by vpImageSimulator (three white dots on black, the paper's target; with --card-margin M
 // the black is a card that ends M mm beyond the dots' edges, as a printed card does, in front of a bright room of
 // gray level 200; with --noise S, Gaussian camera noise of std S gray levels on every pixel, rounded and clamped to
@@ -295,7 +296,7 @@ int main(int argc, char **argv)
   if (odometry.empty())
     odometry = "measured";
   const auto refuse = [](const std::string &why) {
-    std::cerr << "hvs-reach-robot-example: " << why << std::endl;
+    std::cerr << "hvs-lab-simulator: " << why << std::endl;
     return 2;
   };
   if (lag_per_frame && lag == 0.0)
@@ -316,7 +317,7 @@ int main(int argc, char **argv)
     unsigned int d = 0, f = 0, n = 0;
     char tail = 0;
     if (std::sscanf(h.c_str(), "%u:%u:%u%c", &d, &f, &n, &tail) != 3 || d > 3 || n == 0) {
-      std::cerr << "hvs-reach-robot-example: --hide: expected DOT:FROM:FRAMES (DOT 0..3, FRAMES >= 1), got '" << h
+      std::cerr << "hvs-lab-simulator: --hide: expected DOT:FROM:FRAMES (DOT 0..3, FRAMES >= 1), got '" << h
                 << "'" << std::endl;
       return 2;
     }
@@ -414,7 +415,7 @@ int main(int argc, char **argv)
 #if defined(VISP_HAVE_X11)
       hvs_apps::drawTrackerView(I, tracker, "initial frame", view);
       try {
-        window = std::make_unique<vpDisplayX>(view, 0, 0, "hvs-reach-robot-example: what the tracker sees");
+        window = std::make_unique<vpDisplayX>(view, 0, 0, "hvs-lab-simulator: what the tracker sees");
       } catch (const vpException &e) {
         throw std::runtime_error(std::string("--display: cannot open the X display '") + x +
                                  "': " + e.getStringMessage());
@@ -639,10 +640,10 @@ int main(int argc, char **argv)
     if (arm)
       arm->printExcursions();
   } catch (const vpException &e) {
-    std::cerr << "hvs-reach-robot-example: " << e.getStringMessage() << std::endl;
+    std::cerr << "hvs-lab-simulator: " << e.getStringMessage() << std::endl;
     return 1;
   } catch (const std::exception &e) {
-    std::cerr << "hvs-reach-robot-example: " << e.what() << std::endl;
+    std::cerr << "hvs-lab-simulator: " << e.what() << std::endl;
     return 1;
   }
   return 0;
