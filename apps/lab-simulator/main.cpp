@@ -317,8 +317,8 @@ int main(int argc, char **argv)
     unsigned int d = 0, f = 0, n = 0;
     char tail = 0;
     if (std::sscanf(h.c_str(), "%u:%u:%u%c", &d, &f, &n, &tail) != 3 || d > 3 || n == 0) {
-      std::cerr << "hvs-lab-simulator: --hide: expected DOT:FROM:FRAMES (DOT 0..3, FRAMES >= 1), got '" << h
-                << "'" << std::endl;
+      std::cerr << "hvs-lab-simulator: --hide: expected DOT:FROM:FRAMES (DOT 0..3, FRAMES >= 1), got '" << h << "'"
+                << std::endl;
       return 2;
     }
     occlusions.push_back({d, f, n});

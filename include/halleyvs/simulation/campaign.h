@@ -59,7 +59,8 @@ struct EnvelopeMember {
   std::string name;               ///< "scene.size_m"
   KeyType type = KeyType::Number; ///< Number or Integer
   std::string unit;               ///< "m", "deg", "mm", "px", "" ...
-  double lo = 0.0, hi = 0.0;      ///< its own range: a draw must lie in [lo, hi]
+  double lo = 0.0;                ///< its own range's lower end: a draw must lie in [lo, hi]
+  double hi = 0.0;                ///< its own range's upper end
   double default_value = 0.0;     ///< its value when the envelope does not name it
   std::string help;               ///< one line
 };

@@ -405,14 +405,14 @@ private:
   std::map<std::string, Value> values_;
 };
 
-/**
- * @brief Applies the overrides in the order of the table of keys, then validates the result. A bad override throws
- *        hvs::Exception naming the option, e.g. `--lambda: must be a finite number > 0, got nan`.
- */
 /// The picture of image.room_image as 8-bit gray (vpImageIo::read: PGM, PNG); throws hvs::Exception naming the key
 /// and the file when it cannot be read or is empty.
 vpImage<unsigned char> readRoomImage(const std::string &file);
 
+/**
+ * @brief Applies the overrides in the order of the table of keys, then validates the result. A bad override throws
+ *        hvs::Exception naming the option, e.g. `--lambda: must be a finite number > 0, got nan`.
+ */
 void applyOverrides(Scenario &scenario, const ScenarioOverrides &overrides);
 
 } // namespace hvs
