@@ -343,7 +343,7 @@ Envelope parseEnvelope(const std::string &text, const std::string &source)
                "expected {\"count\": [lo, hi], \"from\": [lo, hi], \"frames\": [lo, hi]} of integers, got " + shown(v));
       const char *parts[3] = {"count", "from", "frames"};
       const double mins[3] = {0, 1, 1};
-      for (int k = 0; k < 3; ++k) {
+      for (std::size_t k = 0; k < 3; ++k) {
         const EnvelopeChoice c = readRange(v[parts[k]], source, name + "." + parts[k]);
         if (c.lo != std::floor(c.lo) || c.hi != std::floor(c.hi) || c.lo < mins[k] || (k == 0 && c.hi > key.range.hi))
           refuse(source, name + "." + parts[k],

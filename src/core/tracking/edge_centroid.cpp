@@ -139,6 +139,7 @@ EdgeCentroid edgeCentroid(const vpImage<unsigned char> &I, const std::vector<vpD
   if (level.size() < 3)
     return refuse(d, "a dot of " + std::to_string(level.size()) + " inner pixels");
   std::vector<double> lv;
+  lv.reserve(level.size());
   for (const auto &q : level)
     lv.push_back(q[2]);
   const double level_median = quantile(lv, 0.5), level_sigma = robustSigma(lv);
@@ -160,6 +161,7 @@ EdgeCentroid edgeCentroid(const vpImage<unsigned char> &I, const std::vector<vpD
   // of them does not widen.
   const double b = quantile(dark, 0.5);
   std::vector<double> deviation;
+  deviation.reserve(dark.size());
   for (double v : dark)
     deviation.push_back(std::fabs(v - b));
   const double b_sigma = std::max(1.0, 1.4826 * quantile(deviation, 0.5));
@@ -249,6 +251,7 @@ EdgeCentroid edgeCentroid(const vpImage<unsigned char> &I, const std::vector<vpD
     if (pass == 2)
       break;
     std::vector<double> dist;
+    dist.reserve(edge.size());
     for (const auto &p : edge)
       dist.push_back(distanceToEllipse(f, p));
     std::vector<double> sorted = dist;
