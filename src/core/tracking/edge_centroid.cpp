@@ -76,28 +76,15 @@ EdgeCentroid edgeCentroid(const vpImage<unsigned char> &I, const std::vector<vpD
 {
   const vpDot2 &d = dots[i];
   const double m = margin_px;
-  const vpRect box = d.getBBox();
-  const int pad = static_cast<int>(std::ceil(m)) + 1;
-  const int left = std::max(0, static_cast<int>(std::floor(box.getLeft())) - pad),
-            top = std::max(0, static_cast<int>(std::floor(box.getTop())) - pad),
-            right = std::min(static_cast<int>(I.getWidth()) - 1, static_cast<int>(std::ceil(box.getRight())) + pad),
-            bottom = std::min(static_cast<int>(I.getHeight()) - 1, static_cast<int>(std::ceil(box.getBottom())) + pad);
+  const DotWindow win = dotWindow(I, d, m);
+  const int left = win.left, top = win.top, right = win.right, bottom = win.bottom;
   const int rows = bottom - top + 1, cols = right - left + 1;
   const double u0 = d.getCog().get_u(), v0 = d.getCog().get_v();
   // The blob (255 in `blob`), the distances outside it and inside it, and the other dots' blobs.
   cv::Mat own(rows, cols, CV_8U, cv::Scalar(255)), others(rows, cols, CV_8U, cv::Scalar(255));
   fillBlob(d, left, top, own, 0);
   cv::Mat blob = 255 - own;
-  bool any_other = false;
-  for (std::size_t j = 0; j < dots.size(); ++j) {
-    if (j == i)
-      continue;
-    const vpRect b = dots[j].getBBox();
-    if (b.getRight() + m < left || b.getLeft() - m > right || b.getBottom() + m < top || b.getTop() - m > bottom)
-      continue;
-    fillBlob(dots[j], left, top, others, 0);
-    any_other = true;
-  }
+  const bool any_other = fillOtherBlobs(dots, i, win, m, others);
   cv::Mat dist_out, dist_in, dist_other;
   cv::distanceTransform(own, dist_out, cv::DIST_L2, cv::DIST_MASK_PRECISE);
   cv::distanceTransform(blob, dist_in, cv::DIST_L2, cv::DIST_MASK_PRECISE);

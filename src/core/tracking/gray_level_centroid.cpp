@@ -54,32 +54,49 @@ GrayLevelCentroid fallBack(const vpDot2 &d, std::string reason)
 
 } // namespace
 
+DotWindow dotWindow(const vpImage<unsigned char> &I, const vpDot2 &d, double margin_px)
+{
+  const vpRect box = d.getBBox();
+  const int pad = static_cast<int>(std::ceil(margin_px)) + 1;
+  DotWindow w;
+  w.left = std::max(0, static_cast<int>(std::floor(box.getLeft())) - pad);
+  w.top = std::max(0, static_cast<int>(std::floor(box.getTop())) - pad);
+  w.right = std::min(static_cast<int>(I.getWidth()) - 1, static_cast<int>(std::ceil(box.getRight())) + pad);
+  w.bottom = std::min(static_cast<int>(I.getHeight()) - 1, static_cast<int>(std::ceil(box.getBottom())) + pad);
+  return w;
+}
+
+bool fillOtherBlobs(const std::vector<vpDot2> &dots, std::size_t i, const DotWindow &w, double margin_px,
+                    cv::Mat &others)
+{
+  const double m = margin_px;
+  bool any = false;
+  for (std::size_t j = 0; j < dots.size(); ++j) {
+    if (j == i)
+      continue;
+    const vpRect b = dots[j].getBBox();
+    if (b.getRight() + m < w.left || b.getLeft() - m > w.right || b.getBottom() + m < w.top ||
+        b.getTop() - m > w.bottom)
+      continue;
+    fillBlob(dots[j], w.left, w.top, others, 0);
+    any = true;
+  }
+  return any;
+}
+
 GrayLevelCentroid grayLevelCentroid(const vpImage<unsigned char> &I, const std::vector<vpDot2> &dots, std::size_t i,
                                     double margin_px, double max_shift_px)
 {
   const vpDot2 &d = dots[i];
   const double m = margin_px;
-  const vpRect box = d.getBBox();
-  const int pad = static_cast<int>(std::ceil(m)) + 1;
-  const int left = std::max(0, static_cast<int>(std::floor(box.getLeft())) - pad),
-            top = std::max(0, static_cast<int>(std::floor(box.getTop())) - pad),
-            right = std::min(static_cast<int>(I.getWidth()) - 1, static_cast<int>(std::ceil(box.getRight())) + pad),
-            bottom = std::min(static_cast<int>(I.getHeight()) - 1, static_cast<int>(std::ceil(box.getBottom())) + pad);
+  const DotWindow win = dotWindow(I, d, m);
+  const int left = win.left, top = win.top, right = win.right, bottom = win.bottom;
   const int rows = bottom - top + 1, cols = right - left + 1;
   // Not-blob masks (255) with the blobs at 0, for the distance transforms: this dot's, and the others' that reach the
   // window.
   cv::Mat own(rows, cols, CV_8U, cv::Scalar(255)), others(rows, cols, CV_8U, cv::Scalar(255));
   fillBlob(d, left, top, own, 0);
-  bool any_other = false;
-  for (std::size_t j = 0; j < dots.size(); ++j) {
-    if (j == i)
-      continue;
-    const vpRect b = dots[j].getBBox();
-    if (b.getRight() + m < left || b.getLeft() - m > right || b.getBottom() + m < top || b.getTop() - m > bottom)
-      continue;
-    fillBlob(dots[j], left, top, others, 0);
-    any_other = true;
-  }
+  const bool any_other = fillOtherBlobs(dots, i, win, m, others);
   cv::Mat dist_own, dist_other;
   cv::distanceTransform(own, dist_own, cv::DIST_L2, cv::DIST_MASK_PRECISE);
   if (any_other)

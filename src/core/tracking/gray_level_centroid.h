@@ -47,6 +47,16 @@ struct GrayLevelCentroid {
 /// The pixels within vpDot2's border of d, set to value in mask (whose pixel (0, 0) is image pixel (left, top)); the
 /// bounding box when d has no border.
 void fillBlob(const vpDot2 &d, int left, int top, cv::Mat &mask, unsigned char value);
+/// A dot's window in image pixels, [left, right] x [top, bottom]: d's bounding box grown by ceil(margin_px) + 1 px,
+/// clipped to the image I.
+struct DotWindow {
+  int left = 0, top = 0, right = 0, bottom = 0; ///< px, inclusive
+};
+DotWindow dotWindow(const vpImage<unsigned char> &I, const vpDot2 &d, double margin_px);
+/// Sets to 0 in `others` (pixel (0, 0) is image pixel (w.left, w.top)) the blob of every dot but dots[i] whose bounding
+/// box comes within margin_px of the window w; true if there was one.
+bool fillOtherBlobs(const std::vector<vpDot2> &dots, std::size_t i, const DotWindow &w, double margin_px,
+                    cv::Mat &others);
 /// The q-quantile of values (0 <= q <= 1, values not empty), by nth_element on a copy.
 double quantile(std::vector<double> values, double q);
 /// sigma = IQR / 1.349 of values, at least 1 gray level.
